@@ -1,0 +1,244 @@
+//! Headless renderer: renders a scene or an SVG through frameless and writes the display after
+//! every tick as PNG (and, with `--reference`, full redraw at the same tick time).
+//!
+//! cargo run --release --example render -- --scene drag --grid 2 --ticks 8 --out out/drag --reference
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::Parser;
+use frameless::scenes::{self, Scene, SceneOptions};
+use frameless::{Compositor, Grid, PhaseTarget, RgbaImage, Settings, Size, diff};
+
+/// Render a scene through practically frameless rendering, one PNG per tick.
+#[derive(Parser, Debug)]
+#[command(about, long_about = None)]
+struct Cli {
+    /// Built-in scene: still, drag, spin, fade or layers.
+    #[arg(long, conflicts_with = "svg")]
+    scene: Option<String>,
+    /// Render an SVG file instead of a built-in scene (size defaults to the SVG's own).
+    #[arg(long)]
+    svg: Option<PathBuf>,
+    /// Display size, WIDTHxHEIGHT.
+    #[arg(long, value_parser = parse_size)]
+    size: Option<Size>,
+    /// Grid size n: each tick renders 1/n^2 of the pixels (1 = full redraw).
+    #[arg(long, default_value_t = 2, value_parser = parse_grid)]
+    grid: u32,
+    /// Number of ticks to render.
+    #[arg(long, default_value_t = 8, value_parser = clap::value_parser!(u32).range(1..=100_000))]
+    ticks: u32,
+    /// Output folder for tick-NNNN.png (and reference-NNNN.png).
+    #[arg(long, default_value = "out/render")]
+    out: PathBuf,
+    /// Also write the full-resolution render of the same scene at the same tick time.
+    #[arg(long)]
+    reference: bool,
+    /// Motion in pixels per tick, DX,DY (moves an SVG; sets the drag scene's speed).
+    #[arg(long, value_parser = parse_velocity, allow_hyphen_values = true)]
+    velocity: Option<(f32, f32)>,
+    /// Draw without anti-aliasing.
+    #[arg(long)]
+    no_aa: bool,
+    /// Seed for the scenes' pseudo-random detail.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Also write the tick sequence as an animated GIF.
+    #[arg(long)]
+    gif: Option<PathBuf>,
+}
+
+fn parse_size(s: &str) -> Result<Size, String> {
+    let (w, h) = s
+        .split_once(['x', 'X'])
+        .ok_or_else(|| format!("'{s}' is not WIDTHxHEIGHT"))?;
+    let parse = |v: &str| {
+        v.trim()
+            .parse::<u32>()
+            .map_err(|_| format!("'{v}' is not a whole number"))
+    };
+    Size::new(parse(w)?, parse(h)?).map_err(|e| e.to_string())
+}
+
+fn parse_grid(s: &str) -> Result<u32, String> {
+    let n = s
+        .parse::<u32>()
+        .map_err(|_| format!("'{s}' is not a whole number"))?;
+    Grid::new(n).map(|g| g.n()).map_err(|e| e.to_string())
+}
+
+fn parse_velocity(s: &str) -> Result<(f32, f32), String> {
+    let (x, y) = s
+        .split_once(',')
+        .ok_or_else(|| format!("'{s}' is not DX,DY"))?;
+    let parse = |v: &str| match v.trim().parse::<f32>() {
+        Ok(f) if f.is_finite() && f.abs() <= 1e6 => Ok(f),
+        _ => Err(format!(
+            "'{v}' is not a finite number of at most 1e6 pixels per tick"
+        )),
+    };
+    Ok((parse(x)?, parse(y)?))
+}
+
+/// An SVG document moving at a constant velocity, rendered by resvg (which links tiny-skia
+/// 0.11: it gets a 0.11 pixmap over the same phase-image bytes).
+struct SvgScene {
+    tree: resvg::usvg::Tree,
+    velocity: (f32, f32),
+}
+
+impl SvgScene {
+    fn load(path: &std::path::Path, velocity: (f32, f32)) -> Result<SvgScene, String> {
+        let data =
+            std::fs::read(path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+        let tree = resvg::usvg::Tree::from_data(&data, &resvg::usvg::Options::default())
+            .map_err(|e| format!("{} is not a valid SVG: {e}", path.display()))?;
+        Ok(SvgScene { tree, velocity })
+    }
+
+    fn size(&self) -> Result<Size, String> {
+        let s = self.tree.size();
+        let (w, h) = (s.width().ceil(), s.height().ceil());
+        Size::new(w as u32, h as u32).map_err(|e| format!("the SVG's own size: {e}; give --size"))
+    }
+}
+
+impl Scene for SvgScene {
+    fn paint(&mut self, target: &mut PhaseTarget, time: f64) {
+        target.canvas().fill(tiny_skia::Color::WHITE);
+        let shift = tiny_skia::Transform::from_translate(
+            (f64::from(self.velocity.0) * time) as f32,
+            (f64::from(self.velocity.1) * time) as f32,
+        );
+        let t = target.tiny_skia_transform(shift);
+        let size = target.size();
+        let Some(mut pixmap) =
+            resvg::tiny_skia::PixmapMut::from_bytes(target.data_mut(), size.width(), size.height())
+        else {
+            return;
+        };
+        let t = resvg::tiny_skia::Transform::from_row(t.sx, t.ky, t.kx, t.sy, t.tx, t.ty);
+        resvg::render(&self.tree, t, &mut pixmap);
+    }
+}
+
+fn run(cli: Cli) -> Result<(), String> {
+    let options = SceneOptions {
+        anti_alias: !cli.no_aa,
+        velocity: cli.velocity,
+        seed: cli.seed,
+    };
+    let (mut scene, size): (Box<dyn Scene>, Size) = match &cli.svg {
+        Some(path) => {
+            let svg = SvgScene::load(path, cli.velocity.unwrap_or((0.0, 0.0)))?;
+            let size = match cli.size {
+                Some(s) => s,
+                None => svg.size()?,
+            };
+            (Box::new(svg), size)
+        }
+        None => {
+            let name = cli.scene.as_deref().unwrap_or("still");
+            let scene = scenes::builtin(name, options).ok_or_else(|| {
+                format!(
+                    "unknown scene '{name}'; choose one of {}",
+                    scenes::BUILTIN.join(", ")
+                )
+            })?;
+            (
+                scene,
+                cli.size.unwrap_or(Size::new(480, 270).expect("valid")),
+            )
+        }
+    };
+    let grid = Grid::new(cli.grid).map_err(|e| e.to_string())?;
+    let settings = Settings::new(grid);
+    std::fs::create_dir_all(&cli.out)
+        .map_err(|e| format!("cannot create {}: {e}", cli.out.display()))?;
+    let mut compositor = Compositor::new(size, settings);
+    let mut frames = Vec::new();
+    for k in 0..cli.ticks {
+        let report = scenes::tick(&mut compositor, scene.as_mut());
+        let image = RgbaImage::from_display(compositor.display());
+        save(&image, &cli.out.join(format!("tick-{k:04}.png")))?;
+        if cli.reference {
+            let full = scenes::reference(scene.as_mut(), size, settings, report.tick as f64);
+            let full = RgbaImage::from_display(&full);
+            save(&full, &cli.out.join(format!("reference-{k:04}.png")))?;
+            let c = diff::compare(&image, &full).map_err(|e| e.to_string())?;
+            println!(
+                "tick {k}: phase {} against full redraw: {c}",
+                report.phase.index()
+            );
+        }
+        if cli.gif.is_some() {
+            frames.push(image);
+        }
+    }
+    if let Some(path) = &cli.gif {
+        write_gif(path, &frames)?;
+    }
+    println!(
+        "wrote {} ticks of {}x{} at n = {} to {}",
+        cli.ticks,
+        size.width(),
+        size.height(),
+        grid.n(),
+        cli.out.display()
+    );
+    Ok(())
+}
+
+fn save(image: &RgbaImage, path: &std::path::Path) -> Result<(), String> {
+    image
+        .save_png(path)
+        .map_err(|e| format!("cannot write {}: {e}", path.display()))
+}
+
+fn write_gif(path: &std::path::Path, frames: &[RgbaImage]) -> Result<(), String> {
+    let err = |e: &dyn std::fmt::Display| format!("cannot write {}: {e}", path.display());
+    let first = frames.first().ok_or("no frames")?;
+    let (w, h) = (first.size().width(), first.size().height());
+    let (w, h) = (
+        u16::try_from(w).map_err(|_| "too wide for a GIF")?,
+        u16::try_from(h).map_err(|_| "too tall for a GIF")?,
+    );
+    let file = std::fs::File::create(path).map_err(|e| err(&e))?;
+    let mut encoder =
+        gif::Encoder::new(std::io::BufWriter::new(file), w, h, &[]).map_err(|e| err(&e))?;
+    encoder
+        .set_repeat(gif::Repeat::Infinite)
+        .map_err(|e| err(&e))?;
+    for image in frames {
+        let mut rgba = image.data().to_vec();
+        let mut frame = gif::Frame::from_rgba_speed(w, h, &mut rgba, 10);
+        frame.delay = 8; // hundredths of a second
+        encoder.write_frame(&frame).map_err(|e| err(&e))?;
+    }
+    Ok(())
+}
+
+fn main() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) if !e.use_stderr() => {
+            // --help and --version.
+            print!("{e}");
+            return ExitCode::SUCCESS;
+        }
+        Err(e) => {
+            let text = e.to_string();
+            let first = text.lines().next().unwrap_or("bad arguments");
+            eprintln!("{} (see --help)", first.trim());
+            return ExitCode::from(2);
+        }
+    };
+    match run(cli) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(message) => {
+            eprintln!("error: {message}");
+            ExitCode::FAILURE
+        }
+    }
+}

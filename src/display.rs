@@ -1,0 +1,59 @@
+//! The display: the persistent full-resolution pixels that every tick updates in part.
+
+use crate::geometry::Size;
+
+/// The full-resolution image the viewer sees, kept across ticks.
+///
+/// Pixels are `u32` in softbuffer's format, `0x00RRGGBB`, row-major with no padding. The
+/// display is opaque: the resolve step composites premultiplied phase pixels over black, so a
+/// transparent phase pixel shows as black.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Display {
+    size: Size,
+    pixels: Vec<u32>,
+}
+
+impl Display {
+    /// A display of `size` filled with one `0x00RRGGBB` colour.
+    pub fn new(size: Size, fill: u32) -> Display {
+        Display {
+            size,
+            pixels: vec![fill & 0x00ff_ffff; size.area()],
+        }
+    }
+
+    /// The display size.
+    pub fn size(&self) -> Size {
+        self.size
+    }
+
+    /// All pixels, `0x00RRGGBB`, row-major.
+    pub fn pixels(&self) -> &[u32] {
+        &self.pixels
+    }
+
+    pub(crate) fn pixels_mut(&mut self) -> &mut [u32] {
+        &mut self.pixels
+    }
+
+    /// The pixel at `(x, y)`, or `None` outside the display.
+    pub fn pixel(&self, x: u32, y: u32) -> Option<u32> {
+        (x < self.size.width() && y < self.size.height())
+            .then(|| self.pixels[y as usize * self.size.width() as usize + x as usize])
+    }
+
+    /// The display as straight RGBA8 bytes (alpha always 255), e.g. for PNG.
+    pub fn to_rgba8(&self) -> Vec<u8> {
+        let mut out = Vec::with_capacity(self.pixels.len() * 4);
+        for &p in &self.pixels {
+            out.extend_from_slice(&[(p >> 16) as u8, (p >> 8) as u8, p as u8, 255]);
+        }
+        out
+    }
+
+    pub(crate) fn reset(&mut self, size: Size, fill: u32) {
+        self.size = size;
+        self.pixels.clear();
+        self.pixels.resize(size.area(), fill & 0x00ff_ffff);
+    }
+}

@@ -1,0 +1,96 @@
+//! Errors: what a constructor, a resize or a file operation can refuse, and why.
+
+use std::fmt;
+
+/// Everything that can go wrong outside the per-tick drawing path.
+///
+/// Drawing itself never fails: a shape that cannot be drawn is skipped and logged, and the rest
+/// of the frame still renders. Errors come only from constructors, resizes and file I/O, and
+/// each one says what was wrong and what is allowed.
+#[derive(Debug)]
+#[non_exhaustive]
+pub enum Error {
+    /// A width or height of zero.
+    ZeroSize {
+        /// The width that was asked for.
+        width: u32,
+        /// The height that was asked for.
+        height: u32,
+    },
+    /// A width or height above [`Size::MAX_DIMENSION`](crate::Size::MAX_DIMENSION).
+    TooLarge {
+        /// The width that was asked for.
+        width: u32,
+        /// The height that was asked for.
+        height: u32,
+    },
+    /// A grid size outside `1..=4`.
+    GridSize(u32),
+    /// A pixel buffer whose length does not match the size it claims.
+    BufferSize {
+        /// Elements expected (`width * height` pixels, times 4 for RGBA bytes).
+        expected: usize,
+        /// Elements given.
+        actual: usize,
+    },
+    /// Two images of different sizes were compared.
+    SizeMismatch {
+        /// The size of the first image.
+        left: (u32, u32),
+        /// The size of the second image.
+        right: (u32, u32),
+    },
+    /// Reading or writing a file failed.
+    Io(std::io::Error),
+    /// A PNG file could not be decoded or encoded.
+    #[cfg(feature = "png")]
+    Png(String),
+}
+
+impl fmt::Display for Error {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Error::ZeroSize { width, height } => {
+                write!(
+                    f,
+                    "size {width}x{height} has a zero side; both sides must be at least 1"
+                )
+            }
+            Error::TooLarge { width, height } => write!(
+                f,
+                "size {width}x{height} is too large; each side must be at most {}",
+                crate::Size::MAX_DIMENSION
+            ),
+            Error::GridSize(n) => write!(f, "grid size {n} is not supported; use 1, 2, 3 or 4"),
+            Error::BufferSize { expected, actual } => {
+                write!(
+                    f,
+                    "buffer holds {actual} elements, but the size needs {expected}"
+                )
+            }
+            Error::SizeMismatch { left, right } => write!(
+                f,
+                "images differ in size: {}x{} against {}x{}",
+                left.0, left.1, right.0, right.1
+            ),
+            Error::Io(e) => write!(f, "{e}"),
+            #[cfg(feature = "png")]
+            Error::Png(e) => write!(f, "PNG: {e}"),
+        }
+    }
+}
+
+impl std::error::Error for Error {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        match self {
+            Error::Io(e) => Some(e),
+            _ => None,
+        }
+    }
+}
+
+impl From<std::io::Error> for Error {
+    fn from(e: std::io::Error) -> Self {
+        Error::Io(e)
+    }
+}

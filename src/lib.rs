@@ -1,0 +1,73 @@
+//! Practically frameless rendering for 2D user interfaces.
+//!
+//! The display is cut into `n x n` blocks. Each [`Compositor::tick`] renders one *phase*, the
+//! pixel at one offset of every block, into a phase image of `1/n^2` the size, and resolves it
+//! into the persistent display. A still scene reaches full resolution after `n^2` ticks;
+//! anything that moves is shown at `n^2` tick times at once, a free motion blur, and painting
+//! costs up to `n^2` times less per tick. `n = 1` is ordinary full redraw. The method is that of
+//! Wloka, Zeleznik and Miller, *Practically Frameless Rendering* (Brown University, 1995).
+//!
+//! A tick flows through one module per stage: [`schedule`](Schedule) picks the phase, the
+//! [`PhaseTarget`] holds the phase image and its sample grid, painters draw into it (tiny-skia
+//! through [`Canvas`]), the resolve step scatters it into the [`Display`], and
+//! [`Compositor::present_into`] copies what a window buffer lacks.
+//!
+//! ```
+//! # #[cfg(feature = "tiny-skia")] {
+//! use frameless::{Compositor, Grid, Settings, Size};
+//! use tiny_skia::{FillRule, Paint, PathBuilder, Transform};
+//!
+//! let mut compositor = Compositor::new(
+//!     Size::new(320, 240).unwrap(),
+//!     Settings::new(Grid::new(2).unwrap()),
+//! );
+//! let square = PathBuilder::from_rect(tiny_skia::Rect::from_xywh(40.0, 30.0, 100.0, 80.0).unwrap());
+//! let mut paint = Paint::default();
+//! paint.set_color_rgba8(30, 144, 255, 255);
+//! for _ in 0..4 {
+//!     compositor.tick(|target| {
+//!         // Existing tiny-skia code, drawing in display coordinates:
+//!         target.canvas().fill_path(&square, &paint, FillRule::Winding, Transform::identity());
+//!     });
+//! }
+//! let pixels: &[u32] = compositor.display().pixels(); // 0x00RRGGBB, ready for softbuffer
+//! assert_eq!(pixels[50 * 320 + 50], 0x001e_90ff);
+//! # }
+//! ```
+//!
+//! # Features
+//! - `tiny-skia` (default): [`PhaseTarget::pixmap`], [`PhaseTarget::canvas`] and the built-in
+//!   [`scenes`].
+//! - `png` (default): PNG files for [`RgbaImage`].
+
+mod compositor;
+pub mod diff;
+mod display;
+mod error;
+mod geometry;
+mod grid;
+mod image;
+mod paint;
+mod present;
+mod resolve;
+#[cfg(feature = "tiny-skia")]
+pub mod scenes;
+mod schedule;
+mod target;
+
+pub use compositor::{Compositor, Settings, TickReport};
+pub use display::Display;
+pub use error::Error;
+pub use geometry::{PixelRect, Size};
+pub use grid::{Grid, Phase};
+pub use image::RgbaImage;
+#[cfg(feature = "tiny-skia")]
+pub use paint::tiny_skia::Canvas;
+pub use present::PresentStats;
+pub use resolve::ResolveMode;
+pub use schedule::Schedule;
+pub use target::{PhaseTarget, PhaseTransform};
+
+/// The tiny-skia this crate draws with, re-exported so callers use the same version.
+#[cfg(feature = "tiny-skia")]
+pub use tiny_skia;

@@ -1,0 +1,304 @@
+//! The tiny-skia painter path: a `PixmapMut` over the phase image and a [`Canvas`] that draws
+//! through the phase transform exactly, far from the origin and with huge coordinates.
+
+use tiny_skia::{
+    Color, FillRule, Paint, Path, PathBuilder, PathStroker, Pattern, PixmapMut, PixmapPaint,
+    PixmapRef, Point, Rect, Shader, SpreadMode, Stroke, Transform,
+};
+
+use super::guard::{guard_path, needs_guard};
+use crate::target::{PhaseTarget, PhaseTransform};
+
+impl PhaseTarget {
+    /// A tiny-skia pixmap over the phase image.
+    ///
+    /// Draw into it with [`PhaseTarget::tiny_skia_transform`] applied to your scene transform,
+    /// and existing tiny-skia code works unchanged. [`PhaseTarget::canvas`] does the same with
+    /// two safeguards: the phase offset survives scenes far from the origin, and geometry far
+    /// off-screen cannot reach tiny-skia's overflowing fixed-point filler.
+    pub fn pixmap(&mut self) -> PixmapMut<'_> {
+        let size = self.size();
+        PixmapMut::from_bytes(self.data_mut(), size.width(), size.height())
+            .expect("the phase image has a valid non-zero size and matching length")
+    }
+
+    /// The phase transform applied after `scene`, composed in `f64` and rounded once.
+    pub fn tiny_skia_transform(&self, scene: Transform) -> Transform {
+        compose(self.transform(), scene)
+    }
+
+    /// A canvas over the phase image with tiny-skia's drawing calls.
+    pub fn canvas(&mut self) -> Canvas<'_> {
+        let phase = self.transform();
+        let display = self.display_size();
+        Canvas {
+            phase,
+            phase_ts: compose(phase, Transform::identity()),
+            display_width: display.width(),
+            display_height: display.height(),
+            pixmap: self.pixmap(),
+        }
+    }
+}
+
+fn compose(phase: PhaseTransform, scene: Transform) -> Transform {
+    let s = [scene.sx, scene.ky, scene.kx, scene.sy, scene.tx, scene.ty].map(f64::from);
+    let [sx, ky, kx, sy, tx, ty] = phase.after(s).map(|v| v as f32);
+    Transform::from_row(sx, ky, kx, sy, tx, ty)
+}
+
+/// tiny-skia's drawing calls, in display coordinates, drawn into one phase.
+///
+/// Each call takes the same arguments as the `PixmapMut` method of the same name (without the
+/// mask; masks are full-resolution and have no phase equivalent). The geometry is first
+/// mapped to display space with the scene transform, clamped into a guard band around the
+/// display if it reaches far outside, and only then offset and scaled into the phase image:
+/// a scene translated by 1e7 keeps its sub-pixel phase offset, and coordinates up to `f32`'s
+/// range neither panic nor abort. Degenerate input (a non-finite transform, a negative stroke
+/// width, an empty path) is skipped with a `log` warning; the rest of the frame still renders.
+pub struct Canvas<'a> {
+    pixmap: PixmapMut<'a>,
+    phase: PhaseTransform,
+    phase_ts: Transform,
+    display_width: u32,
+    display_height: u32,
+}
+
+impl std::fmt::Debug for Canvas<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Canvas")
+            .field("phase", &self.phase)
+            .field("display", &(self.display_width, self.display_height))
+            .finish_non_exhaustive()
+    }
+}
+
+impl<'a> Canvas<'a> {
+    /// Fills the whole phase image with `color`.
+    pub fn fill(&mut self, color: Color) {
+        self.pixmap.fill(color);
+    }
+
+    /// Fills a path, like `PixmapMut::fill_path`.
+    pub fn fill_path(
+        &mut self,
+        path: &Path,
+        paint: &Paint,
+        fill_rule: FillRule,
+        transform: Transform,
+    ) {
+        let Some(device) = self.to_device(path, transform, true) else {
+            return;
+        };
+        let paint = shader_in_device_space(paint, transform);
+        self.pixmap
+            .fill_path(&device, &paint, fill_rule, self.phase_ts, None);
+    }
+
+    /// Fills a rectangle, like `PixmapMut::fill_rect`. Always drawn as a path, so that full
+    /// redraw (`n = 1`) and phases rasterize rectangles the same way.
+    ///
+    /// An axis-aligned rectangle that reaches the display border is treated as continuing
+    /// beyond it: a phase pixel at the border covers display area outside the display, and
+    /// without this a full-window background would converge to a dark frame.
+    pub fn fill_rect(&mut self, rect: Rect, paint: &Paint, transform: Transform) {
+        let rect = self.extend_past_border(rect, transform).unwrap_or(rect);
+        self.fill_path(
+            &PathBuilder::from_rect(rect),
+            paint,
+            FillRule::Winding,
+            transform,
+        );
+    }
+
+    /// `rect` grown (in its own space) by a grid block wherever its device-space image touches
+    /// or crosses the display border, for scale-and-translate transforms.
+    fn extend_past_border(&self, rect: Rect, transform: Transform) -> Option<Rect> {
+        if transform.has_skew() || !transform.is_finite() {
+            return None;
+        }
+        let device = rect.transform(transform)?;
+        let n = self.phase.scale().recip() as f32;
+        let (w, h) = (self.display_width as f32, self.display_height as f32);
+        let grow = |lo: f32, hi: f32, max: f32| {
+            (
+                if lo <= 0.0 { lo.min(-n) } else { lo },
+                if hi >= max { hi.max(max + n) } else { hi },
+            )
+        };
+        let (l, r) = grow(device.left(), device.right(), w);
+        let (t, b) = grow(device.top(), device.bottom(), h);
+        Rect::from_ltrb(l, t, r, b)?.transform(transform.invert()?)
+    }
+
+    /// Strokes a path, like `PixmapMut::stroke_path`.
+    ///
+    /// As in tiny-skia, a stroke thinner than one pixel of the image drawn into is a hairline
+    /// with coverage scaled by its width. The image drawn into is the phase image, where a
+    /// display pixel is `1/n` wide, so thin strokes are decided at phase resolution: their
+    /// converged image is softer than full redraw's (see the README's accuracy figures).
+    pub fn stroke_path(
+        &mut self,
+        path: &Path,
+        paint: &Paint,
+        stroke: &Stroke,
+        transform: Transform,
+    ) {
+        if stroke.width.is_nan() || stroke.width < 0.0 || !transform.is_finite() {
+            log::warn!(
+                "skipped a stroke: width {} or transform not finite",
+                stroke.width
+            );
+            return;
+        }
+        let full = compose(self.phase, transform);
+        let res_scale = PathStroker::compute_resolution_scale(&full);
+        let dashed;
+        let path = match &stroke.dash {
+            Some(dash) => match path.dash(dash, res_scale) {
+                Some(p) => {
+                    dashed = p;
+                    &dashed
+                }
+                None => {
+                    log::warn!("skipped a stroke: dashing failed");
+                    return;
+                }
+            },
+            None => path,
+        };
+        let solid = Stroke {
+            dash: None,
+            ..stroke.clone()
+        };
+        if let Some(coverage) = hairline_coverage(paint, &solid, full) {
+            let Some(device) = self.to_device(path, transform, false) else {
+                return;
+            };
+            let paint = shader_in_device_space(paint, transform);
+            let n = self.phase.scale().recip() as f32;
+            if !paint.anti_alias && n > 1.0 {
+                // An aliased hairline is one pixel of the image drawn into wide, i.e. n display
+                // pixels in a phase image. Drawn as a one-display-pixel band instead, its phases
+                // converge to the line full redraw shows.
+                let band = Stroke {
+                    width: 1.0,
+                    ..solid
+                };
+                if let Some(outline) = device.stroke(&band, n) {
+                    self.pixmap
+                        .fill_path(&outline, &paint, FillRule::Winding, self.phase_ts, None);
+                }
+                return;
+            }
+            // Re-express the hairline so that tiny-skia, seeing only the phase scale, derives
+            // the same coverage it would have derived from the full transform.
+            let width = if solid.width == 0.0 || coverage >= 1.0 {
+                0.0
+            } else {
+                coverage * n
+            };
+            let hairline = Stroke { width, ..solid };
+            self.pixmap
+                .stroke_path(&device, &paint, &hairline, self.phase_ts, None);
+        } else {
+            match path.stroke(&solid, res_scale) {
+                Some(outline) => self.fill_path(&outline, paint, FillRule::Winding, transform),
+                None => log::warn!("skipped a stroke: stroking failed"),
+            }
+        }
+    }
+
+    /// Draws a pixmap at `(x, y)`, like `PixmapMut::draw_pixmap`.
+    pub fn draw_pixmap(
+        &mut self,
+        x: i32,
+        y: i32,
+        pixmap: PixmapRef,
+        paint: &PixmapPaint,
+        transform: Transform,
+    ) {
+        let Some(rect) = Rect::from_xywh(
+            x as f32,
+            y as f32,
+            pixmap.width() as f32,
+            pixmap.height() as f32,
+        ) else {
+            return;
+        };
+        let paint = Paint {
+            shader: Pattern::new(
+                pixmap,
+                SpreadMode::Pad,
+                paint.quality,
+                paint.opacity,
+                Transform::from_translate(x as f32, y as f32),
+            ),
+            blend_mode: paint.blend_mode,
+            anti_alias: false,
+            ..Paint::default()
+        };
+        self.fill_rect(rect, &paint, transform);
+    }
+
+    /// The phase transform alone (display space to phase image).
+    pub fn phase_transform(&self) -> Transform {
+        self.phase_ts
+    }
+
+    /// The pixmap underneath, for calls the canvas does not wrap. Draw with
+    /// `phase_transform().pre_concat(your_transform)`.
+    pub fn pixmap(&mut self) -> &mut PixmapMut<'a> {
+        &mut self.pixmap
+    }
+
+    fn to_device(&self, path: &Path, transform: Transform, fill: bool) -> Option<Path> {
+        if !transform.is_finite() {
+            log::warn!("skipped a shape: its transform is not finite");
+            return None;
+        }
+        let Some(device) = path.clone().transform(transform) else {
+            log::warn!("skipped a shape: its transformed coordinates are not finite");
+            return None;
+        };
+        if needs_guard(device.bounds(), self.display_width, self.display_height) {
+            guard_path(&device, self.display_width, self.display_height, fill)
+        } else {
+            Some(device)
+        }
+    }
+}
+
+/// The paint with its shader mapped by `transform`, as tiny-skia does before drawing a path
+/// that it has mapped to device space.
+fn shader_in_device_space<'p>(paint: &Paint<'p>, transform: Transform) -> Paint<'p> {
+    let mut paint = paint.clone();
+    if !matches!(paint.shader, Shader::SolidColor(_)) {
+        paint.shader.transform(transform);
+    }
+    paint
+}
+
+/// tiny-skia's rule for drawing a stroke as a coverage-modulated hairline (its private
+/// `treat_as_hairline`), evaluated for the full transform.
+fn hairline_coverage(paint: &Paint, stroke: &Stroke, mut ts: Transform) -> Option<f32> {
+    fn fast_len(p: Point) -> f32 {
+        let (x, y) = (p.x.abs(), p.y.abs());
+        x.max(y) + x.min(y) * 0.5
+    }
+    if stroke.width == 0.0 {
+        return Some(1.0);
+    }
+    if !paint.anti_alias {
+        return None;
+    }
+    ts.tx = 0.0;
+    ts.ty = 0.0;
+    let mut points = [
+        Point::from_xy(stroke.width, 0.0),
+        Point::from_xy(0.0, stroke.width),
+    ];
+    ts.map_points(&mut points);
+    let (a, b) = (fast_len(points[0]), fast_len(points[1]));
+    (a <= 1.0 && b <= 1.0).then_some((a + b) * 0.5)
+}

@@ -1,0 +1,508 @@
+//! Scenes: content as a function of time, and the built-in scenes the renderer, the
+//! benchmark and the tests draw.
+
+use tiny_skia::{
+    Color, FillRule, GradientStop, LinearGradient, Paint, Path, PathBuilder, Point, RadialGradient,
+    Rect, Shader, SpreadMode, Stroke, Transform,
+};
+
+use crate::{Compositor, Display, Grid, PhaseTarget, Settings, Size, TickReport};
+
+/// Something that can paint itself at any time. Time is measured in ticks.
+pub trait Scene {
+    /// Paints the scene as it is at `time` into `target`, in display coordinates.
+    fn paint(&mut self, target: &mut PhaseTarget, time: f64);
+}
+
+/// Runs one tick of `compositor` with `scene` at the tick's own time.
+pub fn tick(compositor: &mut Compositor, scene: &mut dyn Scene) -> TickReport {
+    compositor.tick(|target| {
+        let time = target.tick() as f64;
+        scene.paint(target, time);
+    })
+}
+
+/// The full-resolution render of `scene` at `time`: what full redraw shows then.
+pub fn reference(scene: &mut dyn Scene, size: Size, settings: Settings, time: f64) -> Display {
+    let mut full = Compositor::new(size, settings.with_grid(Grid::FULL));
+    full.tick(|target| scene.paint(target, time));
+    full.display().clone()
+}
+
+/// Options shared by the built-in scenes.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SceneOptions {
+    /// Anti-aliased edges. Default: `true`.
+    pub anti_alias: bool,
+    /// Motion in display pixels per tick for the scenes that move (`drag`), or `None` for the
+    /// scene's own. Default: `None`.
+    pub velocity: Option<(f32, f32)>,
+    /// Seed for the scenes' pseudo-random detail. Default: 1.
+    pub seed: u64,
+}
+
+impl Default for SceneOptions {
+    fn default() -> SceneOptions {
+        SceneOptions {
+            anti_alias: true,
+            velocity: None,
+            seed: 1,
+        }
+    }
+}
+
+/// Names of the built-in scenes, for [`builtin`].
+pub const BUILTIN: [&str; 5] = ["still", "drag", "spin", "fade", "layers"];
+
+/// A built-in scene by name, or `None` for an unknown name:
+/// - `still`: shapes, gradients, hairlines and one-pixel detail that never move;
+/// - `drag`: a window dragged across a desktop, bouncing off the edges;
+/// - `spin`: a propeller turning 6 degrees a tick over a still dial;
+/// - `fade`: a card that pops in and out every 12 ticks, and a blinking caret;
+/// - `layers`: large overlapping translucent gradients, slowly turning: pixel-bound work for
+///   the benchmark.
+pub fn builtin(name: &str, options: SceneOptions) -> Option<Box<dyn Scene>> {
+    let scene: Box<dyn Scene> = match name {
+        "still" => Box::new(Still { options }),
+        "drag" => Box::new(Drag { options }),
+        "spin" => Box::new(Spin { options }),
+        "fade" => Box::new(Fade { options }),
+        "layers" => Box::new(Layers { options }),
+        _ => return None,
+    };
+    Some(scene)
+}
+
+fn solid(rgba: [u8; 4], anti_alias: bool) -> Paint<'static> {
+    let mut paint = Paint::default();
+    paint.set_color_rgba8(rgba[0], rgba[1], rgba[2], rgba[3]);
+    paint.anti_alias = anti_alias;
+    paint
+}
+
+fn shaded(shader: Option<Shader<'static>>, fallback: [u8; 4], anti_alias: bool) -> Paint<'static> {
+    let mut paint = solid(fallback, anti_alias);
+    if let Some(shader) = shader {
+        paint.shader = shader;
+    }
+    paint
+}
+
+fn vertical_gradient(y0: f32, y1: f32, top: Color, bottom: Color) -> Option<Shader<'static>> {
+    LinearGradient::new(
+        Point::from_xy(0.0, y0),
+        Point::from_xy(0.0, y1),
+        vec![GradientStop::new(0.0, top), GradientStop::new(1.0, bottom)],
+        SpreadMode::Pad,
+        Transform::identity(),
+    )
+}
+
+fn rgba(r: u8, g: u8, b: u8, a: u8) -> Color {
+    Color::from_rgba8(r, g, b, a)
+}
+
+fn rounded_rect(x: f32, y: f32, w: f32, h: f32, r: f32) -> Option<Path> {
+    let r = r.min(w / 2.0).min(h / 2.0);
+    let k = r * 0.552_284_8;
+    let mut pb = PathBuilder::new();
+    pb.move_to(x + r, y);
+    pb.line_to(x + w - r, y);
+    pb.cubic_to(x + w - r + k, y, x + w, y + r - k, x + w, y + r);
+    pb.line_to(x + w, y + h - r);
+    pb.cubic_to(x + w, y + h - r + k, x + w - r + k, y + h, x + w - r, y + h);
+    pb.line_to(x + r, y + h);
+    pb.cubic_to(x + r - k, y + h, x, y + h - r + k, x, y + h - r);
+    pb.line_to(x, y + r);
+    pb.cubic_to(x, y + r - k, x + r - k, y, x + r, y);
+    pb.close();
+    pb.finish()
+}
+
+fn rect_path(x: f32, y: f32, w: f32, h: f32) -> Option<Path> {
+    Rect::from_xywh(x, y, w, h).map(PathBuilder::from_rect)
+}
+
+/// A small deterministic generator (SplitMix64) for scene detail.
+struct Rng(u64);
+
+impl Rng {
+    fn next(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+        z ^ (z >> 31)
+    }
+
+    /// Uniform in `[0, 1)`.
+    fn unit(&mut self) -> f32 {
+        (self.next() >> 40) as f32 / (1u64 << 24) as f32
+    }
+}
+
+/// Paints `path` if it could be built; scene geometry that degenerates at tiny sizes is
+/// simply left out.
+fn fill(target: &mut PhaseTarget, path: Option<Path>, paint: &Paint, ts: Transform) {
+    if let Some(path) = path {
+        target
+            .canvas()
+            .fill_path(&path, paint, FillRule::Winding, ts);
+    }
+}
+
+fn stroke(target: &mut PhaseTarget, path: Option<Path>, paint: &Paint, width: f32, ts: Transform) {
+    if let Some(path) = path {
+        let stroke = Stroke {
+            width,
+            ..Stroke::default()
+        };
+        target.canvas().stroke_path(&path, paint, &stroke, ts);
+    }
+}
+
+fn line(x0: f32, y0: f32, x1: f32, y1: f32) -> Option<Path> {
+    let mut pb = PathBuilder::new();
+    pb.move_to(x0, y0);
+    pb.line_to(x1, y1);
+    pb.finish()
+}
+
+fn desktop(target: &mut PhaseTarget, aa: bool) {
+    let s = target.display_size();
+    let (w, h) = (s.width() as f32, s.height() as f32);
+    let bg = shaded(
+        vertical_gradient(0.0, h, rgba(38, 70, 110, 255), rgba(18, 32, 52, 255)),
+        [30, 50, 80, 255],
+        aa,
+    );
+    if let Some(rect) = Rect::from_xywh(0.0, 0.0, w, h) {
+        target.canvas().fill_rect(rect, &bg, Transform::identity());
+    }
+}
+
+struct Still {
+    options: SceneOptions,
+}
+
+impl Scene for Still {
+    fn paint(&mut self, target: &mut PhaseTarget, _time: f64) {
+        let aa = self.options.anti_alias;
+        let s = target.display_size();
+        let (w, h) = (s.width() as f32, s.height() as f32);
+        let u = w.min(h) / 240.0;
+        desktop(target, aa);
+        let id = Transform::identity();
+        // Shapes with curved, diagonal and axis-aligned edges.
+        fill(
+            target,
+            PathBuilder::from_circle(w * 0.25, h * 0.35, 40.0 * u),
+            &solid([230, 120, 60, 255], aa),
+            id,
+        );
+        fill(
+            target,
+            rounded_rect(w * 0.5, h * 0.12, 90.0 * u, 60.0 * u, 12.0 * u),
+            &solid([240, 240, 235, 255], aa),
+            Transform::from_rotate_at(17.0, w * 0.5, h * 0.12),
+        );
+        let star = {
+            let mut pb = PathBuilder::new();
+            let (cx, cy, r) = (w * 0.78, h * 0.62, 45.0 * u);
+            for k in 0..5 {
+                let a = std::f32::consts::PI * (0.5 + 0.8 * k as f32);
+                let (x, y) = (cx + r * a.cos(), cy - r * a.sin());
+                if k == 0 {
+                    pb.move_to(x, y);
+                } else {
+                    pb.line_to(x, y);
+                }
+            }
+            pb.close();
+            pb.finish()
+        };
+        if let Some(star) = star {
+            target.canvas().fill_path(
+                &star,
+                &solid([250, 210, 70, 230], aa),
+                FillRule::EvenOdd,
+                id,
+            );
+        }
+        // A curve and lines of several widths, down to hairlines.
+        let mut pb = PathBuilder::new();
+        pb.move_to(w * 0.08, h * 0.9);
+        pb.cubic_to(w * 0.3, h * 0.5, w * 0.5, h * 1.1, w * 0.7, h * 0.78);
+        stroke(
+            target,
+            pb.finish(),
+            &solid([120, 220, 160, 255], aa),
+            3.0 * u,
+            id,
+        );
+        for (k, width) in [0.0f32, 0.5, 1.0, 1.5, 2.5].into_iter().enumerate() {
+            let y = h * 0.62 + k as f32 * 7.0 * u;
+            let paint = solid([255, 255, 255, 255], aa);
+            stroke(
+                target,
+                line(w * 0.06, y, w * 0.44, y + 0.3 * u),
+                &paint,
+                width,
+                id,
+            );
+            let x = w * 0.52 + k as f32 * 6.0 * u;
+            stroke(
+                target,
+                line(x, h * 0.82, x + 2.0 * u, h * 0.97),
+                &paint,
+                width,
+                id,
+            );
+        }
+        // One-pixel detail: a checkerboard and scattered dots.
+        let cell = 1.0;
+        let (x0, y0) = ((w * 0.05).floor(), (h * 0.05).floor());
+        let light = solid([255, 255, 255, 255], aa);
+        for j in 0..(24.0 * u) as i32 {
+            for i in 0..(24.0 * u) as i32 {
+                if (i + j) % 2 == 0 {
+                    let (x, y) = (x0 + i as f32 * cell, y0 + j as f32 * cell);
+                    fill(target, rect_path(x, y, cell, cell), &light, id);
+                }
+            }
+        }
+        let mut rng = Rng(self.options.seed);
+        let dot = solid([255, 140, 200, 255], aa);
+        for _ in 0..60 {
+            let (x, y) = (rng.unit() * w, rng.unit() * h * 0.5);
+            let r = 0.5 + rng.unit() * 2.0;
+            fill(target, PathBuilder::from_circle(x, y, r), &dot, id);
+        }
+    }
+}
+
+/// A window of `ww x wh` at `(x, y)`: shadow, frame, title bar, buttons and text lines.
+fn window(target: &mut PhaseTarget, x: f32, y: f32, ww: f32, wh: f32, u: f32, aa: bool) {
+    let id = Transform::identity();
+    let shadow = solid([0, 0, 0, 70], aa);
+    fill(
+        target,
+        rounded_rect(x + 6.0 * u, y + 8.0 * u, ww, wh, 8.0 * u),
+        &shadow,
+        id,
+    );
+    fill(
+        target,
+        rounded_rect(x, y, ww, wh, 8.0 * u),
+        &solid([244, 244, 240, 255], aa),
+        id,
+    );
+    let title = shaded(
+        vertical_gradient(
+            y,
+            y + 22.0 * u,
+            rgba(90, 140, 220, 255),
+            rgba(50, 95, 180, 255),
+        ),
+        [60, 110, 200, 255],
+        aa,
+    );
+    fill(
+        target,
+        rounded_rect(x, y, ww, 22.0 * u, 8.0 * u),
+        &title,
+        id,
+    );
+    for (k, colour) in [[236, 95, 90, 255], [245, 190, 80, 255], [98, 200, 90, 255]]
+        .into_iter()
+        .enumerate()
+    {
+        let cx = x + ww - (12.0 + 14.0 * k as f32) * u;
+        fill(
+            target,
+            PathBuilder::from_circle(cx, y + 11.0 * u, 4.5 * u),
+            &solid(colour, aa),
+            id,
+        );
+    }
+    let ink = solid([60, 60, 70, 255], aa);
+    for k in 0..((wh / u - 40.0) / 10.0).max(0.0) as usize {
+        let len = ww - 30.0 * u - ((k * 37) % 5) as f32 * 12.0 * u;
+        fill(
+            target,
+            rect_path(x + 12.0 * u, y + (34.0 + 10.0 * k as f32) * u, len, 3.0 * u),
+            &ink,
+            id,
+        );
+    }
+}
+
+/// Position along a bouncing path: `start + v t`, reflected into `0..=span`.
+fn bounce(start: f32, v: f32, t: f64, span: f32) -> f32 {
+    if span <= 0.0 {
+        return 0.0;
+    }
+    let p = (f64::from(start) + f64::from(v) * t).rem_euclid(2.0 * f64::from(span)) as f32;
+    if p > span { 2.0 * span - p } else { p }
+}
+
+struct Drag {
+    options: SceneOptions,
+}
+
+impl Scene for Drag {
+    fn paint(&mut self, target: &mut PhaseTarget, time: f64) {
+        let aa = self.options.anti_alias;
+        let s = target.display_size();
+        let (w, h) = (s.width() as f32, s.height() as f32);
+        let u = w.min(h) / 240.0;
+        desktop(target, aa);
+        let id = Transform::identity();
+        let icon = solid([200, 210, 230, 200], aa);
+        for k in 0..((h / u - 20.0) / 40.0).max(0.0) as usize {
+            fill(
+                target,
+                rounded_rect(
+                    10.0 * u,
+                    (14.0 + 40.0 * k as f32) * u,
+                    24.0 * u,
+                    24.0 * u,
+                    5.0 * u,
+                ),
+                &icon,
+                id,
+            );
+        }
+        let (ww, wh) = (w * 0.45, h * 0.5);
+        let (vx, vy) = self.options.velocity.unwrap_or((6.0 * u, 2.5 * u));
+        let x = bounce(w * 0.1, vx, time, w - ww - 8.0 * u);
+        let y = bounce(h * 0.1, vy, time, h - wh - 10.0 * u);
+        window(target, x, y, ww, wh, u, aa);
+    }
+}
+
+struct Spin {
+    options: SceneOptions,
+}
+
+impl Scene for Spin {
+    fn paint(&mut self, target: &mut PhaseTarget, time: f64) {
+        let aa = self.options.anti_alias;
+        let s = target.display_size();
+        let (w, h) = (s.width() as f32, s.height() as f32);
+        let (cx, cy, r) = (w / 2.0, h / 2.0, w.min(h) * 0.4);
+        desktop(target, aa);
+        let id = Transform::identity();
+        stroke(
+            target,
+            PathBuilder::from_circle(cx, cy, r * 1.05),
+            &solid([220, 220, 230, 255], aa),
+            r * 0.03,
+            id,
+        );
+        for k in 0..12 {
+            let a = (k as f32 * 30.0).to_radians();
+            let (c, si) = (a.cos(), a.sin());
+            stroke(
+                target,
+                line(cx + c * r * 0.9, cy + si * r * 0.9, cx + c * r, cy + si * r),
+                &solid([220, 220, 230, 255], aa),
+                1.0,
+                id,
+            );
+        }
+        let angle = (time * 6.0).rem_euclid(360.0) as f32;
+        let blade = rounded_rect(-r * 0.08, -r * 0.85, r * 0.16, r * 0.8, r * 0.08);
+        for k in 0..3 {
+            let ts = Transform::from_translate(cx, cy).pre_rotate(angle + 120.0 * k as f32);
+            fill(target, blade.clone(), &solid([235, 110, 70, 255], aa), ts);
+        }
+        fill(
+            target,
+            PathBuilder::from_circle(cx, cy, r * 0.1),
+            &solid([250, 250, 250, 255], aa),
+            id,
+        );
+    }
+}
+
+struct Fade {
+    options: SceneOptions,
+}
+
+impl Scene for Fade {
+    fn paint(&mut self, target: &mut PhaseTarget, time: f64) {
+        let aa = self.options.anti_alias;
+        let s = target.display_size();
+        let (w, h) = (s.width() as f32, s.height() as f32);
+        let u = w.min(h) / 240.0;
+        desktop(target, aa);
+        let id = Transform::identity();
+        let tick = time.floor() as i64;
+        // The card is shown for 12 ticks, hidden for 12: a pop, which frameless turns into
+        // a fade over n^2 ticks.
+        if tick.rem_euclid(24) < 12 {
+            window(target, w * 0.2, h * 0.2, w * 0.6, h * 0.5, u, aa);
+        }
+        let text = solid([230, 230, 230, 255], aa);
+        fill(
+            target,
+            rect_path(w * 0.2, h * 0.82, w * 0.4, 4.0 * u),
+            &text,
+            id,
+        );
+        if tick.rem_euclid(8) < 4 {
+            fill(
+                target,
+                rect_path(w * 0.61, h * 0.79, 1.5 * u, 10.0 * u),
+                &text,
+                id,
+            );
+        }
+    }
+}
+
+struct Layers {
+    options: SceneOptions,
+}
+
+impl Scene for Layers {
+    fn paint(&mut self, target: &mut PhaseTarget, time: f64) {
+        let aa = self.options.anti_alias;
+        let s = target.display_size();
+        let (w, h) = (s.width() as f32, s.height() as f32);
+        desktop(target, aa);
+        let mut rng = Rng(self.options.seed);
+        for k in 0..10 {
+            let (cx, cy) = (rng.unit() * w, rng.unit() * h);
+            let r = (0.35 + rng.unit() * 0.4) * w.max(h);
+            let colour = rgba(
+                (rng.next() % 256) as u8,
+                (rng.next() % 256) as u8,
+                (rng.next() % 256) as u8,
+                150,
+            );
+            let shader = RadialGradient::new(
+                Point::from_xy(cx, cy),
+                0.0,
+                Point::from_xy(cx, cy),
+                r,
+                vec![
+                    GradientStop::new(0.0, colour),
+                    GradientStop::new(1.0, rgba(0, 0, 0, 30)),
+                ],
+                SpreadMode::Pad,
+                Transform::identity(),
+            );
+            let paint = shaded(shader, [128, 128, 128, 128], aa);
+            let angle = (time * 0.5) as f32 + k as f32 * 9.0;
+            let ts = Transform::from_rotate_at(angle, w / 2.0, h / 2.0);
+            fill(
+                target,
+                rounded_rect(cx - r, cy - r * 0.6, 2.0 * r, 1.2 * r, r * 0.3),
+                &paint,
+                ts,
+            );
+        }
+    }
+}

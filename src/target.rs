@@ -1,0 +1,217 @@
+//! The phase target: the `1/n^2` phase image every painter draws into, with its sample grid.
+
+use crate::geometry::Size;
+use crate::grid::{Grid, Phase};
+
+/// Maps display coordinates to phase-image coordinates for one phase (the offset method,
+/// paper section 4.1).
+///
+/// Phase pixel `(x, y)` of phase `(dx, dy)` has its centre at `(x + 0.5, y + 0.5)` and must
+/// sample display pixel `(n*x + dx, n*y + dy)` at its centre `(n*x + dx + 0.5, n*y + dy + 0.5)`.
+/// Solving for the map gives `p = (d + (n-1)/2 - offset) / n` on each axis, i.e.
+/// `scale(1/n) * translate((n-1)/2 - dx, (n-1)/2 - dy)`, put *after* the scene's own
+/// transform. The values are kept in `f64` and composed with a scene transform in `f64`, so
+/// the sub-pixel offset survives the composition as well as `f32` allows.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PhaseTransform {
+    n: f64,
+    offset_x: f64,
+    offset_y: f64,
+}
+
+impl PhaseTransform {
+    /// The transform for `phase` of `grid`.
+    pub fn new(grid: Grid, phase: Phase) -> PhaseTransform {
+        let n = f64::from(grid.n());
+        let centre = (n - 1.0) / 2.0;
+        PhaseTransform {
+            n,
+            offset_x: centre - f64::from(phase.dx()),
+            offset_y: centre - f64::from(phase.dy()),
+        }
+    }
+
+    /// The scale from display to phase pixels, `1/n`.
+    pub fn scale(&self) -> f64 {
+        1.0 / self.n
+    }
+
+    /// The translation in phase pixels, applied after the scale:
+    /// `((n-1)/2 - dx) / n` on x and likewise on y.
+    pub fn translation(&self) -> (f64, f64) {
+        (self.offset_x / self.n, self.offset_y / self.n)
+    }
+
+    /// Maps a display-space point into the phase image.
+    pub fn apply(&self, x: f64, y: f64) -> (f64, f64) {
+        ((x + self.offset_x) / self.n, (y + self.offset_y) / self.n)
+    }
+
+    /// The affine matrix `[sx, ky, kx, sy, tx, ty]` (tiny-skia's `from_row` order) of this
+    /// transform applied after `scene`, which is given in the same order. Computed in `f64`.
+    pub fn after(&self, scene: [f64; 6]) -> [f64; 6] {
+        let [sx, ky, kx, sy, tx, ty] = scene;
+        let n = self.n;
+        [
+            sx / n,
+            ky / n,
+            kx / n,
+            sy / n,
+            (tx + self.offset_x) / n,
+            (ty + self.offset_y) / n,
+        ]
+    }
+}
+
+/// The image one tick renders: `ceil(W/n) x ceil(H/n)` premultiplied RGBA8 pixels, and the
+/// display pixel each of them stands for.
+///
+/// Painters draw into it either through [`PhaseTarget::transform`] (the offset method: any
+/// painter that takes a transform) or by evaluating their coverage at
+/// [`PhaseTarget::sample_position`] (the strided method: rasterizers we own). Phase pixels whose
+/// display pixel falls outside the display (when `n` does not divide the size) are discarded
+/// by the resolve step.
+#[derive(Clone, Debug)]
+pub struct PhaseTarget {
+    display: Size,
+    size: Size,
+    grid: Grid,
+    phase: Phase,
+    tick: u64,
+    data: Vec<u8>,
+}
+
+impl PhaseTarget {
+    pub(crate) fn new(display: Size, grid: Grid) -> PhaseTarget {
+        let size = display.div_ceil(grid.n());
+        PhaseTarget {
+            display,
+            size,
+            grid,
+            phase: grid.phase(0),
+            tick: 0,
+            data: vec![0; size.area() * 4],
+        }
+    }
+
+    /// Reshapes for a new display size or grid, keeping the allocation where it fits.
+    pub(crate) fn reshape(&mut self, display: Size, grid: Grid) {
+        self.display = display;
+        self.grid = grid;
+        self.size = display.div_ceil(grid.n());
+        self.data.resize(self.size.area() * 4, 0);
+    }
+
+    pub(crate) fn begin(&mut self, tick: u64, phase: Phase, background: [u8; 4]) {
+        self.tick = tick;
+        self.phase = phase;
+        self.clear(background);
+    }
+
+    /// The size of the display this target resolves into.
+    pub fn display_size(&self) -> Size {
+        self.display
+    }
+
+    /// The size of the phase image, `ceil(W/n) x ceil(H/n)`.
+    pub fn size(&self) -> Size {
+        self.size
+    }
+
+    /// The grid in use.
+    pub fn grid(&self) -> Grid {
+        self.grid
+    }
+
+    /// The number of the tick being rendered, counting from 0: the scene time of this tick.
+    pub fn tick(&self) -> u64 {
+        self.tick
+    }
+
+    /// The phase this tick renders.
+    pub fn phase(&self) -> Phase {
+        self.phase
+    }
+
+    /// The display-to-phase transform to put after the scene's own transform.
+    pub fn transform(&self) -> PhaseTransform {
+        PhaseTransform::new(self.grid, self.phase)
+    }
+
+    /// The display pixel that phase pixel `(x, y)` samples; it may lie outside the display
+    /// (right or bottom edge, when `n` does not divide the size), and then it is discarded.
+    pub fn sample_position(&self, x: u32, y: u32) -> (u32, u32) {
+        let n = self.grid.n();
+        (n * x + self.phase.dx(), n * y + self.phase.dy())
+    }
+
+    /// The phase image: premultiplied RGBA8, row-major, `4 * width` bytes a row.
+    pub fn data(&self) -> &[u8] {
+        &self.data
+    }
+
+    /// The phase image, writable: premultiplied RGBA8, row-major, `4 * width` bytes a row.
+    pub fn data_mut(&mut self) -> &mut [u8] {
+        &mut self.data
+    }
+
+    /// Fills the whole phase image with one premultiplied RGBA8 colour.
+    pub fn clear(&mut self, premultiplied_rgba: [u8; 4]) {
+        let word = u32::from_ne_bytes(premultiplied_rgba);
+        // Writing whole words lets this compile to a plain memset-like loop.
+        for px in self.data.chunks_exact_mut(4) {
+            px.copy_from_slice(&word.to_ne_bytes());
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn phase_pixel_centres_map_to_their_display_pixel_centres() {
+        for n in 1..=4 {
+            let grid = Grid::new(n).unwrap();
+            for phase in grid.phases() {
+                let t = PhaseTransform::new(grid, phase);
+                for (x, y) in [(0u32, 0u32), (3, 7), (100, 1)] {
+                    let dx = f64::from(n * x + phase.dx()) + 0.5;
+                    let dy = f64::from(n * y + phase.dy()) + 0.5;
+                    let (px, py) = t.apply(dx, dy);
+                    assert_eq!((px, py), (f64::from(x) + 0.5, f64::from(y) + 0.5));
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn n2_translation_is_a_quarter_minus_half_the_offset() {
+        let grid = Grid::new(2).unwrap();
+        let got: Vec<_> = grid
+            .phases()
+            .map(|p| PhaseTransform::new(grid, p).translation())
+            .collect();
+        assert_eq!(
+            got,
+            [(0.25, 0.25), (-0.25, -0.25), (-0.25, 0.25), (0.25, -0.25)]
+        );
+    }
+
+    #[test]
+    fn composing_after_a_far_translation_keeps_the_offset_in_f64() {
+        let grid = Grid::new(2).unwrap();
+        let t = PhaseTransform::new(grid, grid.phase(0));
+        let m = t.after([1.0, 0.0, 0.0, 1.0, -1e7, 0.0]);
+        assert_eq!(m[4], (-1e7 + 0.5) / 2.0);
+        assert_eq!(m[0], 0.5);
+    }
+
+    #[test]
+    fn phase_image_rounds_up_and_samples_may_fall_outside() {
+        let t = PhaseTarget::new(Size::new(3, 5).unwrap(), Grid::new(2).unwrap());
+        assert_eq!(t.size(), Size::new(2, 3).unwrap());
+        assert_eq!(t.data().len(), 2 * 3 * 4);
+        assert_eq!(t.sample_position(1, 2), (2, 4));
+    }
+}
