@@ -1,0 +1,276 @@
+//! Bad input: clear errors from constructors and the renderer, skipped shapes while drawing,
+//! never a panic, and the rest of the frame intact.
+
+use std::path::PathBuf;
+use std::process::Command;
+
+use frameless::tiny_skia::{FillRule, Paint, Path, PathBuilder, Rect, Stroke, Transform};
+use frameless::{Canvas, Compositor, Error, Grid, Settings, Size};
+
+fn paint(rgba: [u8; 4], anti_alias: bool) -> Paint<'static> {
+    let mut p = Paint::default();
+    p.set_color_rgba8(rgba[0], rgba[1], rgba[2], rgba[3]);
+    p.anti_alias = anti_alias;
+    p
+}
+
+fn rect(x: f32, y: f32, w: f32, h: f32) -> Path {
+    PathBuilder::from_rect(Rect::from_xywh(x, y, w, h).unwrap())
+}
+
+/// Renders a converged frame of a small scene, with `extra` drawn between its two shapes.
+fn converged(n: u32, anti_alias: bool, extra: &dyn Fn(&mut Canvas<'_>)) -> Vec<u32> {
+    let mut c = Compositor::new(
+        Size::new(61, 47).unwrap(),
+        Settings::new(Grid::new(n).unwrap()),
+    );
+    for _ in 0..n * n {
+        c.tick(|t| {
+            let mut canvas = t.canvas();
+            let id = Transform::identity();
+            canvas.fill_path(
+                &rect(5.0, 5.0, 30.0, 20.0),
+                &paint([200, 30, 30, 255], anti_alias),
+                FillRule::Winding,
+                id,
+            );
+            extra(&mut canvas);
+            canvas.fill_path(
+                &rect(20.0, 15.0, 30.0, 25.0),
+                &paint([30, 30, 200, 255], anti_alias),
+                FillRule::Winding,
+                id,
+            );
+        });
+    }
+    c.display().pixels().to_vec()
+}
+
+#[test]
+fn zero_and_huge_sizes_and_bad_grids_are_clear_errors() {
+    let e = Size::new(0, 10).unwrap_err();
+    assert!(matches!(e, Error::ZeroSize { .. }));
+    assert_eq!(
+        e.to_string(),
+        "size 0x10 has a zero side; both sides must be at least 1"
+    );
+    assert!(
+        Size::new(100_000, 10)
+            .unwrap_err()
+            .to_string()
+            .contains("at most 16384")
+    );
+    for n in [0, 5, 9] {
+        assert_eq!(
+            Grid::new(n).unwrap_err().to_string(),
+            format!("grid size {n} is not supported; use 1, 2, 3 or 4")
+        );
+    }
+}
+
+#[test]
+fn non_finite_transforms_and_widths_skip_the_shape_and_keep_the_rest() {
+    for n in 1..=4 {
+        for aa in [true, false] {
+            let clean = converged(n, aa, &|_| {});
+            let bad_transforms = [
+                Transform::from_row(f32::NAN, 0.0, 0.0, 1.0, 0.0, 0.0),
+                Transform::from_translate(f32::INFINITY, 0.0),
+                Transform::from_scale(1.0, f32::NEG_INFINITY),
+            ];
+            let messy = converged(n, aa, &|canvas| {
+                let shape = rect(10.0, 10.0, 20.0, 20.0);
+                let green = paint([0, 255, 0, 255], aa);
+                for ts in bad_transforms {
+                    canvas.fill_path(&shape, &green, FillRule::Winding, ts);
+                    canvas.fill_rect(Rect::from_xywh(0.0, 0.0, 9.0, 9.0).unwrap(), &green, ts);
+                    canvas.stroke_path(&shape, &green, &Stroke::default(), ts);
+                }
+                for width in [f32::NAN, -1.0, f32::NEG_INFINITY] {
+                    let stroke = Stroke {
+                        width,
+                        ..Stroke::default()
+                    };
+                    canvas.stroke_path(&shape, &green, &stroke, Transform::identity());
+                }
+                // A scale of 1e30 overflows f32 when applied to the coordinates.
+                canvas.fill_path(
+                    &shape,
+                    &green,
+                    FillRule::Winding,
+                    Transform::from_scale(1e30, 1e30),
+                );
+            });
+            assert_eq!(clean, messy, "n = {n}, aa = {aa}");
+        }
+    }
+}
+
+#[test]
+fn nan_coordinates_cannot_even_form_a_path() {
+    let mut pb = PathBuilder::new();
+    pb.move_to(0.0, 0.0);
+    pb.line_to(f32::NAN, 3.0);
+    pb.line_to(4.0, 4.0);
+    assert!(
+        pb.finish().is_none(),
+        "tiny-skia refuses non-finite paths at construction"
+    );
+}
+
+fn huge_shapes(canvas: &mut Canvas<'_>, aa: bool) {
+    let green = paint([0, 160, 0, 255], aa);
+    // A triangle with corners 1e9 away that covers the whole display.
+    let mut pb = PathBuilder::new();
+    pb.move_to(-1e9, -1e9);
+    pb.line_to(1e9, 20.0);
+    pb.line_to(30.0, 1e9);
+    pb.close();
+    canvas.fill_path(
+        &pb.finish().unwrap(),
+        &green,
+        FillRule::Winding,
+        Transform::identity(),
+    );
+    // tiny-skia#167's own reproduction: a sliver reaching 1.6e8 above the display.
+    let mut pb = PathBuilder::new();
+    pb.move_to(3.0, 6.0);
+    pb.line_to(11.0, 6.0);
+    pb.line_to(11.0, -158_758_583.0);
+    pb.close();
+    canvas.fill_path(
+        &pb.finish().unwrap(),
+        &paint([255, 0, 0, 255], aa),
+        FillRule::Winding,
+        Transform::identity(),
+    );
+    // Curves, strokes and hairlines through 1e9.
+    let mut pb = PathBuilder::new();
+    pb.move_to(-1e9, 30.0);
+    pb.cubic_to(-1e9, -1e9, 1e9, 1e9, 1e9, 30.0);
+    let curve = pb.finish().unwrap();
+    for width in [0.0, 0.5, 3.0] {
+        let stroke = Stroke {
+            width,
+            ..Stroke::default()
+        };
+        canvas.stroke_path(
+            &curve,
+            &paint([250, 250, 0, 255], aa),
+            &stroke,
+            Transform::identity(),
+        );
+    }
+    canvas.fill_path(
+        &curve,
+        &paint([0, 0, 0, 40], aa),
+        FillRule::EvenOdd,
+        Transform::identity(),
+    );
+    // Far away and scaled up: the same rectangle, 1e9 times larger.
+    canvas.fill_rect(
+        Rect::from_xywh(-1.0, -1.0, 2.0, 2.0).unwrap(),
+        &green,
+        Transform::from_scale(1e9, 1e9),
+    );
+}
+
+#[test]
+fn coordinates_of_1e9_neither_panic_nor_corrupt_the_frame() {
+    for n in 1..=4 {
+        for aa in [true, false] {
+            let pixels = converged(n, aa, &|canvas| huge_shapes(canvas, aa));
+            let w = 61;
+            // The blue rectangle drawn after the huge shapes is intact.
+            assert_eq!(pixels[30 * w + 40], 0x001e_1ec8, "n = {n}, aa = {aa}");
+            // Away from the thin strokes, the triangle covers the background everywhere.
+            assert_eq!(pixels[44 * w + 2], 0x0000_a000, "n = {n}, aa = {aa}");
+        }
+    }
+}
+
+/// The renderer example, built by `cargo test` beside the test binaries.
+fn render_example() -> PathBuf {
+    let mut p = std::env::current_exe().unwrap();
+    p.pop();
+    if p.ends_with("deps") {
+        p.pop();
+    }
+    p.join("examples")
+        .join(format!("render{}", std::env::consts::EXE_SUFFIX))
+}
+
+fn run_render(args: &[&str]) -> (bool, String) {
+    let out = Command::new(render_example())
+        .args(args)
+        .output()
+        .expect("run the render example");
+    (
+        out.status.success(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+#[test]
+fn renderer_refuses_bad_flags_and_files_in_one_line() {
+    let dir = std::env::temp_dir().join(format!("frameless-bad-input-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let broken = dir.join("broken.svg");
+    std::fs::write(
+        &broken,
+        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"6",
+    )
+    .unwrap();
+    let out = dir.join("out");
+    let out = out.to_str().unwrap();
+    let cases: Vec<(Vec<&str>, &str)> = vec![
+        (vec!["--grid", "5"], "grid size 5 is not supported"),
+        (vec!["--grid", "0"], "grid size 0 is not supported"),
+        (vec!["--size", "0x10"], "has a zero side"),
+        (vec!["--size", "99999x10"], "at most 16384"),
+        (vec!["--size", "ten"], "is not WIDTHxHEIGHT"),
+        (vec!["--velocity", "nan,1"], "not a finite number"),
+        (vec!["--velocity", "1"], "is not DX,DY"),
+        (vec!["--ticks", "0"], "--ticks"),
+        (vec!["--scene", "nope"], "unknown scene 'nope'"),
+        (vec!["--frobnicate"], "unexpected argument"),
+        (vec!["--svg", "/nonexistent/file.svg"], "cannot read"),
+        (
+            vec!["--svg", broken.to_str().unwrap()],
+            "is not a valid SVG",
+        ),
+    ];
+    for (args, message) in cases {
+        let mut all = args.clone();
+        all.extend(["--out", out]);
+        let (ok, stderr) = run_render(&all);
+        assert!(!ok, "{args:?} succeeded");
+        assert!(stderr.contains(message), "{args:?}: {stderr:?}");
+        assert_eq!(stderr.trim_end().lines().count(), 1, "{args:?}: {stderr:?}");
+    }
+}
+
+#[test]
+fn renderer_writes_ticks_references_and_a_gif() {
+    let dir = std::env::temp_dir().join(format!("frameless-render-{}", std::process::id()));
+    let gif = dir.join("drag.gif");
+    let (ok, stderr) = run_render(&[
+        "--scene",
+        "drag",
+        "--size",
+        "64x40",
+        "--ticks",
+        "3",
+        "--reference",
+        "--out",
+        dir.to_str().unwrap(),
+        "--gif",
+        gif.to_str().unwrap(),
+    ]);
+    assert!(ok, "{stderr}");
+    for name in ["tick-0000.png", "tick-0002.png", "reference-0002.png"] {
+        let img = frameless::RgbaImage::load_png(dir.join(name)).unwrap();
+        assert_eq!((img.size().width(), img.size().height()), (64, 40));
+    }
+    assert!(std::fs::read(&gif).unwrap().starts_with(b"GIF89a"));
+}
