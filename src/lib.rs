@@ -64,7 +64,7 @@ pub use image::RgbaImage;
 #[cfg(feature = "tiny-skia")]
 pub use paint::tiny_skia::Canvas;
 pub use present::PresentStats;
-pub use resolve::ResolveMode;
+pub use resolve::{ResolveMode, resolve};
 pub use schedule::Schedule;
 pub use target::{PhaseTarget, PhaseTransform};
 

@@ -15,10 +15,19 @@ pub enum ResolveMode {
     Fill,
 }
 
-/// Writes `target` into `display` by `mode`. Phase pixels whose display pixel is outside the
-/// display are discarded; nothing outside either buffer is read or written.
-pub(crate) fn resolve(target: &PhaseTarget, display: &mut Display, mode: ResolveMode) {
-    debug_assert_eq!(target.display_size(), display.size());
+/// The resolve stage on its own: writes `target` into `display` by `mode`, converting to
+/// `0x00RRGGBB`. Phase pixels whose display pixel is outside the display are discarded;
+/// nothing outside either buffer is read or written. [`Compositor::tick`](crate::Compositor::tick)
+/// calls it for you.
+///
+/// # Panics
+/// If `target` was made for a display of another size.
+pub fn resolve(target: &PhaseTarget, display: &mut Display, mode: ResolveMode) {
+    assert_eq!(
+        target.display_size(),
+        display.size(),
+        "the phase target was made for another display size"
+    );
     match (mode, target.grid().n()) {
         (_, 1) => scatter::<1>(target, display),
         (ResolveMode::Scatter, 2) => scatter::<2>(target, display),

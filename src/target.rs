@@ -82,7 +82,10 @@ pub struct PhaseTarget {
 }
 
 impl PhaseTarget {
-    pub(crate) fn new(display: Size, grid: Grid) -> PhaseTarget {
+    /// A phase target for a display of `display` pixels and `grid`, at the grid's first phase.
+    /// The [`Compositor`](crate::Compositor) owns one; build your own only to drive the
+    /// stages by hand (see [`resolve`](crate::resolve())).
+    pub fn new(display: Size, grid: Grid) -> PhaseTarget {
         let size = display.div_ceil(grid.n());
         PhaseTarget {
             display,
@@ -103,9 +106,22 @@ impl PhaseTarget {
     }
 
     pub(crate) fn begin(&mut self, tick: u64, phase: Phase, background: [u8; 4]) {
+        self.set_phase(tick, phase);
+        self.clear(background);
+    }
+
+    /// Sets the tick number and the phase to render, leaving the pixels as they are.
+    ///
+    /// # Panics
+    /// If `phase` is not a phase of this target's grid (its offsets are `n` or more).
+    pub fn set_phase(&mut self, tick: u64, phase: Phase) {
+        let n = self.grid.n();
+        assert!(
+            phase.dx() < n && phase.dy() < n,
+            "phase {phase:?} does not belong to a {n}x{n} grid"
+        );
         self.tick = tick;
         self.phase = phase;
-        self.clear(background);
     }
 
     /// The size of the display this target resolves into.
