@@ -8,7 +8,11 @@ use std::process::ExitCode;
 
 use clap::Parser;
 use frameless::scenes::{self, Scene, SceneOptions};
-use frameless::{Compositor, Grid, PhaseTarget, RgbaImage, Settings, Size, diff};
+use frameless::{Compositor, Grid, RgbaImage, Settings, Size, diff};
+
+#[path = "common/svg.rs"]
+mod svg;
+use svg::SvgScene;
 
 /// Render a scene through practically frameless rendering, one PNG per tick.
 #[derive(Parser, Debug)]
@@ -79,48 +83,6 @@ fn parse_velocity(s: &str) -> Result<(f32, f32), String> {
         )),
     };
     Ok((parse(x)?, parse(y)?))
-}
-
-/// An SVG document moving at a constant velocity, rendered by resvg (which links tiny-skia
-/// 0.11: it gets a 0.11 pixmap over the same phase-image bytes).
-struct SvgScene {
-    tree: resvg::usvg::Tree,
-    velocity: (f32, f32),
-}
-
-impl SvgScene {
-    fn load(path: &std::path::Path, velocity: (f32, f32)) -> Result<SvgScene, String> {
-        let data =
-            std::fs::read(path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
-        let tree = resvg::usvg::Tree::from_data(&data, &resvg::usvg::Options::default())
-            .map_err(|e| format!("{} is not a valid SVG: {e}", path.display()))?;
-        Ok(SvgScene { tree, velocity })
-    }
-
-    fn size(&self) -> Result<Size, String> {
-        let s = self.tree.size();
-        let (w, h) = (s.width().ceil(), s.height().ceil());
-        Size::new(w as u32, h as u32).map_err(|e| format!("the SVG's own size: {e}; give --size"))
-    }
-}
-
-impl Scene for SvgScene {
-    fn paint(&mut self, target: &mut PhaseTarget, time: f64) {
-        target.canvas().fill(tiny_skia::Color::WHITE);
-        let shift = tiny_skia::Transform::from_translate(
-            (f64::from(self.velocity.0) * time) as f32,
-            (f64::from(self.velocity.1) * time) as f32,
-        );
-        let t = target.tiny_skia_transform(shift);
-        let size = target.size();
-        let Some(mut pixmap) =
-            resvg::tiny_skia::PixmapMut::from_bytes(target.data_mut(), size.width(), size.height())
-        else {
-            return;
-        };
-        let t = resvg::tiny_skia::Transform::from_row(t.sx, t.ky, t.kx, t.sy, t.tx, t.ty);
-        resvg::render(&self.tree, t, &mut pixmap);
-    }
 }
 
 fn run(cli: Cli) -> Result<(), String> {

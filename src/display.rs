@@ -7,7 +7,7 @@ use crate::geometry::Size;
 /// Pixels are `u32` in softbuffer's format, `0x00RRGGBB`, row-major with no padding. The
 /// display is opaque: the resolve step composites premultiplied phase pixels over black, so a
 /// transparent phase pixel shows as black.
-#[derive(Clone, Debug, PartialEq, Eq)]
+#[derive(Clone, PartialEq, Eq)]
 pub struct Display {
     size: Size,
     pixels: Vec<u32>,
@@ -56,4 +56,26 @@ impl Display {
         self.pixels.clear();
         self.pixels.resize(size.area(), fill & 0x00ff_ffff);
     }
+}
+
+/// A summary (size and a checksum of the pixels), not millions of numbers: an `assert_eq!`
+/// between displays stays readable. Compare with [`diff::compare`](crate::diff::compare) to
+/// see where they differ.
+impl std::fmt::Debug for Display {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "Display {{ {}x{}, checksum {:016x} }}",
+            self.size.width(),
+            self.size.height(),
+            checksum(self.pixels.iter().flat_map(|p| p.to_le_bytes()))
+        )
+    }
+}
+
+/// FNV-1a over bytes: a cheap fingerprint for debug output.
+pub(crate) fn checksum(bytes: impl Iterator<Item = u8>) -> u64 {
+    bytes.fold(0xcbf2_9ce4_8422_2325, |h, b| {
+        (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3)
+    })
 }

@@ -3,7 +3,7 @@
 use crate::{Display, Error, Size};
 
 /// An owned RGBA8 image with straight (not premultiplied) alpha, row-major, no padding.
-#[derive(Clone, Debug, PartialEq, Eq)]
+#[derive(Clone, PartialEq, Eq)]
 pub struct RgbaImage {
     size: Size,
     data: Vec<u8>,
@@ -158,6 +158,19 @@ impl RgbaImage {
     #[cfg(feature = "png")]
     pub fn load_png(path: impl AsRef<std::path::Path>) -> Result<RgbaImage, Error> {
         RgbaImage::from_png(&std::fs::read(path)?)
+    }
+}
+
+/// A summary (size and checksum), like [`Display`]'s.
+impl std::fmt::Debug for RgbaImage {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "RgbaImage {{ {}x{}, checksum {:016x} }}",
+            self.size.width(),
+            self.size.height(),
+            crate::display::checksum(self.data.iter().copied())
+        )
     }
 }
 

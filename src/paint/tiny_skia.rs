@@ -201,6 +201,18 @@ impl<'a> Canvas<'a> {
             let hairline = Stroke { width, ..solid };
             self.pixmap
                 .stroke_path(&device, &paint, &hairline, self.phase_ts, None);
+        } else if transform.is_translate() || transform.is_identity() {
+            // A translation does not change the outline, so stroke in display space, where
+            // f32 is fine-grained: a scene panned from 1e5 strokes as it would at the origin.
+            let Some(device) = self.to_device(path, transform, false) else {
+                return;
+            };
+            match device.stroke(&solid, res_scale) {
+                Some(outline) => {
+                    self.fill_path(&outline, paint, FillRule::Winding, Transform::identity())
+                }
+                None => log::warn!("skipped a stroke: stroking failed"),
+            }
         } else {
             match path.stroke(&solid, res_scale) {
                 Some(outline) => self.fill_path(&outline, paint, FillRule::Winding, transform),
