@@ -266,12 +266,13 @@ fn largest_step(c: &mut Compositor, scene: &mut Moving, n: u32) -> u32 {
 
 /// At 0.01 px a tick, full redraw itself steps by up to 60 levels: tiny-skia supersamples
 /// 4x4, so a vertical edge flips four sub-samples at once (a quarter of the contrast).
-/// Frameless steps no more than that; once the motion stops it settles in one cycle.
+/// Frameless steps no more than that, also while the shapes slide over the right border;
+/// once the motion stops it settles in one cycle.
 #[test]
 fn slow_motion_is_smooth_and_stopping_motion_converges_exactly() {
     let stop = if long() { 20_000.0 } else { 2_000.0 };
     let full_step = {
-        let mut c = Compositor::new(size(80, 48), settings(1));
+        let mut c = Compositor::new(size(56, 48), settings(1));
         largest_step(
             &mut c,
             &mut Moving {
@@ -287,7 +288,7 @@ fn slow_motion_is_smooth_and_stopping_motion_converges_exactly() {
             velocity: 0.01,
             stop,
         };
-        let mut c = Compositor::new(size(80, 48), settings(n));
+        let mut c = Compositor::new(size(56, 48), settings(n));
         let max_step = largest_step(&mut c, &mut scene, n);
         println!("n = {n}: largest step {max_step} levels (full redraw: {full_step})");
         assert!(
@@ -303,7 +304,7 @@ fn slow_motion_is_smooth_and_stopping_motion_converges_exactly() {
             stop,
         };
         let want = {
-            let mut f = Compositor::new(size(80, 48), settings(n));
+            let mut f = Compositor::new(size(56, 48), settings(n));
             for _ in 0..n * n {
                 f.tick(|t| frozen.paint(t, stop));
             }
@@ -501,5 +502,40 @@ fn extreme_sizes_render_and_converge() {
             scenes::tick(&mut c, scene.as_mut());
         }
         assert_eq!(c.display().pixels().len(), (w * h) as usize);
+    }
+}
+
+/// Regression (found by the long slow-motion run): `Canvas::fill_rect` extended a rectangle
+/// past the display border only once its edge reached the border, so at n = 4 a rectangle
+/// sliding out jumped 120 levels in one tick. The extension is continuous now.
+#[test]
+fn regression_border_extension_of_rects_is_continuous() {
+    let d = size(40, 20);
+    for n in 2..=4 {
+        let mut last: Option<RgbaImage> = None;
+        for k in 0..=300 {
+            let right = 37.5 + k as f32 * 0.01;
+            let scene = |t: &mut PhaseTarget| {
+                let mut paint = Paint::default();
+                paint.set_color_rgba8(255, 255, 255, 255);
+                let r = Rect::from_ltrb(10.0, 5.0, right, 15.0).unwrap();
+                t.canvas().fill_rect(r, &paint, Transform::identity());
+            };
+            let mut c = Compositor::new(d, settings(n));
+            for _ in 0..n * n {
+                c.tick(scene);
+            }
+            let img = RgbaImage::from_display(c.display());
+            if let Some(prev) = &last {
+                let cmp = diff::compare(prev, &img).unwrap();
+                // An edge moving 0.01 px changes coverage by at most a quarter of the
+                // contrast (tiny-skia's 4x4 supersampling), 64 levels.
+                assert!(
+                    cmp.max_channel_diff <= 64,
+                    "n = {n}, right edge {right}: {cmp}"
+                );
+            }
+            last = Some(img);
+        }
     }
 }

@@ -99,8 +99,8 @@ impl<'a> Canvas<'a> {
     /// redraw (`n = 1`) and phases rasterize rectangles the same way.
     ///
     /// An axis-aligned rectangle that reaches the display border is treated as continuing
-    /// beyond it: a phase pixel at the border covers display area outside the display, and
-    /// without this a full-window background would converge to a dark frame.
+    /// beyond it: a phase pixel near the border covers display area outside the display, and
+    /// without this a full-window background would converge to a dark frame at `n > 1`.
     pub fn fill_rect(&mut self, rect: Rect, paint: &Paint, transform: Transform) {
         let rect = self.extend_past_border(rect, transform).unwrap_or(rect);
         self.fill_path(
@@ -111,23 +111,30 @@ impl<'a> Canvas<'a> {
         );
     }
 
-    /// `rect` grown (in its own space) by a grid block wherever its device-space image touches
-    /// or crosses the display border, for scale-and-translate transforms.
+    /// `rect` grown (in its own space) past the display border, for scale-and-translate
+    /// transforms and grids above 1: an edge at or beyond the border moves out to the border
+    /// plus `n`, and an edge within the last pixel before the border moves out in proportion
+    /// (at `W - 1` it stays, at `W` it reaches `W + n`). The map is continuous, so a rectangle
+    /// sliding over the border changes smoothly, as it does in full redraw.
     fn extend_past_border(&self, rect: Rect, transform: Transform) -> Option<Rect> {
-        if transform.has_skew() || !transform.is_finite() {
+        let n = self.phase.scale().recip() as f32;
+        if n <= 1.0 || transform.has_skew() || !transform.is_finite() {
             return None;
         }
         let device = rect.transform(transform)?;
-        let n = self.phase.scale().recip() as f32;
         let (w, h) = (self.display_width as f32, self.display_height as f32);
-        let grow = |lo: f32, hi: f32, max: f32| {
-            (
-                if lo <= 0.0 { lo.min(-n) } else { lo },
-                if hi >= max { hi.max(max + n) } else { hi },
-            )
+        let out = |hi: f32, max: f32| {
+            if hi >= max {
+                hi.max(max + n)
+            } else if hi > max - 1.0 {
+                (max - 1.0) + (hi - (max - 1.0)) * (1.0 + n)
+            } else {
+                hi
+            }
         };
-        let (l, r) = grow(device.left(), device.right(), w);
-        let (t, b) = grow(device.top(), device.bottom(), h);
+        // The low side is the high side mirrored about 0.
+        let (l, r) = (-out(-device.left(), 0.0), out(device.right(), w));
+        let (t, b) = (-out(-device.top(), 0.0), out(device.bottom(), h));
         Rect::from_ltrb(l, t, r, b)?.transform(transform.invert()?)
     }
 
