@@ -12,11 +12,19 @@ use clap::Parser;
 use frameless::scenes::{self, SceneOptions};
 use frameless::{Compositor, Grid, ResolveMode, RgbaImage, Settings, Size, diff, resolve};
 
+#[path = "common/egui_scene.rs"]
+#[allow(
+    dead_code,
+    reason = "shared by the examples and tests, each uses a part"
+)]
+mod egui_scene;
+use egui_scene::{EguiScene, EguiUi};
+
 /// Measure what a tick costs at each grid size, against full redraw.
 #[derive(Parser, Debug)]
 #[command(about, long_about = None)]
 struct Cli {
-    /// Built-in scene to render (layers is pixel-bound).
+    /// Scene to render: a built-in one (layers is pixel-bound) or egui-demo, egui-drag.
     #[arg(long, default_value = "layers")]
     scene: String,
     /// Display width.
@@ -44,17 +52,20 @@ fn run(cli: &Cli) -> Result<(), String> {
         anti_alias: !cli.no_aa,
         ..SceneOptions::default()
     };
-    let mut scene = scenes::builtin(&cli.scene, options).ok_or_else(|| {
-        format!(
-            "unknown scene '{}'; choose one of {}",
-            cli.scene,
-            scenes::BUILTIN.join(", ")
-        )
-    })?;
+    let mut scene: Box<dyn scenes::Scene> = match cli.scene.as_str() {
+        "egui-demo" => Box::new(EguiScene::new(EguiUi::Demo)),
+        "egui-drag" => Box::new(EguiScene::new(EguiUi::Drag)),
+        name => scenes::builtin(name, options).ok_or_else(|| {
+            format!(
+                "unknown scene '{name}'; choose one of {}, egui-demo, egui-drag",
+                scenes::BUILTIN.join(", ")
+            )
+        })?,
+    };
     let grids: Vec<Grid> = (1..=4).map(|n| Grid::new(n).expect("1..=4")).collect();
     let mut compositors: Vec<Compositor> = grids
         .iter()
-        .map(|&g| Compositor::new(size, Settings::new(g)))
+        .map(|&g| Compositor::new(size, Settings::new(g).with_background(scene.background())))
         .collect();
 
     // Warm up, and check the workload: every method must converge to an image close to full
@@ -65,7 +76,7 @@ fn run(cli: &Cli) -> Result<(), String> {
         }
     }
     // Accuracy on a still frame (time frozen at 0): each method after n^2 ticks.
-    let settings = Settings::default();
+    let settings = Settings::default().with_background(scene.background());
     let full = RgbaImage::from_display(&scenes::reference(scene.as_mut(), size, settings, 0.0));
     let first = full.data()[..4].to_vec();
     if full.data().chunks_exact(4).all(|p| p == first.as_slice()) {

@@ -10,15 +10,26 @@ use clap::Parser;
 use frameless::scenes::{self, Scene, SceneOptions};
 use frameless::{Compositor, Grid, RgbaImage, Settings, Size, diff};
 
+#[path = "common/egui_scene.rs"]
+#[allow(
+    dead_code,
+    reason = "shared by the examples and tests, each uses a part"
+)]
+mod egui_scene;
 #[path = "common/svg.rs"]
+#[allow(
+    dead_code,
+    reason = "shared by the examples and tests, each uses a part"
+)]
 mod svg;
+use egui_scene::{EguiScene, EguiUi};
 use svg::SvgScene;
 
 /// Render a scene through practically frameless rendering, one PNG per tick.
 #[derive(Parser, Debug)]
 #[command(about, long_about = None)]
 struct Cli {
-    /// Built-in scene: still, drag, spin, fade or layers.
+    /// Built-in scene: still, drag, spin, fade, layers, egui-demo, egui-gallery or egui-drag.
     #[arg(long, conflicts_with = "svg")]
     scene: Option<String>,
     /// Render an SVG file instead of a built-in scene (size defaults to the SVG's own).
@@ -102,12 +113,21 @@ fn run(cli: Cli) -> Result<(), String> {
         }
         None => {
             let name = cli.scene.as_deref().unwrap_or("still");
-            let scene = scenes::builtin(name, options).ok_or_else(|| {
-                format!(
-                    "unknown scene '{name}'; choose one of {}",
-                    scenes::BUILTIN.join(", ")
-                )
-            })?;
+            let egui = match name {
+                "egui-demo" => Some(EguiUi::Demo),
+                "egui-gallery" => Some(EguiUi::Gallery),
+                "egui-drag" => Some(EguiUi::Drag),
+                _ => None,
+            };
+            let scene: Box<dyn Scene> = match egui {
+                Some(ui) => Box::new(EguiScene::new(ui)),
+                None => scenes::builtin(name, options).ok_or_else(|| {
+                    format!(
+                        "unknown scene '{name}'; choose one of {}, egui-demo, egui-gallery, egui-drag",
+                        scenes::BUILTIN.join(", ")
+                    )
+                })?,
+            };
             (
                 scene,
                 cli.size.unwrap_or(Size::new(480, 270).expect("valid")),
@@ -115,7 +135,7 @@ fn run(cli: Cli) -> Result<(), String> {
         }
     };
     let grid = Grid::new(cli.grid).map_err(|e| e.to_string())?;
-    let settings = Settings::new(grid);
+    let settings = Settings::new(grid).with_background(scene.background());
     std::fs::create_dir_all(&cli.out)
         .map_err(|e| format!("cannot create {}: {e}", cli.out.display()))?;
     let mut compositor = Compositor::new(size, settings);

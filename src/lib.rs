@@ -39,6 +39,8 @@
 //! - `tiny-skia` (default): [`PhaseTarget::pixmap`], [`PhaseTarget::canvas`] and the built-in
 //!   [`scenes`].
 //! - `png` (default): PNG files for [`RgbaImage`].
+//! - `egui`: the strided egui mesh rasterizer, `EguiRasterizer`.
+//! - `window`: `window::run_egui`, a winit + softbuffer window for unmodified egui apps.
 
 mod compositor;
 pub mod diff;
@@ -61,6 +63,8 @@ pub use error::Error;
 pub use geometry::{PixelRect, Size};
 pub use grid::{Grid, Phase};
 pub use image::RgbaImage;
+#[cfg(feature = "egui")]
+pub use paint::egui::EguiRasterizer;
 #[cfg(feature = "tiny-skia")]
 pub use paint::tiny_skia::Canvas;
 pub use present::PresentStats;

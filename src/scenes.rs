@@ -12,6 +12,12 @@ use crate::{Compositor, Display, Grid, PhaseTarget, Settings, Size, TickReport};
 pub trait Scene {
     /// Paints the scene as it is at `time` into `target`, in display coordinates.
     fn paint(&mut self, target: &mut PhaseTarget, time: f64);
+
+    /// The premultiplied RGBA8 colour to clear to before painting, for
+    /// [`Settings::with_background`]. Default: opaque black.
+    fn background(&self) -> [u8; 4] {
+        [0, 0, 0, 255]
+    }
 }
 
 /// Runs one tick of `compositor` with `scene` at the tick's own time.

@@ -1,0 +1,161 @@
+//! egui_demo_lib's UI as a frameless scene: the demo windows still, the widget gallery alone,
+//! or the demo windows with scripted pointer drags. Shared by the examples and the tests
+//! (`#[path]`-included).
+
+use egui_demo_lib::Demo as _;
+use frameless::scenes::Scene;
+use frameless::{EguiRasterizer, PhaseTarget};
+
+/// Which UI and input.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum EguiUi {
+    /// egui_demo_lib's demo windows (About, Code Example, Widget Gallery), still.
+    Demo,
+    /// The widget gallery alone in a window, still.
+    Gallery,
+    /// The demo windows, with the pointer dragging windows around.
+    Drag,
+}
+
+/// One egui frame: when and at what size it was run, and what it drew.
+struct Frame {
+    time: f64,
+    size: (u32, u32),
+    primitives: Vec<egui::ClippedPrimitive>,
+}
+
+/// An egui UI driven at scene time. The UI is run once per distinct time (so a reference
+/// render at the same time reuses the frame) and, when still, only once.
+pub struct EguiScene {
+    ui: EguiUi,
+    ctx: egui::Context,
+    demo: egui_demo_lib::DemoWindows,
+    gallery: egui_demo_lib::WidgetGallery,
+    rasterizer: EguiRasterizer,
+    frame: Option<Frame>,
+    pointer_down: bool,
+    grab: Option<egui::Pos2>,
+}
+
+impl EguiScene {
+    /// A scene showing `ui`.
+    pub fn new(ui: EguiUi) -> EguiScene {
+        EguiScene {
+            ui,
+            ctx: egui::Context::default(),
+            demo: egui_demo_lib::DemoWindows::default(),
+            gallery: egui_demo_lib::WidgetGallery::default(),
+            rasterizer: EguiRasterizer::default(),
+            frame: None,
+            pointer_down: false,
+            grab: None,
+        }
+    }
+
+    /// The primitives of the current frame (after at least one paint).
+    pub fn primitives(&self) -> &[egui::ClippedPrimitive] {
+        self.frame.as_ref().map_or(&[], |f| &f.primitives)
+    }
+
+    /// Scripted input at `time` (ticks): the pointer grabs a window's title bar and drags it
+    /// around a circle, letting go and grabbing again every 120 ticks.
+    fn events(&mut self, time: f64, size: (u32, u32)) -> Vec<egui::Event> {
+        if self.ui != EguiUi::Drag {
+            return Vec::new();
+        }
+        let (w, h) = (size.0 as f32, size.1 as f32);
+        let phase = (time % 120.0) as f32;
+        // The Widget Gallery's title bar, found once where egui placed the window.
+        let grab = *self.grab.get_or_insert_with(|| {
+            let id = egui::Id::unique(egui_demo_lib::WidgetGallery::default().name());
+            let rect = self.ctx.memory(|m| m.area_rect(id));
+            rect.map_or(egui::pos2(w * 0.5, 60.0), |r| {
+                egui::pos2(r.center().x, r.min.y + 12.0)
+            })
+        });
+        let angle = phase / 120.0 * std::f32::consts::TAU;
+        let radius = (w.min(h) * 0.18).min(200.0);
+        let at = grab + egui::vec2(radius * angle.sin(), radius * (1.0 - angle.cos()) * 0.6);
+        let mut events = vec![egui::Event::PointerMoved(at)];
+        let want_down = phase < 110.0;
+        if want_down != self.pointer_down {
+            events.push(egui::Event::PointerButton {
+                pos: at,
+                button: egui::PointerButton::Primary,
+                pressed: want_down,
+                modifiers: egui::Modifiers::NONE,
+            });
+            self.pointer_down = want_down;
+        }
+        events
+    }
+
+    fn run(&mut self, time: f64, size: (u32, u32)) {
+        let still = self.ui != EguiUi::Drag;
+        let time = if still { 0.0 } else { time };
+        if let Some(f) = &self.frame
+            && f.time == time
+            && f.size == size
+        {
+            return;
+        }
+        let screen =
+            egui::Rect::from_min_size(egui::Pos2::ZERO, egui::vec2(size.0 as f32, size.1 as f32));
+        // The first frame settles over a few passes: egui sizes windows before showing them,
+        // and fades them in over a fraction of a second, so those passes advance the clock.
+        let passes = if self.frame.is_none() { 8 } else { 1 };
+        let mut last = None;
+        for pass in 0..passes {
+            // Input only once the windows exist (the last pass).
+            let events = if pass + 1 == passes {
+                self.events(time, size)
+            } else {
+                Vec::new()
+            };
+            let seconds = time / 60.0 + f64::from(pass + 1 - passes) * 0.25;
+            let input = egui::RawInput {
+                screen_rect: Some(screen),
+                time: Some(seconds),
+                predicted_dt: 1.0 / 60.0,
+                events,
+                ..Default::default()
+            };
+            let (ui, demo, gallery) = (self.ui, &mut self.demo, &mut self.gallery);
+            let output = self.ctx.run_ui(input, |root| match ui {
+                EguiUi::Demo | EguiUi::Drag => demo.ui(root),
+                EguiUi::Gallery => {
+                    egui::Window::new("Widget Gallery")
+                        .default_pos([16.0, 16.0])
+                        .show(root.ctx(), |ui| {
+                            use egui_demo_lib::View as _;
+                            gallery.ui(ui);
+                        });
+                }
+            });
+            self.rasterizer.update_textures(output.textures_delta);
+            last = Some((output.shapes, output.pixels_per_point));
+        }
+        let (shapes, ppp) = last.expect("at least one pass");
+        let primitives = self.ctx.tessellate(shapes, ppp);
+        self.rasterizer.set_frame(&primitives, ppp);
+        self.frame = Some(Frame {
+            time,
+            size,
+            primitives,
+        });
+    }
+}
+
+impl Scene for EguiScene {
+    /// The panel colour, which eframe clears to.
+    fn background(&self) -> [u8; 4] {
+        self.ctx.global_style().visuals.panel_fill.to_array()
+    }
+
+    fn paint(&mut self, target: &mut PhaseTarget, time: f64) {
+        let d = target.display_size();
+        self.run(time, (d.width(), d.height()));
+
+        self.rasterizer.paint_frame(target);
+    }
+}

@@ -1,0 +1,779 @@
+//! The egui painter path: a strided software rasterizer for epaint's meshes and textures.
+
+use std::collections::{HashMap, HashSet};
+
+use epaint::textures::{TextureFilter, TextureOptions, TextureWrapMode, TexturesDelta};
+use epaint::{ClippedPrimitive, Color32, ImageData, Primitive, TextureId, Vertex};
+
+use super::mesh::{self, Fixed, PixelBox, Shade, Strided};
+use crate::PhaseTarget;
+
+/// A texture as the rasterizer keeps it: premultiplied sRGBA texels and egui's options.
+#[derive(Clone, Debug)]
+struct Texture {
+    width: usize,
+    height: usize,
+    texels: Vec<[u8; 4]>,
+    options: TextureOptions,
+}
+
+impl Texture {
+    #[inline(always)]
+    fn wrap(&self, i: i64, size: usize) -> usize {
+        let s = size as i64;
+        let i = match self.options.wrap_mode {
+            TextureWrapMode::Repeat => i.rem_euclid(s),
+            TextureWrapMode::MirroredRepeat => {
+                let m = i.rem_euclid(2 * s);
+                if m >= s { 2 * s - 1 - m } else { m }
+            }
+            _ => i.clamp(0, s - 1),
+        };
+        i as usize
+    }
+
+    #[inline(always)]
+    fn texel(&self, x: i64, y: i64) -> [u8; 4] {
+        self.texels[self.wrap(y, self.height) * self.width + self.wrap(x, self.width)]
+    }
+
+    /// Samples at normalized `(u, v)` with `filter`; bilinear weights in 1/256 steps, so the
+    /// result is a pure function of `(u, v)`.
+    #[inline(always)]
+    fn sample(&self, u: f32, v: f32, filter: TextureFilter) -> [u8; 4] {
+        let tx = u * self.width as f32;
+        let ty = v * self.height as f32;
+        // Out-of-range coordinates (egui never sends them) sample nothing rather than wrap
+        // through an overflowing integer conversion.
+        if !(tx.abs() < 1e9 && ty.abs() < 1e9) {
+            return [0; 4];
+        }
+        match filter {
+            TextureFilter::Nearest => self.texel(mesh::floor(tx), mesh::floor(ty)),
+            TextureFilter::Linear => {
+                let (fx, fy) = (tx - 0.5, ty - 0.5);
+                let (x0, y0) = (mesh::floor(fx), mesh::floor(fy));
+                let wx = ((fx - x0 as f32) * 256.0) as u32;
+                let wy = ((fy - y0 as f32) * 256.0) as u32;
+                let t = [
+                    self.texel(x0, y0),
+                    self.texel(x0 + 1, y0),
+                    self.texel(x0, y0 + 1),
+                    self.texel(x0 + 1, y0 + 1),
+                ];
+                let w = [
+                    (256 - wx) * (256 - wy),
+                    wx * (256 - wy),
+                    (256 - wx) * wy,
+                    wx * wy,
+                ];
+                let mut out = [0u8; 4];
+                for (c, o) in out.iter_mut().enumerate() {
+                    let sum: u32 = (0..4).map(|k| u32::from(t[k][c]) * w[k]).sum();
+                    *o = ((sum + 32768) >> 16) as u8;
+                }
+                out
+            }
+        }
+    }
+}
+
+/// Renders epaint's output, `ClippedPrimitive`s and `TexturesDelta`s, into a
+/// [`PhaseTarget`], evaluating only the phase's sample positions (paper section 4.2).
+///
+/// The same rasterizer at `n = 1` is a full-resolution software renderer for egui. Coverage
+/// uses exact integer edge functions at pixel centres with the top-left rule, so triangles
+/// that share an edge cover every pixel once, and a still UI converges to the full-resolution
+/// image bit for bit for every grid. Textures are sampled bilinearly (or nearest, as the
+/// texture's options say) and multiplied by the vertex colour; blending is premultiplied
+/// source-over in gamma space, as egui expects. Axis-aligned quads (most of what egui draws:
+/// rectangles and glyphs) take a fast path.
+///
+/// Bad input is skipped with a `log` warning, never a panic: non-finite or huge vertex
+/// positions, indices out of range, unknown texture ids, texture patches outside their
+/// texture, and paint callbacks (which need a GPU).
+///
+/// ```
+/// # #[cfg(feature = "egui")] {
+/// use frameless::{Compositor, EguiRasterizer, Grid, Settings, Size};
+///
+/// let ctx = egui::Context::default();
+/// let input = egui::RawInput {
+///     screen_rect: Some(egui::Rect::from_min_size(egui::Pos2::ZERO, egui::vec2(320.0, 200.0))),
+///     ..Default::default()
+/// };
+/// let output = ctx.run_ui(input, |ui| {
+///     ui.label("Hello");
+/// });
+/// let primitives = ctx.tessellate(output.shapes, output.pixels_per_point);
+///
+/// let mut rasterizer = EguiRasterizer::default();
+/// rasterizer.update_textures(output.textures_delta);
+/// let mut compositor = Compositor::new(Size::new(320, 200).unwrap(), Settings::new(Grid::new(2).unwrap()));
+/// for _ in 0..4 {
+///     compositor.tick(|target| rasterizer.paint(target, &primitives, output.pixels_per_point));
+/// }
+/// # }
+/// ```
+#[derive(Debug, Default)]
+pub struct EguiRasterizer {
+    textures: HashMap<TextureId, Texture>,
+    pending_free: Vec<TextureId>,
+    warned: HashSet<String>,
+    /// Each vertex of the mesh being prepared, snapped once; reused across meshes.
+    corners: Vec<Option<Corner>>,
+    /// The prepared frame.
+    batches: Vec<Batch>,
+    items: Vec<Item>,
+}
+
+impl EguiRasterizer {
+    /// A rasterizer with no textures.
+    pub fn new() -> EguiRasterizer {
+        EguiRasterizer::default()
+    }
+
+    /// Takes one egui frame's texture changes. Call once per egui frame, before painting that
+    /// frame's primitives.
+    ///
+    /// frameless paints a frame's primitives over several ticks (until the next egui frame), so
+    /// the textures this delta frees are kept until the *next* call, when the primitives that
+    /// may still use them have been replaced. The delta is consumed (egui 0.37 asserts that
+    /// no delta is dropped unapplied).
+    pub fn update_textures(&mut self, mut delta: TexturesDelta) {
+        for id in std::mem::take(&mut self.pending_free) {
+            self.textures.remove(&id);
+        }
+        for (id, deltas) in &delta.set {
+            for d in deltas {
+                let ImageData::Color(image) = &d.image;
+                let [w, h] = image.size;
+                let texels: Vec<[u8; 4]> = image.pixels.iter().map(|c| c.to_array()).collect();
+                if texels.len() != w * h || w == 0 || h == 0 {
+                    self.warn(format!(
+                        "texture {id:?} has {} texels for {w}x{h}; skipped",
+                        texels.len()
+                    ));
+                    continue;
+                }
+                match d.pos {
+                    None => {
+                        self.textures.insert(
+                            *id,
+                            Texture {
+                                width: w,
+                                height: h,
+                                texels,
+                                options: d.options,
+                            },
+                        );
+                    }
+                    Some([x, y]) => self.patch(*id, [x, y], [w, h], &texels, d.options),
+                }
+            }
+        }
+        self.pending_free.extend(delta.free.iter().copied());
+        delta.clear();
+    }
+
+    fn patch(
+        &mut self,
+        id: TextureId,
+        [x, y]: [usize; 2],
+        [w, h]: [usize; 2],
+        texels: &[[u8; 4]],
+        options: TextureOptions,
+    ) {
+        let Some(tex) = self.textures.get_mut(&id) else {
+            self.warn(format!("patch for unknown texture {id:?}; skipped"));
+            return;
+        };
+        if x.checked_add(w).is_none_or(|r| r > tex.width)
+            || y.checked_add(h).is_none_or(|b| b > tex.height)
+        {
+            let (tw, th) = (tex.width, tex.height);
+            self.warn(format!(
+                "patch {w}x{h} at ({x},{y}) lies outside texture {id:?} of {tw}x{th}; skipped"
+            ));
+            return;
+        }
+        tex.options = options;
+        for (row, src) in texels.chunks_exact(w).enumerate() {
+            let at = (y + row) * tex.width + x;
+            tex.texels[at..at + w].copy_from_slice(src);
+        }
+    }
+
+    /// Number of textures held.
+    pub fn texture_count(&self) -> usize {
+        self.textures.len()
+    }
+
+    fn warn(&mut self, message: String) {
+        // Once per distinct message: a bad mesh repeats every tick.
+        if self.warned.len() < 1024 && self.warned.insert(message.clone()) {
+            log::warn!("{message}");
+        }
+    }
+
+    /// Paints `primitives` (positions in points) into the target's phase: [`set_frame`]
+    /// and [`paint_frame`] in one call. `pixels_per_point` scales points to display pixels.
+    ///
+    /// [`set_frame`]: EguiRasterizer::set_frame
+    /// [`paint_frame`]: EguiRasterizer::paint_frame
+    pub fn paint(
+        &mut self,
+        target: &mut PhaseTarget,
+        primitives: &[ClippedPrimitive],
+        pixels_per_point: f32,
+    ) {
+        self.set_frame(primitives, pixels_per_point);
+        self.paint_frame(target);
+    }
+
+    /// Takes one egui frame's primitives (after [`update_textures`]) and prepares them:
+    /// snapping, quad detection, flat colours and texture filters are worked out once here,
+    /// since frameless paints the same frame into every phase until the next one arrives.
+    /// A non-finite or non-positive `pixels_per_point` prepares an empty frame.
+    ///
+    /// [`update_textures`]: EguiRasterizer::update_textures
+    pub fn set_frame(&mut self, primitives: &[ClippedPrimitive], pixels_per_point: f32) {
+        self.batches.clear();
+        self.items.clear();
+        if !(pixels_per_point.is_finite() && pixels_per_point > 0.0) {
+            self.warn(format!(
+                "pixels_per_point {pixels_per_point} is not a positive number; nothing painted"
+            ));
+            return;
+        }
+        for primitive in primitives {
+            let r = primitive.clip_rect;
+            // As egui's GPU backends do: scale and round (clamped to the display when painting).
+            let edge = |v: f32| {
+                let p = mesh::round((v * pixels_per_point).clamp(-1e7, 1e7));
+                if v.is_nan() { 0 } else { p }
+            };
+            let clip = PixelBox {
+                x0: edge(r.min.x),
+                y0: edge(r.min.y),
+                x1: edge(r.max.x),
+                y1: edge(r.max.y),
+            };
+            if clip.x0 >= clip.x1 || clip.y0 >= clip.y1 {
+                continue;
+            }
+            match &primitive.primitive {
+                Primitive::Mesh(m) => {
+                    let Some(texture) = self.textures.get(&m.texture_id) else {
+                        let id = m.texture_id;
+                        self.warn(format!("mesh uses unknown texture {id:?}; skipped"));
+                        continue;
+                    };
+                    self.corners.clear();
+                    self.corners
+                        .extend(m.vertices.iter().map(|v| corner(v, pixels_per_point)));
+                    let start = self.items.len();
+                    let result = prepare_mesh(
+                        texture,
+                        &m.vertices,
+                        &self.corners,
+                        &m.indices,
+                        pixels_per_point,
+                        &mut self.items,
+                    );
+                    self.batches.push(Batch {
+                        texture: m.texture_id,
+                        clip,
+                        items: start..self.items.len(),
+                    });
+                    if let Err(message) = result {
+                        self.warn(message);
+                    }
+                }
+                Primitive::Callback(_) => {
+                    self.warn("paint callbacks need a GPU backend; skipped".to_string());
+                }
+            }
+        }
+    }
+
+    /// Rasterizes the frame given to [`set_frame`](EguiRasterizer::set_frame) into the
+    /// target's phase, at the phase's sample positions only.
+    pub fn paint_frame(&mut self, target: &mut PhaseTarget) {
+        let display = target.display_size();
+        let (dw, dh) = (i64::from(display.width()), i64::from(display.height()));
+        let grid = target.grid();
+        let phase = target.phase();
+        let stride = target.size().width() as usize;
+        let mut dst = Strided {
+            data: target.data_mut(),
+            stride,
+            n: i64::from(grid.n()),
+            dx: i64::from(phase.dx()),
+            dy: i64::from(phase.dy()),
+        };
+        for batch in &self.batches {
+            let clip = PixelBox {
+                x0: batch.clip.x0.clamp(0, dw),
+                y0: batch.clip.y0.clamp(0, dh),
+                x1: batch.clip.x1.clamp(0, dw),
+                y1: batch.clip.y1.clamp(0, dh),
+            };
+            if clip.x0 >= clip.x1 || clip.y0 >= clip.y1 {
+                continue;
+            }
+            // A texture freed since set_frame (update_textures without set_frame).
+            let Some(texture) = self.textures.get(&batch.texture) else {
+                continue;
+            };
+            for item in &self.items[batch.items.clone()] {
+                match item {
+                    Item::Triangle(t, s) => t.draw(&mut dst, clip, &Fragment { texture, s }),
+                    Item::Polygon(p, colour) => p.fill(&mut dst, clip, *colour),
+                    Item::Quad(lo, hi, s) => {
+                        mesh::quad(&mut dst, *lo, *hi, clip, &QuadFragment { texture, s })
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// A vertex in display space.
+#[derive(Clone, Copy, Debug)]
+struct Corner {
+    at: Fixed,
+    colour: [f32; 4],
+    uv: [f32; 2],
+}
+
+/// How to shade one triangle: interpolated colour times the texture.
+#[derive(Clone, Copy, Debug)]
+struct TriangleShading {
+    filter: TextureFilter,
+    colour: [[f32; 4]; 3],
+    uv: [[f32; 2]; 3],
+    /// The texel, when the texture coordinates are the same at every vertex.
+    texel: Option<[u8; 4]>,
+    /// Colour and texture coordinates are the same at every vertex.
+    flat: Option<[u8; 4]>,
+}
+
+/// How to shade an axis-aligned quad: constant colour, texture coordinates linear in x and y.
+#[derive(Clone, Copy, Debug)]
+struct QuadShading {
+    filter: TextureFilter,
+    /// Colour at the low and high side of `axis` (both the same for a flat quad).
+    colour: [[f32; 4]; 2],
+    /// 0: colour varies along x; 1: along y.
+    axis: usize,
+    /// The colour, when it does not vary (a glyph): the texel is only multiplied by it.
+    uniform: Option<[u32; 4]>,
+    u: [f32; 2],
+    v: [f32; 2],
+    flat: Option<[u8; 4]>,
+    /// When texels map one to one onto display pixels, aligned to the pixel grid (glyphs at
+    /// integer scale), the texel under display pixel `(px, py)` is `(px + ox, py + oy)`: no
+    /// filtering is needed and none is done.
+    aligned: Option<(i64, i64)>,
+}
+
+/// One prepared piece of a mesh, in display space.
+#[derive(Clone, Debug)]
+enum Item {
+    Triangle(mesh::Triangle, TriangleShading),
+    /// A flat fan (egui's convex fills), as one polygon, with its colour.
+    Polygon(Box<mesh::ConvexPolygon>, [u8; 4]),
+    Quad(Fixed, Fixed, QuadShading),
+}
+
+/// A run of items that share a texture and a clip rectangle.
+#[derive(Clone, Debug)]
+struct Batch {
+    texture: TextureId,
+    /// Display pixels, not yet clamped to the display.
+    clip: PixelBox,
+    items: std::ops::Range<usize>,
+}
+
+struct Fragment<'t> {
+    texture: &'t Texture,
+    s: &'t TriangleShading,
+}
+
+impl Shade for Fragment<'_> {
+    fn flat(&self) -> Option<[u8; 4]> {
+        self.s.flat
+    }
+
+    #[inline(always)]
+    fn shade(&self, w: [f32; 3], _: i64, _: i64) -> [u8; 4] {
+        let s = self.s;
+        let t = match s.texel {
+            Some(t) => t,
+            None => {
+                let u = w[0] * s.uv[0][0] + w[1] * s.uv[1][0] + w[2] * s.uv[2][0];
+                let v = w[0] * s.uv[0][1] + w[1] * s.uv[1][1] + w[2] * s.uv[2][1];
+                self.texture.sample(u, v, s.filter)
+            }
+        };
+        let mut out = [0u8; 4];
+        for c in 0..4 {
+            let vc = w[0] * s.colour[0][c] + w[1] * s.colour[1][c] + w[2] * s.colour[2][c];
+            let vc = ((vc.max(0.0) + 0.5) as u32).min(255);
+            out[c] = mesh::mul_div_255(vc, u32::from(t[c])) as u8;
+        }
+        mesh::premultiplied(out)
+    }
+}
+
+struct QuadFragment<'t> {
+    texture: &'t Texture,
+    s: &'t QuadShading,
+}
+
+impl Shade for QuadFragment<'_> {
+    fn flat(&self) -> Option<[u8; 4]> {
+        self.s.flat
+    }
+
+    #[inline(always)]
+    fn shade(&self, w: [f32; 3], px: i64, py: i64) -> [u8; 4] {
+        let s = self.s;
+        let t = if let Some((ox, oy)) = s.aligned {
+            self.texture.texels[(py + oy) as usize * self.texture.width + (px + ox) as usize]
+        } else {
+            let u = s.u[0] + (s.u[1] - s.u[0]) * w[0];
+            let v = s.v[0] + (s.v[1] - s.v[0]) * w[1];
+            self.texture.sample(u, v, s.filter)
+        };
+        let mut out = [0u8; 4];
+        if let Some(colour) = s.uniform {
+            for c in 0..4 {
+                out[c] = mesh::mul_div_255(colour[c], u32::from(t[c])) as u8;
+            }
+            return mesh::premultiplied(out);
+        }
+        let f = w[s.axis];
+        for c in 0..4 {
+            let vc = s.colour[0][c] + (s.colour[1][c] - s.colour[0][c]) * f;
+            let vc = ((vc.max(0.0) + 0.5) as u32).min(255);
+            out[c] = mesh::mul_div_255(vc, u32::from(t[c])) as u8;
+        }
+        mesh::premultiplied(out)
+    }
+}
+
+fn corner(v: &Vertex, ppp: f32) -> Option<Corner> {
+    Some(Corner {
+        at: Fixed::snap(v.pos.x * ppp, v.pos.y * ppp)?,
+        colour: v.color.to_array().map(f32::from),
+        uv: [v.uv.x, v.uv.y],
+    })
+}
+
+fn modulate(colour: Color32, texel: [u8; 4]) -> [u8; 4] {
+    let c = colour.to_array();
+    mesh::premultiplied(
+        [0, 1, 2, 3].map(|k| mesh::mul_div_255(u32::from(c[k]), u32::from(texel[k])) as u8),
+    )
+}
+
+/// Which filter applies to a triangle: magnification when a texel covers more than a pixel.
+fn filter_for(texture: &Texture, c: &[Corner; 3]) -> TextureFilter {
+    let o = texture.options;
+    if o.magnification == o.minification {
+        return o.magnification;
+    }
+    let screen = ((c[1].at.x - c[0].at.x) as f32 * (c[2].at.y - c[0].at.y) as f32
+        - (c[1].at.y - c[0].at.y) as f32 * (c[2].at.x - c[0].at.x) as f32)
+        .abs()
+        / 65536.0;
+    let tex = ((c[1].uv[0] - c[0].uv[0]) * (c[2].uv[1] - c[0].uv[1])
+        - (c[1].uv[1] - c[0].uv[1]) * (c[2].uv[0] - c[0].uv[0]))
+        .abs()
+        * (texture.width * texture.height) as f32;
+    if tex > screen {
+        o.minification
+    } else {
+        o.magnification
+    }
+}
+
+/// If triangles `t` and `u` form an axis-aligned rectangle whose texture coordinates follow
+/// the axes and whose colour is constant or varies along one axis, returns its low and high
+/// corners and its colour.
+fn as_quad(
+    vs: &[Vertex],
+    t: [usize; 3],
+    u: [usize; 3],
+    ppp: f32,
+) -> Option<(Corner, Corner, QuadColour)> {
+    let mut idx = [t[0], t[1], t[2], 0];
+    let mut extra = u.iter().copied().filter(|i| !t.contains(i));
+    let (Some(fourth), None) = (extra.next(), extra.next()) else {
+        return None;
+    };
+    idx[3] = fourth;
+    let v = idx.map(|i| vs[i]);
+    let xs = v.map(|x| x.pos.x);
+    let ys = v.map(|x| x.pos.y);
+    let (x0, x1) = (
+        xs.iter().copied().fold(f32::INFINITY, f32::min),
+        xs.iter().copied().fold(f32::NEG_INFINITY, f32::max),
+    );
+    let (y0, y1) = (
+        ys.iter().copied().fold(f32::INFINITY, f32::min),
+        ys.iter().copied().fold(f32::NEG_INFINITY, f32::max),
+    );
+    if !(x0 < x1 && y0 < y1) {
+        return None;
+    }
+    // Every corner of the rectangle exactly once, with u a function of x and v of y, and the
+    // colour constant or a function of one axis (egui's feathering strips along an edge).
+    let mut lo = None;
+    let mut hi = None;
+    let mut seen = 0u8;
+    let mut u_at = [f32::NAN; 2];
+    let mut v_at = [f32::NAN; 2];
+    let (mut along_x, mut along_y) = (true, true);
+    let mut colour_at = [[None::<Color32>; 2]; 2];
+    for x in &v {
+        let cx = if x.pos.x == x0 {
+            0
+        } else if x.pos.x == x1 {
+            1
+        } else {
+            return None;
+        };
+        let cy = if x.pos.y == y0 {
+            0
+        } else if x.pos.y == y1 {
+            1
+        } else {
+            return None;
+        };
+        seen |= 1 << (cx + 2 * cy);
+        colour_at[cx][cy] = Some(x.color);
+        for (slot, value) in [(&mut u_at[cx], x.uv.x), (&mut v_at[cy], x.uv.y)] {
+            if slot.is_nan() {
+                *slot = value;
+            } else if *slot != value {
+                return None;
+            }
+        }
+        if cx == 0 && cy == 0 {
+            lo = Some(*x);
+        }
+        if cx == 1 && cy == 1 {
+            hi = Some(*x);
+        }
+    }
+    if seen != 0b1111 {
+        return None;
+    }
+    for (c, column) in colour_at.iter().enumerate() {
+        along_x &= column[0] == column[1];
+        along_y &= colour_at[0][c] == colour_at[1][c];
+    }
+    let corner_colour = |cx: usize, cy: usize| colour_at[cx][cy].expect("all four corners seen");
+    let colour = if along_x && along_y {
+        QuadColour::Flat(corner_colour(0, 0))
+    } else if along_x {
+        QuadColour::AlongX([corner_colour(0, 0), corner_colour(1, 0)])
+    } else if along_y {
+        QuadColour::AlongY([corner_colour(0, 0), corner_colour(0, 1)])
+    } else {
+        return None;
+    };
+    // The two triangles must split the rectangle along a diagonal: the vertices they share
+    // are opposite corners. (Sharing a side, they would overlap.)
+    let mut shared = u.iter().filter(|i| t.contains(i)).map(|&i| vs[i].pos);
+    let (Some(p), Some(q)) = (shared.next(), shared.next()) else {
+        return None;
+    };
+    if p.x == q.x || p.y == q.y {
+        return None;
+    }
+    Some((corner(&lo?, ppp)?, corner(&hi?, ppp)?, colour))
+}
+
+/// A quad's colour: constant, or linear along one axis.
+#[derive(Clone, Copy, Debug)]
+enum QuadColour {
+    Flat(Color32),
+    AlongX([Color32; 2]),
+    AlongY([Color32; 2]),
+}
+
+/// The texel offset of a quad whose texels map one to one onto whole display pixels, or
+/// `None`. Tolerance 1/1024 of a texel: bilinear weights are quantized to 1/256, so within it
+/// filtering would return the texel itself.
+fn aligned_texels(texture: &Texture, lo: &Corner, hi: &Corner) -> Option<(i64, i64)> {
+    const ONE: f32 = 256.0;
+    let axis = |p0: i64, p1: i64, t0: f32, t1: f32, size: usize| -> Option<i64> {
+        let (p0, p1) = (p0 as f32 / ONE, p1 as f32 / ONE);
+        let (t0, t1) = (t0 * size as f32, t1 * size as f32);
+        let near = |a: f32, b: f32| (a - b).abs() < 1.0 / 1024.0;
+        // One texel per pixel, and the quad's corners on whole pixels and whole texels.
+        if !(near(t1 - t0, p1 - p0) && near(p0, p0.round()) && near(t0, t0.round())) {
+            return None;
+        }
+        let offset = t0.round() as i64 - p0.round() as i64;
+        // Every texel read stays inside the texture.
+        let first = p0.round() as i64 + offset;
+        let last = p1.round() as i64 - 1 + offset;
+        (first >= 0 && last < size as i64).then_some(offset)
+    };
+    Some((
+        axis(lo.at.x, hi.at.x, lo.uv[0], hi.uv[0], texture.width)?,
+        axis(lo.at.y, hi.at.y, lo.uv[1], hi.uv[1], texture.height)?,
+    ))
+}
+
+/// Turns a mesh into items: quads where two triangles make an axis-aligned rectangle,
+/// triangles otherwise, with everything that does not depend on the phase worked out once.
+fn prepare_mesh(
+    texture: &Texture,
+    vs: &[Vertex],
+    corners: &[Option<Corner>],
+    indices: &[u32],
+    ppp: f32,
+    out: &mut Vec<Item>,
+) -> Result<(), String> {
+    if !indices.len().is_multiple_of(3) {
+        return Err(format!(
+            "mesh has {} indices, not a multiple of 3; the rest skipped",
+            indices.len()
+        ));
+    }
+    let mut problem = None;
+    let tri_at = |k: usize| -> Option<[usize; 3]> {
+        let t = [indices[3 * k], indices[3 * k + 1], indices[3 * k + 2]].map(|i| i as usize);
+        t.iter().all(|&i| i < vs.len()).then_some(t)
+    };
+    // Most triangles use the white texel: sample each distinct coordinate once.
+    let mut last_texel: Option<([f32; 2], TextureFilter, [u8; 4])> = None;
+    let mut sample = |uv: [f32; 2], filter: TextureFilter| match last_texel {
+        Some((at, f, t)) if at == uv && f == filter => t,
+        _ => {
+            let t = texture.sample(uv[0], uv[1], filter);
+            last_texel = Some((uv, filter, t));
+            t
+        }
+    };
+    let count = indices.len() / 3;
+    let mut k = 0;
+    while k < count {
+        let Some(t) = tri_at(k) else {
+            problem = Some(format!(
+                "mesh index out of range (of {} vertices); triangle skipped",
+                vs.len()
+            ));
+            k += 1;
+            continue;
+        };
+        // Fast path: two triangles that make an axis-aligned rectangle.
+        if k + 1 < count
+            && let Some(u) = tri_at(k + 1)
+            && let Some((lo, hi, colour)) = as_quad(vs, t, u, ppp)
+        {
+            let filter = filter_for(
+                texture,
+                &[
+                    lo,
+                    hi,
+                    Corner {
+                        at: Fixed {
+                            x: lo.at.x,
+                            y: hi.at.y,
+                        },
+                        ..lo
+                    },
+                ],
+            );
+            let (ends, axis) = match colour {
+                QuadColour::Flat(c) => ([c, c], 0),
+                QuadColour::AlongX(c) => (c, 0),
+                QuadColour::AlongY(c) => (c, 1),
+            };
+            let flat = match colour {
+                QuadColour::Flat(c) if lo.uv == hi.uv => Some(modulate(c, sample(lo.uv, filter))),
+                _ => None,
+            };
+            let shading = QuadShading {
+                filter,
+                colour: ends.map(|c| c.to_array().map(f32::from)),
+                axis,
+                uniform: match colour {
+                    QuadColour::Flat(c) => Some(c.to_array().map(u32::from)),
+                    _ => None,
+                },
+                u: [lo.uv[0], hi.uv[0]],
+                v: [lo.uv[1], hi.uv[1]],
+                flat,
+                aligned: aligned_texels(texture, &lo, &hi),
+            };
+            out.push(Item::Quad(lo.at, hi.at, shading));
+            k += 2;
+            continue;
+        }
+        // Fast path: a flat fan [apex, r_i, r_i+1], [apex, r_i+1, r_i+2], ... (egui's convex
+        // fills) drawn as one convex polygon.
+        let flat_vertex = |i: usize| vs[i].color == vs[t[0]].color && vs[i].uv == vs[t[0]].uv;
+        if t.iter().all(|&i| flat_vertex(i)) {
+            let mut rim = vec![t[0], t[1], t[2]];
+            let mut end = k + 1;
+            while end < count
+                && let Some(next) = tri_at(end)
+                && next[0] == t[0]
+                && next[1] == rim[rim.len() - 1]
+                && flat_vertex(next[2])
+            {
+                rim.push(next[2]);
+                end += 1;
+            }
+            if end - k >= 3
+                && let Some(points) = rim
+                    .iter()
+                    .map(|&i| corners[i].map(|c| c.at))
+                    .collect::<Option<Vec<_>>>()
+                && let Some(polygon) = mesh::ConvexPolygon::new(&points)
+            {
+                let uv = [vs[t[0]].uv.x, vs[t[0]].uv.y];
+                let colour = modulate(vs[t[0]].color, sample(uv, texture.options.magnification));
+                out.push(Item::Polygon(Box::new(polygon), colour));
+                k = end;
+                continue;
+            }
+        }
+        let (Some(c0), Some(c1), Some(c2)) = (corners[t[0]], corners[t[1]], corners[t[2]]) else {
+            problem = Some(
+                "mesh vertex position is not finite or beyond ±2^21 pixels; triangle skipped"
+                    .into(),
+            );
+            k += 1;
+            continue;
+        };
+        let c = [c0, c1, c2];
+        let same_uv = c[1].uv == c[0].uv && c[2].uv == c[0].uv;
+        let same_colour = c[1].colour == c[0].colour && c[2].colour == c[0].colour;
+        let filter = filter_for(texture, &c);
+        let texel = same_uv.then(|| sample(c[0].uv, filter));
+        let flat = texel
+            .filter(|_| same_colour)
+            .map(|texel| modulate(vs[t[0]].color, texel));
+        let shading = TriangleShading {
+            filter,
+            colour: [c[0].colour, c[1].colour, c[2].colour],
+            uv: [c[0].uv, c[1].uv, c[2].uv],
+            texel,
+            flat,
+        };
+        if let Some(triangle) = mesh::Triangle::new([c[0].at, c[1].at, c[2].at]) {
+            out.push(Item::Triangle(triangle, shading));
+        }
+        k += 1;
+    }
+    problem.map_or(Ok(()), Err)
+}

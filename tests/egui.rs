@@ -1,0 +1,326 @@
+//! The egui backend: exact convergence on egui_demo_lib's UI, a golden screenshot of the
+//! widget gallery, textures, and bad input.
+#![cfg(feature = "egui")]
+
+use std::path::{Path, PathBuf};
+
+use egui::epaint::{self, ClippedPrimitive, Color32, Mesh, Primitive, Vertex};
+use frameless::scenes::{self, Scene};
+use frameless::{Compositor, EguiRasterizer, Grid, RgbaImage, Settings, Size, diff};
+
+#[path = "../examples/common/egui_scene.rs"]
+#[allow(
+    dead_code,
+    reason = "shared by the examples and tests, each uses a part"
+)]
+mod egui_scene;
+use egui_scene::{EguiScene, EguiUi};
+
+fn settings(n: u32, scene: &dyn Scene) -> Settings {
+    Settings::new(Grid::new(n).unwrap()).with_background(scene.background())
+}
+
+fn converged(scene: &mut EguiScene, size: Size, n: u32) -> RgbaImage {
+    let mut c = Compositor::new(size, settings(n, scene));
+    for _ in 0..n * n {
+        scenes::tick(&mut c, scene);
+    }
+    RgbaImage::from_display(c.display())
+}
+
+#[test]
+fn the_still_demo_converges_byte_for_byte_to_full_resolution() {
+    let size = Size::new(1024, 768).unwrap();
+    let mut scene = EguiScene::new(EguiUi::Demo);
+    let full = converged(&mut scene, size, 1);
+    assert!(scene.primitives().len() > 5, "the demo drew almost nothing");
+    for n in 2..=4 {
+        let c = diff::compare(&full, &converged(&mut scene, size, n)).unwrap();
+        assert!(c.is_identical(), "n = {n}: {c}");
+    }
+}
+
+#[test]
+fn odd_sizes_converge_exactly_too() {
+    let mut scene = EguiScene::new(EguiUi::Gallery);
+    for (w, h) in [(401, 623), (333, 577)] {
+        let size = Size::new(w, h).unwrap();
+        let full = converged(&mut scene, size, 1);
+        for n in 2..=4 {
+            let c = diff::compare(&full, &converged(&mut scene, size, n)).unwrap();
+            assert!(c.is_identical(), "{w}x{h}, n = {n}: {c}");
+        }
+    }
+}
+
+/// Compares `actual` with the golden image `name` under `tests/golden/`. With
+/// `UPDATE_SNAPSHOTS=1` the golden is rewritten instead. On a mismatch the expected, diff and
+/// actual images are written side by side to `target/snapshot-failures/NAME`.
+fn assert_matches_golden(actual: &RgbaImage, name: &str) {
+    let golden: PathBuf = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/golden")
+        .join(name);
+    if std::env::var_os("UPDATE_SNAPSHOTS").is_some() {
+        actual.save_png(&golden).unwrap();
+        return;
+    }
+    let expected = RgbaImage::load_png(&golden).unwrap_or_else(|e| {
+        panic!(
+            "{}: {e}; run with UPDATE_SNAPSHOTS=1 to create it",
+            golden.display()
+        )
+    });
+    let same_size = expected.size() == actual.size();
+    let comparison = same_size.then(|| diff::compare(&expected, actual).unwrap());
+    if comparison.is_some_and(|c| c.is_identical()) {
+        return;
+    }
+    let out = Path::new(env!("CARGO_MANIFEST_DIR")).join("target/snapshot-failures");
+    std::fs::create_dir_all(&out).unwrap();
+    let strip = out.join(name);
+    if same_size {
+        let d = diff::diff_image(&expected, actual).unwrap();
+        RgbaImage::side_by_side(&[&expected, &d, actual])
+            .unwrap()
+            .save_png(&strip)
+            .unwrap();
+    } else {
+        RgbaImage::side_by_side(&[&expected, actual])
+            .unwrap()
+            .save_png(&strip)
+            .unwrap();
+    }
+    panic!(
+        "{name} differs from its golden ({}); expected | diff | actual written to {}",
+        comparison.map_or("different size".to_string(), |c| c.to_string()),
+        strip.display()
+    );
+}
+
+#[test]
+fn the_widget_gallery_matches_its_golden_screenshot() {
+    let mut scene = EguiScene::new(EguiUi::Gallery);
+    let image = converged(&mut scene, Size::new(400, 620).unwrap(), 1);
+    assert_matches_golden(&image, "egui-widget-gallery.png");
+    // And frameless at n = 2 reaches the same image.
+    let image2 = converged(&mut scene, Size::new(400, 620).unwrap(), 2);
+    assert_matches_golden(&image2, "egui-widget-gallery.png");
+}
+
+#[test]
+fn dragged_windows_blur_while_moving_and_converge_once_let_go() {
+    let size = Size::new(800, 500).unwrap();
+    let mut scene = EguiScene::new(EguiUi::Drag);
+    let mut c = Compositor::new(size, settings(2, &scene));
+    let mut moving_diff = 0;
+    for tick in 0..120u64 {
+        scenes::tick(&mut c, &mut scene);
+        let full_settings = settings(1, &scene);
+        let full = RgbaImage::from_display(&scenes::reference(
+            &mut scene,
+            size,
+            full_settings,
+            tick as f64,
+        ));
+        let cmp = diff::compare(&full, &RgbaImage::from_display(c.display())).unwrap();
+        if (20..100).contains(&tick) {
+            moving_diff = moving_diff.max(cmp.differing_pixels);
+        }
+        // The pointer lets go at tick 110: four ticks later n = 2 shows full redraw exactly.
+        if tick >= 114 {
+            assert!(cmp.is_identical(), "tick {tick}: {cmp}");
+        }
+    }
+    assert!(
+        moving_diff > 1000,
+        "the drag did not move anything ({moving_diff} pixels differ)"
+    );
+}
+
+fn white_texture() -> epaint::textures::TexturesDelta {
+    let mut delta = epaint::textures::TexturesDelta::default();
+    let image = epaint::ColorImage::new([2, 2], vec![Color32::WHITE; 4]);
+    delta.set.insert(
+        epaint::TextureId::Managed(0),
+        [epaint::ImageDelta::full(
+            image,
+            epaint::textures::TextureOptions::LINEAR,
+        )]
+        .into(),
+    );
+    delta
+}
+
+fn quad_mesh(x0: f32, y0: f32, x1: f32, y1: f32, colour: Color32) -> Mesh {
+    let mut mesh = Mesh::default();
+    mesh.add_colored_rect(
+        egui::Rect::from_min_max(egui::pos2(x0, y0), egui::pos2(x1, y1)),
+        colour,
+    );
+    mesh
+}
+
+fn primitive(mesh: Mesh, clip: egui::Rect) -> ClippedPrimitive {
+    ClippedPrimitive {
+        clip_rect: clip,
+        primitive: Primitive::Mesh(mesh),
+    }
+}
+
+fn screen() -> egui::Rect {
+    egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(64.0, 48.0))
+}
+
+/// Paints `bad` and then a marker rectangle; returns the converged display.
+fn paint_with(bad: Vec<ClippedPrimitive>, n: u32) -> RgbaImage {
+    let mut r = EguiRasterizer::new();
+    r.update_textures(white_texture());
+    let mut primitives = bad;
+    primitives.push(primitive(
+        quad_mesh(40.0, 30.0, 60.0, 44.0, Color32::from_rgb(0, 0, 255)),
+        screen(),
+    ));
+    r.set_frame(&primitives, 1.0);
+    let mut c = Compositor::new(
+        Size::new(64, 48).unwrap(),
+        Settings::new(Grid::new(n).unwrap()),
+    );
+    for _ in 0..n * n {
+        c.tick(|t| r.paint_frame(t));
+    }
+    RgbaImage::from_display(c.display())
+}
+
+#[test]
+fn bad_meshes_are_skipped_and_the_rest_renders() {
+    let v = |x: f32, y: f32| Vertex {
+        pos: egui::pos2(x, y),
+        uv: epaint::WHITE_UV,
+        color: Color32::RED,
+    };
+    let tri = |a: Vertex, b: Vertex, c: Vertex| Mesh {
+        indices: vec![0, 1, 2],
+        vertices: vec![a, b, c],
+        ..Default::default()
+    };
+    let far = egui::Rect::from_min_max(egui::pos2(-1e9, -1e9), egui::pos2(1e9, 1e9));
+    let bad = vec![
+        primitive(tri(v(f32::NAN, 1.0), v(10.0, 1.0), v(5.0, 9.0)), screen()),
+        primitive(
+            tri(v(f32::INFINITY, 1.0), v(10.0, 1.0), v(5.0, 9.0)),
+            screen(),
+        ),
+        primitive(tri(v(-1e9, -1e9), v(1e9, 5.0), v(5.0, 1e9)), far),
+        // Degenerate: a line and a point.
+        primitive(tri(v(1.0, 1.0), v(20.0, 20.0), v(39.0, 39.0)), screen()),
+        primitive(tri(v(3.0, 3.0), v(3.0, 3.0), v(3.0, 3.0)), screen()),
+        // A sliver thinner than a thousandth of a pixel.
+        primitive(
+            tri(v(0.0, 10.0), v(38.0, 10.0001), v(0.0, 10.0002)),
+            screen(),
+        ),
+        // Indices out of range, and not a multiple of three.
+        primitive(
+            Mesh {
+                indices: vec![0, 1, 7],
+                vertices: vec![v(0.0, 0.0), v(9.0, 0.0)],
+                ..Default::default()
+            },
+            screen(),
+        ),
+        primitive(
+            Mesh {
+                indices: vec![0, 1],
+                vertices: vec![v(0.0, 0.0), v(9.0, 0.0)],
+                ..Default::default()
+            },
+            screen(),
+        ),
+        // An unknown texture.
+        primitive(
+            Mesh {
+                texture_id: epaint::TextureId::User(99),
+                ..quad_mesh(0.0, 0.0, 30.0, 30.0, Color32::RED)
+            },
+            screen(),
+        ),
+        // Clip rectangles outside the screen, inverted, and NaN.
+        primitive(
+            quad_mesh(0.0, 0.0, 30.0, 30.0, Color32::RED),
+            egui::Rect::from_min_max(egui::pos2(100.0, 100.0), egui::pos2(200.0, 200.0)),
+        ),
+        primitive(
+            quad_mesh(0.0, 0.0, 30.0, 30.0, Color32::RED),
+            egui::Rect::from_min_max(egui::pos2(30.0, 30.0), egui::pos2(0.0, 0.0)),
+        ),
+        primitive(
+            quad_mesh(0.0, 0.0, 30.0, 30.0, Color32::RED),
+            egui::Rect::from_min_max(egui::pos2(f32::NAN, 0.0), egui::pos2(30.0, f32::NAN)),
+        ),
+    ];
+    for n in 1..=4 {
+        let got = paint_with(bad.clone(), n);
+        let clean = paint_with(Vec::new(), n);
+        let c = diff::compare(&clean, &got).unwrap();
+        // Only the sliver may add pixels (it covers no pixel centre, so nothing at all).
+        assert!(c.is_identical(), "n = {n}: {c}");
+        assert_eq!(got.pixel(50, 37), Some([0, 0, 255, 255]), "n = {n}");
+    }
+}
+
+#[test]
+fn bad_pixels_per_point_paints_nothing_and_does_not_panic() {
+    let mut r = EguiRasterizer::new();
+    r.update_textures(white_texture());
+    let prims = vec![primitive(
+        quad_mesh(0.0, 0.0, 10.0, 10.0, Color32::RED),
+        screen(),
+    )];
+    let mut c = Compositor::new(Size::new(16, 16).unwrap(), Settings::new(Grid::FULL));
+    for ppp in [0.0, -1.0, f32::NAN, f32::INFINITY] {
+        c.tick(|t| r.paint(t, &prims, ppp));
+        assert!(c.display().pixels().iter().all(|&p| p == 0), "ppp {ppp}");
+    }
+    c.tick(|t| r.paint(t, &prims, 1.0));
+    assert_eq!(c.display().pixel(5, 5), Some(0x00ff_0000));
+}
+
+#[test]
+fn textures_are_set_patched_and_freed_a_frame_late() {
+    let id = epaint::TextureId::Managed(0);
+    let mut r = EguiRasterizer::new();
+    r.update_textures(white_texture());
+    assert_eq!(r.texture_count(), 1);
+    // A patch outside the texture is refused; one inside changes a texel.
+    let mut delta = epaint::textures::TexturesDelta::default();
+    let patch = epaint::ColorImage::new([1, 1], vec![Color32::from_rgb(0, 255, 0)]);
+    let options = epaint::textures::TextureOptions::NEAREST;
+    delta.set.insert(
+        id,
+        [epaint::ImageDelta::partial([5, 5], patch.clone(), options)].into(),
+    );
+    delta
+        .set
+        .get_mut(&id)
+        .unwrap()
+        .push(epaint::ImageDelta::partial([1, 1], patch, options));
+    r.update_textures(delta);
+    // Texel (1,1) is green now: a quad sampling only it shows green.
+    let mut mesh = Mesh::default();
+    mesh.add_rect_with_uv(
+        egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(8.0, 8.0)),
+        egui::Rect::from_min_max(egui::pos2(0.6, 0.6), egui::pos2(0.9, 0.9)),
+        Color32::WHITE,
+    );
+    let prims = vec![primitive(mesh, screen())];
+    let mut c = Compositor::new(Size::new(8, 8).unwrap(), Settings::new(Grid::FULL));
+    c.tick(|t| r.paint(t, &prims, 1.0));
+    assert_eq!(c.display().pixel(4, 4), Some(0x0000_ff00));
+    // Freed in this frame's delta: still there for this frame's ticks, gone at the next frame.
+    let mut delta = epaint::textures::TexturesDelta::default();
+    delta.free.insert(id);
+    r.update_textures(delta);
+    assert_eq!(r.texture_count(), 1);
+    r.update_textures(epaint::textures::TexturesDelta::default());
+    assert_eq!(r.texture_count(), 0);
+}
