@@ -45,6 +45,9 @@ pub enum Error {
     /// A PNG file could not be decoded or encoded.
     #[cfg(feature = "png")]
     Png(String),
+    /// A window could not be opened or presented to.
+    #[cfg(feature = "window")]
+    Window(String),
 }
 
 impl fmt::Display for Error {
@@ -76,6 +79,8 @@ impl fmt::Display for Error {
             Error::Io(e) => write!(f, "{e}"),
             #[cfg(feature = "png")]
             Error::Png(e) => write!(f, "PNG: {e}"),
+            #[cfg(feature = "window")]
+            Error::Window(e) => write!(f, "window: {e}"),
         }
     }
 }

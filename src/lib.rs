@@ -56,6 +56,8 @@ mod resolve;
 pub mod scenes;
 mod schedule;
 mod target;
+#[cfg(feature = "window")]
+pub mod window;
 
 pub use compositor::{Compositor, Settings, TickReport};
 pub use display::Display;

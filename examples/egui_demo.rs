@@ -1,0 +1,71 @@
+//! egui_demo_lib's demo windows in a real window, rendered through frameless.
+//!
+//! cargo run --release --example egui_demo -- --grid 2
+//! (without a display: xvfb-run -a cargo run --release --example egui_demo -- --exit-after-ticks 120,
+//! or headless: cargo run --release --example render -- --scene egui-demo)
+
+use std::process::ExitCode;
+
+use clap::Parser;
+use frameless::Grid;
+use frameless::window::{WindowOptions, run_egui};
+
+/// Run egui's demo app through practically frameless rendering.
+#[derive(Parser, Debug)]
+#[command(about, long_about = None)]
+struct Cli {
+    /// Grid size n: each tick renders 1/n^2 of the pixels (1 = full redraw).
+    #[arg(long, default_value_t = 2, value_parser = clap::value_parser!(u32).range(1..=4))]
+    grid: u32,
+    /// Close after this many ticks and print what was done (ticks continuously until then).
+    #[arg(long)]
+    exit_after_ticks: Option<u64>,
+    /// Save the last displayed frame as PNG when the window closes.
+    #[arg(long)]
+    screenshot: Option<std::path::PathBuf>,
+}
+
+fn main() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) if !e.use_stderr() => {
+            print!("{e}");
+            return ExitCode::SUCCESS;
+        }
+        Err(e) => {
+            let text = e.to_string();
+            eprintln!(
+                "{} (see --help)",
+                text.lines().next().unwrap_or("bad arguments").trim()
+            );
+            return ExitCode::from(2);
+        }
+    };
+    let grid = Grid::new(cli.grid).expect("range checked by the parser");
+    let options = WindowOptions {
+        title: format!("frameless: egui demo, n = {}", grid.n()),
+        grid,
+        exit_after_ticks: cli.exit_after_ticks,
+        ..WindowOptions::default()
+    };
+    let mut demo = egui_demo_lib::DemoWindows::default();
+    match run_egui(options, |ui| demo.ui(ui)) {
+        Ok(report) => {
+            println!(
+                "{} ticks, {} egui frames, {} pixels presented",
+                report.ticks, report.egui_frames, report.pixels_presented
+            );
+            if let (Some(path), Some(display)) = (&cli.screenshot, &report.display)
+                && let Err(e) = frameless::RgbaImage::from_display(display).save_png(path)
+            {
+                eprintln!("error: cannot write {}: {e}", path.display());
+                return ExitCode::FAILURE;
+            }
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}

@@ -1,0 +1,332 @@
+//! Window: runs an unmodified egui app in a winit + softbuffer window, presented through
+//! frameless, in the spirit of eframe's `run_native`.
+
+use std::num::NonZeroU32;
+use std::rc::Rc;
+use std::time::{Duration, Instant};
+
+use winit::application::ApplicationHandler;
+use winit::event::WindowEvent;
+use winit::event_loop::{ActiveEventLoop, ControlFlow, EventLoop};
+use winit::window::{Window, WindowId};
+
+use crate::{Compositor, Display, EguiRasterizer, Error, Grid, Settings, Size};
+
+/// How [`run_egui`] opens its window.
+#[derive(Clone, Debug)]
+pub struct WindowOptions {
+    /// The window title. Default: `"frameless"`.
+    pub title: String,
+    /// The inner size in logical points. Default: 1280 x 800.
+    pub size: (f64, f64),
+    /// The grid. Default: 2x2.
+    pub grid: Grid,
+    /// Close the window after this many ticks, ticking continuously even once converged (for
+    /// tests, screenshots and timing). Default: `None`.
+    pub exit_after_ticks: Option<u64>,
+}
+
+impl Default for WindowOptions {
+    fn default() -> WindowOptions {
+        WindowOptions {
+            title: "frameless".into(),
+            size: (1280.0, 800.0),
+            grid: Grid::default(),
+            exit_after_ticks: None,
+        }
+    }
+}
+
+/// What a [`run_egui`] session did, returned when the window closes.
+#[derive(Debug)]
+pub struct RunReport {
+    /// Ticks rendered (one phase each).
+    pub ticks: u64,
+    /// egui frames run (the app's closure was called this many times).
+    pub egui_frames: u64,
+    /// Pixels copied into window buffers, over all presents: with softbuffer's buffer age
+    /// this is about `1/n^2` of the window per tick.
+    pub pixels_presented: u64,
+    /// The display as last presented, if anything was.
+    pub display: Option<Display>,
+}
+
+/// Runs `app` (called with egui's root `Ui` each egui frame) in a window until it is closed.
+///
+/// Input reaches egui through egui-winit. Each redraw is one frameless tick: a new egui frame
+/// is run only when egui asks for one (input, animation, a repaint request); between them the
+/// same frame is painted into the remaining phases until the display has converged, and then
+/// nothing is drawn at all. Presentation uses softbuffer's buffer age, so only the phases a
+/// buffer lacks are copied.
+///
+/// # Errors
+/// [`Error::Window`] if no window can be opened (for example, no display: set `DISPLAY`, run
+/// under `xvfb-run`, or render headless with the `render` example instead) or presenting
+/// fails.
+///
+/// # Platform dependent behavior
+/// On Linux the event loop may run on any thread (tests run off the main thread); a process
+/// can create only one winit event loop, so `run_egui` can be called once per process.
+pub fn run_egui(
+    options: WindowOptions,
+    app: impl FnMut(&mut egui::Ui),
+) -> Result<RunReport, Error> {
+    let mut builder = EventLoop::builder();
+    #[cfg(target_os = "linux")]
+    {
+        winit::platform::x11::EventLoopBuilderExtX11::with_any_thread(&mut builder, true);
+        winit::platform::wayland::EventLoopBuilderExtWayland::with_any_thread(&mut builder, true);
+    }
+    let event_loop = builder
+        .build()
+        .map_err(|e| Error::Window(no_window(&e.to_string())))?;
+    let mut runner = Runner {
+        options,
+        app,
+        running: None,
+        error: None,
+        report: RunReport {
+            ticks: 0,
+            egui_frames: 0,
+            pixels_presented: 0,
+            display: None,
+        },
+    };
+    event_loop
+        .run_app(&mut runner)
+        .map_err(|e| Error::Window(e.to_string()))?;
+    if let Some(running) = runner.running.take() {
+        runner.report.display = Some(running.compositor.display().clone());
+    }
+    match runner.error {
+        Some(e) => Err(e),
+        None => Ok(runner.report),
+    }
+}
+
+fn no_window(cause: &str) -> String {
+    format!(
+        "cannot open a window ({cause}); set DISPLAY, run under `xvfb-run -a`, or render \
+         headless: cargo run --release --example render -- --scene egui-demo"
+    )
+}
+
+struct Running {
+    window: Rc<Window>,
+    surface: softbuffer::Surface<Rc<Window>, Rc<Window>>,
+    _context: softbuffer::Context<Rc<Window>>,
+    egui: egui_winit::State,
+    rasterizer: EguiRasterizer,
+    compositor: Compositor,
+    /// egui wants a new frame (input arrived, or its repaint time came).
+    wants_frame: bool,
+    repaint_at: Option<Instant>,
+    /// Ticks still needed for the display to converge on the current frame.
+    ticks_owed: u32,
+    /// The window has a zero side (minimized): nothing is drawn, the last frame stays.
+    hidden: bool,
+}
+
+struct Runner<A> {
+    options: WindowOptions,
+    app: A,
+    running: Option<Running>,
+    error: Option<Error>,
+    report: RunReport,
+}
+
+impl<A: FnMut(&mut egui::Ui)> Runner<A> {
+    fn open(&mut self, event_loop: &ActiveEventLoop) -> Result<Running, Error> {
+        let attributes = Window::default_attributes()
+            .with_title(self.options.title.clone())
+            .with_inner_size(winit::dpi::LogicalSize::new(
+                self.options.size.0,
+                self.options.size.1,
+            ));
+        let window = Rc::new(
+            event_loop
+                .create_window(attributes)
+                .map_err(|e| Error::Window(no_window(&e.to_string())))?,
+        );
+        let context = softbuffer::Context::new(window.clone())
+            .map_err(|e| Error::Window(no_window(&e.to_string())))?;
+        let surface = softbuffer::Surface::new(&context, window.clone())
+            .map_err(|e| Error::Window(e.to_string()))?;
+        let ctx = egui::Context::default();
+        let egui = egui_winit::State::new(
+            ctx,
+            egui::ViewportId::ROOT,
+            &window,
+            Some(window.scale_factor() as f32),
+            None,
+            None,
+        );
+        let inner = window.inner_size();
+        let size = Size::new(inner.width.max(1), inner.height.max(1))?;
+        let background = egui.egui_ctx().global_style().visuals.panel_fill.to_array();
+        let settings = Settings::new(self.options.grid).with_background(background);
+        let mut running = Running {
+            window,
+            surface,
+            _context: context,
+            egui,
+            rasterizer: EguiRasterizer::new(),
+            compositor: Compositor::new(size, settings),
+            wants_frame: true,
+            repaint_at: None,
+            ticks_owed: 0,
+            hidden: inner.width == 0 || inner.height == 0,
+        };
+        resize_surface(&mut running, inner.width, inner.height)?;
+        Ok(running)
+    }
+
+    fn redraw(&mut self) -> Result<(), Error> {
+        let Some(r) = self.running.as_mut() else {
+            return Ok(());
+        };
+        if r.hidden {
+            return Ok(());
+        }
+        if r.repaint_at.is_some_and(|at| Instant::now() >= at) {
+            r.wants_frame = true;
+            r.repaint_at = None;
+        }
+        if r.wants_frame {
+            r.wants_frame = false;
+            let input = r.egui.take_egui_input(&r.window);
+            let app = &mut self.app;
+            let output = r.egui.egui_ctx().run_ui(input, |ui| app(ui));
+            self.report.egui_frames += 1;
+            r.egui
+                .handle_platform_output(&r.window, output.platform_output);
+            let delay = output
+                .viewport_output
+                .get(&egui::ViewportId::ROOT)
+                .map_or(Duration::MAX, |v| v.repaint_delay);
+            r.repaint_at = (delay < Duration::from_secs(3600)).then(|| Instant::now() + delay);
+            r.rasterizer.update_textures(output.textures_delta);
+            let primitives = r
+                .egui
+                .egui_ctx()
+                .tessellate(output.shapes, output.pixels_per_point);
+            r.rasterizer.set_frame(&primitives, output.pixels_per_point);
+            r.ticks_owed = r.compositor.settings().grid().phase_count();
+        }
+        // Converged and idle: nothing to draw (unless a fixed number of ticks was asked for).
+        if r.ticks_owed == 0 && self.options.exit_after_ticks.is_none() {
+            return Ok(());
+        }
+        let rasterizer = &mut r.rasterizer;
+        r.compositor.tick(|target| rasterizer.paint_frame(target));
+        r.ticks_owed = r.ticks_owed.saturating_sub(1);
+        self.report.ticks += 1;
+        let mut buffer = r
+            .surface
+            .buffer_mut()
+            .map_err(|e| Error::Window(e.to_string()))?;
+        let age = buffer.age();
+        let stats = r.compositor.present_into(&mut buffer, age)?;
+        self.report.pixels_presented += stats.pixels_written as u64;
+        let size = r.compositor.size();
+        let damage = softbuffer::Rect {
+            x: 0,
+            y: 0,
+            width: NonZeroU32::new(size.width()).expect("sizes are non-zero"),
+            height: NonZeroU32::new(size.height()).expect("sizes are non-zero"),
+        };
+        buffer
+            .present_with_damage(&[damage])
+            .map_err(|e| Error::Window(e.to_string()))?;
+        Ok(())
+    }
+}
+
+fn resize_surface(r: &mut Running, width: u32, height: u32) -> Result<(), Error> {
+    let (Some(w), Some(h)) = (NonZeroU32::new(width), NonZeroU32::new(height)) else {
+        // Minimized or zero-sized: keep the last good frame and draw nothing.
+        r.hidden = true;
+        return Ok(());
+    };
+    r.hidden = false;
+    let size = Size::new(width, height)?;
+    r.surface
+        .resize(w, h)
+        .map_err(|e| Error::Window(e.to_string()))?;
+    r.compositor.resize(size);
+    r.wants_frame = true;
+    Ok(())
+}
+
+impl<A: FnMut(&mut egui::Ui)> ApplicationHandler for Runner<A> {
+    fn resumed(&mut self, event_loop: &ActiveEventLoop) {
+        if self.running.is_some() {
+            return;
+        }
+        match self.open(event_loop) {
+            Ok(running) => {
+                running.window.request_redraw();
+                self.running = Some(running);
+            }
+            Err(e) => {
+                self.error = Some(e);
+                event_loop.exit();
+            }
+        }
+    }
+
+    fn window_event(&mut self, event_loop: &ActiveEventLoop, _id: WindowId, event: WindowEvent) {
+        let Some(r) = self.running.as_mut() else {
+            return;
+        };
+        let response = r.egui.on_window_event(&r.window, &event);
+        if response.repaint {
+            r.wants_frame = true;
+        }
+        let result = match event {
+            WindowEvent::CloseRequested => {
+                event_loop.exit();
+                Ok(())
+            }
+            WindowEvent::Resized(size) => resize_surface(r, size.width, size.height),
+            WindowEvent::RedrawRequested => self.redraw(),
+            _ => Ok(()),
+        };
+        if let Err(e) = result {
+            self.error = Some(e);
+            event_loop.exit();
+            return;
+        }
+        if self
+            .options
+            .exit_after_ticks
+            .is_some_and(|n| self.report.ticks >= n)
+        {
+            event_loop.exit();
+        }
+    }
+
+    fn about_to_wait(&mut self, event_loop: &ActiveEventLoop) {
+        let Some(r) = self.running.as_ref() else {
+            return;
+        };
+        let busy = r.wants_frame || r.ticks_owed > 0 || self.options.exit_after_ticks.is_some();
+        if busy && !r.hidden {
+            r.window.request_redraw();
+            event_loop.set_control_flow(ControlFlow::Poll);
+        } else if let Some(at) = r.repaint_at {
+            event_loop.set_control_flow(ControlFlow::WaitUntil(at));
+        } else {
+            event_loop.set_control_flow(ControlFlow::Wait);
+        }
+    }
+
+    fn new_events(&mut self, _event_loop: &ActiveEventLoop, cause: winit::event::StartCause) {
+        if let (winit::event::StartCause::ResumeTimeReached { .. }, Some(r)) =
+            (cause, self.running.as_mut())
+        {
+            r.wants_frame = true;
+            r.window.request_redraw();
+        }
+    }
+}
