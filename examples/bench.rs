@@ -1,8 +1,8 @@
 //! Benchmark: time per tick of full redraw (n = 1) and of n = 2, 3, 4 on one scene, measured
 //! side by side in one run, with the resolve step included and also timed on its own.
 //!
-//! cargo run --release --example bench
-//! cargo run --release --example bench -- --scene drag --samples 100
+//! cargo run --release --all-features --example bench
+//! cargo run --release --all-features --example bench -- --scene drag --samples 100
 
 use std::hint::black_box;
 use std::process::ExitCode;

@@ -1,7 +1,7 @@
 //! Image diff for screenshot tests: compares two PNGs, prints PSNR, maximum channel difference
 //! and the differing-pixel count, and can write an expected | diff | actual strip.
 //!
-//! cargo run --release --example diff -- expected.png actual.png --strip diff.png
+//! cargo run --release --all-features --example diff -- expected.png actual.png --strip diff.png
 
 use std::path::PathBuf;
 use std::process::ExitCode;

@@ -1,8 +1,8 @@
 //! egui_demo_lib's demo windows in a real window, rendered through frameless.
 //!
-//! cargo run --release --example egui_demo -- --grid 2
-//! (without a display: xvfb-run -a cargo run --release --example egui_demo -- --exit-after-ticks 120,
-//! or headless: cargo run --release --example render -- --scene egui-demo)
+//! cargo run --release --all-features --example egui_demo -- --grid 2
+//! (without a display: xvfb-run -a cargo run --release --all-features --example egui_demo -- --exit-after-ticks 120,
+//! or headless: cargo run --release --all-features --example render -- --scene egui-demo)
 
 use std::process::ExitCode;
 

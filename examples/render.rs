@@ -1,7 +1,7 @@
 //! Headless renderer: renders a scene or an SVG through frameless and writes the display after
 //! every tick as PNG (and, with `--reference`, full redraw at the same tick time).
 //!
-//! cargo run --release --example render -- --scene drag --grid 2 --ticks 8 --out out/drag --reference
+//! cargo run --release --all-features --example render -- --scene drag --grid 2 --ticks 8 --out out/drag --reference
 
 use std::path::PathBuf;
 use std::process::ExitCode;

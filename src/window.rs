@@ -107,7 +107,7 @@ pub fn run_egui(
 fn no_window(cause: &str) -> String {
     format!(
         "cannot open a window ({cause}); set DISPLAY, run under `xvfb-run -a`, or render \
-         headless: cargo run --release --example render -- --scene egui-demo"
+         headless: cargo run --release --all-features --example render -- --scene egui-demo"
     )
 }
 
