@@ -12,6 +12,9 @@ use clap::Parser;
 use frameless::scenes::{self, SceneOptions};
 use frameless::{Compositor, Grid, ResolveMode, RgbaImage, Settings, Size, diff, resolve};
 
+#[path = "common/cli.rs"]
+mod cli;
+
 #[path = "common/egui_scene.rs"]
 #[allow(
     dead_code,
@@ -22,7 +25,7 @@ use egui_scene::{EguiScene, EguiUi};
 
 /// Measure what a tick costs at each grid size, against full redraw.
 #[derive(Parser, Debug)]
-#[command(about, long_about = None)]
+#[command(long_about = None)]
 struct Cli {
     /// Scene to render: a built-in one (layers is pixel-bound) or egui-demo, egui-drag.
     #[arg(long, default_value = "layers")]
@@ -171,20 +174,9 @@ fn run(cli: &Cli) -> Result<(), String> {
 }
 
 fn main() -> ExitCode {
-    let cli = match Cli::try_parse() {
+    let cli = match cli::parse::<Cli>() {
         Ok(cli) => cli,
-        Err(e) if !e.use_stderr() => {
-            print!("{e}");
-            return ExitCode::SUCCESS;
-        }
-        Err(e) => {
-            let text = e.to_string();
-            eprintln!(
-                "{} (see --help)",
-                text.lines().next().unwrap_or("bad arguments").trim()
-            );
-            return ExitCode::from(2);
-        }
+        Err(code) => return code,
     };
     match run(&cli) {
         Ok(()) => ExitCode::SUCCESS,

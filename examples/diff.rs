@@ -9,9 +9,12 @@ use std::process::ExitCode;
 use clap::Parser;
 use frameless::{RgbaImage, diff};
 
+#[path = "common/cli.rs"]
+mod cli;
+
 /// Compare two PNG images.
 #[derive(Parser, Debug)]
-#[command(about, long_about = None)]
+#[command(long_about = None)]
 struct Cli {
     /// The expected image.
     expected: PathBuf,
@@ -42,20 +45,9 @@ fn run(cli: &Cli) -> Result<bool, String> {
 }
 
 fn main() -> ExitCode {
-    let cli = match Cli::try_parse() {
+    let cli = match cli::parse::<Cli>() {
         Ok(cli) => cli,
-        Err(e) if !e.use_stderr() => {
-            print!("{e}");
-            return ExitCode::SUCCESS;
-        }
-        Err(e) => {
-            let text = e.to_string();
-            eprintln!(
-                "{} (see --help)",
-                text.lines().next().unwrap_or("bad arguments").trim()
-            );
-            return ExitCode::from(2);
-        }
+        Err(code) => return code,
     };
     match run(&cli) {
         Ok(true) => ExitCode::SUCCESS,

@@ -10,9 +10,12 @@ use clap::Parser;
 use frameless::Grid;
 use frameless::window::{WindowOptions, run_egui};
 
+#[path = "common/cli.rs"]
+mod cli;
+
 /// Run egui's demo app through practically frameless rendering.
 #[derive(Parser, Debug)]
-#[command(about, long_about = None)]
+#[command(long_about = None)]
 struct Cli {
     /// Grid size n: each tick renders 1/n^2 of the pixels (1 = full redraw).
     #[arg(long, default_value_t = 2, value_parser = clap::value_parser!(u32).range(1..=4))]
@@ -26,20 +29,9 @@ struct Cli {
 }
 
 fn main() -> ExitCode {
-    let cli = match Cli::try_parse() {
+    let cli = match cli::parse::<Cli>() {
         Ok(cli) => cli,
-        Err(e) if !e.use_stderr() => {
-            print!("{e}");
-            return ExitCode::SUCCESS;
-        }
-        Err(e) => {
-            let text = e.to_string();
-            eprintln!(
-                "{} (see --help)",
-                text.lines().next().unwrap_or("bad arguments").trim()
-            );
-            return ExitCode::from(2);
-        }
+        Err(code) => return code,
     };
     let grid = Grid::new(cli.grid).expect("range checked by the parser");
     let options = WindowOptions {

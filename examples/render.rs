@@ -10,6 +10,9 @@ use clap::Parser;
 use frameless::scenes::{self, Scene, SceneOptions};
 use frameless::{Compositor, Grid, RgbaImage, Settings, Size, diff};
 
+#[path = "common/cli.rs"]
+mod cli;
+
 #[path = "common/egui_scene.rs"]
 #[allow(
     dead_code,
@@ -27,7 +30,7 @@ use svg::SvgScene;
 
 /// Render a scene through practically frameless rendering, one PNG per tick.
 #[derive(Parser, Debug)]
-#[command(about, long_about = None)]
+#[command(long_about = None)]
 struct Cli {
     /// Built-in scene: still, drag, spin, fade, layers, egui-demo, egui-gallery or egui-drag.
     #[arg(long, conflicts_with = "svg")]
@@ -202,19 +205,9 @@ fn write_gif(path: &std::path::Path, frames: &[RgbaImage]) -> Result<(), String>
 }
 
 fn main() -> ExitCode {
-    let cli = match Cli::try_parse() {
+    let cli = match cli::parse::<Cli>() {
         Ok(cli) => cli,
-        Err(e) if !e.use_stderr() => {
-            // --help and --version.
-            print!("{e}");
-            return ExitCode::SUCCESS;
-        }
-        Err(e) => {
-            let text = e.to_string();
-            let first = text.lines().next().unwrap_or("bad arguments");
-            eprintln!("{} (see --help)", first.trim());
-            return ExitCode::from(2);
-        }
+        Err(code) => return code,
     };
     match run(cli) {
         Ok(()) => ExitCode::SUCCESS,

@@ -412,25 +412,19 @@ fn resize_storms_never_show_stale_pixels_and_converge_again() {
                 Ok(s) => c.resize(s),
             }
             // The first tick after the resize equals a fresh compositor's first tick at the
-            // same phase: every pixel is freshly written, nothing stale survives.
+            // same phase: every pixel is freshly written, nothing stale survives. The ticks
+            // after it stay equal too.
             let mut fresh = Compositor::starting_at_tick(c.size(), settings(n), c.next_tick());
-            scenes::tick(&mut c, scene.as_mut());
-            scenes::tick(&mut fresh, scene.as_mut());
-            assert_eq!(
-                c.display(),
-                fresh.display(),
-                "n = {n}, resize {k} to {w}x{h}"
-            );
-            let ticks_between = rng(&mut seed) % u64::from(2 * n * n);
-            for _ in 0..ticks_between {
+            let ticks = 1 + rng(&mut seed) % u64::from(2 * n * n);
+            for t in 0..ticks {
                 scenes::tick(&mut c, scene.as_mut());
                 scenes::tick(&mut fresh, scene.as_mut());
+                assert_eq!(
+                    c.display(),
+                    fresh.display(),
+                    "n = {n}, resize {k} to {w}x{h}, tick {t}"
+                );
             }
-            assert_eq!(
-                c.display(),
-                fresh.display(),
-                "n = {n}, resize {k} to {w}x{h}"
-            );
         }
     }
 }
