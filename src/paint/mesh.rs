@@ -199,6 +199,9 @@ struct Edge {
     step_y: i64,
     origin: i64,
     bias: i64,
+    /// `1 / (step_x * ONE)`, 0 for a horizontal edge: divided by `n` it estimates where the
+    /// edge crosses a row, in phase columns, without a division per tick.
+    inv_step: f64,
 }
 
 /// A triangle ready to scan: everything that does not depend on the phase, worked out once.
@@ -266,7 +269,8 @@ impl Triangle {
             edges[1].step_x * n * ONE,
             edges[2].step_x * n * ONE,
         ];
-        let inv_step = step.map(|st| if st == 0 { 0.0 } else { 1.0 / st as f64 });
+        let inv_n = 1.0 / n as f64;
+        let inv_step = [0, 1, 2].map(|k| edges[k].inv_step * inv_n);
         let px0 = sample(cols.start, dst.dx);
         // Edge values at (px0, 0); each row adds step_y * py.
         let base = [
@@ -444,13 +448,14 @@ impl ConvexPolygon {
         let width = cols.end - cols.start;
         let column_step = n * ONE;
         // The bound one edge puts on the run of columns in row `py`.
+        let inv_n = 1.0 / n as f64;
         let bound = |e: &Edge, py: i64, lo: &mut i64, hi: &mut i64| {
             let v = e.origin + e.step_x * px0 + e.step_y * py + e.bias;
             let st = e.step_x * column_step;
             if st > 0 {
-                *lo = (*lo).max(first_inside(v, st, 1.0 / st as f64));
+                *lo = (*lo).max(first_inside(v, st, e.inv_step * inv_n));
             } else {
-                *hi = (*hi).min(first_inside(-v - 1, -st, -1.0 / st as f64));
+                *hi = (*hi).min(first_inside(-v - 1, -st, -e.inv_step * inv_n));
             }
         };
         let (mut li, mut ri) = (0usize, 0usize);
@@ -498,6 +503,11 @@ fn edge_of(p: Fixed, q: Fixed) -> Edge {
         step_y: ex,
         origin: -ex * p.y + ey * p.x,
         bias: if inclusive { 0 } else { -1 },
+        inv_step: if ey == 0 {
+            0.0
+        } else {
+            1.0 / (-ey * ONE) as f64
+        },
     }
 }
 
