@@ -137,6 +137,19 @@ fn run(cli: Cli) -> Result<(), String> {
             )
         }
     };
+    // A GIF keeps every frame until it is written: refuse what would not fit in memory.
+    const GIF_BYTES: u64 = 2 << 30;
+    let gif_bytes = u64::from(cli.ticks) * size.area() as u64 * 4;
+    if cli.gif.is_some() && gif_bytes > GIF_BYTES {
+        return Err(format!(
+            "--gif would hold {} MiB of frames ({} ticks of {}x{}); at most {} MiB: use fewer --ticks or a smaller --size",
+            gif_bytes >> 20,
+            cli.ticks,
+            size.width(),
+            size.height(),
+            GIF_BYTES >> 20
+        ));
+    }
     let grid = Grid::new(cli.grid).map_err(|e| e.to_string())?;
     let settings = Settings::new(grid).with_background(scene.background());
     std::fs::create_dir_all(&cli.out)

@@ -189,7 +189,8 @@ fn coordinates_of_1e9_neither_panic_nor_corrupt_the_frame() {
     }
 }
 
-/// The renderer example, built by `cargo test` beside the test binaries.
+/// The renderer example, built by `cargo test` beside the test binaries. (`cargo test --test
+/// bad_input` alone does not rebuild examples: after changing one, run the whole suite.)
 fn render_example() -> PathBuf {
     let mut p = std::env::current_exe().unwrap();
     p.pop();
@@ -238,6 +239,10 @@ fn renderer_refuses_bad_flags_and_files_in_one_line() {
         (
             vec!["--svg", broken.to_str().unwrap()],
             "is not a valid SVG",
+        ),
+        (
+            vec!["--ticks", "100000", "--gif", "/tmp/never.gif"],
+            "--gif would hold",
         ),
     ];
     for (args, message) in cases {
