@@ -21,13 +21,13 @@ mod cli;
     reason = "shared by the examples and tests, each uses a part"
 )]
 mod egui_scene;
-use egui_scene::{EguiScene, EguiUi};
 
 /// Measure what a tick costs at each grid size, against full redraw.
 #[derive(Parser, Debug)]
 #[command(long_about = None)]
 struct Cli {
-    /// Scene to render: a built-in one (layers is pixel-bound) or egui-demo, egui-drag.
+    /// Scene to render: a built-in one (layers is pixel-bound), egui-demo, egui-gallery or
+    /// egui-drag.
     #[arg(long, default_value = "layers")]
     scene: String,
     /// Display width.
@@ -55,16 +55,7 @@ fn run(cli: &Cli) -> Result<(), String> {
         anti_alias: !cli.no_aa,
         ..SceneOptions::default()
     };
-    let mut scene: Box<dyn scenes::Scene> = match cli.scene.as_str() {
-        "egui-demo" => Box::new(EguiScene::new(EguiUi::Demo)),
-        "egui-drag" => Box::new(EguiScene::new(EguiUi::Drag)),
-        name => scenes::builtin(name, options).ok_or_else(|| {
-            format!(
-                "unknown scene '{name}'; choose one of {}, egui-demo, egui-drag",
-                scenes::BUILTIN.join(", ")
-            )
-        })?,
-    };
+    let mut scene = egui_scene::by_name(&cli.scene, options)?;
     let grids: Vec<Grid> = (1..=4).map(|n| Grid::new(n).expect("1..=4")).collect();
     let mut compositors: Vec<Compositor> = grids
         .iter()

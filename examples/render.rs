@@ -25,7 +25,6 @@ mod egui_scene;
     reason = "shared by the examples and tests, each uses a part"
 )]
 mod svg;
-use egui_scene::{EguiScene, EguiUi};
 use svg::SvgScene;
 
 /// Render a scene through practically frameless rendering, one PNG per tick.
@@ -116,21 +115,7 @@ fn run(cli: Cli) -> Result<(), String> {
         }
         None => {
             let name = cli.scene.as_deref().unwrap_or("still");
-            let egui = match name {
-                "egui-demo" => Some(EguiUi::Demo),
-                "egui-gallery" => Some(EguiUi::Gallery),
-                "egui-drag" => Some(EguiUi::Drag),
-                _ => None,
-            };
-            let scene: Box<dyn Scene> = match egui {
-                Some(ui) => Box::new(EguiScene::new(ui)),
-                None => scenes::builtin(name, options).ok_or_else(|| {
-                    format!(
-                        "unknown scene '{name}'; choose one of {}, egui-demo, egui-gallery, egui-drag",
-                        scenes::BUILTIN.join(", ")
-                    )
-                })?,
-            };
+            let scene = egui_scene::by_name(name, options)?;
             (
                 scene,
                 cli.size.unwrap_or(Size::new(480, 270).expect("valid")),

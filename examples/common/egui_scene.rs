@@ -3,8 +3,26 @@
 //! (`#[path]`-included).
 
 use egui_demo_lib::Demo as _;
-use frameless::scenes::Scene;
+use frameless::scenes::{self, Scene, SceneOptions};
 use frameless::{EguiRasterizer, PhaseTarget};
+
+/// A scene by name: a built-in one, or `egui-demo`, `egui-gallery`, `egui-drag`.
+pub fn by_name(name: &str, options: SceneOptions) -> Result<Box<dyn Scene>, String> {
+    let ui = match name {
+        "egui-demo" => EguiUi::Demo,
+        "egui-gallery" => EguiUi::Gallery,
+        "egui-drag" => EguiUi::Drag,
+        _ => {
+            return scenes::builtin(name, options).ok_or_else(|| {
+                format!(
+                    "unknown scene '{name}'; choose one of {}, egui-demo, egui-gallery, egui-drag",
+                    scenes::BUILTIN.join(", ")
+                )
+            });
+        }
+    };
+    Ok(Box::new(EguiScene::new(ui)))
+}
 
 /// Which UI and input.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
