@@ -324,3 +324,76 @@ fn textures_are_set_patched_and_freed_a_frame_late() {
     r.update_textures(epaint::textures::TexturesDelta::default());
     assert_eq!(r.texture_count(), 0);
 }
+
+/// Regression (found when colour planes replaced barycentric weights): the rasterizer swaps two
+/// vertices of a clockwise triangle to scan it, and handed the shader weights in the swapped
+/// order, so a reversed triangle's second and third vertex colours were exchanged. egui emits
+/// both windings; its feathered outlines came out shifted by a pixel.
+#[test]
+fn regression_reversed_triangles_keep_their_vertex_colours() {
+    let white = || {
+        let mut delta = epaint::textures::TexturesDelta::default();
+        let image = epaint::ColorImage::new(
+            [2, 2],
+            vec![
+                Color32::WHITE,
+                Color32::from_rgb(255, 0, 0),
+                Color32::WHITE,
+                Color32::WHITE,
+            ],
+        );
+        delta.set.insert(
+            epaint::TextureId::Managed(0),
+            [epaint::ImageDelta::full(
+                image,
+                epaint::textures::TextureOptions::NEAREST,
+            )]
+            .into(),
+        );
+        delta
+    };
+    let v = |x: f32, y: f32, c: Color32, u: f32| Vertex {
+        pos: egui::pos2(x, y),
+        uv: egui::pos2(u, 0.0),
+        color: c,
+    };
+    let (red, blue) = (Color32::from_rgb(255, 0, 0), Color32::from_rgb(0, 0, 255));
+    // Constant texture coordinates (the colour-plane path) and varying ones (barycentric).
+    for u in [[0.1, 0.1, 0.1], [0.1, 0.2, 0.3]] {
+        let corners = [
+            v(0.0, 0.0, Color32::WHITE, u[0]),
+            v(16.0, 0.0, red, u[1]),
+            v(0.0, 16.0, blue, u[2]),
+        ];
+        let render = |order: [u32; 3]| {
+            let mut r = EguiRasterizer::new();
+            r.update_textures(white());
+            let mesh = Mesh {
+                indices: order.to_vec(),
+                vertices: corners.to_vec(),
+                texture_id: epaint::TextureId::Managed(0),
+            };
+            let prims = vec![primitive(mesh, egui::Rect::EVERYTHING)];
+            let mut c = Compositor::new(Size::new(16, 16).unwrap(), Settings::new(Grid::FULL));
+            c.tick(|t| r.paint(t, &prims, 1.0));
+            RgbaImage::from_display(c.display())
+        };
+        let forward = render([0, 1, 2]);
+        let reversed = render([0, 2, 1]);
+        let c = diff::compare(&forward, &reversed).unwrap();
+        assert!(c.is_identical(), "uv {u:?}: {c}");
+        // Near the red corner the pixel is mostly red, near the blue one mostly blue.
+        let [r, _, b, _] = forward.pixel(13, 1).unwrap();
+        assert!(
+            r > 150 && b < 60,
+            "uv {u:?}: near red {:?}",
+            forward.pixel(13, 1)
+        );
+        let [r, _, b, _] = forward.pixel(1, 13).unwrap();
+        assert!(
+            b > 150 && r < 60,
+            "uv {u:?}: near blue {:?}",
+            forward.pixel(1, 13)
+        );
+    }
+}

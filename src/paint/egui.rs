@@ -357,6 +357,34 @@ struct TriangleShading {
     texel: Option<[u8; 4]>,
     /// Colour and texture coordinates are the same at every vertex.
     flat: Option<[u8; 4]>,
+    /// With a constant texel: each channel as a plane `v0 + b dx + c dy` in display pixels
+    /// from the first corner (a pure function of the pixel, so every grid computes the same
+    /// value), already multiplied by the texel.
+    plane: Option<Planes>,
+}
+
+/// Per-channel colour planes about an origin (the triangle's first corner, so that thin
+/// triangles with steep gradients keep their precision).
+#[derive(Clone, Copy, Debug)]
+struct Planes {
+    origin: [f32; 2],
+    channels: [[f32; 3]; 4],
+}
+
+/// The plane through three corners' values, `[v0, b, c]` with value `v0 + b dx + c dy` at
+/// offset `(dx, dy)` in display pixels from the first corner, or `None` for a degenerate
+/// triangle.
+fn plane(c: &[Corner; 3], value: impl Fn(&Corner) -> f64) -> Option<[f32; 3]> {
+    let p = c.map(|k| (k.at.x as f64 / 256.0, k.at.y as f64 / 256.0, value(&k)));
+    let (ux, uy, uv) = (p[1].0 - p[0].0, p[1].1 - p[0].1, p[1].2 - p[0].2);
+    let (wx, wy, wv) = (p[2].0 - p[0].0, p[2].1 - p[0].1, p[2].2 - p[0].2);
+    let det = ux * wy - uy * wx;
+    if det == 0.0 {
+        return None;
+    }
+    let b = (uv * wy - uy * wv) / det;
+    let cc = (ux * wv - uv * wx) / det;
+    Some([p[0].2 as f32, b as f32, cc as f32])
 }
 
 /// How to shade an axis-aligned quad: constant colour, texture coordinates linear in x and y.
@@ -407,8 +435,18 @@ impl Shade for Fragment<'_> {
     }
 
     #[inline(always)]
-    fn shade(&self, w: [f32; 3], _: i64, _: i64) -> [u8; 4] {
+    fn shade(&self, w: [f32; 3], px: i64, py: i64) -> [u8; 4] {
         let s = self.s;
+        if let Some(planes) = &s.plane {
+            let dx = px as f32 + 0.5 - planes.origin[0];
+            let dy = py as f32 + 0.5 - planes.origin[1];
+            let mut out = [0u8; 4];
+            for (o, p) in out.iter_mut().zip(&planes.channels) {
+                let v = p[0] + p[1] * dx + p[2] * dy;
+                *o = ((v.max(0.0) + 0.5) as u32).min(255) as u8;
+            }
+            return mesh::premultiplied(out);
+        }
         let t = match s.texel {
             Some(t) => t,
             None => {
@@ -763,12 +801,31 @@ fn prepare_mesh(
         let flat = texel
             .filter(|_| same_colour)
             .map(|texel| modulate(vs[t[0]].color, texel));
+        // A constant texel scales the colour: fold it into per-channel planes.
+        let plane = match (texel, flat) {
+            (Some(t), None) => {
+                let channel = |k: usize| {
+                    plane(&c, |corner| {
+                        f64::from(corner.colour[k]) * f64::from(t[k]) / 255.0
+                    })
+                };
+                match (channel(0), channel(1), channel(2), channel(3)) {
+                    (Some(r), Some(g), Some(b), Some(a)) => Some(Planes {
+                        origin: [c[0].at.x as f32 / 256.0, c[0].at.y as f32 / 256.0],
+                        channels: [r, g, b, a],
+                    }),
+                    _ => None,
+                }
+            }
+            _ => None,
+        };
         let shading = TriangleShading {
             filter,
             colour: [c[0].colour, c[1].colour, c[2].colour],
             uv: [c[0].uv, c[1].uv, c[2].uv],
             texel,
             flat,
+            plane,
         };
         if let Some(triangle) = mesh::Triangle::new([c[0].at, c[1].at, c[2].at]) {
             out.push(Item::Triangle(triangle, shading));

@@ -211,6 +211,9 @@ pub(crate) struct Triangle {
     /// Display pixels whose centres may be inside, end exclusive (not clipped).
     bounds: PixelBox,
     inv_area: f32,
+    /// The second and third vertices were swapped to make the area positive: the shader's
+    /// weights are swapped back, so that each weight belongs to the vertex it was given for.
+    swapped: bool,
 }
 
 impl Triangle {
@@ -221,7 +224,8 @@ impl Triangle {
         if area == 0 {
             return None;
         }
-        if area < 0 {
+        let swapped = area < 0;
+        if swapped {
             // egui does not keep one winding order; make every triangle positive.
             std::mem::swap(&mut b, &mut c);
             area = -area;
@@ -243,6 +247,7 @@ impl Triangle {
                 y1: end(max_y),
             },
             inv_area: 1.0 / area as f32,
+            swapped,
         })
     }
 
@@ -314,11 +319,13 @@ impl Triangle {
                 e0[1] + lo * step[1],
                 e0[2] + lo * step[2],
             ];
+            // Edge (b, c) weighs a, (c, a) weighs b, (a, b) weighs c, after the swap.
+            let (wb, wc) = if self.swapped { (2, 1) } else { (1, 2) };
             for x in x0..x1 {
                 let weights = [
                     e[0] as f32 * inv_area,
-                    e[1] as f32 * inv_area,
-                    e[2] as f32 * inv_area,
+                    e[wb] as f32 * inv_area,
+                    e[wc] as f32 * inv_area,
                 ];
                 let colour = shade.shade(weights, n * x + dst.dx, n * y + dst.dy);
                 blend(dst.pixel(x, y), colour);
