@@ -368,7 +368,11 @@ struct TriangleShading {
 #[derive(Clone, Copy, Debug)]
 struct Planes {
     origin: [f32; 2],
-    channels: [[f32; 3]; 4],
+    /// Per channel: value at the origin, slope along x, slope along y (four lanes each, so
+    /// that a pixel's four channels are computed side by side).
+    at_origin: [f32; 4],
+    along_x: [f32; 4],
+    along_y: [f32; 4],
 }
 
 /// The plane through three corners' values, `[v0, b, c]` with value `v0 + b dx + c dy` at
@@ -440,12 +444,11 @@ impl Shade for Fragment<'_> {
         if let Some(planes) = &s.plane {
             let dx = px as f32 + 0.5 - planes.origin[0];
             let dy = py as f32 + 0.5 - planes.origin[1];
-            let mut out = [0u8; 4];
-            for (o, p) in out.iter_mut().zip(&planes.channels) {
-                let v = p[0] + p[1] * dx + p[2] * dy;
-                *o = ((v.max(0.0) + 0.5) as u32).min(255) as u8;
-            }
-            return mesh::premultiplied(out);
+            let v: [f32; 4] = std::array::from_fn(|k| {
+                let v = planes.at_origin[k] + planes.along_x[k] * dx + planes.along_y[k] * dy;
+                v.clamp(0.0, 255.0) + 0.5
+            });
+            return mesh::premultiplied(v.map(|x| x as u8));
         }
         let t = match s.texel {
             Some(t) => t,
@@ -810,10 +813,15 @@ fn prepare_mesh(
                     })
                 };
                 match (channel(0), channel(1), channel(2), channel(3)) {
-                    (Some(r), Some(g), Some(b), Some(a)) => Some(Planes {
-                        origin: [c[0].at.x as f32 / 256.0, c[0].at.y as f32 / 256.0],
-                        channels: [r, g, b, a],
-                    }),
+                    (Some(r), Some(g), Some(b), Some(a)) => {
+                        let ch = [r, g, b, a];
+                        Some(Planes {
+                            origin: [c[0].at.x as f32 / 256.0, c[0].at.y as f32 / 256.0],
+                            at_origin: ch.map(|p| p[0]),
+                            along_x: ch.map(|p| p[1]),
+                            along_y: ch.map(|p| p[2]),
+                        })
+                    }
                     _ => None,
                 }
             }
