@@ -137,18 +137,26 @@ fn dragged_windows_blur_while_moving_and_converge_once_let_go() {
     );
 }
 
-fn white_texture() -> epaint::textures::TexturesDelta {
+/// A texture delta setting texture `Managed(0)` to `pixels` (square).
+fn texture(
+    pixels: Vec<Color32>,
+    options: epaint::textures::TextureOptions,
+) -> epaint::textures::TexturesDelta {
+    let side = (pixels.len() as f64).sqrt() as usize;
     let mut delta = epaint::textures::TexturesDelta::default();
-    let image = epaint::ColorImage::new([2, 2], vec![Color32::WHITE; 4]);
+    let image = epaint::ColorImage::new([side, side], pixels);
     delta.set.insert(
         epaint::TextureId::Managed(0),
-        [epaint::ImageDelta::full(
-            image,
-            epaint::textures::TextureOptions::LINEAR,
-        )]
-        .into(),
+        [epaint::ImageDelta::full(image, options)].into(),
     );
     delta
+}
+
+fn white_texture() -> epaint::textures::TexturesDelta {
+    texture(
+        vec![Color32::WHITE; 4],
+        epaint::textures::TextureOptions::LINEAR,
+    )
 }
 
 fn quad_mesh(x0: f32, y0: f32, x1: f32, y1: f32, colour: Color32) -> Mesh {
@@ -332,25 +340,13 @@ fn textures_are_set_patched_and_freed_a_frame_late() {
 #[test]
 fn regression_reversed_triangles_keep_their_vertex_colours() {
     let white = || {
-        let mut delta = epaint::textures::TexturesDelta::default();
-        let image = epaint::ColorImage::new(
-            [2, 2],
-            vec![
-                Color32::WHITE,
-                Color32::from_rgb(255, 0, 0),
-                Color32::WHITE,
-                Color32::WHITE,
-            ],
-        );
-        delta.set.insert(
-            epaint::TextureId::Managed(0),
-            [epaint::ImageDelta::full(
-                image,
-                epaint::textures::TextureOptions::NEAREST,
-            )]
-            .into(),
-        );
-        delta
+        let texels = vec![
+            Color32::WHITE,
+            Color32::from_rgb(255, 0, 0),
+            Color32::WHITE,
+            Color32::WHITE,
+        ];
+        texture(texels, epaint::textures::TextureOptions::NEAREST)
     };
     let v = |x: f32, y: f32, c: Color32, u: f32| Vertex {
         pos: egui::pos2(x, y),

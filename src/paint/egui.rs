@@ -458,13 +458,10 @@ impl Shade for Fragment<'_> {
                 self.texture.sample(u, v, s.filter)
             }
         };
-        let mut out = [0u8; 4];
-        for c in 0..4 {
-            let vc = w[0] * s.colour[0][c] + w[1] * s.colour[1][c] + w[2] * s.colour[2][c];
-            let vc = ((vc.max(0.0) + 0.5) as u32).min(255);
-            out[c] = mesh::mul_div_255(vc, u32::from(t[c])) as u8;
-        }
-        mesh::premultiplied(out)
+        let colour = std::array::from_fn(|c| {
+            to_level(w[0] * s.colour[0][c] + w[1] * s.colour[1][c] + w[2] * s.colour[2][c])
+        });
+        times_texel(colour, t)
     }
 }
 
@@ -488,20 +485,14 @@ impl Shade for QuadFragment<'_> {
             let v = s.v[0] + (s.v[1] - s.v[0]) * w[1];
             self.texture.sample(u, v, s.filter)
         };
-        let mut out = [0u8; 4];
         if let Some(colour) = s.uniform {
-            for c in 0..4 {
-                out[c] = mesh::mul_div_255(colour[c], u32::from(t[c])) as u8;
-            }
-            return mesh::premultiplied(out);
+            return times_texel(colour, t);
         }
         let f = w[s.axis];
-        for c in 0..4 {
-            let vc = s.colour[0][c] + (s.colour[1][c] - s.colour[0][c]) * f;
-            let vc = ((vc.max(0.0) + 0.5) as u32).min(255);
-            out[c] = mesh::mul_div_255(vc, u32::from(t[c])) as u8;
-        }
-        mesh::premultiplied(out)
+        let colour = std::array::from_fn(|c| {
+            to_level(s.colour[0][c] + (s.colour[1][c] - s.colour[0][c]) * f)
+        });
+        times_texel(colour, t)
     }
 }
 
@@ -514,10 +505,21 @@ fn corner(v: &Vertex, ppp: f32) -> Option<Corner> {
 }
 
 fn modulate(colour: Color32, texel: [u8; 4]) -> [u8; 4] {
-    let c = colour.to_array();
-    mesh::premultiplied(
-        [0, 1, 2, 3].map(|k| mesh::mul_div_255(u32::from(c[k]), u32::from(texel[k])) as u8),
-    )
+    times_texel(colour.to_array().map(u32::from), texel)
+}
+
+/// A colour (channels `0..=255`) times a texel, made valid premultiplied.
+#[inline(always)]
+fn times_texel(colour: [u32; 4], texel: [u8; 4]) -> [u8; 4] {
+    mesh::premultiplied(std::array::from_fn(|c| {
+        mesh::mul_div_255(colour[c], u32::from(texel[c])) as u8
+    }))
+}
+
+/// An interpolated channel value rounded to a level `0..=255`.
+#[inline(always)]
+fn to_level(v: f32) -> u32 {
+    ((v.max(0.0) + 0.5) as u32).min(255)
 }
 
 /// Which filter applies to a triangle: magnification when a texel covers more than a pixel.
