@@ -279,3 +279,85 @@ fn renderer_writes_ticks_references_and_a_gif() {
     }
     assert!(std::fs::read(&gif).unwrap().starts_with(b"GIF89a"));
 }
+
+/// A `stroke_path` call, on either a tiny-skia pixmap or a canvas.
+type StrokeCall<'a> = dyn FnMut(&Path, &Paint, &Stroke, Transform) + 'a;
+
+/// Draws with `draw` through frameless at n = 1 and through tiny-skia directly, and compares.
+fn canvas_against_tiny_skia(draw: &dyn Fn(&mut StrokeCall<'_>)) -> frameless::diff::Comparison {
+    use frameless::tiny_skia::Pixmap;
+    let (w, h) = (80, 60);
+    let mut direct = Pixmap::new(w, h).unwrap();
+    direct.fill(frameless::tiny_skia::Color::BLACK);
+    draw(&mut |path, paint, stroke, ts| direct.stroke_path(path, paint, stroke, ts, None));
+    let mut c = Compositor::new(Size::new(w, h).unwrap(), Settings::new(Grid::FULL));
+    c.tick(|t| {
+        let mut canvas = t.canvas();
+        draw(&mut |path, paint, stroke, ts| canvas.stroke_path(path, paint, stroke, ts));
+    });
+    let direct = frameless::RgbaImage::from_rgba8(w, h, direct.data().to_vec()).unwrap();
+    frameless::diff::compare(&direct, &frameless::RgbaImage::from_display(c.display())).unwrap()
+}
+
+/// Regression: strokes under a pure translation are stroked in display space; their gradient
+/// must move with them.
+#[test]
+fn regression_translated_gradient_strokes_keep_their_gradient() {
+    use frameless::tiny_skia::{Color, GradientStop, LinearGradient, Point, SpreadMode};
+    let c = canvas_against_tiny_skia(&|stroke_path| {
+        let shader = LinearGradient::new(
+            Point::from_xy(0.0, 0.0),
+            Point::from_xy(40.0, 0.0),
+            vec![
+                GradientStop::new(0.0, Color::from_rgba8(255, 0, 0, 255)),
+                GradientStop::new(1.0, Color::from_rgba8(0, 0, 255, 255)),
+            ],
+            SpreadMode::Pad,
+            Transform::identity(),
+        )
+        .unwrap();
+        let paint = Paint {
+            shader,
+            ..Paint::default()
+        };
+        let stroke = Stroke {
+            width: 9.0,
+            ..Stroke::default()
+        };
+        let mut pb = PathBuilder::new();
+        pb.move_to(0.0, 0.0);
+        pb.line_to(40.0, 20.0);
+        stroke_path(
+            &pb.finish().unwrap(),
+            &paint,
+            &stroke,
+            Transform::from_translate(30.0, 15.0),
+        );
+    });
+    // Stroking in display space instead of path space rounds a few edge pixels differently.
+    assert!(c.psnr > 40.0, "{c}");
+}
+
+/// Regression: a thick stroke of a line far off screen but close enough for its width to reach
+/// the display must cover what tiny-skia covers (geometry was clamped before stroking).
+#[test]
+fn regression_thick_strokes_are_guarded_after_stroking() {
+    let c = canvas_against_tiny_skia(&|stroke_path| {
+        let paint = paint([255, 255, 255, 255], true);
+        let stroke = Stroke {
+            width: 400.0,
+            ..Stroke::default()
+        };
+        let mut pb = PathBuilder::new();
+        pb.move_to(-1e7, -170.0);
+        pb.line_to(1e7, -170.0);
+        stroke_path(
+            &pb.finish().unwrap(),
+            &paint,
+            &stroke,
+            Transform::identity(),
+        );
+    });
+    // The stroke covers rows up to y = 30: about half the display is white.
+    assert!(c.differing_pixels <= 80, "{c}");
+}

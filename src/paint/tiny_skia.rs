@@ -211,12 +211,16 @@ impl<'a> Canvas<'a> {
         } else if transform.is_translate() || transform.is_identity() {
             // A translation does not change the outline, so stroke in display space, where
             // f32 is fine-grained: a scene panned from 1e5 strokes as it would at the origin.
-            let Some(device) = self.to_device(path, transform, false) else {
+            // The outline is guarded by fill_path, as a fill: clamping the centre line first
+            // would move a wide stroke's edge.
+            let Some(device) = path.clone().transform(transform) else {
+                log::warn!("skipped a stroke: its transformed coordinates are not finite");
                 return;
             };
+            let paint = shader_in_device_space(paint, transform);
             match device.stroke(&solid, res_scale) {
                 Some(outline) => {
-                    self.fill_path(&outline, paint, FillRule::Winding, Transform::identity())
+                    self.fill_path(&outline, &paint, FillRule::Winding, Transform::identity())
                 }
                 None => log::warn!("skipped a stroke: stroking failed"),
             }
