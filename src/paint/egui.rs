@@ -446,9 +446,9 @@ impl Shade for Fragment<'_> {
             let dy = py as f32 + 0.5 - planes.origin[1];
             let v: [f32; 4] = std::array::from_fn(|k| {
                 let v = planes.at_origin[k] + planes.along_x[k] * dx + planes.along_y[k] * dy;
-                v.clamp(0.0, 255.0) + 0.5
+                v.clamp(0.0, 255.0)
             });
-            return mesh::premultiplied(v.map(|x| x as u8));
+            return mesh::premultiplied(v.map(mesh::level_of));
         }
         let t = match s.texel {
             Some(t) => t,
@@ -473,6 +473,24 @@ struct QuadFragment<'t> {
 impl Shade for QuadFragment<'_> {
     fn flat(&self) -> Option<[u8; 4]> {
         self.s.flat
+    }
+
+    /// Glyphs: texels one to one, one colour. Most of a glyph's box is empty, and its texels
+    /// are read straight from the row without filtering.
+    #[inline(always)]
+    fn blend_quad_row(&self, row: &mut [u8], px0: i64, n: i64, py: i64) -> bool {
+        let (Some((ox, oy)), Some(colour)) = (self.s.aligned, self.s.uniform) else {
+            return false;
+        };
+        let tex = self.texture;
+        let start = (py + oy) as usize * tex.width + (px0 + ox) as usize;
+        let texels = tex.texels[start..].iter().step_by(n as usize);
+        for (dst, &t) in row.chunks_exact_mut(4).zip(texels) {
+            if t[3] != 0 {
+                mesh::blend(dst, times_texel(colour, t));
+            }
+        }
+        true
     }
 
     #[inline(always)]

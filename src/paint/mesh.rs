@@ -91,6 +91,14 @@ pub(crate) trait Shade {
     /// The colour of every sample, when it does not vary: lets spans be filled in one go.
     fn flat(&self) -> Option<[u8; 4]>;
     fn shade(&self, weights: [f32; 3], px: i64, py: i64) -> [u8; 4];
+    /// Blends one row of an axis-aligned quad, the samples at display pixels `px0`,
+    /// `px0 + n`, ... of row `py`, when the shader has a faster way than one [`shade`] call
+    /// a sample; returns whether it did.
+    ///
+    /// [`shade`]: Shade::shade
+    fn blend_quad_row(&self, _row: &mut [u8], _px0: i64, _n: i64, _py: i64) -> bool {
+        false
+    }
 }
 
 /// Blends one colour over a run of phase pixels.
@@ -157,6 +165,15 @@ pub(crate) fn mul_div_255(a: u32, b: u32) -> u32 {
     (x + (x >> 8)) >> 8
 }
 
+/// `x` in `0.0..=255.0` rounded to the nearest level (ties to even), by the float adder: with
+/// 2^23 added, the units are the low mantissa bits. Unlike `x as u8` this needs no
+/// saturating conversion, so four channels compile to a few vector instructions. NaN gives 0.
+#[inline(always)]
+pub(crate) fn level_of(x: f32) -> u8 {
+    debug_assert!(x.is_nan() || (0.0..=255.0).contains(&x), "{x} is not a level");
+    (x + 8_388_608.0).to_bits() as u8
+}
+
 /// `floor(x)` for finite `x` within `i64`, without a library call (the baseline x86-64
 /// target has no rounding instruction).
 #[inline(always)]
@@ -190,6 +207,10 @@ fn first_inside(v: i64, step: i64, inv_step: f64) -> i64 {
     }
     k
 }
+
+/// Triangles at most this many phase columns wide are scanned by testing every column of a
+/// row, not by solving for the run's ends (cheaper for a few columns).
+const NARROW: i64 = 8;
 
 /// One edge's function `(q - p) x (s - p)` in the form `origin + step_x * s.x + step_y * s.y`,
 /// positive inside, and the top-left rule's bias (`-1` on edges that exclude their centres).
@@ -293,19 +314,34 @@ impl Triangle {
             ];
             // The samples inside all three edges form one run of columns; find it exactly.
             // Column cols.start + k is inside edge i when e0[i] + bias[i] + k * step[i] >= 0.
-            let mut lo = 0i64;
-            let mut hi = width; // exclusive
-            for k in 0..3 {
-                let v = e0[k] + edges[k].bias;
-                let st = step[k];
-                if st > 0 {
-                    lo = lo.max(first_inside(v, st, inv_step[k]));
-                } else if st < 0 {
-                    hi = hi.min(first_inside(-v - 1, -st, -inv_step[k]));
-                } else if v < 0 {
-                    hi = lo;
+            let (lo, hi) = if width <= NARROW {
+                // Few columns (egui's feathering strips): test each, three adds a column.
+                let mut v = [0, 1, 2].map(|k| e0[k] + edges[k].bias);
+                let (mut lo, mut hi) = (width, 0);
+                for k in 0..width {
+                    if (v[0] | v[1] | v[2]) >= 0 {
+                        lo = lo.min(k);
+                        hi = k + 1;
+                    }
+                    v = [v[0] + step[0], v[1] + step[1], v[2] + step[2]];
                 }
-            }
+                (lo, hi)
+            } else {
+                let mut lo = 0i64;
+                let mut hi = width; // exclusive
+                for k in 0..3 {
+                    let v = e0[k] + edges[k].bias;
+                    let st = step[k];
+                    if st > 0 {
+                        lo = lo.max(first_inside(v, st, inv_step[k]));
+                    } else if st < 0 {
+                        hi = hi.min(first_inside(-v - 1, -st, -inv_step[k]));
+                    } else if v < 0 {
+                        hi = lo;
+                    }
+                }
+                (lo, hi)
+            };
             if lo >= hi {
                 continue;
             }
@@ -555,8 +591,12 @@ pub(crate) fn quad(
         }
         return;
     }
+    let px0 = n * cols.start + dst.dx;
     for y in rows {
         let py = n * y + dst.dy;
+        if shade.blend_quad_row(dst.run(y, cols.start, cols.end), px0, n, py) {
+            continue;
+        }
         let fy = ((py * ONE + HALF) - lo.y) as f32 / h;
         for x in cols.clone() {
             let px = n * x + dst.dx;
