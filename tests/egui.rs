@@ -53,6 +53,56 @@ fn odd_sizes_converge_exactly_too() {
     }
 }
 
+#[test]
+fn rendering_straight_into_xrgb_words_equals_the_one_by_one_grid() {
+    // The full-resolution renderer without a phase image or resolve must show exactly what
+    // the compositor shows at n = 1, still and while windows are dragged.
+    for (ui, w, h, times) in [
+        (EguiUi::Demo, 1024, 768, vec![0.0]),
+        (EguiUi::Gallery, 333, 577, vec![0.0]),
+        (EguiUi::Drag, 640, 480, vec![30.0, 31.0, 75.0]),
+    ] {
+        let size = Size::new(w, h).unwrap();
+        let mut scene = EguiScene::new(ui);
+        for time in times {
+            let mut c = Compositor::new(size, settings(1, &scene));
+            c.tick(|t| scene.paint(t, time));
+            let mut words = vec![0xdead_beef; size.area()];
+            scene.paint_xrgb(&mut words, size, time).unwrap();
+            let differing = c
+                .display()
+                .pixels()
+                .iter()
+                .zip(&words)
+                .filter(|(a, b)| a != b)
+                .count();
+            assert_eq!(differing, 0, "{ui:?} {w}x{h} at {time}: pixels differ");
+        }
+    }
+}
+
+#[test]
+fn rendering_into_a_buffer_of_the_wrong_length_is_an_error_and_draws_nothing() {
+    let size = Size::new(64, 48).unwrap();
+    let mut rasterizer = EguiRasterizer::new();
+    rasterizer.update_textures(white_texture());
+    let quad = quad_mesh(0.0, 0.0, 64.0, 48.0, Color32::RED);
+    rasterizer.set_frame(&[primitive(quad, screen())], 1.0);
+    let mut short = vec![7u32; size.area() - 1];
+    let err = rasterizer.paint_frame_xrgb(&mut short, size).unwrap_err();
+    assert!(err.to_string().contains("3071"), "{err}");
+    assert!(
+        short.iter().all(|&p| p == 7),
+        "a rejected buffer was drawn into"
+    );
+    let mut words = vec![7u32; size.area()];
+    rasterizer.paint_frame_xrgb(&mut words, size).unwrap();
+    assert!(
+        words.iter().all(|&p| p == 0x00ff_0000),
+        "a red quad over the whole buffer"
+    );
+}
+
 /// Compares `actual` with the golden image `name` under `tests/golden/`. With
 /// `UPDATE_SNAPSHOTS=1` the golden is rewritten instead. On a mismatch the expected, diff and
 /// actual images are written side by side to `target/snapshot-failures/NAME`.

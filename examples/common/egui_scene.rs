@@ -164,6 +164,23 @@ impl EguiScene {
     }
 }
 
+impl EguiScene {
+    /// Renders the scene at `time` at full resolution straight into `pixels` (`0x00RRGGBB`
+    /// words): cleared to the background, then rasterized, with no phase image and no
+    /// resolve ([`EguiRasterizer::paint_frame_xrgb`]).
+    pub fn paint_xrgb(
+        &mut self,
+        pixels: &mut [u32],
+        size: frameless::Size,
+        time: f64,
+    ) -> Result<(), frameless::Error> {
+        let [r, g, b, _] = self.background();
+        pixels.fill(u32::from_be_bytes([0, r, g, b]));
+        self.run(time, (size.width(), size.height()));
+        self.rasterizer.paint_frame_xrgb(pixels, size)
+    }
+}
+
 impl Scene for EguiScene {
     /// The panel colour, which eframe clears to.
     fn background(&self) -> [u8; 4] {

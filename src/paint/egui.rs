@@ -5,8 +5,8 @@ use std::collections::{HashMap, HashSet};
 use epaint::textures::{TextureFilter, TextureOptions, TextureWrapMode, TexturesDelta};
 use epaint::{ClippedPrimitive, Color32, ImageData, Primitive, TextureId, Vertex};
 
-use super::mesh::{self, Fixed, PixelBox, Shade, Strided};
-use crate::PhaseTarget;
+use super::mesh::{self, Fixed, PixelBox, Pixels, Shade, Strided};
+use crate::{Error, PhaseTarget, Size};
 
 /// A texture as the rasterizer keeps it: premultiplied sRGBA texels and egui's options.
 #[derive(Clone, Debug)]
@@ -301,17 +301,50 @@ impl EguiRasterizer {
     /// target's phase, at the phase's sample positions only.
     pub fn paint_frame(&mut self, target: &mut PhaseTarget) {
         let display = target.display_size();
-        let (dw, dh) = (i64::from(display.width()), i64::from(display.height()));
         let grid = target.grid();
         let phase = target.phase();
         let stride = target.size().width() as usize;
-        let mut dst = Strided {
+        let dst = Strided {
             data: target.data_mut(),
             stride,
             n: i64::from(grid.n()),
             dx: i64::from(phase.dx()),
             dy: i64::from(phase.dy()),
         };
+        self.rasterize(dst, display);
+    }
+
+    /// Rasterizes the frame given to [`set_frame`](EguiRasterizer::set_frame) at full
+    /// resolution straight into `pixels`, `0x00RRGGBB` words in rows of `size.width()`, such
+    /// as a softbuffer buffer: the full-resolution renderer on its own, without a phase image
+    /// or a resolve. The frame is blended over what `pixels` holds, as over an opaque
+    /// surface, so clear it first. The result is exactly what a [`Compositor`] with a
+    /// 1 x 1 grid shows for the same frame over the same background.
+    ///
+    /// # Errors
+    /// [`Error::BufferSize`] if `pixels` does not hold `size.area()` words; nothing is drawn.
+    ///
+    /// [`Compositor`]: crate::Compositor
+    pub fn paint_frame_xrgb(&mut self, pixels: &mut [u32], size: Size) -> Result<(), Error> {
+        if pixels.len() != size.area() {
+            return Err(Error::BufferSize {
+                expected: size.area(),
+                actual: pixels.len(),
+            });
+        }
+        let dst = Strided {
+            data: pixels,
+            stride: size.width() as usize,
+            n: 1,
+            dx: 0,
+            dy: 0,
+        };
+        self.rasterize(dst, size);
+        Ok(())
+    }
+
+    fn rasterize<P: Pixels + ?Sized>(&self, mut dst: Strided<'_, P>, display: Size) {
+        let (dw, dh) = (i64::from(display.width()), i64::from(display.height()));
         for batch in &self.batches {
             let clip = PixelBox {
                 x0: batch.clip.x0.clamp(0, dw),
@@ -478,16 +511,23 @@ impl Shade for QuadFragment<'_> {
     /// Glyphs: texels one to one, one colour. Most of a glyph's box is empty, and its texels
     /// are read straight from the row without filtering.
     #[inline(always)]
-    fn blend_quad_row(&self, row: &mut [u8], px0: i64, n: i64, py: i64) -> bool {
+    fn blend_quad_row<P: Pixels + ?Sized>(
+        &self,
+        dst: &mut P,
+        run: std::ops::Range<usize>,
+        px0: i64,
+        n: i64,
+        py: i64,
+    ) -> bool {
         let (Some((ox, oy)), Some(colour)) = (self.s.aligned, self.s.uniform) else {
             return false;
         };
         let tex = self.texture;
         let start = (py + oy) as usize * tex.width + (px0 + ox) as usize;
         let texels = tex.texels[start..].iter().step_by(n as usize);
-        for (dst, &t) in row.chunks_exact_mut(4).zip(texels) {
+        for (i, &t) in run.zip(texels) {
             if t[3] != 0 {
-                mesh::blend(dst, times_texel(colour, t));
+                dst.blend(i, times_texel(colour, t));
             }
         }
         true

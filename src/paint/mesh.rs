@@ -42,10 +42,66 @@ pub(crate) struct PixelBox {
     pub y1: i64,
 }
 
-/// The phase image seen as a sparse view of the display: the pixels at one offset of every
-/// `n x n` block.
-pub(crate) struct Strided<'a> {
-    pub data: &'a mut [u8],
+/// A row-major store of pixels that premultiplied RGBA8 colours are blended over, source-over
+/// in gamma space, as egui's backends blend.
+///
+/// Two stores: the phase image's premultiplied RGBA8 bytes (`[u8]`, four a pixel), and a
+/// display's `0x00RRGGBB` words (`[u32]`, an opaque surface: alpha is not kept). The colour
+/// channels come out the same in both, so a frame rasterized straight into a display equals
+/// the same frame rasterized into a phase image and resolved.
+pub(crate) trait Pixels {
+    /// Blends `src` over pixel `i`.
+    fn blend(&mut self, i: usize, src: [u8; 4]);
+    /// Blends `src` over pixels `run`.
+    fn blend_run(&mut self, run: std::ops::Range<usize>, src: [u8; 4]);
+}
+
+impl Pixels for [u8] {
+    #[inline(always)]
+    fn blend(&mut self, i: usize, src: [u8; 4]) {
+        blend(&mut self[4 * i..4 * i + 4], src);
+    }
+
+    #[inline(always)]
+    fn blend_run(&mut self, run: std::ops::Range<usize>, src: [u8; 4]) {
+        blend_span(&mut self[4 * run.start..4 * run.end], src);
+    }
+}
+
+impl Pixels for [u32] {
+    #[inline(always)]
+    fn blend(&mut self, i: usize, src: [u8; 4]) {
+        let inv = 255 - u32::from(src[3]);
+        let s = xrgb(src);
+        let d = &mut self[i];
+        *d = if inv == 0 { s } else { over(s, *d, inv) };
+    }
+
+    #[inline(always)]
+    fn blend_run(&mut self, run: std::ops::Range<usize>, src: [u8; 4]) {
+        let inv = 255 - u32::from(src[3]);
+        let s = xrgb(src);
+        let words = &mut self[run];
+        if inv == 0 {
+            words.fill(s);
+        } else if src != [0; 4] {
+            for d in words {
+                *d = over(s, *d, inv);
+            }
+        }
+    }
+}
+
+/// The colour channels of a premultiplied RGBA8 colour as a `0x00RRGGBB` word.
+#[inline(always)]
+fn xrgb(src: [u8; 4]) -> u32 {
+    u32::from_le_bytes([src[2], src[1], src[0], 0])
+}
+
+/// A pixel store seen as a sparse view of the display: the pixels at one offset of every
+/// `n x n` block (all of them for `n = 1`).
+pub(crate) struct Strided<'a, P: ?Sized> {
+    pub data: &'a mut P,
     pub stride: usize,
     pub n: i64,
     pub dx: i64,
@@ -61,7 +117,7 @@ fn div_small(a: i64, n: i64) -> i64 {
     ((a as u64 * recip) >> 32) as i64
 }
 
-impl Strided<'_> {
+impl<P: Pixels + ?Sized> Strided<'_, P> {
     /// The phase columns (or rows) whose display pixel lies in `lo..hi`, for
     /// `0 <= lo <= hi <= 2^24 - n` (clipped to the display).
     #[inline]
@@ -71,17 +127,17 @@ impl Strided<'_> {
         first..end.max(first)
     }
 
+    /// The index of phase pixel `(x, y)`.
     #[inline]
-    fn pixel(&mut self, x: i64, y: i64) -> &mut [u8] {
-        let i = (y as usize * self.stride + x as usize) * 4;
-        &mut self.data[i..i + 4]
+    fn index(&self, x: i64, y: i64) -> usize {
+        y as usize * self.stride + x as usize
     }
 
-    /// Phase pixels `x0..x1` of row `y`.
+    /// The indices of phase pixels `x0..x1` of row `y`.
     #[inline]
-    fn run(&mut self, y: i64, x0: i64, x1: i64) -> &mut [u8] {
+    fn run(&self, y: i64, x0: i64, x1: i64) -> std::ops::Range<usize> {
         let row = y as usize * self.stride;
-        &mut self.data[(row + x0 as usize) * 4..(row + x1 as usize) * 4]
+        row + x0 as usize..row + x1 as usize
     }
 }
 
@@ -96,7 +152,14 @@ pub(crate) trait Shade {
     /// a sample; returns whether it did.
     ///
     /// [`shade`]: Shade::shade
-    fn blend_quad_row(&self, _row: &mut [u8], _px0: i64, _n: i64, _py: i64) -> bool {
+    fn blend_quad_row<P: Pixels + ?Sized>(
+        &self,
+        _dst: &mut P,
+        _run: std::ops::Range<usize>,
+        _px0: i64,
+        _n: i64,
+        _py: i64,
+    ) -> bool {
         false
     }
 }
@@ -170,7 +233,10 @@ pub(crate) fn mul_div_255(a: u32, b: u32) -> u32 {
 /// saturating conversion, so four channels compile to a few vector instructions. NaN gives 0.
 #[inline(always)]
 pub(crate) fn level_of(x: f32) -> u8 {
-    debug_assert!(x.is_nan() || (0.0..=255.0).contains(&x), "{x} is not a level");
+    debug_assert!(
+        x.is_nan() || (0.0..=255.0).contains(&x),
+        "{x} is not a level"
+    );
     (x + 8_388_608.0).to_bits() as u8
 }
 
@@ -273,7 +339,12 @@ impl Triangle {
     }
 
     /// Draws the triangle into the phase, shading covered samples inside `clip`.
-    pub(crate) fn draw(&self, dst: &mut Strided<'_>, clip: PixelBox, shade: &impl Shade) {
+    pub(crate) fn draw<P: Pixels + ?Sized>(
+        &self,
+        dst: &mut Strided<'_, P>,
+        clip: PixelBox,
+        shade: &impl Shade,
+    ) {
         let b = self.bounds;
         let (bx0, bx1) = (b.x0.max(clip.x0), b.x1.min(clip.x1));
         let (by0, by1) = (b.y0.max(clip.y0), b.y1.min(clip.y1));
@@ -347,7 +418,8 @@ impl Triangle {
             }
             let (x0, x1) = (cols.start + lo, cols.start + hi);
             if let Some(colour) = flat {
-                blend_span(dst.run(y, x0, x1), colour);
+                let run = dst.run(y, x0, x1);
+                dst.data.blend_run(run, colour);
                 continue;
             }
             let mut e = [
@@ -364,7 +436,8 @@ impl Triangle {
                     e[wc] as f32 * inv_area,
                 ];
                 let colour = shade.shade(weights, n * x + dst.dx, n * y + dst.dy);
-                blend(dst.pixel(x, y), colour);
+                let i = dst.index(x, y);
+                dst.data.blend(i, colour);
                 e[0] += step[0];
                 e[1] += step[1];
                 e[2] += step[2];
@@ -474,7 +547,12 @@ impl ConvexPolygon {
     }
 
     /// Fills the polygon with one colour in the phase, inside `clip`.
-    pub(crate) fn fill(&self, dst: &mut Strided<'_>, clip: PixelBox, colour: [u8; 4]) {
+    pub(crate) fn fill<P: Pixels + ?Sized>(
+        &self,
+        dst: &mut Strided<'_, P>,
+        clip: PixelBox,
+        colour: [u8; 4],
+    ) {
         let b = self.bounds;
         let (bx0, bx1) = (b.x0.max(clip.x0), b.x1.min(clip.x1));
         let (by0, by1) = (b.y0.max(clip.y0), b.y1.min(clip.y1));
@@ -531,7 +609,8 @@ impl ConvexPolygon {
                 }
             }
             if lo < hi {
-                blend_span(dst.run(y, cols.start + lo, cols.start + hi), colour);
+                let run = dst.run(y, cols.start + lo, cols.start + hi);
+                dst.data.blend_run(run, colour);
             }
         }
     }
@@ -557,7 +636,12 @@ fn edge_of(p: Fixed, q: Fixed) -> Edge {
 /// Draws one triangle into the phase, shading covered samples inside `clip`.
 /// Degenerate (zero-area) triangles draw nothing.
 #[cfg(test)]
-pub(crate) fn triangle(dst: &mut Strided<'_>, v: [Fixed; 3], clip: PixelBox, shade: &impl Shade) {
+pub(crate) fn triangle<P: Pixels + ?Sized>(
+    dst: &mut Strided<'_, P>,
+    v: [Fixed; 3],
+    clip: PixelBox,
+    shade: &impl Shade,
+) {
     if let Some(t) = Triangle::new(v) {
         t.draw(dst, clip, shade);
     }
@@ -566,8 +650,8 @@ pub(crate) fn triangle(dst: &mut Strided<'_>, v: [Fixed; 3], clip: PixelBox, sha
 /// Draws an axis-aligned quad `[x0, x1) x [y0, y1)` (fixed point; the half-open edges are
 /// exactly what the top-left rule gives its two triangles), shading with weights
 /// `[fx, fy, 0]`: the sample's fractional position across the quad.
-pub(crate) fn quad(
-    dst: &mut Strided<'_>,
+pub(crate) fn quad<P: Pixels + ?Sized>(
+    dst: &mut Strided<'_, P>,
     lo: Fixed,
     hi: Fixed,
     clip: PixelBox,
@@ -587,14 +671,15 @@ pub(crate) fn quad(
     let n = dst.n;
     if let Some(colour) = shade.flat() {
         for y in rows {
-            blend_span(dst.run(y, cols.start, cols.end), colour);
+            let run = dst.run(y, cols.start, cols.end);
+            dst.data.blend_run(run, colour);
         }
         return;
     }
     let px0 = n * cols.start + dst.dx;
     for y in rows {
         let py = n * y + dst.dy;
-        if shade.blend_quad_row(dst.run(y, cols.start, cols.end), px0, n, py) {
+        if shade.blend_quad_row(dst.data, dst.run(y, cols.start, cols.end), px0, n, py) {
             continue;
         }
         let fy = ((py * ONE + HALF) - lo.y) as f32 / h;
@@ -602,7 +687,8 @@ pub(crate) fn quad(
             let px = n * x + dst.dx;
             let fx = ((px * ONE + HALF) - lo.x) as f32 / w;
             let colour = shade.shade([fx, fy, 0.0], px, py);
-            blend(dst.pixel(x, y), colour);
+            let i = dst.index(x, y);
+            dst.data.blend(i, colour);
         }
     }
 }
@@ -638,7 +724,7 @@ mod tests {
                 for t in tris {
                     let v = t.map(|(x, y)| Fixed::snap(x, y).unwrap());
                     let mut dst = Strided {
-                        data: &mut data,
+                        data: data.as_mut_slice(),
                         stride: pw as usize,
                         n,
                         dx,
@@ -733,7 +819,7 @@ mod tests {
                         let (pw, ph) = ((16 + n - 1) / n, (13 + n - 1) / n);
                         let mut data = vec![0u8; (pw * ph * 4) as usize];
                         let mut dst = Strided {
-                            data: &mut data,
+                            data: data.as_mut_slice(),
                             stride: pw as usize,
                             n,
                             dx,
