@@ -295,6 +295,50 @@ impl EguiRasterizer {
                 }
             }
         }
+        self.hide_occluded();
+    }
+
+    /// Occlusion: where a later opaque fill (a window's or panel's background) surely
+    /// overwrites a flat fill drawn before it (the window's shadow, a window further back),
+    /// the earlier fill skips those pixels. What is shown does not change, since an opaque
+    /// colour replaces whatever is under it; the blending is saved.
+    fn hide_occluded(&mut self) {
+        /// Occluders smaller than this (in display pixels) save less than they cost a row.
+        const MIN_AREA: i64 = 1024;
+        /// At most this many occluders per fill, the largest overlaps first.
+        const MAX_HIDDEN: usize = 3;
+        let area = |r: PixelBox| (r.x1 - r.x0).max(0) * (r.y1 - r.y0).max(0);
+        let mut occluders = Vec::new();
+        for batch in &self.batches {
+            for i in batch.items.clone() {
+                if let Item::Polygon(p, colour) = &self.items[i]
+                    && colour[3] == 255
+                    && let Some(r) = p.inscribed()
+                    && area(intersect(r, batch.clip)) >= MIN_AREA
+                {
+                    occluders.push((i, intersect(r, batch.clip)));
+                }
+            }
+        }
+        if occluders.is_empty() {
+            return;
+        }
+        for (i, item) in self.items.iter_mut().enumerate() {
+            let Item::Polygon(p, _) = item else {
+                continue;
+            };
+            let bounds = p.bounds();
+            let mut overlaps: Vec<(i64, PixelBox)> = occluders
+                .iter()
+                .filter(|(j, _)| *j > i)
+                .map(|&(_, r)| (area(intersect(r, bounds)), r))
+                .filter(|&(a, _)| a >= MIN_AREA)
+                .collect();
+            overlaps.sort_by_key(|&(a, _)| std::cmp::Reverse(a));
+            for (_, r) in overlaps.into_iter().take(MAX_HIDDEN) {
+                p.hide(r);
+            }
+        }
     }
 
     /// Rasterizes the frame given to [`set_frame`](EguiRasterizer::set_frame) into the
@@ -355,20 +399,33 @@ impl EguiRasterizer {
             if clip.x0 >= clip.x1 || clip.y0 >= clip.y1 {
                 continue;
             }
-            // A texture freed since set_frame (update_textures without set_frame).
-            let Some(texture) = self.textures.get(&batch.texture) else {
-                continue;
-            };
+            // None for a texture freed since set_frame (update_textures without set_frame):
+            // its flat fills are still drawn, since fills before them may count on them to
+            // cover what they skipped (see hide_occluded).
+            let texture = self.textures.get(&batch.texture);
             for item in &self.items[batch.items.clone()] {
-                match item {
-                    Item::Triangle(t, s) => t.draw(&mut dst, clip, &Fragment { texture, s }),
-                    Item::Polygon(p, colour) => p.fill(&mut dst, clip, *colour),
-                    Item::Quad(lo, hi, s) => {
+                match (item, texture) {
+                    (Item::Polygon(p, colour), _) => p.fill(&mut dst, clip, *colour),
+                    (Item::Triangle(t, s), Some(texture)) => {
+                        t.draw(&mut dst, clip, &Fragment { texture, s })
+                    }
+                    (Item::Quad(lo, hi, s), Some(texture)) => {
                         mesh::quad(&mut dst, *lo, *hi, clip, &QuadFragment { texture, s })
                     }
+                    (_, None) => {}
                 }
             }
         }
+    }
+}
+
+/// The pixels in both `a` and `b` (empty if they do not meet).
+fn intersect(a: PixelBox, b: PixelBox) -> PixelBox {
+    PixelBox {
+        x0: a.x0.max(b.x0),
+        y0: a.y0.max(b.y0),
+        x1: a.x1.min(b.x1),
+        y1: a.y1.min(b.y1),
     }
 }
 

@@ -467,6 +467,9 @@ pub(crate) struct ConvexPolygon {
     /// Horizontal edges: each row is wholly inside or outside them.
     level: Vec<Edge>,
     bounds: PixelBox,
+    /// Display pixels that a later opaque item overwrites whatever is under them: not
+    /// drawn (see [`ConvexPolygon::hide`]).
+    hidden: Vec<PixelBox>,
 }
 
 impl ConvexPolygon {
@@ -511,6 +514,7 @@ impl ConvexPolygon {
                 x1: 0,
                 y1: 0,
             },
+            hidden: Vec::new(),
         };
         let (mut min_x, mut max_x, mut min_y, mut max_y) = (i64::MAX, i64::MIN, i64::MAX, i64::MIN);
         for i in 0..k {
@@ -546,6 +550,67 @@ impl ConvexPolygon {
         Some(polygon)
     }
 
+    /// Display pixels whose centres may be inside, end exclusive.
+    pub(crate) fn bounds(&self) -> PixelBox {
+        self.bounds
+    }
+
+    /// Whether the centre of display pixel `(x, y)` is inside, by the fill rule.
+    fn covers(&self, x: i64, y: i64) -> bool {
+        let (cx, cy) = (x * ONE + HALF, y * ONE + HALF);
+        let inside = |e: &Edge| e.origin + e.step_x * cx + e.step_y * cy + e.bias >= 0;
+        self.left.iter().all(|c| inside(&c.edge))
+            && self.right.iter().all(|c| inside(&c.edge))
+            && self.level.iter().all(inside)
+    }
+
+    /// A rectangle of display pixels that the polygon covers entirely, found by shrinking
+    /// its bounds evenly until all four corner pixels are covered (the polygon is convex, so
+    /// then every pixel between them is), or `None`.
+    pub(crate) fn inscribed(&self) -> Option<PixelBox> {
+        let b = self.bounds;
+        let shrunk = |k: i64| PixelBox {
+            x0: b.x0 + k,
+            y0: b.y0 + k,
+            x1: b.x1 - k,
+            y1: b.y1 - k,
+        };
+        let fits = |r: PixelBox| {
+            r.x0 < r.x1
+                && r.y0 < r.y1
+                && [
+                    (r.x0, r.y0),
+                    (r.x1 - 1, r.y0),
+                    (r.x0, r.y1 - 1),
+                    (r.x1 - 1, r.y1 - 1),
+                ]
+                .iter()
+                .all(|&(x, y)| self.covers(x, y))
+        };
+        // Fitting is monotonic in the shrink: search for the least that fits.
+        // (The most shrink that leaves a pixel.)
+        let (mut lo, mut hi) = (0, ((b.x1 - b.x0).min(b.y1 - b.y0) - 1) / 2);
+        if !fits(shrunk(hi)) {
+            return None;
+        }
+        while lo < hi {
+            let mid = (lo + hi) / 2;
+            if fits(shrunk(mid)) {
+                hi = mid;
+            } else {
+                lo = mid + 1;
+            }
+        }
+        Some(shrunk(lo))
+    }
+
+    /// Marks display pixels `rect` as overwritten by a later opaque item: they are skipped,
+    /// which changes nothing that is shown (an opaque colour replaces whatever is under it)
+    /// and saves blending them.
+    pub(crate) fn hide(&mut self, rect: PixelBox) {
+        self.hidden.push(rect);
+    }
+
     /// Fills the polygon with one colour in the phase, inside `clip`.
     pub(crate) fn fill<P: Pixels + ?Sized>(
         &self,
@@ -579,6 +644,16 @@ impl ConvexPolygon {
                 *hi = (*hi).min(first_inside(-v - 1, -st, -e.inv_step * inv_n));
             }
         };
+        // The hidden rectangles in phase columns, with their display rows.
+        let hidden: Vec<(std::ops::Range<i64>, std::ops::Range<i64>)> = self
+            .hidden
+            .iter()
+            .map(|h| {
+                let (x0, x1) = (h.x0.clamp(clip.x0, clip.x1), h.x1.clamp(clip.x0, clip.x1));
+                (h.y0..h.y1, dst.span(x0, x1.max(x0), dst.dx))
+            })
+            .filter(|(rows, cols)| !rows.is_empty() && !cols.is_empty())
+            .collect();
         let (mut li, mut ri) = (0usize, 0usize);
         for y in rows {
             let py = (n * y + dst.dy) * ONE + HALF;
@@ -609,8 +684,45 @@ impl ConvexPolygon {
                 }
             }
             if lo < hi {
-                let run = dst.run(y, cols.start + lo, cols.start + hi);
-                dst.data.blend_run(run, colour);
+                let py = n * y + dst.dy;
+                blend_run_except(
+                    dst,
+                    y,
+                    py,
+                    cols.start + lo..cols.start + hi,
+                    &hidden,
+                    colour,
+                );
+            }
+        }
+    }
+}
+
+/// Blends `colour` over phase columns `run` of phase row `y` (display row `py`), except where
+/// a hidden rectangle (display rows, phase columns) covers them.
+fn blend_run_except<P: Pixels + ?Sized>(
+    dst: &mut Strided<'_, P>,
+    y: i64,
+    py: i64,
+    run: std::ops::Range<i64>,
+    hidden: &[(std::ops::Range<i64>, std::ops::Range<i64>)],
+    colour: [u8; 4],
+) {
+    if run.is_empty() {
+        return;
+    }
+    match hidden.split_first() {
+        None => {
+            let run = dst.run(y, run.start, run.end);
+            dst.data.blend_run(run, colour);
+        }
+        Some(((rows, cols), rest)) => {
+            if !rows.contains(&py) || cols.end <= run.start || run.end <= cols.start {
+                blend_run_except(dst, y, py, run, rest, colour);
+            } else {
+                let (left, right) = (run.start..cols.start, cols.end..run.end);
+                blend_run_except(dst, y, py, left, rest, colour);
+                blend_run_except(dst, y, py, right, rest, colour);
             }
         }
     }
@@ -853,6 +965,126 @@ mod tests {
         let dart = [(0.0, 0.0), (10.0, 5.0), (0.0, 10.0), (4.0, 5.0)]
             .map(|(x, y)| Fixed::snap(x, y).unwrap());
         assert!(ConvexPolygon::new(&dart).is_none());
+    }
+
+    /// Per display pixel of a `w x h` display, how often `polygon` filled it, over all
+    /// phases of `n`.
+    fn polygon_coverage(polygon: &ConvexPolygon, w: i64, h: i64, n: i64) -> Vec<u8> {
+        let mut total = vec![0u8; (w * h) as usize];
+        for dy in 0..n {
+            for dx in 0..n {
+                let (pw, ph) = ((w + n - 1) / n, (h + n - 1) / n);
+                let mut data = vec![0u8; (pw * ph * 4) as usize];
+                let mut dst = Strided {
+                    data: data.as_mut_slice(),
+                    stride: pw as usize,
+                    n,
+                    dx,
+                    dy,
+                };
+                let clip = PixelBox {
+                    x0: 0,
+                    y0: 0,
+                    x1: w,
+                    y1: h,
+                };
+                polygon.fill(&mut dst, clip, [1, 0, 0, 1]);
+                for py in 0..ph {
+                    for px in 0..pw {
+                        let (x, y) = (n * px + dx, n * py + dy);
+                        if x < w && y < h {
+                            total[(y * w + x) as usize] += data[((py * pw + px) * 4) as usize];
+                        }
+                    }
+                }
+            }
+        }
+        total
+    }
+
+    #[test]
+    fn an_inscribed_rectangle_is_covered_and_hidden_pixels_are_skipped_in_every_phase() {
+        let (w, h) = (40i64, 30i64);
+        // Rounded rectangles of several radii, a circle, a thin sliver and a triangle, some
+        // reaching past the display.
+        let rounded = |x0: f32, y0: f32, x1: f32, y1: f32, r: f32| -> Vec<(f32, f32)> {
+            let corners = [
+                (x1 - r, y1 - r, 0.0),
+                (x0 + r, y1 - r, 1.0),
+                (x0 + r, y0 + r, 2.0),
+            ];
+            let mut rim = Vec::new();
+            for (cx, cy, quarter) in corners.into_iter().chain([(x1 - r, y0 + r, 3.0)]) {
+                for k in 0..=4 {
+                    let a = (quarter + k as f32 / 4.0) * std::f32::consts::FRAC_PI_2;
+                    rim.push((cx + r * a.cos(), cy + r * a.sin()));
+                }
+            }
+            rim.dedup();
+            rim
+        };
+        let rims = vec![
+            rounded(2.3, 1.7, 35.2, 27.9, 4.0),
+            rounded(-5.0, -3.0, 45.0, 12.0, 1.5),
+            rounded(10.5, 10.5, 24.5, 20.5, 3.0),
+            (0..32)
+                .map(|k| {
+                    let a = k as f32 * std::f32::consts::TAU / 32.0;
+                    (20.1 + 12.7 * a.cos(), 15.3 + 12.2 * a.sin())
+                })
+                .collect(),
+            vec![(1.0, 1.0), (39.0, 2.0), (1.0, 3.2)],
+            vec![(3.0, 2.0), (37.0, 8.0), (12.0, 28.0)],
+        ];
+        let mut tested = 0;
+        for rim in &rims {
+            let fixed: Vec<_> = rim
+                .iter()
+                .map(|&(x, y)| Fixed::snap(x, y).unwrap())
+                .collect();
+            let Some(polygon) = ConvexPolygon::new(&fixed) else {
+                panic!("not convex: {rim:?}");
+            };
+            let full = polygon_coverage(&polygon, w, h, 1);
+            let Some(r) = polygon.inscribed() else {
+                continue;
+            };
+            tested += 1;
+            for y in r.y0.max(0)..r.y1.min(h) {
+                for x in r.x0.max(0)..r.x1.min(w) {
+                    assert_eq!(full[(y * w + x) as usize], 1, "({x},{y}) of {r:?}, {rim:?}");
+                }
+            }
+            let mut hiding = polygon.clone();
+            hiding.hide(r);
+            hiding.hide(PixelBox {
+                x0: 5,
+                y0: 4,
+                x1: 9,
+                y1: 30,
+            });
+            let hidden = |x: i64, y: i64| {
+                (r.x0..r.x1).contains(&x) && (r.y0..r.y1).contains(&y)
+                    || (5..9).contains(&x) && (4..30).contains(&y)
+            };
+            for n in 1..=4 {
+                let got = polygon_coverage(&hiding, w, h, n);
+                for y in 0..h {
+                    for x in 0..w {
+                        let want = if hidden(x, y) {
+                            0
+                        } else {
+                            full[(y * w + x) as usize]
+                        };
+                        assert_eq!(got[(y * w + x) as usize], want, "n {n} ({x},{y}) {rim:?}");
+                    }
+                }
+            }
+        }
+        assert!(
+            tested >= 5,
+            "only {tested} polygons had an inscribed rectangle"
+        );
     }
 
     #[test]
