@@ -348,13 +348,13 @@ impl EguiRasterizer {
         let grid = target.grid();
         let phase = target.phase();
         let stride = target.size().width() as usize;
-        let dst = Strided {
-            data: target.data_mut(),
+        let dst = Strided::new(
+            target.data_mut(),
             stride,
-            n: i64::from(grid.n()),
-            dx: i64::from(phase.dx()),
-            dy: i64::from(phase.dy()),
-        };
+            i64::from(grid.n()),
+            i64::from(phase.dx()),
+            i64::from(phase.dy()),
+        );
         self.rasterize(dst, display);
     }
 
@@ -376,13 +376,7 @@ impl EguiRasterizer {
                 actual: pixels.len(),
             });
         }
-        let dst = Strided {
-            data: pixels,
-            stride: size.width() as usize,
-            n: 1,
-            dx: 0,
-            dy: 0,
-        };
+        let dst = Strided::new(pixels, size.width() as usize, 1, 0, 0);
         self.rasterize(dst, size);
         Ok(())
     }

@@ -106,24 +106,45 @@ pub(crate) struct Strided<'a, P: ?Sized> {
     pub n: i64,
     pub dx: i64,
     pub dy: i64,
+    /// `2^32 / n` rounded up, for [`div_small`].
+    recip: u64,
 }
 
-/// `a / n` for `0 <= a < 2^24` and `n` in `1..=4`, by a multiply with the reciprocal rounded
-/// up (exact in that range; a 64-bit division costs tens of cycles, twice per triangle).
+/// The reciprocal [`div_small`] multiplies by to divide by `n`.
+fn reciprocal(n: i64) -> u64 {
+    (1u64 << 32) / n as u64 + 1
+}
+
+/// `a / n` for `0 <= a < 2^24` and `n` in `1..=4`, by a multiply with `recip`, the
+/// [`reciprocal`] of `n` (exact in that range; a 64-bit division costs tens of cycles, and
+/// spans are found several times per item and tick).
 #[inline(always)]
-fn div_small(a: i64, n: i64) -> i64 {
-    debug_assert!((0..1 << 24).contains(&a) && (1..=4).contains(&n));
-    let recip = (1u64 << 32) / n as u64 + 1;
+fn div_small(a: i64, recip: u64) -> i64 {
+    debug_assert!((0..1 << 24).contains(&a));
     ((a as u64 * recip) >> 32) as i64
 }
 
-impl<P: Pixels + ?Sized> Strided<'_, P> {
+impl<'a, P: Pixels + ?Sized> Strided<'a, P> {
+    /// The phase at offset `(dx, dy)` of an `n x n` grid, in `data` with rows of `stride`
+    /// pixels.
+    pub(crate) fn new(data: &'a mut P, stride: usize, n: i64, dx: i64, dy: i64) -> Self {
+        debug_assert!((1..=4).contains(&n) && (0..n).contains(&dx) && (0..n).contains(&dy));
+        Strided {
+            data,
+            stride,
+            n,
+            dx,
+            dy,
+            recip: reciprocal(n),
+        }
+    }
+
     /// The phase columns (or rows) whose display pixel lies in `lo..hi`, for
     /// `0 <= lo <= hi <= 2^24 - n` (clipped to the display).
     #[inline]
     fn span(&self, lo: i64, hi: i64, offset: i64) -> std::ops::Range<i64> {
-        let first = div_small(lo - offset + self.n - 1, self.n);
-        let end = div_small(hi - offset + self.n - 1, self.n);
+        let first = div_small(lo - offset + self.n - 1, self.recip);
+        let end = div_small(hi - offset + self.n - 1, self.recip);
         first..end.max(first)
     }
 
@@ -759,6 +780,18 @@ pub(crate) fn triangle<P: Pixels + ?Sized>(
     }
 }
 
+/// The display pixels an axis-aligned quad from `lo` to `hi` covers, end exclusive.
+pub(crate) fn quad_bounds(lo: Fixed, hi: Fixed) -> PixelBox {
+    // Pixel X is inside when lo.x <= X*ONE + HALF < hi.x.
+    let first = |v: i64| (v - HALF + ONE - 1).div_euclid(ONE);
+    PixelBox {
+        x0: first(lo.x),
+        y0: first(lo.y),
+        x1: first(hi.x),
+        y1: first(hi.y),
+    }
+}
+
 /// Draws an axis-aligned quad `[x0, x1) x [y0, y1)` (fixed point; the half-open edges are
 /// exactly what the top-left rule gives its two triangles), shading with weights
 /// `[fx, fy, 0]`: the sample's fractional position across the quad.
@@ -769,11 +802,9 @@ pub(crate) fn quad<P: Pixels + ?Sized>(
     clip: PixelBox,
     shade: &impl Shade,
 ) {
-    // Pixel X is inside when lo.x <= X*ONE + HALF < hi.x.
-    let bx0 = (lo.x - HALF + ONE - 1).div_euclid(ONE).max(clip.x0);
-    let bx1 = (hi.x - HALF + ONE - 1).div_euclid(ONE).min(clip.x1);
-    let by0 = (lo.y - HALF + ONE - 1).div_euclid(ONE).max(clip.y0);
-    let by1 = (hi.y - HALF + ONE - 1).div_euclid(ONE).min(clip.y1);
+    let b = quad_bounds(lo, hi);
+    let (bx0, bx1) = (b.x0.max(clip.x0), b.x1.min(clip.x1));
+    let (by0, by1) = (b.y0.max(clip.y0), b.y1.min(clip.y1));
     if bx0 >= bx1 || by0 >= by1 {
         return;
     }
@@ -835,13 +866,7 @@ mod tests {
                 };
                 for t in tris {
                     let v = t.map(|(x, y)| Fixed::snap(x, y).unwrap());
-                    let mut dst = Strided {
-                        data: data.as_mut_slice(),
-                        stride: pw as usize,
-                        n,
-                        dx,
-                        dy,
-                    };
+                    let mut dst = Strided::new(data.as_mut_slice(), pw as usize, n, dx, dy);
                     triangle(&mut dst, v, clip, &Count);
                 }
                 for py in 0..ph {
@@ -930,13 +955,7 @@ mod tests {
                     for dx in 0..n {
                         let (pw, ph) = ((16 + n - 1) / n, (13 + n - 1) / n);
                         let mut data = vec![0u8; (pw * ph * 4) as usize];
-                        let mut dst = Strided {
-                            data: data.as_mut_slice(),
-                            stride: pw as usize,
-                            n,
-                            dx,
-                            dy,
-                        };
+                        let mut dst = Strided::new(data.as_mut_slice(), pw as usize, n, dx, dy);
                         polygon.fill(
                             &mut dst,
                             PixelBox {
@@ -975,13 +994,7 @@ mod tests {
             for dx in 0..n {
                 let (pw, ph) = ((w + n - 1) / n, (h + n - 1) / n);
                 let mut data = vec![0u8; (pw * ph * 4) as usize];
-                let mut dst = Strided {
-                    data: data.as_mut_slice(),
-                    stride: pw as usize,
-                    n,
-                    dx,
-                    dy,
-                };
+                let mut dst = Strided::new(data.as_mut_slice(), pw as usize, n, dx, dy);
                 let clip = PixelBox {
                     x0: 0,
                     y0: 0,
@@ -1159,7 +1172,7 @@ mod tests {
     fn div_small_is_exact_over_its_whole_range() {
         for n in 1..=4i64 {
             for a in 0..1i64 << 24 {
-                assert_eq!(div_small(a, n), a / n, "{a} / {n}");
+                assert_eq!(div_small(a, reciprocal(n)), a / n, "{a} / {n}");
             }
         }
     }
