@@ -36,13 +36,18 @@ struct Cli {
     /// Display height.
     #[arg(long, default_value_t = 1080)]
     height: u32,
-    /// Timed ticks per method (rounds; each round times every method once).
+    /// Timed ticks per method (in rounds of 8 consecutive ticks per method).
     #[arg(long, default_value_t = 40, value_parser = clap::value_parser!(u32).range(3..=100_000))]
     samples: u32,
     /// Draw without anti-aliasing.
     #[arg(long)]
     no_aa: bool,
 }
+
+/// Ticks timed in a row per method and round.
+const BLOCK: u32 = 8;
+/// Ticks run before those of a block are timed (to bring the method's buffers in).
+const WARM: u32 = 2;
 
 fn median(mut v: Vec<Duration>) -> f64 {
     v.sort();
@@ -104,23 +109,43 @@ fn run(cli: &Cli) -> Result<(), String> {
             t
         })
         .collect();
-    for _ in 0..cli.samples {
+    // Each round times every method over a block of consecutive ticks, as an app runs one
+    // compositor, so each runs with its own buffers warm; rounds alternate the methods, so
+    // slow drifts of the machine hit all alike. The first ticks of a block are not timed.
+    let rounds = cli.samples.div_ceil(BLOCK);
+    let timed = |sample: u32| sample >= WARM;
+    for _ in 0..rounds {
         for (k, c) in compositors.iter_mut().enumerate() {
-            let start = Instant::now();
-            scenes::tick(c, scene.as_mut());
-            ticks[k].push(start.elapsed());
-            black_box(c.display().pixels()[0]);
+            for sample in 0..WARM + BLOCK {
+                let start = Instant::now();
+                scenes::tick(c, scene.as_mut());
+                let elapsed = start.elapsed();
+                black_box(c.display().pixels()[0]);
+                if timed(sample) {
+                    ticks[k].push(elapsed);
+                }
+            }
         }
         for (k, t) in targets.iter().enumerate() {
-            let start = Instant::now();
-            resolve(t, &mut display, ResolveMode::Scatter);
-            resolves[k].push(start.elapsed());
-            black_box(display.pixels()[size.area() / 2]);
+            for sample in 0..WARM + BLOCK {
+                let start = Instant::now();
+                resolve(t, &mut display, ResolveMode::Scatter);
+                let elapsed = start.elapsed();
+                black_box(display.pixels()[size.area() / 2]);
+                if timed(sample) {
+                    resolves[k].push(elapsed);
+                }
+            }
         }
-        let start = Instant::now();
-        buffer.copy_from_slice(black_box(compositors[0].display().pixels()));
-        copies.push(start.elapsed());
-        black_box(buffer[size.area() / 3]);
+        for sample in 0..WARM + BLOCK {
+            let start = Instant::now();
+            buffer.copy_from_slice(black_box(compositors[0].display().pixels()));
+            let elapsed = start.elapsed();
+            black_box(buffer[size.area() / 3]);
+            if timed(sample) {
+                copies.push(elapsed);
+            }
+        }
     }
 
     let copy = median(copies);
@@ -158,6 +183,39 @@ fn run(cli: &Cli) -> Result<(), String> {
         );
     }
     println!("copying the whole display once: {copy:.3} ms");
+    if let Some(ui) = egui_scene::EguiUi::by_name(&cli.scene) {
+        // The rasterizer on its own at full resolution, straight into 0x00RRGGBB words, as a
+        // renderer into a softbuffer buffer would run: one buffer, frame after frame.
+        let mut egui = egui_scene::EguiScene::new(ui);
+        let mut words = vec![0u32; size.area()];
+        let mut direct = Vec::new();
+        for sample in 0..cli.samples + 3 {
+            let start = Instant::now();
+            egui.paint_xrgb(&mut words, size, 0.0)
+                .map_err(|e| e.to_string())?;
+            if sample >= 3 {
+                direct.push(start.elapsed());
+            }
+            black_box(words[size.area() / 2]);
+        }
+        let differing = words
+            .iter()
+            .zip(compositors[0].display().pixels())
+            .filter(|(a, b)| a != b)
+            .count();
+        if differing != 0 && ui != egui_scene::EguiUi::Drag {
+            return Err(format!(
+                "the direct render differs from full redraw in {differing} pixels"
+            ));
+        }
+        let direct = median(direct);
+        println!(
+            "egui at full resolution straight into 0x00RRGGBB words (clear + paint, no phase \
+             image, no resolve; {} frames in a row): {direct:.3} ms, {:.2}x the n=1 tick",
+            cli.samples,
+            full_tick / direct
+        );
+    }
     println!(
         "tick = clear + paint + resolve; PSNR: a still frame after n^2 ticks against full redraw"
     );

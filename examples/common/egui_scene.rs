@@ -8,18 +8,13 @@ use frameless::{EguiRasterizer, PhaseTarget};
 
 /// A scene by name: a built-in one, or `egui-demo`, `egui-gallery`, `egui-drag`.
 pub fn by_name(name: &str, options: SceneOptions) -> Result<Box<dyn Scene>, String> {
-    let ui = match name {
-        "egui-demo" => EguiUi::Demo,
-        "egui-gallery" => EguiUi::Gallery,
-        "egui-drag" => EguiUi::Drag,
-        _ => {
-            return scenes::builtin(name, options).ok_or_else(|| {
-                format!(
-                    "unknown scene '{name}'; choose one of {}, egui-demo, egui-gallery, egui-drag",
-                    scenes::BUILTIN.join(", ")
-                )
-            });
-        }
+    let Some(ui) = EguiUi::by_name(name) else {
+        return scenes::builtin(name, options).ok_or_else(|| {
+            format!(
+                "unknown scene '{name}'; choose one of {}, egui-demo, egui-gallery, egui-drag",
+                scenes::BUILTIN.join(", ")
+            )
+        });
     };
     Ok(Box::new(EguiScene::new(ui)))
 }
@@ -33,6 +28,18 @@ pub enum EguiUi {
     Gallery,
     /// The demo windows, with the pointer dragging windows around.
     Drag,
+}
+
+impl EguiUi {
+    /// The UI of scene `name` (`egui-demo`, `egui-gallery`, `egui-drag`), or `None`.
+    pub fn by_name(name: &str) -> Option<EguiUi> {
+        match name {
+            "egui-demo" => Some(EguiUi::Demo),
+            "egui-gallery" => Some(EguiUi::Gallery),
+            "egui-drag" => Some(EguiUi::Drag),
+            _ => None,
+        }
+    }
 }
 
 /// One egui frame: when and at what size it was run, and what it drew.
