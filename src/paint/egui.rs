@@ -305,8 +305,6 @@ impl EguiRasterizer {
     fn hide_occluded(&mut self) {
         /// Occluders smaller than this (in display pixels) save less than they cost a row.
         const MIN_AREA: i64 = 1024;
-        /// At most this many occluders per fill, the largest overlaps first.
-        const MAX_HIDDEN: usize = 3;
         let area = |r: PixelBox| (r.x1 - r.x0).max(0) * (r.y1 - r.y0).max(0);
         let mut occluders = Vec::new();
         for batch in &self.batches {
@@ -334,9 +332,12 @@ impl EguiRasterizer {
                 .map(|&(_, r)| (area(intersect(r, bounds)), r))
                 .filter(|&(a, _)| a >= MIN_AREA)
                 .collect();
+            // The largest overlaps first.
             overlaps.sort_by_key(|&(a, _)| std::cmp::Reverse(a));
-            for (_, r) in overlaps.into_iter().take(MAX_HIDDEN) {
-                p.hide(r);
+            for (_, r) in overlaps {
+                if !p.hide(r) {
+                    break;
+                }
             }
         }
     }

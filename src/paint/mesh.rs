@@ -467,6 +467,9 @@ impl Triangle {
     }
 }
 
+/// The most rectangles a [`ConvexPolygon`] skips as hidden.
+pub(crate) const MAX_HIDDEN: usize = 3;
+
 /// A boundary edge of a convex polygon with the rows (pixel centres) it spans.
 #[derive(Clone, Copy, Debug)]
 struct ChainEdge {
@@ -627,9 +630,14 @@ impl ConvexPolygon {
 
     /// Marks display pixels `rect` as overwritten by a later opaque item: they are skipped,
     /// which changes nothing that is shown (an opaque colour replaces whatever is under it)
-    /// and saves blending them.
-    pub(crate) fn hide(&mut self, rect: PixelBox) {
-        self.hidden.push(rect);
+    /// and saves blending them. At most [`MAX_HIDDEN`] rectangles are kept; returns whether
+    /// this one was.
+    pub(crate) fn hide(&mut self, rect: PixelBox) -> bool {
+        let room = self.hidden.len() < MAX_HIDDEN;
+        if room {
+            self.hidden.push(rect);
+        }
+        room
     }
 
     /// Fills the polygon with one colour in the phase, inside `clip`.
@@ -666,15 +674,18 @@ impl ConvexPolygon {
             }
         };
         // The hidden rectangles in phase columns, with their display rows.
-        let hidden: Vec<(std::ops::Range<i64>, std::ops::Range<i64>)> = self
-            .hidden
-            .iter()
-            .map(|h| {
-                let (x0, x1) = (h.x0.clamp(clip.x0, clip.x1), h.x1.clamp(clip.x0, clip.x1));
-                (h.y0..h.y1, dst.span(x0, x1.max(x0), dst.dx))
-            })
-            .filter(|(rows, cols)| !rows.is_empty() && !cols.is_empty())
-            .collect();
+        let mut hidden: [(std::ops::Range<i64>, std::ops::Range<i64>); MAX_HIDDEN] =
+            Default::default();
+        let mut count = 0;
+        for h in &self.hidden {
+            let (x0, x1) = (h.x0.clamp(clip.x0, clip.x1), h.x1.clamp(clip.x0, clip.x1));
+            let (rows, cols) = (h.y0..h.y1, dst.span(x0, x1.max(x0), dst.dx));
+            if !rows.is_empty() && !cols.is_empty() {
+                hidden[count] = (rows, cols);
+                count += 1;
+            }
+        }
+        let hidden = &hidden[..count];
         let (mut li, mut ri) = (0usize, 0usize);
         for y in rows {
             let py = (n * y + dst.dy) * ONE + HALF;
@@ -706,14 +717,7 @@ impl ConvexPolygon {
             }
             if lo < hi {
                 let py = n * y + dst.dy;
-                blend_run_except(
-                    dst,
-                    y,
-                    py,
-                    cols.start + lo..cols.start + hi,
-                    &hidden,
-                    colour,
-                );
+                blend_run_except(dst, y, py, cols.start + lo..cols.start + hi, hidden, colour);
             }
         }
     }
