@@ -37,7 +37,7 @@ struct Cli {
     #[arg(long, default_value_t = 1080)]
     height: u32,
     /// Timed ticks per method (in rounds of 8 consecutive ticks per method).
-    #[arg(long, default_value_t = 40, value_parser = clap::value_parser!(u32).range(3..=100_000))]
+    #[arg(long, default_value_t = 96, value_parser = clap::value_parser!(u32).range(3..=100_000))]
     samples: u32,
     /// Draw without anti-aliasing.
     #[arg(long)]
