@@ -369,6 +369,31 @@ impl EguiRasterizer {
     /// # Errors
     /// [`Error::BufferSize`] if `pixels` does not hold `size.area()` words; nothing is drawn.
     ///
+    /// ```
+    /// # #[cfg(feature = "egui")] {
+    /// use frameless::{EguiRasterizer, Size};
+    ///
+    /// let ctx = egui::Context::default();
+    /// let input = egui::RawInput {
+    ///     screen_rect: Some(egui::Rect::from_min_size(egui::Pos2::ZERO, egui::vec2(320.0, 200.0))),
+    ///     ..Default::default()
+    /// };
+    /// let output = ctx.run_ui(input, |ui| {
+    ///     egui::Frame::new().fill(egui::Color32::RED).show(ui, |ui| ui.label("Hello"));
+    /// });
+    /// let primitives = ctx.tessellate(output.shapes, output.pixels_per_point);
+    ///
+    /// let mut rasterizer = EguiRasterizer::new();
+    /// rasterizer.update_textures(output.textures_delta);
+    /// rasterizer.set_frame(&primitives, output.pixels_per_point);
+    /// let size = Size::new(320, 200).unwrap();
+    /// let mut buffer = vec![0u32; size.area()]; // black, as 0x00RRGGBB
+    /// rasterizer.paint_frame_xrgb(&mut buffer, size).unwrap();
+    /// assert_eq!(buffer[size.width() as usize + 1], 0x00ff_0000); // inside the red frame
+    /// assert!(rasterizer.paint_frame_xrgb(&mut buffer[1..], size).is_err());
+    /// # }
+    /// ```
+    ///
     /// [`Compositor`]: crate::Compositor
     pub fn paint_frame_xrgb(&mut self, pixels: &mut [u32], size: Size) -> Result<(), Error> {
         if pixels.len() != size.area() {
