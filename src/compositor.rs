@@ -146,6 +146,35 @@ impl Compositor {
         TickReport { tick, phase, mode }
     }
 
+    /// At a 1 x 1 grid, renders one tick straight into the display: clears it to the
+    /// background and lets `paint` draw `0x00RRGGBB` words of `size` into it, with no phase
+    /// image and no resolve. For painters that write the display's format themselves (the
+    /// egui rasterizer); the window runner's full redraw.
+    pub(crate) fn tick_full_resolution(
+        &mut self,
+        paint: impl FnOnce(&mut [u32], Size),
+    ) -> TickReport {
+        debug_assert_eq!(
+            self.settings.grid.n(),
+            1,
+            "only a 1x1 grid is full resolution"
+        );
+        let tick = self.schedule.ticks();
+        let phase = self.schedule.advance();
+        let size = self.display.size();
+        let pixels = self.display.pixels_mut();
+        pixels.fill(background_pixel(self.settings.background));
+        paint(pixels, size);
+        self.needs_fill = false;
+        // Every pixel was written.
+        self.presents.record_tick(phase.index(), ResolveMode::Fill);
+        TickReport {
+            tick,
+            phase,
+            mode: ResolveMode::Fill,
+        }
+    }
+
     /// Changes the display size. The display is cleared to the background and the next tick
     /// fills every block, so no stale pixel is ever shown; it converges again after `n^2`
     /// ticks. Resizing to the current size does nothing.
@@ -208,4 +237,46 @@ impl Compositor {
 
 fn background_pixel(rgba: [u8; 4]) -> u32 {
     convert(u32::from_le_bytes(rgba))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_full_resolution_tick_shows_what_a_one_by_one_tick_shows() {
+        let size = Size::new(7, 5).unwrap();
+        let settings = Settings::new(Grid::new(1).unwrap()).with_background([10, 20, 30, 255]);
+        // The same picture painted as RGBA bytes into the phase image, and as words.
+        let lit = |x: usize, y: usize| (x + 2 * y).is_multiple_of(3);
+        let mut through_target = Compositor::new(size, settings);
+        let mut direct = Compositor::new(size, settings);
+        for round in 0..3u8 {
+            let colour = [200, round * 40, 7, 255];
+            through_target.tick(|t| {
+                for (i, px) in t.data_mut().chunks_exact_mut(4).enumerate() {
+                    if lit(i % 7, i / 7) {
+                        px.copy_from_slice(&colour);
+                    }
+                }
+            });
+            let report = direct.tick_full_resolution(|pixels, size| {
+                assert_eq!(pixels.len(), size.area());
+                for (i, px) in pixels.iter_mut().enumerate() {
+                    if lit(i % 7, i / 7) {
+                        *px = u32::from_be_bytes([0, colour[0], colour[1], colour[2]]);
+                    }
+                }
+            });
+            assert_eq!(report.tick, u64::from(round));
+            assert_eq!(through_target.display(), direct.display(), "round {round}");
+            // Not lit: the background, cleared every tick.
+            assert_eq!(direct.display().pixel(1, 0), Some(0x000a_141e));
+            // A buffer one present behind gets the whole display.
+            let mut buffer = vec![0; size.area()];
+            let stats = direct.present_into(&mut buffer, 1).unwrap();
+            assert_eq!(stats.pixels_written, size.area(), "round {round}");
+            assert_eq!(buffer, direct.display().pixels());
+        }
+    }
 }

@@ -218,7 +218,16 @@ impl<A: FnMut(&mut egui::Ui)> Runner<A> {
             return Ok(());
         }
         let rasterizer = &mut r.rasterizer;
-        r.compositor.tick(|target| rasterizer.paint_frame(target));
+        if r.compositor.settings().grid().n() == 1 {
+            // Full redraw: rasterize straight into the display, no phase image or resolve.
+            r.compositor.tick_full_resolution(|pixels, size| {
+                if let Err(e) = rasterizer.paint_frame_xrgb(pixels, size) {
+                    log::warn!("full redraw skipped: {e}");
+                }
+            });
+        } else {
+            r.compositor.tick(|target| rasterizer.paint_frame(target));
+        }
         r.ticks_owed = r.ticks_owed.saturating_sub(1);
         self.report.ticks += 1;
         let mut buffer = r
