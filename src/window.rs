@@ -22,7 +22,8 @@ pub struct WindowOptions {
     /// The grid. Default: 2x2.
     pub grid: Grid,
     /// Close the window after this many ticks, ticking continuously even once converged (for
-    /// tests, screenshots and timing). Default: `None`.
+    /// tests, screenshots and timing). Nothing ticks while the window is minimized, so the
+    /// count pauses then. Default: `None`.
     pub exit_after_ticks: Option<u64>,
 }
 
