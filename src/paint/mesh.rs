@@ -476,6 +476,8 @@ struct ChainEdge {
     edge: Edge,
     /// Fixed-point y where the edge starts (its top).
     y0: i64,
+    /// Fixed-point y where it ends (its bottom).
+    y1: i64,
 }
 
 /// A flat-coloured convex polygon (what egui's fan of a rounded rectangle or circle fill is),
@@ -552,6 +554,7 @@ impl ConvexPolygon {
             let chain = ChainEdge {
                 edge,
                 y0: p.y.min(q.y),
+                y1: p.y.max(q.y),
             };
             match edge.step_x {
                 s if s > 0 => polygon.left.push(chain),
@@ -687,6 +690,8 @@ impl ConvexPolygon {
         }
         let hidden = &hidden[..count];
         let (mut li, mut ri) = (0usize, 0usize);
+        // Per side, a vertical active edge's index and the bound it puts on every row.
+        let mut cached = [(usize::MAX, 0i64); 2];
         for y in rows {
             let py = (n * y + dst.dy) * ONE + HALF;
             if self
@@ -705,12 +710,30 @@ impl ConvexPolygon {
                 ri += 1;
             }
             let (mut lo, mut hi) = (0i64, width);
-            for chain in [&self.left, &self.right] {
-                let at = if std::ptr::eq(chain, &self.left) {
-                    li
-                } else {
-                    ri
-                };
+            for (side, chain, at) in [(0, &self.left, li), (1, &self.right, ri)] {
+                let active = &chain[at];
+                if active.y0 < py && py < active.y1 {
+                    // Strictly between the active edge's ends, it alone bounds the row: every
+                    // other edge's line passes on the outside of it (the polygon is strictly
+                    // convex). A vertical edge bounds every row alike.
+                    if active.edge.step_y == 0 && cached[side].0 == at {
+                        let b = cached[side].1;
+                        if side == 0 {
+                            lo = lo.max(b)
+                        } else {
+                            hi = hi.min(b)
+                        }
+                        continue;
+                    }
+                    let (mut l, mut h) = (0, width);
+                    bound(&active.edge, py, &mut l, &mut h);
+                    if active.edge.step_y == 0 {
+                        cached[side] = (at, if side == 0 { l } else { h });
+                    }
+                    (lo, hi) = (lo.max(l), hi.min(h));
+                    continue;
+                }
+                // Through a vertex: the active edge's neighbours are checked too.
                 for e in &chain[at.saturating_sub(1)..(at + 2).min(chain.len())] {
                     bound(&e.edge, py, &mut lo, &mut hi);
                 }
@@ -937,6 +960,18 @@ mod tests {
                 .collect(),
             vec![(1.0, 1.0), (14.0, 3.5), (9.5, 11.5)],
             vec![(3.5, 0.5), (11.5, 0.5), (11.5, 10.5), (3.5, 10.5)],
+            // Long vertical sides, off the pixel grid and on it (rows a vertical edge bounds
+            // alike), and a hexagon whose vertical sides meet slanted ones mid-row.
+            vec![(2.3, 0.7), (13.7, 0.7), (13.7, 12.4), (2.3, 12.4)],
+            vec![(4.0, 1.0), (12.0, 1.0), (12.0, 12.0), (4.0, 12.0)],
+            vec![
+                (8.0, 0.25),
+                (14.5, 3.3),
+                (14.5, 9.6),
+                (8.0, 12.9),
+                (1.5, 9.6),
+                (1.5, 3.3),
+            ],
         ];
         let reversed: Vec<_> = rims
             .iter()
