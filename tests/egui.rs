@@ -229,6 +229,59 @@ fn screen() -> egui::Rect {
     egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(64.0, 48.0))
 }
 
+#[test]
+fn egui_and_tiny_skia_draw_into_one_phase_in_one_tick() {
+    // A tiny-skia rectangle, then a translucent egui rectangle over half of it, then a
+    // tiny-skia square over the egui rectangle: each painter blends over what the other drew,
+    // and every grid converges to full redraw. (Whole-pixel rectangles, so that tiny-skia's
+    // own rounding at the phase's resolution does not come in; see tests/convergence.rs.)
+    use tiny_skia::{FillRule, Paint, PathBuilder, Transform};
+    let size = Size::new(64, 48).unwrap();
+    let mut r = EguiRasterizer::new();
+    r.update_textures(white_texture());
+    let red = Color32::from_rgba_premultiplied(128, 0, 0, 128);
+    r.set_frame(
+        &[primitive(quad_mesh(32.0, 0.0, 64.0, 48.0, red), screen())],
+        1.0,
+    );
+    let under = PathBuilder::from_rect(tiny_skia::Rect::from_xywh(8.0, 8.0, 40.0, 32.0).unwrap());
+    let square = PathBuilder::from_rect(tiny_skia::Rect::from_xywh(50.0, 2.0, 10.0, 10.0).unwrap());
+    let (mut blue, mut green) = (Paint::default(), Paint::default());
+    blue.set_color_rgba8(0, 0, 255, 255);
+    green.set_color_rgba8(0, 255, 0, 255);
+    blue.anti_alias = false;
+    green.anti_alias = false;
+    let mut converged = |n: u32| {
+        let grid = Grid::new(n).unwrap();
+        let settings = Settings::new(grid).with_background([0, 0, 0, 255]);
+        let mut c = Compositor::new(size, settings);
+        for _ in 0..grid.phase_count() {
+            c.tick(|t| {
+                t.canvas()
+                    .fill_path(&under, &blue, FillRule::Winding, Transform::identity());
+                r.paint_frame(t);
+                t.canvas()
+                    .fill_path(&square, &green, FillRule::Winding, Transform::identity());
+            });
+        }
+        c.display().clone()
+    };
+    let full = converged(1);
+    // Red at half over blue, red at half over black, green over red, blue alone.
+    assert_eq!(full.pixel(40, 24), Some(0x0080_007f));
+    assert_eq!(full.pixel(62, 40), Some(0x0080_0000));
+    assert_eq!(full.pixel(55, 5), Some(0x0000_ff00));
+    assert_eq!(full.pixel(20, 24), Some(0x0000_00ff));
+    for n in 2..=4 {
+        let c = diff::compare(
+            &RgbaImage::from_display(&full),
+            &RgbaImage::from_display(&converged(n)),
+        )
+        .unwrap();
+        assert!(c.is_identical(), "n = {n}: {c}");
+    }
+}
+
 /// Paints `bad` and then a marker rectangle; returns the converged display.
 fn paint_with(bad: Vec<ClippedPrimitive>, n: u32) -> RgbaImage {
     let mut r = EguiRasterizer::new();
