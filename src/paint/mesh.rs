@@ -614,8 +614,8 @@ impl ConvexPolygon {
                 .iter()
                 .all(|&(x, y)| self.covers(x, y))
         };
-        // Fitting is monotonic in the shrink: search for the least that fits.
-        // (The most shrink that leaves a pixel.)
+        // Fitting is monotonic in the shrink: search for the least that fits, up to the most
+        // that leaves a pixel.
         let (mut lo, mut hi) = (0, ((b.x1 - b.x0).min(b.y1 - b.y0) - 1) / 2);
         if !fits(shrunk(hi)) {
             return None;
