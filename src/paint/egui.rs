@@ -979,3 +979,112 @@ fn prepare_mesh(
     }
     problem.map_or(Ok(()), Err)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::Grid;
+    use epaint::{ColorImage, ImageDelta, Mesh, Pos2, Rect, pos2};
+    use proptest::prelude::*;
+
+    /// A convex fill as egui emits one: a fan `(0, i, i + 1)` over the rim of an ellipse.
+    fn ellipse(cx: f32, cy: f32, rx: f32, ry: f32, k: usize, colour: Color32) -> Mesh {
+        let mut mesh = Mesh::default();
+        for i in 0..k {
+            let a = i as f32 * std::f32::consts::TAU / k as f32;
+            mesh.colored_vertex(pos2(cx + rx * a.cos(), cy + ry * a.sin()), colour);
+        }
+        for i in 1..k as u32 - 1 {
+            mesh.add_triangle(0, i, i + 1);
+        }
+        mesh
+    }
+
+    /// Every phase of `n` painted into one display-sized RGBA image.
+    fn render(r: &EguiRasterizer, size: Size, n: u32) -> Vec<u8> {
+        let grid = Grid::new(n).unwrap();
+        let (w, h) = (size.width() as usize, size.height() as usize);
+        let mut out = vec![0u8; w * h * 4];
+        for k in 0..grid.phase_count() {
+            let phase = grid.phase(k);
+            let mut t = PhaseTarget::new(size, grid);
+            t.set_phase(0, phase);
+            t.clear([9, 9, 9, 255]);
+            let pw = t.size().width() as usize;
+            r.rasterize(
+                Strided::new(
+                    t.data_mut(),
+                    pw,
+                    i64::from(n),
+                    i64::from(phase.dx()),
+                    i64::from(phase.dy()),
+                ),
+                size,
+            );
+            for (i, px) in t.data().chunks_exact(4).enumerate() {
+                let (x, y) = (
+                    (i % pw) * n as usize + phase.dx() as usize,
+                    (i / pw) * n as usize + phase.dy() as usize,
+                );
+                if x < w && y < h {
+                    out[(y * w + x) * 4..(y * w + x) * 4 + 4].copy_from_slice(px);
+                }
+            }
+        }
+        out
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(64))]
+
+        /// Skipping what a later opaque fill overwrites never changes the image: random
+        /// overlapping fills, opaque and translucent, some clipped, at every grid.
+        #[test]
+        fn occlusion_changes_nothing_that_is_shown(
+            shapes in prop::collection::vec(
+                (0.0f32..96.0, 0.0f32..64.0, 4.0f32..60.0, 4.0f32..40.0, 5usize..24,
+                 any::<[u8; 3]>(), prop::sample::select(vec![255u8, 255, 255, 200, 96, 1]),
+                 prop::option::of((0.0f32..96.0, 0.0f32..64.0, 10.0f32..96.0, 10.0f32..64.0))),
+                1..10,
+            ),
+            n in 1u32..=4,
+        ) {
+            let size = Size::new(96, 64).unwrap();
+            let mut r = EguiRasterizer::new();
+            let mut delta = TexturesDelta::default();
+            let white = ColorImage::new([1, 1], vec![Color32::WHITE]);
+            delta.set.insert(TextureId::Managed(0), [ImageDelta::full(white, TextureOptions::LINEAR)].into());
+            r.update_textures(delta);
+            let primitives: Vec<ClippedPrimitive> = shapes
+                .iter()
+                .map(|&(cx, cy, rx, ry, k, [red, g, b], a, clip)| {
+                    let colour = Color32::from_rgba_premultiplied(red.min(a), g.min(a), b.min(a), a);
+                    let clip_rect = clip.map_or(
+                        Rect::from_min_max(Pos2::ZERO, pos2(96.0, 64.0)),
+                        |(x, y, w, h)| Rect::from_min_size(pos2(x, y), epaint::vec2(w, h)),
+                    );
+                    ClippedPrimitive {
+                        clip_rect,
+                        primitive: Primitive::Mesh(ellipse(cx, cy, rx, ry, k, colour)),
+                    }
+                })
+                .collect();
+            r.set_frame(&primitives, 1.0);
+            let with_occlusion = render(&r, size, n);
+            let mut hid = 0;
+            for item in &mut r.items {
+                if let Item::Polygon(p, _) = item {
+                    hid += usize::from(p.inscribed().is_some());
+                    p.unhide();
+                }
+            }
+            let everything = render(&r, size, n);
+            let differing = with_occlusion
+                .chunks_exact(4)
+                .zip(everything.chunks_exact(4))
+                .filter(|(a, b)| a != b)
+                .count();
+            prop_assert_eq!(differing, 0, "{} polygons, n = {}", hid, n);
+        }
+    }
+}

@@ -643,6 +643,12 @@ impl ConvexPolygon {
         room
     }
 
+    /// Forgets the hidden rectangles (to compare against drawing everything).
+    #[cfg(test)]
+    pub(crate) fn unhide(&mut self) {
+        self.hidden.clear();
+    }
+
     /// Fills the polygon with one colour in the phase, inside `clip`.
     pub(crate) fn fill<P: Pixels + ?Sized>(
         &self,
