@@ -441,6 +441,59 @@ fn textures_are_set_patched_and_freed_a_frame_late() {
 /// order, so a reversed triangle's second and third vertex colours were exchanged. egui emits
 /// both windings; its feathered outlines came out shifted by a pixel.
 #[test]
+fn regression_additive_colours_add_and_saturate() {
+    // egui's additive colours (alpha 0, from Color32::additive, from_additive_luminance: the
+    // demo's Dancing Strings in dark mode) add to what is under them, as on a GPU. They used
+    // to be clamped to valid premultiplied, which drew nothing.
+    let size = Size::new(64, 48).unwrap();
+    let mut r = EguiRasterizer::new();
+    r.update_textures(white_texture());
+    r.set_frame(
+        &[
+            primitive(quad_mesh(0.0, 0.0, 32.0, 48.0, Color32::RED), screen()),
+            primitive(quad_mesh(32.0, 0.0, 64.0, 48.0, Color32::WHITE), screen()),
+            primitive(
+                quad_mesh(16.0, 0.0, 48.0, 24.0, Color32::from_rgb_additive(0, 0, 255)),
+                screen(),
+            ),
+            primitive(
+                quad_mesh(
+                    16.0,
+                    24.0,
+                    48.0,
+                    48.0,
+                    Color32::from_additive_luminance(100),
+                ),
+                screen(),
+            ),
+        ],
+        1.0,
+    );
+    let mut words = vec![0u32; size.area()];
+    r.paint_frame_xrgb(&mut words, size).unwrap();
+    let at = |x: usize, y: usize| words[y * 64 + x];
+    assert_eq!(at(20, 10), 0x00ff_00ff, "blue added to red");
+    assert_eq!(at(40, 10), 0x00ff_ffff, "blue added to white saturates");
+    assert_eq!(at(20, 30), 0x00ff_6464, "grey added to red");
+    assert_eq!(at(8, 10), 0x00ff_0000, "red alone");
+    for n in 1..=4 {
+        let grid = Grid::new(n).unwrap();
+        let mut c = Compositor::new(size, Settings::new(grid).with_background([0, 0, 0, 255]));
+        for _ in 0..grid.phase_count() {
+            c.tick(|t| r.paint_frame(t));
+        }
+        let differing = c
+            .display()
+            .pixels()
+            .iter()
+            .zip(&words)
+            .filter(|(a, b)| a != b)
+            .count();
+        assert_eq!(differing, 0, "n = {n}");
+    }
+}
+
+#[test]
 fn regression_reversed_triangles_keep_their_vertex_colours() {
     let white = || {
         let texels = vec![

@@ -15,6 +15,8 @@ struct Texture {
     height: usize,
     texels: Vec<[u8; 4]>,
     options: TextureOptions,
+    /// Some texel has a channel above alpha (an additive texel).
+    additive: bool,
 }
 
 impl Texture {
@@ -163,6 +165,7 @@ impl EguiRasterizer {
                             Texture {
                                 width: w,
                                 height: h,
+                                additive: !texels.iter().all(|&t| mesh::is_premultiplied(t)),
                                 texels,
                                 options: d.options,
                             },
@@ -198,6 +201,7 @@ impl EguiRasterizer {
             return;
         }
         tex.options = options;
+        tex.additive |= !texels.iter().all(|&t| mesh::is_premultiplied(t));
         for (row, src) in texels.chunks_exact(w).enumerate() {
             let at = (y + row) * tex.width + x;
             tex.texels[at..at + w].copy_from_slice(src);
@@ -427,10 +431,20 @@ impl EguiRasterizer {
                 match (item, texture) {
                     (Item::Polygon(p, colour), _) => p.fill(&mut dst, clip, *colour),
                     (Item::Triangle(t, s), Some(texture)) => {
-                        t.draw(&mut dst, clip, &Fragment { texture, s })
+                        if s.additive {
+                            t.draw(&mut dst, clip, &Fragment::<true> { texture, s })
+                        } else {
+                            t.draw(&mut dst, clip, &Fragment::<false> { texture, s })
+                        }
                     }
                     (Item::Quad(lo, hi, s), Some(texture)) => {
-                        mesh::quad(&mut dst, *lo, *hi, clip, &QuadFragment { texture, s })
+                        if s.additive {
+                            let shade = QuadFragment::<true> { texture, s };
+                            mesh::quad(&mut dst, *lo, *hi, clip, &shade)
+                        } else {
+                            let shade = QuadFragment::<false> { texture, s };
+                            mesh::quad(&mut dst, *lo, *hi, clip, &shade)
+                        }
                     }
                     (_, None) => {}
                 }
@@ -471,6 +485,8 @@ struct TriangleShading {
     /// from the first corner (a pure function of the pixel, so every grid computes the same
     /// value), already multiplied by the texel.
     plane: Option<Planes>,
+    /// A vertex colour or a texel it samples is additive (a channel above alpha).
+    additive: bool,
 }
 
 /// Per-channel colour planes about an origin (the triangle's first corner, so that thin
@@ -514,6 +530,8 @@ struct QuadShading {
     u: [f32; 2],
     v: [f32; 2],
     flat: Option<[u8; 4]>,
+    /// The colour or a texel it samples is additive (a channel above alpha).
+    additive: bool,
     /// When texels map one to one onto display pixels, aligned to the pixel grid (glyphs at
     /// integer scale), the texel under display pixel `(px, py)` is `(px + ox, py + oy)`: no
     /// filtering is needed and none is done.
@@ -538,12 +556,15 @@ struct Batch {
     items: std::ops::Range<usize>,
 }
 
-struct Fragment<'t> {
+/// Shades a triangle; `ADDITIVE` when its colours may have a channel above alpha.
+struct Fragment<'t, const ADDITIVE: bool> {
     texture: &'t Texture,
     s: &'t TriangleShading,
 }
 
-impl Shade for Fragment<'_> {
+impl<const ADDITIVE: bool> Shade for Fragment<'_, ADDITIVE> {
+    const ADDITIVE: bool = ADDITIVE;
+
     fn flat(&self) -> Option<[u8; 4]> {
         self.s.flat
     }
@@ -558,7 +579,12 @@ impl Shade for Fragment<'_> {
                 let v = planes.at_origin[k] + planes.along_x[k] * dx + planes.along_y[k] * dy;
                 v.clamp(0.0, 255.0)
             });
-            return mesh::premultiplied(v.map(mesh::level_of));
+            let colour = v.map(mesh::level_of);
+            return if ADDITIVE {
+                colour
+            } else {
+                mesh::premultiplied(colour)
+            };
         }
         let t = match s.texel {
             Some(t) => t,
@@ -575,12 +601,15 @@ impl Shade for Fragment<'_> {
     }
 }
 
-struct QuadFragment<'t> {
+/// Shades an axis-aligned quad; `ADDITIVE` when its colours may have a channel above alpha.
+struct QuadFragment<'t, const ADDITIVE: bool> {
     texture: &'t Texture,
     s: &'t QuadShading,
 }
 
-impl Shade for QuadFragment<'_> {
+impl<const ADDITIVE: bool> Shade for QuadFragment<'_, ADDITIVE> {
+    const ADDITIVE: bool = ADDITIVE;
+
     fn flat(&self) -> Option<[u8; 4]> {
         self.s.flat
     }
@@ -603,8 +632,14 @@ impl Shade for QuadFragment<'_> {
         let start = (py + oy) as usize * tex.width + (px0 + ox) as usize;
         let texels = tex.texels[start..].iter().step_by(n as usize);
         for (i, &t) in run.zip(texels) {
-            if t[3] != 0 {
-                dst.blend(i, times_texel(colour, t));
+            // (As one word: an array comparison here compiled to four.)
+            if u32::from_ne_bytes(t) != 0 {
+                // Plain premultiplied colour times plain texel stays plain.
+                if ADDITIVE {
+                    dst.blend_any(i, times_texel(colour, t));
+                } else {
+                    dst.blend(i, times_texel(colour, t));
+                }
             }
         }
         true
@@ -643,12 +678,11 @@ fn modulate(colour: Color32, texel: [u8; 4]) -> [u8; 4] {
     times_texel(colour.to_array().map(u32::from), texel)
 }
 
-/// A colour (channels `0..=255`) times a texel, made valid premultiplied.
+/// A colour (channels `0..=255`) times a texel. Channels above alpha stay: egui's additive
+/// colours (see [`mesh::blend`]).
 #[inline(always)]
 fn times_texel(colour: [u32; 4], texel: [u8; 4]) -> [u8; 4] {
-    mesh::premultiplied(std::array::from_fn(|c| {
-        mesh::mul_div_255(colour[c], u32::from(texel[c])) as u8
-    }))
+    std::array::from_fn(|c| mesh::mul_div_255(colour[c], u32::from(texel[c])) as u8)
 }
 
 /// An interpolated channel value rounded to a level `0..=255`.
@@ -890,6 +924,8 @@ fn prepare_mesh(
                 u: [lo.uv[0], hi.uv[0]],
                 v: [lo.uv[1], hi.uv[1]],
                 flat,
+                additive: texture.additive
+                    || ends.iter().any(|c| !mesh::is_premultiplied(c.to_array())),
                 aligned: aligned_texels(texture, &lo, &hi),
             };
             out.push(Item::Quad(lo.at, hi.at, shading));
@@ -898,7 +934,10 @@ fn prepare_mesh(
         }
         // Fast path: a flat fan [apex, r_i, r_i+1], [apex, r_i+1, r_i+2], ... (egui's convex
         // fills) drawn as one convex polygon.
-        let flat_vertex = |i: usize| vs[i].color == vs[t[0]].color && vs[i].uv == vs[t[0]].uv;
+        // (Texture coordinates compared as plain floats: epaint's `Pos2` equality asserts,
+        // in debug builds, that neither is NaN.)
+        let uv = |i: usize| [vs[i].uv.x, vs[i].uv.y];
+        let flat_vertex = |i: usize| vs[i].color == vs[t[0]].color && uv(i) == uv(t[0]);
         if t.iter().all(|&i| flat_vertex(i)) {
             let mut rim = vec![t[0], t[1], t[2]];
             let mut end = k + 1;
@@ -964,6 +1003,10 @@ fn prepare_mesh(
             }
             _ => None,
         };
+        let additive = t
+            .iter()
+            .any(|&i| !mesh::is_premultiplied(vs[i].color.to_array()))
+            || texel.map_or(texture.additive, |t| !mesh::is_premultiplied(t));
         let shading = TriangleShading {
             filter,
             colour: [c[0].colour, c[1].colour, c[2].colour],
@@ -971,6 +1014,7 @@ fn prepare_mesh(
             texel,
             flat,
             plane,
+            additive,
         };
         if let Some(triangle) = mesh::Triangle::new([c[0].at, c[1].at, c[2].at]) {
             out.push(Item::Triangle(triangle, shading));

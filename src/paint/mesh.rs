@@ -50,9 +50,12 @@ pub(crate) struct PixelBox {
 /// channels come out the same in both, so a frame rasterized straight into a display equals
 /// the same frame rasterized into a phase image and resolved.
 pub(crate) trait Pixels {
-    /// Blends `src` over pixel `i`.
+    /// Blends `src`, plain premultiplied (no channel above alpha), over pixel `i`.
     fn blend(&mut self, i: usize, src: [u8; 4]);
-    /// Blends `src` over pixels `run`.
+    /// Blends any `src` over pixel `i`: channels above alpha (egui's additive colours) add
+    /// and saturate.
+    fn blend_any(&mut self, i: usize, src: [u8; 4]);
+    /// Blends any `src` over pixels `run`.
     fn blend_run(&mut self, run: std::ops::Range<usize>, src: [u8; 4]);
 }
 
@@ -60,6 +63,11 @@ impl Pixels for [u8] {
     #[inline(always)]
     fn blend(&mut self, i: usize, src: [u8; 4]) {
         blend(&mut self[4 * i..4 * i + 4], src);
+    }
+
+    #[inline(always)]
+    fn blend_any(&mut self, i: usize, src: [u8; 4]) {
+        blend_any(&mut self[4 * i..4 * i + 4], src);
     }
 
     #[inline(always)]
@@ -71,10 +79,20 @@ impl Pixels for [u8] {
 impl Pixels for [u32] {
     #[inline(always)]
     fn blend(&mut self, i: usize, src: [u8; 4]) {
+        debug_assert!(is_premultiplied(src), "{src:?} is additive");
         let inv = 255 - u32::from(src[3]);
         let s = xrgb(src);
         let d = &mut self[i];
         *d = if inv == 0 { s } else { over(s, *d, inv) };
+    }
+
+    #[inline(always)]
+    fn blend_any(&mut self, i: usize, src: [u8; 4]) {
+        if is_premultiplied(src) {
+            self.blend(i, src);
+        } else {
+            self[i] = xrgb_over_saturating(src, self[i]);
+        }
     }
 
     #[inline(always)]
@@ -84,12 +102,60 @@ impl Pixels for [u32] {
         let words = &mut self[run];
         if inv == 0 {
             words.fill(s);
-        } else if src != [0; 4] {
+        } else if src[3] == 0 {
+            // Purely additive (egui's striped rows): a saturating add of each channel.
+            // Four words a step as sixteen bytes: compiles to one vector saturating add.
+            let pattern: [u8; 16] = std::array::from_fn(|k| s.to_le_bytes()[k % 4]);
+            let mut chunks = words.chunks_exact_mut(4);
+            for chunk in &mut chunks {
+                let mut bytes = [0u8; 16];
+                for (k, word) in chunk.iter().enumerate() {
+                    bytes[4 * k..4 * k + 4].copy_from_slice(&word.to_le_bytes());
+                }
+                for (b, p) in bytes.iter_mut().zip(pattern) {
+                    *b = b.saturating_add(p);
+                }
+                for (k, word) in chunk.iter_mut().enumerate() {
+                    *word = u32::from_le_bytes([
+                        bytes[4 * k],
+                        bytes[4 * k + 1],
+                        bytes[4 * k + 2],
+                        bytes[4 * k + 3],
+                    ]);
+                }
+            }
+            for d in chunks.into_remainder() {
+                *d = add_saturating(*d, s);
+            }
+        } else if !is_premultiplied(src) {
+            for d in words {
+                *d = xrgb_over_saturating(src, *d);
+            }
+        } else {
             for d in words {
                 *d = over(s, *d, inv);
             }
         }
     }
+}
+
+/// The bytes of `a` and `b` added, each saturating at 255, in one word (SWAR).
+#[inline(always)]
+fn add_saturating(a: u32, b: u32) -> u32 {
+    const LOW: u32 = 0x7f7f_7f7f;
+    const HIGH: u32 = 0x8080_8080;
+    // Each byte's low seven bits added, then its top bit: no carry crosses a byte.
+    let sum = ((a & LOW) + (b & LOW)) ^ ((a ^ b) & HIGH);
+    // A byte overflowed where both top bits were set, or one was and the sum's is not.
+    let overflow = ((a & b) | ((a | b) & !sum)) & HIGH;
+    // 0x80 in a byte becomes 0xff (shifts, not a multiply, so that the loop vectorizes).
+    sum | (overflow << 1).wrapping_sub(overflow >> 7)
+}
+
+/// [`over_saturating`] onto a `0x00RRGGBB` word.
+fn xrgb_over_saturating(src: [u8; 4], d: u32) -> u32 {
+    let [b, g, r, _] = d.to_le_bytes();
+    xrgb(over_saturating(src, [r, g, b, 255]))
 }
 
 /// The colour channels of a premultiplied RGBA8 colour as a `0x00RRGGBB` word.
@@ -167,6 +233,10 @@ impl<'a, P: Pixels + ?Sized> Strided<'a, P> {
 pub(crate) trait Shade {
     /// The colour of every sample, when it does not vary: lets spans be filled in one go.
     fn flat(&self) -> Option<[u8; 4]>;
+    /// Whether shaded colours may have a channel above alpha (egui's additive colours).
+    /// Otherwise they are made plain premultiplied and blended the fast way. A constant, so
+    /// that the fast loops are compiled without the check.
+    const ADDITIVE: bool = false;
     fn shade(&self, weights: [f32; 3], px: i64, py: i64) -> [u8; 4];
     /// Blends one row of an axis-aligned quad, the samples at display pixels `px0`,
     /// `px0 + n`, ... of row `py`, when the shader has a faster way than one [`shade`] call
@@ -192,7 +262,19 @@ fn blend_span(row: &mut [u8], src: [u8; 4]) {
         for px in row.chunks_exact_mut(4) {
             px.copy_from_slice(&src);
         }
-    } else if src != [0; 4] {
+    } else if src[3] == 0 {
+        // Purely additive (egui's striped rows): a saturating add, which vectorizes.
+        for px in row.chunks_exact_mut(4) {
+            for (d, s) in px.iter_mut().zip(src) {
+                *d = d.saturating_add(s);
+            }
+        }
+    } else if !is_premultiplied(src) {
+        for px in row.chunks_exact_mut(4) {
+            let d = [px[0], px[1], px[2], px[3]];
+            px.copy_from_slice(&over_saturating(src, d));
+        }
+    } else {
         // Four pixels a step in 16-bit lanes: the loop compiles to SSE2 multiplies.
         let inv = 255 - u16::from(src[3]);
         let pattern: [u8; 16] = std::array::from_fn(|k| src[k % 4]);
@@ -211,14 +293,32 @@ fn blend_span(row: &mut [u8], src: [u8; 4]) {
     }
 }
 
-/// Makes a colour valid premultiplied (no channel above alpha), so that `over` cannot carry.
+/// Whether no colour channel is above alpha: plain premultiplied, with no additive part, so
+/// that [`over`] cannot carry out of a channel.
+#[inline(always)]
+pub(crate) fn is_premultiplied(c: [u8; 4]) -> bool {
+    c[0] <= c[3] && c[1] <= c[3] && c[2] <= c[3]
+}
+
+/// Source-over for a colour with an additive part (a channel above alpha, as egui's
+/// `Color32::additive` and `from_additive_luminance` make: alpha 0 adds the colour): each
+/// channel saturates at 255, as a GPU's framebuffer does. The rare path.
+#[inline(never)]
+fn over_saturating(s: [u8; 4], d: [u8; 4]) -> [u8; 4] {
+    let inv = 255 - u32::from(s[3]);
+    std::array::from_fn(|k| (u32::from(s[k]) + mul_div_255(u32::from(d[k]), inv)).min(255) as u8)
+}
+
+/// Makes a colour plain premultiplied (no channel above alpha): rounding in interpolation can
+/// put a channel a level above alpha, where egui's colours are not additive.
 #[inline(always)]
 pub(crate) fn premultiplied(c: [u8; 4]) -> [u8; 4] {
     [c[0].min(c[3]), c[1].min(c[3]), c[2].min(c[3]), c[3]]
 }
 
 /// `s + d * inv / 255` on all four channels at once, two 16-bit lanes at a time; the same
-/// rounding as [`mul_div_255`] per channel. `s` must be valid premultiplied.
+/// rounding as [`mul_div_255`] per channel. `s` must be plain premultiplied
+/// ([`is_premultiplied`]).
 #[inline(always)]
 fn over(s: u32, d: u32, inv: u32) -> u32 {
     let lanes = |x: u32| {
@@ -230,9 +330,22 @@ fn over(s: u32, d: u32, inv: u32) -> u32 {
     s + (rb | (ag << 8))
 }
 
-/// Source-over for premultiplied RGBA8, in gamma space, as egui's backends blend.
+/// Source-over for any RGBA8 colour: [`blend`], or for channels above alpha (egui's
+/// additive colours) [`over_saturating`].
+#[inline(always)]
+pub(crate) fn blend_any(dst: &mut [u8], src: [u8; 4]) {
+    if is_premultiplied(src) {
+        blend(dst, src);
+    } else {
+        let d = [dst[0], dst[1], dst[2], dst[3]];
+        dst.copy_from_slice(&over_saturating(src, d));
+    }
+}
+
+/// Source-over for plain premultiplied RGBA8, in gamma space, as egui's backends blend.
 #[inline(always)]
 pub(crate) fn blend(dst: &mut [u8], src: [u8; 4]) {
+    debug_assert!(is_premultiplied(src), "{src:?} is additive");
     let inv = 255 - u32::from(src[3]);
     if inv == 0 {
         dst.copy_from_slice(&src);
@@ -360,11 +473,11 @@ impl Triangle {
     }
 
     /// Draws the triangle into the phase, shading covered samples inside `clip`.
-    pub(crate) fn draw<P: Pixels + ?Sized>(
+    pub(crate) fn draw<P: Pixels + ?Sized, S: Shade>(
         &self,
         dst: &mut Strided<'_, P>,
         clip: PixelBox,
-        shade: &impl Shade,
+        shade: &S,
     ) {
         let b = self.bounds;
         let (bx0, bx1) = (b.x0.max(clip.x0), b.x1.min(clip.x1));
@@ -458,7 +571,11 @@ impl Triangle {
                 ];
                 let colour = shade.shade(weights, n * x + dst.dx, n * y + dst.dy);
                 let i = dst.index(x, y);
-                dst.data.blend(i, colour);
+                if S::ADDITIVE {
+                    dst.data.blend_any(i, colour);
+                } else {
+                    dst.data.blend(i, premultiplied(colour));
+                }
                 e[0] += step[0];
                 e[1] += step[1];
                 e[2] += step[2];
@@ -828,12 +945,12 @@ pub(crate) fn quad_bounds(lo: Fixed, hi: Fixed) -> PixelBox {
 /// Draws an axis-aligned quad `[x0, x1) x [y0, y1)` (fixed point; the half-open edges are
 /// exactly what the top-left rule gives its two triangles), shading with weights
 /// `[fx, fy, 0]`: the sample's fractional position across the quad.
-pub(crate) fn quad<P: Pixels + ?Sized>(
+pub(crate) fn quad<P: Pixels + ?Sized, S: Shade>(
     dst: &mut Strided<'_, P>,
     lo: Fixed,
     hi: Fixed,
     clip: PixelBox,
-    shade: &impl Shade,
+    shade: &S,
 ) {
     let b = quad_bounds(lo, hi);
     let (bx0, bx1) = (b.x0.max(clip.x0), b.x1.min(clip.x1));
@@ -864,7 +981,11 @@ pub(crate) fn quad<P: Pixels + ?Sized>(
             let fx = ((px * ONE + HALF) - lo.x) as f32 / w;
             let colour = shade.shade([fx, fy, 0.0], px, py);
             let i = dst.index(x, y);
-            dst.data.blend(i, colour);
+            if S::ADDITIVE {
+                dst.data.blend_any(i, colour);
+            } else {
+                dst.data.blend(i, premultiplied(colour));
+            }
         }
     }
 }
@@ -873,11 +994,13 @@ pub(crate) fn quad<P: Pixels + ?Sized>(
 mod tests {
     use super::*;
 
+    /// Adds 1 to red wherever it covers: an additive colour.
     struct Count;
     impl Shade for Count {
         fn flat(&self) -> Option<[u8; 4]> {
             None
         }
+        const ADDITIVE: bool = true;
         fn shade(&self, _: [f32; 3], _: i64, _: i64) -> [u8; 4] {
             [1, 0, 0, 0]
         }
@@ -1202,14 +1325,37 @@ mod tests {
             [0, 0, 0, 96],
             [200, 100, 50, 254],
             [1, 1, 1, 1],
+            // Additive: channels above alpha.
+            [50, 0, 0, 0],
+            [200, 100, 250, 10],
         ] {
             let mut span: Vec<u8> = (0..4 * 23).map(|k| (k * 37 % 256) as u8).collect();
             let mut each = span.clone();
             blend_span(&mut span, src);
             for px in each.chunks_exact_mut(4) {
-                blend(px, src);
+                blend_any(px, src);
             }
             assert_eq!(span, each, "{src:?}");
+        }
+    }
+
+    #[test]
+    fn word_saturating_add_matches_bytes() {
+        let values = [0u8, 1, 5, 100, 127, 128, 129, 200, 254, 255];
+        for &a in &values {
+            for &b in &values {
+                let (x, y) = (
+                    u32::from_le_bytes([a, b, a, 0]),
+                    u32::from_le_bytes([b, b, 255 - a, 0]),
+                );
+                let want = u32::from_le_bytes([
+                    a.saturating_add(b),
+                    b.saturating_add(b),
+                    a.saturating_add(255 - a),
+                    0,
+                ]);
+                assert_eq!(add_saturating(x, y), want, "{a} {b}");
+            }
         }
     }
 
@@ -1260,6 +1406,13 @@ mod tests {
         assert_eq!(d, [100, 50, 128, 255]);
         blend(&mut d, [1, 2, 3, 255]);
         assert_eq!(d, [1, 2, 3, 255]);
+        // Additive colours add and saturate.
+        let mut d = [200, 100, 0, 255];
+        blend_any(&mut d, [100, 50, 20, 0]);
+        assert_eq!(d, [255, 150, 20, 255]);
+        let mut words = [0x00c8_6400u32];
+        words.blend_any(0, [100, 50, 20, 0]);
+        assert_eq!(words[0], 0x00ff_9614);
         assert_eq!(mul_div_255(255, 255), 255);
         assert_eq!(mul_div_255(128, 255), 128);
         assert_eq!(mul_div_255(0, 200), 0);
