@@ -20,6 +20,12 @@ fn settings(n: u32, scene: &dyn Scene) -> Settings {
     Settings::new(Grid::new(n).unwrap()).with_background(scene.background())
 }
 
+/// How many of two displays' `0x00RRGGBB` pixels differ.
+fn differing(a: &[u32], b: &[u32]) -> usize {
+    assert_eq!(a.len(), b.len(), "displays of different sizes");
+    a.iter().zip(b).filter(|(x, y)| x != y).count()
+}
+
 fn converged(scene: &mut EguiScene, size: Size, n: u32) -> RgbaImage {
     let mut c = Compositor::new(size, settings(n, scene));
     for _ in 0..n * n {
@@ -69,13 +75,7 @@ fn rendering_straight_into_xrgb_words_equals_the_one_by_one_grid() {
             c.tick(|t| scene.paint(t, time));
             let mut words = vec![0xdead_beef; size.area()];
             scene.paint_xrgb(&mut words, size, time).unwrap();
-            let differing = c
-                .display()
-                .pixels()
-                .iter()
-                .zip(&words)
-                .filter(|(a, b)| a != b)
-                .count();
+            let differing = differing(c.display().pixels(), &words);
             assert_eq!(differing, 0, "{ui:?} {w}x{h} at {time}: pixels differ");
         }
     }
@@ -482,14 +482,7 @@ fn regression_additive_colours_add_and_saturate() {
         for _ in 0..grid.phase_count() {
             c.tick(|t| r.paint_frame(t));
         }
-        let differing = c
-            .display()
-            .pixels()
-            .iter()
-            .zip(&words)
-            .filter(|(a, b)| a != b)
-            .count();
-        assert_eq!(differing, 0, "n = {n}");
+        assert_eq!(differing(c.display().pixels(), &words), 0, "n = {n}");
     }
 }
 

@@ -579,12 +579,7 @@ impl<const ADDITIVE: bool> Shade for Fragment<'_, ADDITIVE> {
                 let v = planes.at_origin[k] + planes.along_x[k] * dx + planes.along_y[k] * dy;
                 v.clamp(0.0, 255.0)
             });
-            let colour = v.map(mesh::level_of);
-            return if ADDITIVE {
-                colour
-            } else {
-                mesh::premultiplied(colour)
-            };
+            return plain_unless::<ADDITIVE>(v.map(mesh::level_of));
         }
         let t = match s.texel {
             Some(t) => t,
@@ -597,7 +592,18 @@ impl<const ADDITIVE: bool> Shade for Fragment<'_, ADDITIVE> {
         let colour = std::array::from_fn(|c| {
             to_level(w[0] * s.colour[0][c] + w[1] * s.colour[1][c] + w[2] * s.colour[2][c])
         });
-        times_texel(colour, t)
+        plain_unless::<ADDITIVE>(times_texel(colour, t))
+    }
+}
+
+/// `colour`, made plain premultiplied unless the shader is additive: interpolation rounds
+/// each channel on its own and can put one a level above alpha.
+#[inline(always)]
+fn plain_unless<const ADDITIVE: bool>(colour: [u8; 4]) -> [u8; 4] {
+    if ADDITIVE {
+        colour
+    } else {
+        mesh::premultiplied(colour)
     }
 }
 
@@ -656,13 +662,14 @@ impl<const ADDITIVE: bool> Shade for QuadFragment<'_, ADDITIVE> {
             self.texture.sample(u, v, s.filter)
         };
         if let Some(colour) = s.uniform {
+            // A plain colour times a plain texel (bilinear sampling keeps texels plain).
             return times_texel(colour, t);
         }
         let f = w[s.axis];
         let colour = std::array::from_fn(|c| {
             to_level(s.colour[0][c] + (s.colour[1][c] - s.colour[0][c]) * f)
         });
-        times_texel(colour, t)
+        plain_unless::<ADDITIVE>(times_texel(colour, t))
     }
 }
 

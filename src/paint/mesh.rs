@@ -104,27 +104,7 @@ impl Pixels for [u32] {
             words.fill(s);
         } else if src[3] == 0 {
             // Purely additive (egui's striped rows): a saturating add of each channel.
-            // Four words a step as sixteen bytes: compiles to one vector saturating add.
-            let pattern: [u8; 16] = std::array::from_fn(|k| s.to_le_bytes()[k % 4]);
-            let mut chunks = words.chunks_exact_mut(4);
-            for chunk in &mut chunks {
-                let mut bytes = [0u8; 16];
-                for (k, word) in chunk.iter().enumerate() {
-                    bytes[4 * k..4 * k + 4].copy_from_slice(&word.to_le_bytes());
-                }
-                for (b, p) in bytes.iter_mut().zip(pattern) {
-                    *b = b.saturating_add(p);
-                }
-                for (k, word) in chunk.iter_mut().enumerate() {
-                    *word = u32::from_le_bytes([
-                        bytes[4 * k],
-                        bytes[4 * k + 1],
-                        bytes[4 * k + 2],
-                        bytes[4 * k + 3],
-                    ]);
-                }
-            }
-            for d in chunks.into_remainder() {
+            for d in words {
                 *d = add_saturating(*d, s);
             }
         } else if !is_premultiplied(src) {
@@ -148,7 +128,7 @@ fn add_saturating(a: u32, b: u32) -> u32 {
     let sum = ((a & LOW) + (b & LOW)) ^ ((a ^ b) & HIGH);
     // A byte overflowed where both top bits were set, or one was and the sum's is not.
     let overflow = ((a & b) | ((a | b) & !sum)) & HIGH;
-    // 0x80 in a byte becomes 0xff (shifts, not a multiply, so that the loop vectorizes).
+    // 0x80 in a byte becomes 0xff.
     sum | (overflow << 1).wrapping_sub(overflow >> 7)
 }
 
@@ -214,6 +194,24 @@ impl<'a, P: Pixels + ?Sized> Strided<'a, P> {
         first..end.max(first)
     }
 
+    /// The phase columns and rows of the samples in display pixels `bounds` and `clip`
+    /// (`clip` inside the display), or `None` if there are none.
+    #[inline]
+    fn spans_in(
+        &self,
+        bounds: PixelBox,
+        clip: PixelBox,
+    ) -> Option<(std::ops::Range<i64>, std::ops::Range<i64>)> {
+        let (x0, x1) = (bounds.x0.max(clip.x0), bounds.x1.min(clip.x1));
+        let (y0, y1) = (bounds.y0.max(clip.y0), bounds.y1.min(clip.y1));
+        if x0 >= x1 || y0 >= y1 {
+            return None;
+        }
+        let cols = self.span(x0, x1, self.dx);
+        let rows = self.span(y0, y1, self.dy);
+        (!cols.is_empty() && !rows.is_empty()).then_some((cols, rows))
+    }
+
     /// The index of phase pixel `(x, y)`.
     #[inline]
     fn index(&self, x: i64, y: i64) -> usize {
@@ -234,8 +232,8 @@ pub(crate) trait Shade {
     /// The colour of every sample, when it does not vary: lets spans be filled in one go.
     fn flat(&self) -> Option<[u8; 4]>;
     /// Whether shaded colours may have a channel above alpha (egui's additive colours).
-    /// Otherwise they are made plain premultiplied and blended the fast way. A constant, so
-    /// that the fast loops are compiled without the check.
+    /// Otherwise [`shade`](Shade::shade) returns plain premultiplied colours, blended the
+    /// fast way. A constant, so that the fast loops are compiled without the check.
     const ADDITIVE: bool = false;
     fn shade(&self, weights: [f32; 3], px: i64, py: i64) -> [u8; 4];
     /// Blends one row of an axis-aligned quad, the samples at display pixels `px0`,
@@ -479,17 +477,9 @@ impl Triangle {
         clip: PixelBox,
         shade: &S,
     ) {
-        let b = self.bounds;
-        let (bx0, bx1) = (b.x0.max(clip.x0), b.x1.min(clip.x1));
-        let (by0, by1) = (b.y0.max(clip.y0), b.y1.min(clip.y1));
-        if bx0 >= bx1 || by0 >= by1 {
+        let Some((cols, rows)) = dst.spans_in(self.bounds, clip) else {
             return;
-        }
-        let cols = dst.span(bx0, bx1, dst.dx);
-        let rows = dst.span(by0, by1, dst.dy);
-        if cols.is_empty() || rows.is_empty() {
-            return;
-        }
+        };
         let edges = &self.edges;
         let inv_area = self.inv_area;
         let n = dst.n;
@@ -574,7 +564,7 @@ impl Triangle {
                 if S::ADDITIVE {
                     dst.data.blend_any(i, colour);
                 } else {
-                    dst.data.blend(i, premultiplied(colour));
+                    dst.data.blend(i, colour);
                 }
                 e[0] += step[0];
                 e[1] += step[1];
@@ -773,17 +763,12 @@ impl ConvexPolygon {
         clip: PixelBox,
         colour: [u8; 4],
     ) {
-        let b = self.bounds;
-        let (bx0, bx1) = (b.x0.max(clip.x0), b.x1.min(clip.x1));
-        let (by0, by1) = (b.y0.max(clip.y0), b.y1.min(clip.y1));
-        if bx0 >= bx1 || by0 >= by1 || self.left.is_empty() || self.right.is_empty() {
+        if self.left.is_empty() || self.right.is_empty() {
             return;
         }
-        let cols = dst.span(bx0, bx1, dst.dx);
-        let rows = dst.span(by0, by1, dst.dy);
-        if cols.is_empty() || rows.is_empty() {
+        let Some((cols, rows)) = dst.spans_in(self.bounds, clip) else {
             return;
-        }
+        };
         let n = dst.n;
         let px0 = (n * cols.start + dst.dx) * ONE + HALF;
         let width = cols.end - cols.start;
@@ -952,14 +937,9 @@ pub(crate) fn quad<P: Pixels + ?Sized, S: Shade>(
     clip: PixelBox,
     shade: &S,
 ) {
-    let b = quad_bounds(lo, hi);
-    let (bx0, bx1) = (b.x0.max(clip.x0), b.x1.min(clip.x1));
-    let (by0, by1) = (b.y0.max(clip.y0), b.y1.min(clip.y1));
-    if bx0 >= bx1 || by0 >= by1 {
+    let Some((cols, rows)) = dst.spans_in(quad_bounds(lo, hi), clip) else {
         return;
-    }
-    let cols = dst.span(bx0, bx1, dst.dx);
-    let rows = dst.span(by0, by1, dst.dy);
+    };
     let (w, h) = ((hi.x - lo.x) as f32, (hi.y - lo.y) as f32);
     let n = dst.n;
     if let Some(colour) = shade.flat() {
@@ -984,7 +964,7 @@ pub(crate) fn quad<P: Pixels + ?Sized, S: Shade>(
             if S::ADDITIVE {
                 dst.data.blend_any(i, colour);
             } else {
-                dst.data.blend(i, premultiplied(colour));
+                dst.data.blend(i, colour);
             }
         }
     }
