@@ -13,6 +13,7 @@ use frameless::scenes::{self, SceneOptions};
 use frameless::{Compositor, Grid, ResolveMode, RgbaImage, Settings, Size, diff, resolve};
 
 #[path = "common/cli.rs"]
+#[allow(dead_code, reason = "shared by the examples, each uses a part")]
 mod cli;
 
 #[path = "common/egui_scene.rs"]
@@ -30,12 +31,9 @@ struct Cli {
     /// egui-drag.
     #[arg(long, default_value = "layers")]
     scene: String,
-    /// Display width.
-    #[arg(long, default_value_t = 1920)]
-    width: u32,
-    /// Display height.
-    #[arg(long, default_value_t = 1080)]
-    height: u32,
+    /// Display size, WIDTHxHEIGHT.
+    #[arg(long, default_value = "1920x1080", value_parser = cli::parse_size)]
+    size: Size,
     /// Timed ticks per method (in rounds of 8 consecutive ticks per method).
     #[arg(long, default_value_t = 96, value_parser = clap::value_parser!(u32).range(3..=100_000))]
     samples: u32,
@@ -55,7 +53,8 @@ fn median(mut v: Vec<Duration>) -> f64 {
 }
 
 fn run(cli: &Cli) -> Result<(), String> {
-    let size = Size::new(cli.width, cli.height).map_err(|e| e.to_string())?;
+    let size = cli.size;
+    egui_scene::refuse_ignored_flags(&cli.scene, &[("--no-aa", cli.no_aa)])?;
     let options = SceneOptions {
         anti_alias: !cli.no_aa,
         ..SceneOptions::default()
@@ -211,9 +210,9 @@ fn run(cli: &Cli) -> Result<(), String> {
         let direct = median(direct);
         println!(
             "egui at full resolution straight into 0x00RRGGBB words (clear + paint, no phase \
-             image, no resolve; {} frames in a row): {direct:.3} ms, {:.2}x the n=1 tick",
+             image, no resolve; {} frames in a row): {direct:.3} ms, {} than the n=1 tick",
             cli.samples,
-            full_tick / direct
+            cli::speed_ratio(full_tick, direct)
         );
     }
     println!(

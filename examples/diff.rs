@@ -10,11 +10,16 @@ use clap::Parser;
 use frameless::{RgbaImage, diff};
 
 #[path = "common/cli.rs"]
+#[allow(dead_code, reason = "shared by the examples, each uses a part")]
 mod cli;
 
 /// Compare two PNG images.
 #[derive(Parser, Debug)]
-#[command(long_about = None)]
+#[command(
+    long_about = None,
+    after_help = "Exit status: 0 when the images match within --max-differing (or it is not \
+                  given), 1 when more pixels differ, 2 for a usage error or an unreadable image."
+)]
 struct Cli {
     /// The expected image.
     expected: PathBuf,
@@ -39,9 +44,16 @@ fn run(cli: &Cli) -> Result<bool, String> {
             .and_then(|s| s.save_png(path))
             .map_err(|e| format!("{}: {e}", path.display()))?;
     }
-    Ok(cli
-        .max_differing
-        .is_none_or(|m| comparison.differing_pixels <= m))
+    match cli.max_differing {
+        Some(limit) if comparison.differing_pixels > limit => {
+            eprintln!(
+                "failed: {} pixels differ, more than --max-differing {limit}",
+                comparison.differing_pixels
+            );
+            Ok(false)
+        }
+        _ => Ok(true),
+    }
 }
 
 fn main() -> ExitCode {

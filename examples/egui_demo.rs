@@ -11,6 +11,7 @@ use frameless::Grid;
 use frameless::window::{WindowOptions, run_egui};
 
 #[path = "common/cli.rs"]
+#[allow(dead_code, reason = "shared by the examples, each uses a part")]
 mod cli;
 
 /// Run egui's demo app through practically frameless rendering.

@@ -11,6 +11,7 @@ use frameless::scenes::{self, Scene, SceneOptions};
 use frameless::{Compositor, Grid, RgbaImage, Settings, Size, diff};
 
 #[path = "common/cli.rs"]
+#[allow(dead_code, reason = "shared by the examples, each uses a part")]
 mod cli;
 
 #[path = "common/egui_scene.rs"]
@@ -29,7 +30,11 @@ use svg::SvgScene;
 
 /// Render a scene through practically frameless rendering, one PNG per tick.
 #[derive(Parser, Debug)]
-#[command(long_about = None)]
+#[command(
+    long_about = None,
+    after_help = "Exit status: 0 on success, 2 for a usage error (a bad or unknown value, a flag \
+                  that does not apply to the scene), 1 when rendering or writing fails."
+)]
 struct Cli {
     /// Built-in scene: still, drag, spin, fade, layers, egui-demo, egui-gallery or egui-drag.
     #[arg(long, conflicts_with = "svg")]
@@ -37,8 +42,9 @@ struct Cli {
     /// Render an SVG file instead of a built-in scene (size defaults to the SVG's own).
     #[arg(long)]
     svg: Option<PathBuf>,
-    /// Display size, WIDTHxHEIGHT.
-    #[arg(long, value_parser = parse_size)]
+    /// Display size, WIDTHxHEIGHT. Default: the SVG's own, 1280x720 for the egui scenes,
+    /// 480x270 for the others.
+    #[arg(long, value_parser = cli::parse_size)]
     size: Option<Size>,
     /// Grid size n: each tick renders 1/n^2 of the pixels (1 = full redraw).
     #[arg(long, default_value_t = 2, value_parser = parse_grid)]
@@ -52,30 +58,19 @@ struct Cli {
     /// Also write the full-resolution render of the same scene at the same tick time.
     #[arg(long)]
     reference: bool,
-    /// Motion in pixels per tick, DX,DY (moves an SVG; sets the drag scene's speed).
+    /// Motion in pixels per tick, DX,DY (moves an SVG; sets the drag scene's speed; no other
+    /// scene takes it).
     #[arg(long, value_parser = parse_velocity, allow_hyphen_values = true)]
     velocity: Option<(f32, f32)>,
-    /// Draw without anti-aliasing.
+    /// Draw without anti-aliasing (tiny-skia scenes and SVG; egui scenes refuse it).
     #[arg(long)]
     no_aa: bool,
-    /// Seed for the scenes' pseudo-random detail.
-    #[arg(long, default_value_t = 1)]
-    seed: u64,
+    /// Seed for the scenes' pseudo-random detail (still, layers). Default: 1.
+    #[arg(long)]
+    seed: Option<u64>,
     /// Also write the tick sequence as an animated GIF.
     #[arg(long)]
     gif: Option<PathBuf>,
-}
-
-fn parse_size(s: &str) -> Result<Size, String> {
-    let (w, h) = s
-        .split_once(['x', 'X'])
-        .ok_or_else(|| format!("'{s}' is not WIDTHxHEIGHT"))?;
-    let parse = |v: &str| {
-        v.trim()
-            .parse::<u32>()
-            .map_err(|_| format!("'{v}' is not a whole number"))
-    };
-    Size::new(parse(w)?, parse(h)?).map_err(|e| e.to_string())
 }
 
 fn parse_grid(s: &str) -> Result<u32, String> {
@@ -98,47 +93,87 @@ fn parse_velocity(s: &str) -> Result<(f32, f32), String> {
     Ok((parse(x)?, parse(y)?))
 }
 
-fn run(cli: Cli) -> Result<(), String> {
-    let options = SceneOptions {
-        anti_alias: !cli.no_aa,
-        velocity: cli.velocity,
-        seed: cli.seed,
-    };
+/// Why the renderer stopped: a usage error (exit 2) or a failure while rendering (exit 1).
+enum Failure {
+    Usage(String),
+    Run(String),
+}
+
+/// The egui scenes' default: a desktop size, where egui lays its demo out as on a desktop
+/// (below about 550 points wide it switches to its narrow phone layout).
+const EGUI_DEFAULT_SIZE: (u32, u32) = (1280, 720);
+/// The tiny-skia scenes' default.
+const DEFAULT_SIZE: (u32, u32) = (480, 270);
+
+fn run(cli: Cli) -> Result<(), Failure> {
+    let usage = Failure::Usage;
     let (mut scene, size): (Box<dyn Scene>, Size) = match &cli.svg {
         Some(path) => {
-            let svg = SvgScene::load(path, cli.velocity.unwrap_or((0.0, 0.0)))?;
+            if cli.seed.is_some() {
+                return Err(usage("--seed does not apply to --svg".into()));
+            }
+            let svg = SvgScene::load(path, cli.velocity.unwrap_or((0.0, 0.0)), !cli.no_aa)
+                .map_err(usage)?;
             let size = match cli.size {
                 Some(s) => s,
-                None => svg.size()?,
+                None => svg.size().map_err(usage)?,
             };
             (Box::new(svg), size)
         }
         None => {
             let name = cli.scene.as_deref().unwrap_or("still");
-            let scene = egui_scene::by_name(name, options)?;
-            (
-                scene,
-                cli.size.unwrap_or(Size::new(480, 270).expect("valid")),
+            egui_scene::refuse_ignored_flags(
+                name,
+                &[
+                    ("--no-aa", cli.no_aa),
+                    ("--velocity", cli.velocity.is_some()),
+                    ("--seed", cli.seed.is_some()),
+                ],
             )
+            .map_err(usage)?;
+            let options = SceneOptions {
+                anti_alias: !cli.no_aa,
+                velocity: cli.velocity,
+                seed: cli.seed.unwrap_or(1),
+            };
+            let default = if egui_scene::EguiUi::by_name(name).is_some() {
+                EGUI_DEFAULT_SIZE
+            } else {
+                DEFAULT_SIZE
+            };
+            let size = cli
+                .size
+                .unwrap_or(Size::new(default.0, default.1).expect("valid"));
+            (egui_scene::by_name(name, options).map_err(usage)?, size)
         }
     };
     // A GIF keeps every frame until it is written: refuse what would not fit in memory.
     const GIF_BYTES: u64 = 2 << 30;
     let gif_bytes = u64::from(cli.ticks) * size.area() as u64 * 4;
     if cli.gif.is_some() && gif_bytes > GIF_BYTES {
-        return Err(format!(
+        return Err(usage(format!(
             "--gif would hold {} MiB of frames ({} ticks of {}x{}); at most {} MiB: use fewer --ticks or a smaller --size",
             gif_bytes >> 20,
             cli.ticks,
             size.width(),
             size.height(),
             GIF_BYTES >> 20
-        ));
+        )));
     }
-    let grid = Grid::new(cli.grid).map_err(|e| e.to_string())?;
+    let too_large = |side: u32| side > u32::from(u16::MAX);
+    if cli.gif.is_some() && (too_large(size.width()) || too_large(size.height())) {
+        return Err(usage(format!(
+            "--gif cannot hold {}x{}: a GIF is at most 65535 pixels a side",
+            size.width(),
+            size.height()
+        )));
+    }
+    let grid = Grid::new(cli.grid).map_err(|e| usage(e.to_string()))?;
     let settings = Settings::new(grid).with_background(scene.background());
-    std::fs::create_dir_all(&cli.out)
-        .map_err(|e| format!("cannot create {}: {e}", cli.out.display()))?;
+
+    // Every output is checked before the first tick: a bad path fails now, not after
+    // thousands of PNGs.
+    let outputs = Outputs::prepare(&cli.out, cli.gif.as_deref()).map_err(Failure::Run)?;
     let mut compositor = Compositor::new(size, settings);
     let mut frames = Vec::new();
     for k in 0..cli.ticks {
@@ -149,37 +184,87 @@ fn run(cli: Cli) -> Result<(), String> {
             let full = scenes::reference(scene.as_mut(), size, settings, report.tick as f64);
             let full = RgbaImage::from_display(&full);
             save(&full, &cli.out.join(format!("reference-{k:04}.png")))?;
-            let c = diff::compare(&image, &full).map_err(|e| e.to_string())?;
+            let c = diff::compare(&image, &full).map_err(|e| Failure::Run(e.to_string()))?;
             println!(
                 "tick {k}: phase {} against full redraw: {c}",
                 report.phase.index()
             );
         }
-        if cli.gif.is_some() {
+        if outputs.gif.is_some() {
             frames.push(image);
         }
     }
-    if let Some(path) = &cli.gif {
-        write_gif(path, &frames)?;
+    if let Some((path, file)) = outputs.gif {
+        write_gif(&path, file, &frames).map_err(Failure::Run)?;
     }
     println!(
-        "wrote {} ticks of {}x{} at n = {} to {}",
+        "wrote {} tick{} of {}x{} at n = {} to {}",
         cli.ticks,
+        if cli.ticks == 1 { "" } else { "s" },
         size.width(),
         size.height(),
         grid.n(),
         cli.out.display()
     );
+    if outputs.removed > 0 {
+        println!(
+            "removed {} PNGs of an earlier run from {}",
+            outputs.removed,
+            cli.out.display()
+        );
+    }
     Ok(())
 }
 
-fn save(image: &RgbaImage, path: &std::path::Path) -> Result<(), String> {
-    image
-        .save_png(path)
-        .map_err(|e| format!("cannot write {}: {e}", path.display()))
+/// The output folder, emptied of an earlier run's ticks, and the GIF file, created.
+struct Outputs {
+    gif: Option<(PathBuf, std::fs::File)>,
+    removed: usize,
 }
 
-fn write_gif(path: &std::path::Path, frames: &[RgbaImage]) -> Result<(), String> {
+impl Outputs {
+    fn prepare(out: &std::path::Path, gif: Option<&std::path::Path>) -> Result<Outputs, String> {
+        std::fs::create_dir_all(out)
+            .map_err(|e| format!("cannot create {}: {e}", out.display()))?;
+        // An earlier run's tick-*/reference-* files would mix with this run's: remove them
+        // (only those, so a folder shared with other files keeps them).
+        let mut removed = 0;
+        let entries =
+            std::fs::read_dir(out).map_err(|e| format!("cannot read {}: {e}", out.display()))?;
+        for entry in entries.flatten() {
+            let name = entry.file_name();
+            let name = name.to_string_lossy();
+            let ours = (name.starts_with("tick-") || name.starts_with("reference-"))
+                && name.ends_with(".png");
+            if ours {
+                std::fs::remove_file(entry.path())
+                    .map_err(|e| format!("cannot remove {}: {e}", entry.path().display()))?;
+                removed += 1;
+            }
+        }
+        let gif = match gif {
+            Some(path) => {
+                let file = std::fs::File::create(path)
+                    .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+                Some((path.to_path_buf(), file))
+            }
+            None => None,
+        };
+        Ok(Outputs { gif, removed })
+    }
+}
+
+fn save(image: &RgbaImage, path: &std::path::Path) -> Result<(), Failure> {
+    image
+        .save_png(path)
+        .map_err(|e| Failure::Run(format!("cannot write {}: {e}", path.display())))
+}
+
+fn write_gif(
+    path: &std::path::Path,
+    file: std::fs::File,
+    frames: &[RgbaImage],
+) -> Result<(), String> {
     let err = |e: &dyn std::fmt::Display| format!("cannot write {}: {e}", path.display());
     let first = frames.first().ok_or("no frames")?;
     let (w, h) = (first.size().width(), first.size().height());
@@ -187,7 +272,6 @@ fn write_gif(path: &std::path::Path, frames: &[RgbaImage]) -> Result<(), String>
         u16::try_from(w).map_err(|_| "too wide for a GIF")?,
         u16::try_from(h).map_err(|_| "too tall for a GIF")?,
     );
-    let file = std::fs::File::create(path).map_err(|e| err(&e))?;
     let mut encoder =
         gif::Encoder::new(std::io::BufWriter::new(file), w, h, &[]).map_err(|e| err(&e))?;
     encoder
@@ -209,7 +293,11 @@ fn main() -> ExitCode {
     };
     match run(cli) {
         Ok(()) => ExitCode::SUCCESS,
-        Err(message) => {
+        Err(Failure::Usage(message)) => {
+            eprintln!("error: {message}");
+            ExitCode::from(2)
+        }
+        Err(Failure::Run(message)) => {
             eprintln!("error: {message}");
             ExitCode::FAILURE
         }

@@ -60,6 +60,33 @@ impl Default for SceneOptions {
 /// Names of the built-in scenes, for [`builtin`].
 pub const BUILTIN: [&str; 5] = ["still", "drag", "spin", "fade", "layers"];
 
+/// Which of the [`SceneOptions`] a scene uses; the others it ignores, and a command line that
+/// sets them should be refused rather than silently ignored.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct OptionsUsed {
+    /// [`SceneOptions::anti_alias`].
+    pub anti_alias: bool,
+    /// [`SceneOptions::velocity`].
+    pub velocity: bool,
+    /// [`SceneOptions::seed`].
+    pub seed: bool,
+}
+
+/// The options built-in scene `name` uses, or `None` for an unknown name.
+pub fn options_used(name: &str) -> Option<OptionsUsed> {
+    let (velocity, seed) = match name {
+        "still" | "layers" => (false, true),
+        "drag" => (true, false),
+        "spin" | "fade" => (false, false),
+        _ => return None,
+    };
+    Some(OptionsUsed {
+        anti_alias: true,
+        velocity,
+        seed,
+    })
+}
+
 /// A built-in scene by name, or `None` for an unknown name:
 /// - `still`: shapes, gradients, hairlines and one-pixel detail that never move;
 /// - `drag`: a window dragged across a desktop, bouncing off the edges;

@@ -202,12 +202,21 @@ fn render_example() -> PathBuf {
 }
 
 fn run_render(args: &[&str]) -> (bool, String) {
-    let out = Command::new(render_example())
+    let (code, _, stderr) = run_example("render", args);
+    (code == Some(0), stderr)
+}
+
+/// Runs example `name` and returns its exit code, standard output and standard error.
+fn run_example(name: &str, args: &[&str]) -> (Option<i32>, String, String) {
+    let mut path = render_example();
+    path.set_file_name(format!("{name}{}", std::env::consts::EXE_SUFFIX));
+    let out = Command::new(path)
         .args(args)
         .output()
-        .expect("run the render example");
+        .expect("run the example");
     (
-        out.status.success(),
+        out.status.code(),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
         String::from_utf8_lossy(&out.stderr).into_owned(),
     )
 }
@@ -244,15 +253,120 @@ fn renderer_refuses_bad_flags_and_files_in_one_line() {
             vec!["--ticks", "100000", "--gif", "/tmp/never.gif"],
             "--gif would hold",
         ),
+        // Flags that a scene would ignore are refused, not dropped.
+        (
+            vec!["--scene", "spin", "--velocity", "1,1"],
+            "--velocity does not apply to scene 'spin'",
+        ),
+        (
+            vec!["--scene", "still", "--velocity", "1,1"],
+            "--velocity does not apply",
+        ),
+        (
+            vec!["--scene", "egui-demo", "--no-aa"],
+            "--no-aa does not apply to scene 'egui-demo'",
+        ),
+        (
+            vec!["--scene", "drag", "--seed", "3"],
+            "--seed does not apply to scene 'drag'",
+        ),
     ];
     for (args, message) in cases {
         let mut all = args.clone();
         all.extend(["--out", out]);
-        let (ok, stderr) = run_render(&all);
-        assert!(!ok, "{args:?} succeeded");
+        let (code, _, stderr) = run_example("render", &all);
+        // Every one of these is a usage error: one convention, exit status 2.
+        assert_eq!(code, Some(2), "{args:?}: {stderr:?}");
         assert!(stderr.contains(message), "{args:?}: {stderr:?}");
         assert_eq!(stderr.trim_end().lines().count(), 1, "{args:?}: {stderr:?}");
     }
+    let (_, help, _) = run_example("render", &["--help"]);
+    assert!(help.contains("Exit status: 0 on success, 2 for a usage error"));
+}
+
+#[test]
+fn renderer_checks_its_outputs_before_rendering_and_clears_an_earlier_run() {
+    let dir = std::env::temp_dir().join(format!("frameless-outputs-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let out = dir.to_str().unwrap();
+    // An earlier, longer run, and a file of the user's that must stay.
+    let (ok, stderr) = run_render(&[
+        "--scene", "fade", "--size", "32x24", "--ticks", "5", "--out", out,
+    ]);
+    assert!(ok, "{stderr}");
+    std::fs::write(dir.join("notes.txt"), "mine").unwrap();
+    let (code, stdout, stderr) = run_example(
+        "render",
+        &[
+            "--scene", "fade", "--size", "32x24", "--ticks", "1", "--out", out,
+        ],
+    );
+    assert_eq!(code, Some(0), "{stderr}");
+    assert!(stdout.contains("wrote 1 tick of 32x24"), "{stdout}");
+    assert!(
+        stdout.contains("removed 5 PNGs of an earlier run"),
+        "{stdout}"
+    );
+    let mut names: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().into_string().unwrap())
+        .collect();
+    names.sort();
+    assert_eq!(names, ["notes.txt", "tick-0000.png"]);
+    // A GIF that cannot be written fails before any tick is rendered.
+    let fresh = dir.join("fresh");
+    let (code, _, stderr) = run_example(
+        "render",
+        &[
+            "--scene",
+            "fade",
+            "--size",
+            "32x24",
+            "--ticks",
+            "3",
+            "--out",
+            fresh.to_str().unwrap(),
+            "--gif",
+            "/nonexistent/folder/a.gif",
+        ],
+    );
+    assert_eq!(code, Some(1), "{stderr}");
+    assert!(
+        stderr.contains("cannot write /nonexistent/folder/a.gif"),
+        "{stderr}"
+    );
+    assert!(
+        !fresh.join("tick-0000.png").exists(),
+        "a tick was rendered before the check"
+    );
+}
+
+#[test]
+fn diff_names_missing_arguments_and_an_exceeded_limit() {
+    let (code, _, stderr) = run_example("diff", &["a.png"]);
+    assert_eq!(code, Some(2));
+    assert!(
+        stderr.contains("the following required arguments were not provided: <ACTUAL>"),
+        "{stderr}"
+    );
+    assert_eq!(stderr.trim_end().lines().count(), 1, "{stderr:?}");
+    let dir = std::env::temp_dir().join(format!("frameless-diff-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let (a, b) = (dir.join("a.png"), dir.join("b.png"));
+    let red = frameless::RgbaImage::from_rgba8(2, 1, vec![255, 0, 0, 255, 255, 0, 0, 255]).unwrap();
+    let mixed =
+        frameless::RgbaImage::from_rgba8(2, 1, vec![255, 0, 0, 255, 0, 0, 255, 255]).unwrap();
+    red.save_png(&a).unwrap();
+    mixed.save_png(&b).unwrap();
+    let (a, b) = (a.to_str().unwrap(), b.to_str().unwrap());
+    let (code, _, stderr) = run_example("diff", &[a, b, "--max-differing", "0"]);
+    assert_eq!(code, Some(1));
+    assert!(
+        stderr.contains("1 pixels differ, more than --max-differing 0"),
+        "{stderr}"
+    );
+    let (code, _, _) = run_example("diff", &[a, b, "--max-differing", "1"]);
+    assert_eq!(code, Some(0));
 }
 
 #[test]
@@ -360,4 +474,26 @@ fn regression_thick_strokes_are_guarded_after_stroking() {
     });
     // The stroke covers rows up to y = 30: about half the display is white.
     assert!(c.differing_pixels <= 80, "{c}");
+}
+
+#[test]
+fn egui_scenes_default_to_a_desktop_size_where_windows_are_dragged() {
+    let dir = std::env::temp_dir().join(format!("frameless-egui-drag-{}", std::process::id()));
+    let (ok, stderr) = run_render(&[
+        "--scene",
+        "egui-drag",
+        "--ticks",
+        "24",
+        "--grid",
+        "1",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(ok, "{stderr}");
+    let first = frameless::RgbaImage::load_png(dir.join("tick-0000.png")).unwrap();
+    let last = frameless::RgbaImage::load_png(dir.join("tick-0023.png")).unwrap();
+    assert_eq!((first.size().width(), first.size().height()), (1280, 720));
+    // In egui's desktop layout the scripted drag moves a window: the frames differ.
+    let c = frameless::diff::compare(&first, &last).unwrap();
+    assert!(c.differing_pixels > 1000, "nothing was dragged: {c}");
 }

@@ -12,10 +12,46 @@ pub fn parse<T: clap::Parser>() -> Result<T, ExitCode> {
             Err(ExitCode::SUCCESS)
         }
         Err(e) => {
-            let text = e.to_string();
-            let first = text.lines().next().unwrap_or("bad arguments");
-            eprintln!("{} (see --help)", first.trim());
+            eprintln!("{} (see --help)", one_line(&e.to_string()));
             Err(ExitCode::from(2))
         }
+    }
+}
+
+/// clap's message in one line: what it says before its usage block, with lists (such as the
+/// missing required arguments) joined by commas.
+fn one_line(text: &str) -> String {
+    let mut parts = text
+        .lines()
+        .map(str::trim)
+        .take_while(|l| !l.starts_with("Usage:") && !l.starts_with("For more information"))
+        .filter(|l| !l.is_empty());
+    let mut line = parts.next().unwrap_or("bad arguments").to_string();
+    for (k, part) in parts.enumerate() {
+        line.push_str(if k == 0 { " " } else { ", " });
+        line.push_str(part);
+    }
+    line
+}
+
+/// Parses `WIDTHxHEIGHT` into a checked size (`--size` of every example).
+pub fn parse_size(s: &str) -> Result<frameless::Size, String> {
+    let (w, h) = s
+        .split_once(['x', 'X'])
+        .ok_or_else(|| format!("'{s}' is not WIDTHxHEIGHT"))?;
+    let parse = |v: &str| {
+        v.trim()
+            .parse::<u32>()
+            .map_err(|_| format!("'{v}' is not a whole number"))
+    };
+    frameless::Size::new(parse(w)?, parse(h)?).map_err(|e| e.to_string())
+}
+
+/// `a / b` in words: "2.00x faster" when `b` took less time than `a`, "1.25x slower" when more.
+pub fn speed_ratio(a_ms: f64, b_ms: f64) -> String {
+    if b_ms <= a_ms {
+        format!("{:.2}x faster", a_ms / b_ms)
+    } else {
+        format!("{:.2}x slower", b_ms / a_ms)
     }
 }

@@ -9,14 +9,48 @@ use frameless::{EguiRasterizer, PhaseTarget};
 /// A scene by name: a built-in one, or `egui-demo`, `egui-gallery`, `egui-drag`.
 pub fn by_name(name: &str, options: SceneOptions) -> Result<Box<dyn Scene>, String> {
     let Some(ui) = EguiUi::by_name(name) else {
-        return scenes::builtin(name, options).ok_or_else(|| {
-            format!(
-                "unknown scene '{name}'; choose one of {}, egui-demo, egui-gallery, egui-drag",
-                scenes::BUILTIN.join(", ")
-            )
-        });
+        options_used(name)?;
+        return Ok(scenes::builtin(name, options).expect("a known built-in scene"));
     };
     Ok(Box::new(EguiScene::new(ui)))
+}
+
+/// The options scene `name` uses (the egui scenes use none), or an error naming the scenes.
+pub fn options_used(name: &str) -> Result<scenes::OptionsUsed, String> {
+    if EguiUi::by_name(name).is_some() {
+        return Ok(scenes::OptionsUsed {
+            anti_alias: false,
+            velocity: false,
+            seed: false,
+        });
+    }
+    scenes::options_used(name).ok_or_else(|| {
+        format!(
+            "unknown scene '{name}'; choose one of {}, egui-demo, egui-gallery, egui-drag",
+            scenes::BUILTIN.join(", ")
+        )
+    })
+}
+
+/// Refuses a flag that scene `name` would ignore, in one line that says which scenes take it.
+/// `given` lists the flags set on the command line with whether each is set:
+/// `("--no-aa", set)` and so on, for the flags `--no-aa`, `--velocity` and `--seed`.
+pub fn refuse_ignored_flags(name: &str, given: &[(&str, bool)]) -> Result<(), String> {
+    let used = options_used(name)?;
+    for &(flag, set) in given {
+        let (applies, takers) = match flag {
+            "--no-aa" => (used.anti_alias, "the tiny-skia scenes and --svg"),
+            "--velocity" => (used.velocity, "drag and --svg"),
+            "--seed" => (used.seed, "still and layers"),
+            _ => unreachable!("no such scene flag {flag}"),
+        };
+        if set && !applies {
+            return Err(format!(
+                "{flag} does not apply to scene '{name}'; it applies to {takers}"
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// Which UI and input.
