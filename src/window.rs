@@ -286,6 +286,16 @@ impl<A: FnMut(&mut egui::Ui)> ApplicationHandler for Runner<A> {
     }
 
     fn window_event(&mut self, event_loop: &ActiveEventLoop, _id: WindowId, event: WindowEvent) {
+        if matches!(event, WindowEvent::Destroyed) {
+            // Destroyed from outside (`xdotool windowclose`, a killed client): the X window
+            // is gone, and any query on it would panic inside winit. Keep the last display
+            // for the report and stop touching the window.
+            if let Some(running) = self.running.take() {
+                self.report.display = Some(running.compositor.display().clone());
+            }
+            event_loop.exit();
+            return;
+        }
         let Some(r) = self.running.as_mut() else {
             return;
         };
