@@ -2,22 +2,27 @@
 
 use crate::Error;
 use crate::display::Display;
-use crate::geometry::Size;
+use crate::geometry::{PixelRect, Size};
 use crate::grid::{Grid, Phase};
+use crate::paint::Painter;
+use crate::plan::{TickPlan, Treatment};
 use crate::present::{PresentStats, PresentTracker};
-use crate::resolve::{ResolveMode, convert, resolve};
+use crate::resolve::{ResolveMode, convert, copy_full, resolve_region};
 use crate::schedule::Schedule;
 use crate::target::PhaseTarget;
+use crate::tiles::Tiles;
 
 /// How a [`Compositor`] renders.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Settings {
     grid: Grid,
     background: [u8; 4],
+    damage_tracking: bool,
+    refinement: bool,
 }
 
 impl Settings {
-    /// The settings for `grid`, with the default background.
+    /// The settings for `grid`, with the defaults for everything else.
     pub fn new(grid: Grid) -> Settings {
         Settings {
             grid,
@@ -37,6 +42,20 @@ impl Settings {
         self.background
     }
 
+    /// Whether only reported damage is repainted ([`Compositor::damage`]). Off, every tick
+    /// treats the whole display as changed: a phase of everything, every tick, the paper's
+    /// plain method. Default: `false`.
+    pub fn damage_tracking(&self) -> bool {
+        self.damage_tracking
+    }
+
+    /// Whether, with damage tracking, a still region that has had all its phases is rendered
+    /// once more at full resolution, so that the display becomes exactly what full redraw
+    /// shows, for every painter. Default: `true`.
+    pub fn refinement(&self) -> bool {
+        self.refinement
+    }
+
     /// Sets the grid.
     pub fn with_grid(mut self, grid: Grid) -> Settings {
         self.grid = grid;
@@ -50,6 +69,18 @@ impl Settings {
         self.background = [r.min(a), g.min(a), b.min(a), a];
         self
     }
+
+    /// Turns damage tracking on or off; see [`Settings::damage_tracking`].
+    pub fn with_damage_tracking(mut self, on: bool) -> Settings {
+        self.damage_tracking = on;
+        self
+    }
+
+    /// Turns refinement on or off; see [`Settings::refinement`].
+    pub fn with_refinement(mut self, on: bool) -> Settings {
+        self.refinement = on;
+        self
+    }
 }
 
 impl Default for Settings {
@@ -57,6 +88,8 @@ impl Default for Settings {
         Settings {
             grid: Grid::default(),
             background: [0, 0, 0, 255],
+            damage_tracking: false,
+            refinement: true,
         }
     }
 }
@@ -66,17 +99,39 @@ impl Default for Settings {
 pub struct TickReport {
     /// The tick's number, counting from 0 (saturating at `u64::MAX`).
     pub tick: u64,
-    /// The phase it rendered.
+    /// The phase it sampled.
     pub phase: Phase,
-    /// How the phase image was written into the display.
+    /// How the phase image was written into the display: [`ResolveMode::Fill`] on the first
+    /// tick after a reset, else [`ResolveMode::Scatter`].
     pub mode: ResolveMode,
+    /// Painter calls (one per region painted); 0 for an idle tick.
+    pub paint_calls: u32,
+    /// Pixels of the images painted into that the regions cover: phase pixels for phase
+    /// regions, display pixels for full-resolution ones.
+    pub painted_pixels: u64,
+    /// Display pixels written by the resolve step.
+    pub resolved_pixels: u64,
+    /// True when some region was rendered at full resolution (refinement or a crisp region).
+    pub refined: bool,
+}
+
+impl TickReport {
+    /// True when the tick did nothing at all.
+    pub fn is_idle(&self) -> bool {
+        self.paint_calls == 0
+    }
 }
 
 /// Practically frameless rendering of one display.
 ///
-/// Each [`tick`](Compositor::tick) clears the phase target, lets the caller paint into it and
-/// resolves it into the persistent display. With an `n x n` grid a still scene reaches full
-/// resolution after `n^2` ticks; anything that moves is shown at `n^2` tick times at once.
+/// Each [`tick`](Compositor::tick) plans what the tick renders (a [`TickPlan`]), lets the
+/// painter draw each planned region into the phase target and resolves it into the persistent
+/// display. With an `n x n` grid a still scene reaches full resolution after `n^2` ticks;
+/// anything that moves is shown at `n^2` tick times at once.
+///
+/// With [damage tracking](Settings::with_damage_tracking), only the tiles of the display that
+/// were [damaged](Compositor::damage) are painted: each owes the `n^2` phases, then one
+/// full-resolution refinement, then costs nothing.
 ///
 /// ```
 /// # #[cfg(feature = "tiny-skia")] {
@@ -89,7 +144,7 @@ pub struct TickReport {
 /// let mut paint = Paint::default();
 /// paint.set_color_rgba8(200, 80, 40, 255);
 /// for _ in 0..4 {
-///     compositor.tick(|target| {
+///     compositor.tick(|target: &mut frameless::PhaseTarget| {
 ///         let mut canvas = target.canvas();
 ///         canvas.fill_path(&circle, &paint, FillRule::Winding, Transform::identity());
 ///     });
@@ -103,21 +158,37 @@ pub struct Compositor {
     settings: Settings,
     schedule: Schedule,
     target: PhaseTarget,
+    /// The full-resolution image that refined and crisp regions are painted into, made when
+    /// first needed.
+    full: Option<PhaseTarget>,
     display: Display,
     needs_fill: bool,
     presents: PresentTracker,
+    tiles: Tiles,
+    plan: TickPlan,
 }
 
 impl Compositor {
     /// A compositor for a display of `size`. The display starts as the background colour.
     pub fn new(size: Size, settings: Settings) -> Compositor {
+        let schedule = Schedule::new(settings.grid);
+        let mut tiles = Tiles::new(size, settings.grid);
+        tiles.damage_all(settings.refinement);
         Compositor {
             settings,
-            schedule: Schedule::new(settings.grid),
             target: PhaseTarget::new(size, settings.grid),
+            full: None,
             display: Display::new(size, background_pixel(settings.background)),
             needs_fill: true,
             presents: PresentTracker::default(),
+            tiles,
+            plan: TickPlan {
+                tick: 0,
+                grid: settings.grid,
+                phase: schedule.peek(),
+                regions: Vec::new(),
+            },
+            schedule,
         }
     }
 
@@ -128,22 +199,116 @@ impl Compositor {
         c
     }
 
-    /// Renders one tick: clears the phase target to the background, calls `paint` with it,
-    /// and resolves it into the display.
-    pub fn tick(&mut self, paint: impl FnOnce(&mut PhaseTarget)) -> TickReport {
+    /// Reports that the pixels of `rect` may have changed since the last tick. Only read with
+    /// [damage tracking](Settings::with_damage_tracking); without it everything is taken as
+    /// changed every tick. Parts outside the display are ignored.
+    pub fn damage(&mut self, rect: PixelRect) {
+        self.tiles.damage(&rect, self.settings.refinement);
+    }
+
+    /// Reports that anything may have changed (for example, the scene was replaced).
+    pub fn damage_all(&mut self) {
+        self.tiles.damage_all(self.settings.refinement);
+    }
+
+    /// Makes the tiles that `rects` touch crisp: when damaged they are rendered at full
+    /// resolution at once, with no blur and no fade, instead of owing the `n^2` phases (for
+    /// text a user must read while things move, a caret). Replaces the previous crisp set.
+    pub fn set_crisp(&mut self, rects: &[PixelRect]) {
+        self.tiles.set_crisp(rects);
+    }
+
+    /// True when nothing is owed: with damage tracking, every damaged tile has had its phases
+    /// (and its refinement, if on), so ticks are idle until new damage.
+    pub fn is_settled(&self) -> bool {
+        self.settings.damage_tracking && !self.needs_fill && self.tiles.is_settled()
+    }
+
+    /// What the last tick did, region by region.
+    pub fn last_plan(&self) -> &TickPlan {
+        &self.plan
+    }
+
+    /// Renders one tick: plans it, and for each planned region clears it to the background,
+    /// lets `paint` draw into it (with [`PhaseTarget::clip`] set to the region) and resolves
+    /// it into the display. An idle tick (nothing owed) calls nothing. Without damage
+    /// tracking, this is one call that paints a phase of the whole display.
+    pub fn tick(&mut self, mut paint: impl FnMut(&mut PhaseTarget)) -> TickReport {
+        self.tick_with(&mut paint)
+    }
+
+    /// [`Compositor::tick`] with a [`Painter`], which can say that it converges exactly (the
+    /// [`EguiRasterizer`](crate::EguiRasterizer) does), so that refining it is skipped.
+    pub fn tick_with<P: Painter + ?Sized>(&mut self, painter: &mut P) -> TickReport {
         let tick = self.schedule.ticks();
         let phase = self.schedule.advance();
-        self.target.begin(tick, phase, self.settings.background);
-        paint(&mut self.target);
-        let mode = if self.needs_fill {
-            ResolveMode::Fill
-        } else {
-            ResolveMode::Scatter
-        };
-        resolve(&self.target, &mut self.display, mode);
+        if !self.settings.damage_tracking {
+            self.tiles.damage_all(false);
+        }
+        let mut regions = std::mem::take(&mut self.plan.regions);
+        let fill = self.needs_fill;
+        self.tiles
+            .plan(tick, phase, fill, painter.converges_exactly(), &mut regions);
         self.needs_fill = false;
-        self.presents.record_tick(phase.index(), mode);
-        TickReport { tick, phase, mode }
+        let background = self.settings.background;
+        let n = u64::from(self.settings.grid.n());
+        let mut report = TickReport {
+            tick,
+            phase,
+            mode: if fill {
+                ResolveMode::Fill
+            } else {
+                ResolveMode::Scatter
+            },
+            paint_calls: 0,
+            painted_pixels: 0,
+            resolved_pixels: 0,
+            refined: false,
+        };
+        self.target.set_phase(tick, phase);
+        for region in &regions {
+            let rect = region.rect;
+            report.paint_calls += 1;
+            match region.treatment {
+                Treatment::Fill | Treatment::Phase => {
+                    let mode = if region.treatment == Treatment::Fill {
+                        ResolveMode::Fill
+                    } else {
+                        ResolveMode::Scatter
+                    };
+                    self.target.clear_region(rect, background);
+                    self.target.set_clip(rect);
+                    painter.paint(&mut self.target);
+                    report.painted_pixels += u64::from(rect.width().div_ceil(n as u32))
+                        * u64::from(rect.height().div_ceil(n as u32));
+                    report.resolved_pixels +=
+                        resolve_region(&self.target, &mut self.display, mode, rect);
+                    let written = (mode == ResolveMode::Scatter).then_some(phase);
+                    self.presents.record(rect, written);
+                }
+                Treatment::Full => {
+                    let size = self.display.size();
+                    let full = self
+                        .full
+                        .get_or_insert_with(|| PhaseTarget::new(size, Grid::FULL));
+                    full.set_phase(tick, Grid::FULL.phase(0));
+                    full.clear_region(rect, background);
+                    full.set_clip(rect);
+                    painter.paint(full);
+                    report.painted_pixels += rect.area();
+                    report.resolved_pixels += copy_full(full, &mut self.display, rect);
+                    report.refined = true;
+                    self.presents.record(rect, None);
+                }
+            }
+        }
+        self.plan = TickPlan {
+            tick,
+            grid: self.settings.grid,
+            phase,
+            regions,
+        };
+        report
     }
 
     /// At a 1 x 1 grid, renders one tick straight into the display: clears it to the
@@ -166,12 +331,25 @@ impl Compositor {
         pixels.fill(background_pixel(self.settings.background));
         paint(pixels, size);
         self.needs_fill = false;
-        // Every pixel was written.
-        self.presents.record_tick(phase.index(), ResolveMode::Fill);
+        // Every pixel was written, and nothing is owed.
+        let whole = PixelRect::of_size(size);
+        self.presents.record(whole, None);
+        let mut regions = std::mem::take(&mut self.plan.regions);
+        self.tiles.plan(tick, phase, true, true, &mut regions);
+        self.plan = TickPlan {
+            tick,
+            grid: self.settings.grid,
+            phase,
+            regions,
+        };
         TickReport {
             tick,
             phase,
             mode: ResolveMode::Fill,
+            paint_calls: 1,
+            painted_pixels: whole.area(),
+            resolved_pixels: 0,
+            refined: false,
         }
     }
 
@@ -183,10 +361,10 @@ impl Compositor {
             return;
         }
         self.target.reshape(size, self.settings.grid);
+        self.full = None;
         self.display
             .reset(size, background_pixel(self.settings.background));
-        self.needs_fill = true;
-        self.presents.record_reset();
+        self.reset_tiles();
     }
 
     /// Switches to another grid. The next tick fills every block of the new grid and starts
@@ -198,6 +376,36 @@ impl Compositor {
         self.settings.grid = grid;
         self.schedule.set_grid(grid);
         self.target.reshape(self.display.size(), grid);
+        self.reset_tiles();
+    }
+
+    /// Changes the background colour (premultiplied RGBA8, clamped to valid as in
+    /// [`Settings::with_background`]); everything is repainted over it.
+    pub fn set_background(&mut self, premultiplied_rgba: [u8; 4]) {
+        let settings = self.settings.with_background(premultiplied_rgba);
+        if settings != self.settings {
+            self.settings = settings;
+            self.damage_all();
+        }
+    }
+
+    /// Turns refinement on or off from the next damage on; see [`Settings::refinement`].
+    pub fn set_refinement(&mut self, on: bool) {
+        self.settings.refinement = on;
+    }
+
+    /// Turns damage tracking on or off; see [`Settings::damage_tracking`]. Everything is
+    /// taken as changed once, so nothing stale is kept.
+    pub fn set_damage_tracking(&mut self, on: bool) {
+        if on != self.settings.damage_tracking {
+            self.settings.damage_tracking = on;
+            self.damage_all();
+        }
+    }
+
+    fn reset_tiles(&mut self) {
+        self.tiles.reset(self.display.size(), self.settings.grid);
+        self.tiles.damage_all(self.settings.refinement);
         self.needs_fill = true;
         self.presents.record_reset();
     }

@@ -91,6 +91,77 @@ impl PixelRect {
     pub fn height(&self) -> u32 {
         self.y1.saturating_sub(self.y0)
     }
+
+    /// A rectangle from its corner and size, clamped to `u32`.
+    pub fn from_xywh(x: u32, y: u32, width: u32, height: u32) -> PixelRect {
+        PixelRect {
+            x0: x,
+            y0: y,
+            x1: x.saturating_add(width),
+            y1: y.saturating_add(height),
+        }
+    }
+
+    /// The smallest rectangle of whole pixels that covers the area `x0..x1` by `y0..y1`
+    /// (fractional coordinates, e.g. a shape's bounds), clipped to `size`; empty for
+    /// non-finite or inverted input.
+    pub fn covering(x0: f32, y0: f32, x1: f32, y1: f32, size: Size) -> PixelRect {
+        if !(x0.is_finite() && y0.is_finite() && x1.is_finite() && y1.is_finite()) {
+            return PixelRect::default();
+        }
+        let clamp = |v: f32, max: u32| v.clamp(0.0, max as f32) as u32;
+        PixelRect {
+            x0: clamp(x0.floor(), size.width()),
+            y0: clamp(y0.floor(), size.height()),
+            x1: clamp(x1.ceil(), size.width()),
+            y1: clamp(y1.ceil(), size.height()),
+        }
+    }
+
+    /// Number of pixels.
+    pub fn area(&self) -> u64 {
+        u64::from(self.width()) * u64::from(self.height())
+    }
+
+    /// The pixels in both (empty if they do not meet).
+    pub fn intersect(&self, other: &PixelRect) -> PixelRect {
+        PixelRect {
+            x0: self.x0.max(other.x0),
+            y0: self.y0.max(other.y0),
+            x1: self.x1.min(other.x1),
+            y1: self.y1.min(other.y1),
+        }
+    }
+
+    /// True when the two share at least one pixel.
+    pub fn intersects(&self, other: &PixelRect) -> bool {
+        !self.intersect(other).is_empty()
+    }
+
+    /// The smallest rectangle holding both (an empty one adds nothing).
+    pub fn union(&self, other: &PixelRect) -> PixelRect {
+        if self.is_empty() {
+            return *other;
+        }
+        if other.is_empty() {
+            return *self;
+        }
+        PixelRect {
+            x0: self.x0.min(other.x0),
+            y0: self.y0.min(other.y0),
+            x1: self.x1.max(other.x1),
+            y1: self.y1.max(other.y1),
+        }
+    }
+
+    /// True when `other` lies inside this rectangle.
+    pub fn contains(&self, other: &PixelRect) -> bool {
+        other.is_empty()
+            || (other.x0 >= self.x0
+                && other.y0 >= self.y0
+                && other.x1 <= self.x1
+                && other.y1 <= self.y1)
+    }
 }
 
 #[cfg(test)]

@@ -50,12 +50,14 @@ mod geometry;
 mod grid;
 mod image;
 mod paint;
+mod plan;
 mod present;
 mod resolve;
 #[cfg(feature = "tiny-skia")]
 pub mod scenes;
 mod schedule;
 mod target;
+mod tiles;
 #[cfg(feature = "window")]
 pub mod window;
 
@@ -65,10 +67,12 @@ pub use error::Error;
 pub use geometry::{PixelRect, Size};
 pub use grid::{Grid, Phase};
 pub use image::RgbaImage;
+pub use paint::Painter;
 #[cfg(feature = "egui")]
 pub use paint::egui::EguiRasterizer;
 #[cfg(feature = "tiny-skia")]
 pub use paint::tiny_skia::Canvas;
+pub use plan::{Region, TickPlan, Treatment};
 pub use present::PresentStats;
 pub use resolve::{ResolveMode, resolve};
 pub use schedule::Schedule;

@@ -1,58 +1,57 @@
 //! Present: copies the display into a window buffer, only the pixels the buffer lacks.
 
-use crate::geometry::Size;
-use crate::grid::Grid;
-use crate::resolve::ResolveMode;
+use crate::geometry::PixelRect;
+use crate::grid::{Grid, Phase};
 use crate::{Display, Error};
 
 /// What one [`Compositor::present_into`](crate::Compositor::present_into) call wrote.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Debug, PartialEq, Eq)]
 pub struct PresentStats {
     /// Pixels written into the buffer.
     pub pixels_written: usize,
     /// True when the whole display was copied (unknown buffer contents, a resize, or more
-    /// ticks since the buffer's frame than there are phases).
+    /// changes since the buffer's frame than are remembered).
     pub full_copy: bool,
+    /// The rectangles of the buffer that were written, for the window system's damage
+    /// (softbuffer's `present_with_damage`). Empty when nothing changed.
+    pub damage: Vec<PixelRect>,
 }
 
-/// The phases written since a present, as a bit per phase index, or everything.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
-struct Written {
-    phases: u16,
-    all: bool,
-}
-
-impl Written {
-    fn union(self, other: Written) -> Written {
-        Written {
-            phases: self.phases | other.phases,
-            all: self.all || other.all,
-        }
-    }
+/// One change to the display: a rectangle, and the phase written in it (`None`: every pixel).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+struct Change {
+    rect: PixelRect,
+    phase: Option<Phase>,
 }
 
 /// Remembers which pixels changed since each of the last few presents, so that a buffer that
-/// still holds an older frame (softbuffer's `age()`) is brought up to date by writing only the
-/// phases it missed: the paper's "address remapping without overhead".
+/// still holds an older frame (softbuffer's `age()`) is brought up to date by writing only
+/// what it missed: the paper's "address remapping without overhead".
 #[derive(Clone, Debug, Default)]
 pub(crate) struct PresentTracker {
-    pending: Written,
-    history: [Written; PresentTracker::DEPTH],
+    pending: Vec<Change>,
+    /// The changes of the last presents, newest first.
+    history: [Vec<Change>; PresentTracker::DEPTH],
+    /// The display was reset since the last present: everything must be copied.
+    reset: bool,
+    reset_history: [bool; PresentTracker::DEPTH],
 }
 
 impl PresentTracker {
     /// Buffer ages up to this many presents are served incrementally.
     const DEPTH: usize = 3;
+    /// More remembered changes than this are served by one whole copy.
+    const MAX_CHANGES: usize = 64;
 
-    pub(crate) fn record_tick(&mut self, phase_index: u32, mode: ResolveMode) {
-        match mode {
-            ResolveMode::Scatter => self.pending.phases |= 1 << phase_index,
-            _ => self.pending.all = true,
+    /// Records that `phase` of `rect` was written (or, with `None`, all of `rect`).
+    pub(crate) fn record(&mut self, rect: PixelRect, phase: Option<Phase>) {
+        if !rect.is_empty() {
+            self.pending.push(Change { rect, phase });
         }
     }
 
     pub(crate) fn record_reset(&mut self) {
-        self.pending.all = true;
+        self.reset = true;
     }
 
     pub(crate) fn present(
@@ -70,54 +69,82 @@ impl PresentTracker {
             });
         }
         let age = usize::from(age);
-        let missed = if age == 0 || age > Self::DEPTH + 1 {
-            Written {
-                phases: 0,
-                all: true,
-            }
-        } else {
-            self.history[..age - 1]
-                .iter()
-                .fold(self.pending, |acc, w| acc.union(*w))
+        let known = age != 0 && age <= Self::DEPTH + 1;
+        let reset = !known || self.reset || self.reset_history[..age - 1].iter().any(|&r| r);
+        let missed = || {
+            std::iter::once(&self.pending)
+                .chain(&self.history[..age - 1])
+                .flatten()
         };
-        let full_copy = missed.all || missed.phases.count_ones() >= grid.phase_count();
+        let full_copy = reset || missed().count() > Self::MAX_CHANGES;
+        let whole = PixelRect::of_size(size);
+        let mut damage = Vec::new();
         let pixels_written = if full_copy {
             buffer.copy_from_slice(display.pixels());
+            damage.push(whole);
             size.area()
         } else {
-            grid.phases()
-                .filter(|p| missed.phases & (1 << p.index()) != 0)
-                .map(|p| copy_phase(display, size, grid.n(), p.dx(), p.dy(), buffer))
-                .sum()
+            let mut written = 0;
+            for change in missed() {
+                written += match change.phase {
+                    Some(p) if grid.n() > 1 => {
+                        copy_phase(display, grid.n(), p, change.rect, buffer)
+                    }
+                    _ => copy_rect(display, change.rect, buffer),
+                };
+                damage.push(change.rect);
+            }
+            written
         };
         self.history.rotate_right(1);
-        self.history[0] = self.pending;
-        self.pending = Written::default();
+        self.history[0] = std::mem::take(&mut self.pending);
+        self.reset_history.rotate_right(1);
+        self.reset_history[0] = std::mem::take(&mut self.reset);
+        // The vector rotated out is reused for the next tick's changes.
+        self.pending = std::mem::take(&mut self.history[Self::DEPTH - 1]);
+        self.pending.clear();
         Ok(PresentStats {
             pixels_written,
             full_copy,
+            damage,
         })
     }
 }
 
+fn copy_rect(display: &Display, rect: PixelRect, buffer: &mut [u32]) -> usize {
+    let width = display.size().width() as usize;
+    let rect = rect.intersect(&PixelRect::of_size(display.size()));
+    for row in rect.y0 as usize..rect.y1 as usize {
+        let range = row * width + rect.x0 as usize..row * width + rect.x1 as usize;
+        buffer[range.clone()].copy_from_slice(&display.pixels()[range]);
+    }
+    rect.area() as usize
+}
+
 fn copy_phase(
     display: &Display,
-    size: Size,
     n: u32,
-    dx: u32,
-    dy: u32,
+    phase: Phase,
+    rect: PixelRect,
     buffer: &mut [u32],
 ) -> usize {
-    let width = size.width() as usize;
-    let (n, dx) = (n as usize, dx as usize);
+    let width = display.size().width() as usize;
+    let rect = rect.intersect(&PixelRect::of_size(display.size()));
+    let (n, dx, dy) = (n as usize, phase.dx() as usize, phase.dy() as usize);
+    let first_col = rect.x0 as usize + (dx + n - rect.x0 as usize % n) % n;
+    let first_row = rect.y0 as usize + (dy + n - rect.y0 as usize % n) % n;
     let mut written = 0;
-    for row in (dy as usize..size.height() as usize).step_by(n) {
-        let range = row * width + dx..(row + 1) * width;
-        let (Some(src), Some(dst)) = (display.pixels().get(range.clone()), buffer.get_mut(range))
-        else {
-            continue;
-        };
-        for (d, s) in dst.iter_mut().step_by(n).zip(src.iter().step_by(n)) {
+    for row in (first_row..rect.y1 as usize).step_by(n) {
+        if first_col >= rect.x1 as usize {
+            break;
+        }
+        let range = row * width + first_col..row * width + rect.x1 as usize;
+        let src = &display.pixels()[range.clone()];
+        for (d, s) in buffer[range]
+            .iter_mut()
+            .step_by(n)
+            .zip(src.iter().step_by(n))
+        {
             *d = *s;
             written += 1;
         }

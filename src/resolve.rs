@@ -1,6 +1,7 @@
 //! Resolve: maps the phase image into the display, fused with the conversion to `0x00RRGGBB`.
 
 use crate::display::Display;
+use crate::geometry::PixelRect;
 use crate::target::PhaseTarget;
 
 /// How a tick's phase image is written into the display.
@@ -23,20 +24,44 @@ pub enum ResolveMode {
 /// # Panics
 /// If `target` was made for a display of another size.
 pub fn resolve(target: &PhaseTarget, display: &mut Display, mode: ResolveMode) {
+    let whole = PixelRect::of_size(display.size());
+    resolve_region(target, display, mode, whole);
+}
+
+/// [`resolve`] limited to the display pixels of `rect`, which must be aligned to the grid's
+/// blocks (or end at the display's edge) for every block it touches to be written whole.
+/// Returns the display pixels written.
+pub(crate) fn resolve_region(
+    target: &PhaseTarget,
+    display: &mut Display,
+    mode: ResolveMode,
+    rect: PixelRect,
+) -> u64 {
     assert_eq!(
         target.display_size(),
         display.size(),
         "the phase target was made for another display size"
     );
-    match (mode, target.grid().n()) {
-        (_, 1) => scatter::<1>(target, display),
-        (ResolveMode::Scatter, 2) => scatter::<2>(target, display),
-        (ResolveMode::Scatter, 3) => scatter::<3>(target, display),
-        (ResolveMode::Scatter, _) => scatter::<4>(target, display),
-        (ResolveMode::Fill, 2) => fill::<2>(target, display),
-        (ResolveMode::Fill, 3) => fill::<3>(target, display),
-        (ResolveMode::Fill, _) => fill::<4>(target, display),
+    let rect = rect.intersect(&PixelRect::of_size(display.size()));
+    if rect.is_empty() {
+        return 0;
     }
+    match (mode, target.grid().n()) {
+        (_, 1) => scatter::<1>(target, display, rect),
+        (ResolveMode::Scatter, 2) => scatter::<2>(target, display, rect),
+        (ResolveMode::Scatter, 3) => scatter::<3>(target, display, rect),
+        (ResolveMode::Scatter, _) => scatter::<4>(target, display, rect),
+        (ResolveMode::Fill, 2) => fill::<2>(target, display, rect),
+        (ResolveMode::Fill, 3) => fill::<3>(target, display, rect),
+        (ResolveMode::Fill, _) => fill::<4>(target, display, rect),
+    }
+}
+
+/// Copies the pixels of `rect` from a full-resolution (1 x 1 grid) target into the display.
+/// Returns the pixels written.
+pub(crate) fn copy_full(target: &PhaseTarget, display: &mut Display, rect: PixelRect) -> u64 {
+    debug_assert_eq!(target.grid().n(), 1);
+    scatter::<1>(target, display, rect)
 }
 
 /// Converts one premultiplied RGBA8 pixel, read as a little-endian word, to `0x00RRGGBB`.
@@ -51,49 +76,65 @@ fn load(px: &[u8]) -> u32 {
 }
 
 // `N` is a const so that the strided loops compile to fixed-step code for each grid size.
-fn scatter<const N: usize>(target: &PhaseTarget, display: &mut Display) {
+fn scatter<const N: usize>(target: &PhaseTarget, display: &mut Display, rect: PixelRect) -> u64 {
     let phase = target.phase();
     let (dx, dy) = (phase.dx() as usize, phase.dy() as usize);
     let width = display.size().width() as usize;
-    let height = display.size().height() as usize;
     let src_stride = target.size().width() as usize * 4;
+    let (x0, x1) = (rect.x0 as usize, rect.x1 as usize);
+    // The phase columns whose display column N*px + dx lies in x0..x1.
+    let px0 = x0.saturating_sub(dx).div_ceil(N);
+    let px1 = x1.saturating_sub(dx).div_ceil(N);
+    if px1 <= px0 {
+        return 0;
+    }
     let pixels = display.pixels_mut();
-    for (y, src_row) in target.data().chunks_exact(src_stride).enumerate() {
-        let row = N * y + dy;
-        if row >= height {
+    let mut written = 0;
+    let py0 = (rect.y0 as usize).saturating_sub(dy).div_ceil(N);
+    for py in py0.. {
+        let row = N * py + dy;
+        if row >= rect.y1 as usize {
             break;
         }
-        let Some(dst_row) = pixels[row * width..(row + 1) * width].get_mut(dx..) else {
-            continue;
-        };
+        let src_row = &target.data()[py * src_stride..(py + 1) * src_stride];
+        let src = &src_row[px0 * 4..px1 * 4];
+        let dst_start = row * width + N * px0 + dx;
+        let dst_row = &mut pixels[dst_start..row * width + x1];
         if N == 1 {
-            for (dst, src) in dst_row.iter_mut().zip(src_row.chunks_exact(4)) {
+            for (dst, src) in dst_row.iter_mut().zip(src.chunks_exact(4)) {
                 *dst = convert(load(src));
             }
         } else {
-            for (dst, src) in dst_row.chunks_mut(N).zip(src_row.chunks_exact(4)) {
+            for (dst, src) in dst_row.chunks_mut(N).zip(src.chunks_exact(4)) {
                 dst[0] = convert(load(src));
             }
         }
+        written += (px1 - px0) as u64;
     }
+    written
 }
 
-fn fill<const N: usize>(target: &PhaseTarget, display: &mut Display) {
+fn fill<const N: usize>(target: &PhaseTarget, display: &mut Display, rect: PixelRect) -> u64 {
     let width = display.size().width() as usize;
-    let height = display.size().height() as usize;
     let src_stride = target.size().width() as usize * 4;
+    let (x0, x1) = (rect.x0 as usize, rect.x1 as usize);
     let pixels = display.pixels_mut();
-    for (y, src_row) in target.data().chunks_exact(src_stride).enumerate() {
-        let first = N * y;
-        let rows = (first + N).min(height) - first;
+    let py0 = rect.y0 as usize / N;
+    let py1 = (rect.y1 as usize).div_ceil(N);
+    for py in py0..py1 {
+        let first = (N * py).max(rect.y0 as usize);
+        let last = (N * py + N).min(rect.y1 as usize);
+        let src_row = &target.data()[py * src_stride..(py + 1) * src_stride];
         let (head, rest) = pixels[first * width..].split_at_mut(width);
-        for (dst, src) in head.chunks_mut(N).zip(src_row.chunks_exact(4)) {
-            dst.fill(convert(load(src)));
+        for (x, dst) in head[x0..x1].iter_mut().enumerate() {
+            let px = (x0 + x) / N;
+            *dst = convert(load(&src_row[px * 4..px * 4 + 4]));
         }
-        for copy in rest.chunks_exact_mut(width).take(rows - 1) {
-            copy.copy_from_slice(head);
+        for copy in rest.chunks_exact_mut(width).take(last - first - 1) {
+            copy[x0..x1].copy_from_slice(&head[x0..x1]);
         }
     }
+    rect.area()
 }
 
 #[cfg(test)]

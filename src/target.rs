@@ -1,6 +1,6 @@
 //! The phase target: the `1/n^2` phase image every painter draws into, with its sample grid.
 
-use crate::geometry::Size;
+use crate::geometry::{PixelRect, Size};
 use crate::grid::{Grid, Phase};
 
 /// Maps display coordinates to phase-image coordinates for one phase (the offset method,
@@ -78,6 +78,7 @@ pub struct PhaseTarget {
     grid: Grid,
     phase: Phase,
     tick: u64,
+    clip: PixelRect,
     data: Vec<u8>,
 }
 
@@ -93,6 +94,7 @@ impl PhaseTarget {
             grid,
             phase: grid.phase(0),
             tick: 0,
+            clip: PixelRect::of_size(display),
             data: vec![0; size.area() * 4],
         }
     }
@@ -102,11 +104,42 @@ impl PhaseTarget {
         self.display = display;
         self.grid = grid;
         self.size = display.div_ceil(grid.n());
+        self.clip = PixelRect::of_size(display);
         self.data.resize(self.size.area() * 4, 0);
     }
 
+    /// Sets the display pixels that the next paint call must get right; see
+    /// [`PhaseTarget::clip`].
+    pub(crate) fn set_clip(&mut self, clip: PixelRect) {
+        self.clip = clip.intersect(&PixelRect::of_size(self.display));
+    }
+
+    /// Clears the phase pixels that sample display pixels of `rect` to one premultiplied
+    /// RGBA8 colour.
+    pub(crate) fn clear_region(&mut self, rect: PixelRect, premultiplied_rgba: [u8; 4]) {
+        let n = self.grid.n();
+        let (dx, dy) = (self.phase.dx(), self.phase.dy());
+        let px0 = rect.x0.saturating_sub(dx).div_ceil(n) as usize;
+        let px1 = (rect.x1.saturating_sub(dx).div_ceil(n) as usize).min(self.size.width() as usize);
+        let py0 = rect.y0.saturating_sub(dy).div_ceil(n);
+        let py1 = rect
+            .y1
+            .saturating_sub(dy)
+            .div_ceil(n)
+            .min(self.size.height());
+        let stride = self.size.width() as usize * 4;
+        for py in py0..py1 {
+            let row = &mut self.data[py as usize * stride..][px0 * 4..px1 * 4];
+            for px in row.chunks_exact_mut(4) {
+                px.copy_from_slice(&premultiplied_rgba);
+            }
+        }
+    }
+
+    #[cfg(test)]
     pub(crate) fn begin(&mut self, tick: u64, phase: Phase, background: [u8; 4]) {
         self.set_phase(tick, phase);
+        self.clip = PixelRect::of_size(self.display);
         self.clear(background);
     }
 
@@ -147,6 +180,15 @@ impl PhaseTarget {
     /// The phase this tick renders.
     pub fn phase(&self) -> Phase {
         self.phase
+    }
+
+    /// The display pixels this paint call must get right. A tick may paint a target several
+    /// times, once per region that needs work; outside the clip the pixels are not used, so
+    /// a painter may skip whatever misses it (the [`Canvas`](crate::Canvas) and the egui
+    /// rasterizer do) but must draw everything that touches it exactly as it would unclipped.
+    /// The whole display unless the compositor tracks damage.
+    pub fn clip(&self) -> PixelRect {
+        self.clip
     }
 
     /// The display-to-phase transform to put after the scene's own transform.

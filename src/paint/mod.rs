@@ -1,5 +1,33 @@
 //! Paint adapters: how existing painters draw into a [`PhaseTarget`](crate::PhaseTarget).
 
+use crate::target::PhaseTarget;
+
+/// Something that draws a tick into a [`PhaseTarget`]: any `FnMut(&mut PhaseTarget)`, the
+/// [`EguiRasterizer`](crate::EguiRasterizer) (`&mut rasterizer`), or a type of yours.
+///
+/// A tick may call [`paint`](Painter::paint) several times, once per region that needs work,
+/// each time with [`PhaseTarget::clip`] set to that region, and with a full-resolution target
+/// (a 1 x 1 grid) for regions that are refined or crisp. It must draw the same scene each time
+/// within one tick.
+pub trait Painter {
+    /// Draws the scene, as it is at [`PhaseTarget::tick`], into `target`.
+    fn paint(&mut self, target: &mut PhaseTarget);
+
+    /// True when this painter's phases converge bit for bit to its full-resolution render,
+    /// as a strided rasterizer's do (it samples exactly the display pixel centres): the
+    /// compositor then skips refining what it painted. Default: `false` (tiny-skia's offset
+    /// method converges to a softer image, and refinement makes it exact).
+    fn converges_exactly(&self) -> bool {
+        false
+    }
+}
+
+impl<F: FnMut(&mut PhaseTarget)> Painter for F {
+    fn paint(&mut self, target: &mut PhaseTarget) {
+        self(target)
+    }
+}
+
 #[cfg(feature = "egui")]
 pub(crate) mod egui;
 #[cfg(feature = "tiny-skia")]

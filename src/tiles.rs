@@ -1,0 +1,345 @@
+//! Tiles: what each tile of the display still owes since its last damage, and the tick plan
+//! that pays it.
+//!
+//! A tile's life: damaged, it owes the `n^2` phases again (the frameless blur and fades);
+//! once it has had them all it owes its refinement, one full-resolution render that makes it
+//! exactly what full redraw shows; then it costs nothing until new damage. A crisp tile owes
+//! a full-resolution render as soon as it is damaged, and no phases.
+
+use crate::geometry::{PixelRect, Size};
+use crate::grid::{Grid, Phase};
+use crate::plan::{Region, Treatment};
+
+/// A tile is about this many display pixels a side, rounded up to whole blocks.
+const TILE_PIXELS: u32 = 64;
+/// Refinement waits for the scene to settle (no tile owing a phase), so that a drag does not
+/// refine its trail every tick; but no longer than this many ticks, so that a display with
+/// something always moving (a spinner) still refines the rest.
+pub(crate) const REFINE_PATIENCE: u64 = 32;
+/// More rectangles than this in one treatment are painted as their bounding box: each
+/// rectangle is one painter call.
+const MAX_RECTS: usize = 24;
+
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+struct Tile {
+    /// Phases still owed, a bit per phase index.
+    owed: u16,
+    /// Owes a full-resolution render once its phases are done (refinement).
+    refine: bool,
+    /// Owes a full-resolution render now (a crisp tile was damaged).
+    full_now: bool,
+    /// Damage makes it crisp instead of blurred.
+    crisp: bool,
+}
+
+/// The per-tile state of one display.
+#[derive(Clone, Debug)]
+pub(crate) struct Tiles {
+    size: Size,
+    grid: Grid,
+    side: u32,
+    cols: u32,
+    rows: u32,
+    tiles: Vec<Tile>,
+    /// The tick at which a tile first waited for its refinement, if any waits.
+    refine_waiting_since: Option<u64>,
+    /// Scratch for building rectangles, kept to avoid allocating per tick.
+    marks: Vec<bool>,
+}
+
+impl Tiles {
+    pub(crate) fn new(size: Size, grid: Grid) -> Tiles {
+        let mut t = Tiles {
+            size,
+            grid,
+            side: 0,
+            cols: 0,
+            rows: 0,
+            tiles: Vec::new(),
+            refine_waiting_since: None,
+            marks: Vec::new(),
+        };
+        t.reset(size, grid);
+        t
+    }
+
+    /// New geometry: every tile owes everything again; crisp marks are kept by area.
+    pub(crate) fn reset(&mut self, size: Size, grid: Grid) {
+        let n = grid.n();
+        self.size = size;
+        self.grid = grid;
+        self.side = TILE_PIXELS.div_ceil(n) * n;
+        self.cols = size.width().div_ceil(self.side);
+        self.rows = size.height().div_ceil(self.side);
+        self.tiles.clear();
+        self.tiles
+            .resize((self.cols * self.rows) as usize, Tile::default());
+        self.refine_waiting_since = None;
+    }
+
+    /// The side of a tile in display pixels: a whole number of blocks.
+    #[cfg(test)]
+    pub(crate) fn side(&self) -> u32 {
+        self.side
+    }
+
+    fn all_phases(&self) -> u16 {
+        ((1u32 << self.grid.phase_count()) - 1) as u16
+    }
+
+    /// The tiles a rectangle touches, as column and row ranges.
+    fn span(&self, rect: &PixelRect) -> (std::ops::Range<u32>, std::ops::Range<u32>) {
+        let r = rect.intersect(&PixelRect::of_size(self.size));
+        if r.is_empty() {
+            return (0..0, 0..0);
+        }
+        (
+            r.x0 / self.side..r.x1.div_ceil(self.side),
+            r.y0 / self.side..r.y1.div_ceil(self.side),
+        )
+    }
+
+    fn rect_of(&self, col: u32, row: u32) -> PixelRect {
+        PixelRect::from_xywh(col * self.side, row * self.side, self.side, self.side)
+            .intersect(&PixelRect::of_size(self.size))
+    }
+
+    /// Marks the tiles that `rect` touches as changed.
+    pub(crate) fn damage(&mut self, rect: &PixelRect, refine: bool) {
+        let all = self.all_phases();
+        // At n = 1 a phase is a full-resolution render: nothing to refine.
+        let refine = refine && self.grid.n() > 1;
+        let (cols, rows) = self.span(rect);
+        for row in rows {
+            for col in cols.clone() {
+                let t = &mut self.tiles[(row * self.cols + col) as usize];
+                if t.crisp && self.grid.n() > 1 {
+                    t.owed = 0;
+                    t.refine = false;
+                    t.full_now = true;
+                } else {
+                    t.owed = all;
+                    t.refine = refine;
+                }
+            }
+        }
+    }
+
+    /// Marks every tile as changed.
+    pub(crate) fn damage_all(&mut self, refine: bool) {
+        self.damage(&PixelRect::of_size(self.size), refine);
+    }
+
+    /// Marks which tiles are crisp: those that any of `rects` touches. Nothing is repainted
+    /// until they are damaged.
+    pub(crate) fn set_crisp(&mut self, rects: &[PixelRect]) {
+        for t in &mut self.tiles {
+            t.crisp = false;
+        }
+        for rect in rects {
+            let (cols, rows) = self.span(rect);
+            for row in rows {
+                for col in cols.clone() {
+                    self.tiles[(row * self.cols + col) as usize].crisp = true;
+                }
+            }
+        }
+    }
+
+    /// True when no tile owes anything.
+    pub(crate) fn is_settled(&self) -> bool {
+        self.tiles
+            .iter()
+            .all(|t| t.owed == 0 && !t.refine && !t.full_now)
+    }
+
+    /// Plans tick `tick` at `phase` and records it as done: the regions it renders, in
+    /// `regions` (cleared first). `fill`: the display was just reset, so the phase is written
+    /// over whole blocks everywhere. `exact_painter`: the painter's phases converge to its
+    /// full-resolution render bit for bit, so nothing needs refining.
+    pub(crate) fn plan(
+        &mut self,
+        tick: u64,
+        phase: Phase,
+        fill: bool,
+        exact_painter: bool,
+        regions: &mut Vec<Region>,
+    ) {
+        regions.clear();
+        let bit = 1u16 << phase.index();
+        if fill {
+            regions.push(Region {
+                rect: PixelRect::of_size(self.size),
+                treatment: Treatment::Fill,
+            });
+            for t in &mut self.tiles {
+                t.owed &= !bit;
+                t.full_now = false;
+            }
+            return;
+        }
+        if exact_painter {
+            for t in &mut self.tiles {
+                if t.owed == 0 {
+                    t.refine = false;
+                }
+            }
+        }
+        let waiting = self.tiles.iter().any(|t| t.owed == 0 && t.refine);
+        if !waiting {
+            self.refine_waiting_since = None;
+        } else if self.refine_waiting_since.is_none() {
+            self.refine_waiting_since = Some(tick);
+        }
+        let moving = self.tiles.iter().any(|t| t.owed != 0);
+        let patience_over = self
+            .refine_waiting_since
+            .is_some_and(|since| tick.saturating_sub(since) >= REFINE_PATIENCE);
+        // A refining tick renders every tile that owes anything at full resolution: the
+        // still ones become exact, the moving ones are shown sharp at this tick's time. Its
+        // cost is one painting of what those tiles show at full resolution, at most a full
+        // redraw.
+        let refine_all = waiting && (!moving || patience_over);
+        let full = |t: &Tile| t.full_now || (refine_all && (t.refine || t.owed != 0));
+        self.marks.clear();
+        self.marks.extend(self.tiles.iter().map(full));
+        let full_rects = self.rects_of_marks();
+        self.marks.clear();
+        let phase_marks = self.tiles.iter().map(|t| !full(t) && t.owed & bit != 0);
+        self.marks.extend(phase_marks);
+        let phase_rects = self.rects_of_marks();
+        for rect in phase_rects {
+            regions.push(Region {
+                rect,
+                treatment: Treatment::Phase,
+            });
+        }
+        for rect in full_rects {
+            regions.push(Region {
+                rect,
+                treatment: Treatment::Full,
+            });
+        }
+        for t in &mut self.tiles {
+            if full(t) {
+                *t = Tile {
+                    crisp: t.crisp,
+                    ..Tile::default()
+                };
+            } else {
+                t.owed &= !bit;
+            }
+        }
+        if refine_all {
+            self.refine_waiting_since = None;
+        }
+    }
+
+    /// The marked tiles as few rectangles: runs along each tile row, merged with the same run
+    /// on the row below; more than [`MAX_RECTS`] become their bounding box.
+    fn rects_of_marks(&self) -> Vec<PixelRect> {
+        let mut rects: Vec<(u32, u32, u32, u32)> = Vec::new(); // (col0, col1, row0, row1)
+        for row in 0..self.rows {
+            let mut col = 0;
+            while col < self.cols {
+                if !self.marks[(row * self.cols + col) as usize] {
+                    col += 1;
+                    continue;
+                }
+                let start = col;
+                while col < self.cols && self.marks[(row * self.cols + col) as usize] {
+                    col += 1;
+                }
+                match rects
+                    .iter_mut()
+                    .find(|r| r.0 == start && r.1 == col && r.3 == row)
+                {
+                    Some(r) => r.3 = row + 1,
+                    None => rects.push((start, col, row, row + 1)),
+                }
+            }
+        }
+        let to_pixels = |&(c0, c1, r0, r1): &(u32, u32, u32, u32)| {
+            self.rect_of(c0, r0).union(&self.rect_of(c1 - 1, r1 - 1))
+        };
+        let mut out: Vec<PixelRect> = rects.iter().map(to_pixels).collect();
+        if out.len() > MAX_RECTS {
+            let bounds = out.iter().fold(PixelRect::default(), |acc, r| acc.union(r));
+            out.clear();
+            out.push(bounds);
+        }
+        out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn plan(tiles: &mut Tiles, tick: u64, fill: bool) -> Vec<Region> {
+        let mut regions = Vec::new();
+        let phase = tiles.grid.phase(tick as u32);
+        tiles.plan(tick, phase, fill, false, &mut regions);
+        regions
+    }
+
+    #[test]
+    fn a_damaged_tile_owes_its_phases_then_one_refinement_then_nothing() {
+        let size = Size::new(300, 200).unwrap();
+        let grid = Grid::new(2).unwrap();
+        let mut tiles = Tiles::new(size, grid);
+        tiles.damage_all(false);
+        assert_eq!(plan(&mut tiles, 0, true)[0].treatment, Treatment::Fill);
+        // The fill did phase 0; phases 1..4 follow, then the refinement, then nothing.
+        for tick in 1..4 {
+            let r = plan(&mut tiles, tick, false);
+            assert_eq!(r.len(), 1, "tick {tick}: {r:?}");
+            assert_eq!(r[0].treatment, Treatment::Phase);
+        }
+        assert!(
+            plan(&mut tiles, 4, false).is_empty(),
+            "no refinement was asked for"
+        );
+        tiles.damage(&PixelRect::from_xywh(70, 70, 10, 10), true);
+        for tick in 5..9 {
+            let r = plan(&mut tiles, tick, false);
+            assert_eq!(r.len(), 1);
+            assert_eq!(r[0].rect, PixelRect::from_xywh(64, 64, 64, 64));
+            assert_eq!(r[0].treatment, Treatment::Phase);
+        }
+        let r = plan(&mut tiles, 9, false);
+        assert_eq!(
+            r,
+            [Region {
+                rect: PixelRect::from_xywh(64, 64, 64, 64),
+                treatment: Treatment::Full
+            }]
+        );
+        assert!(tiles.is_settled());
+        for tick in 10..100 {
+            assert!(plan(&mut tiles, tick, false).is_empty());
+        }
+    }
+
+    #[test]
+    fn rectangles_cover_exactly_the_marked_tiles() {
+        let size = Size::new(1000, 700).unwrap();
+        let mut tiles = Tiles::new(size, Grid::new(3).unwrap());
+        let side = tiles.side();
+        assert_eq!(side, 66);
+        tiles.damage(&PixelRect::from_xywh(10, 10, 300, 5), false);
+        tiles.damage(&PixelRect::from_xywh(900, 600, 500, 500), false);
+        let mut regions = Vec::new();
+        tiles.plan(
+            0,
+            Grid::new(3).unwrap().phase(0),
+            false,
+            false,
+            &mut regions,
+        );
+        let covered: u64 = regions.iter().map(|r| r.rect.area()).sum();
+        let want = 5 * u64::from(side) * u64::from(side)
+            + u64::from(1000 - 13 * side) * u64::from(700 - 9 * side);
+        assert_eq!(covered, want, "{regions:?}");
+    }
+}
