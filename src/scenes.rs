@@ -6,7 +6,7 @@ use tiny_skia::{
     Rect, Shader, SpreadMode, Stroke, Transform,
 };
 
-use crate::{Compositor, Display, Grid, PhaseTarget, Settings, Size, TickReport};
+use crate::{Compositor, Display, Grid, PhaseTarget, PixelRect, Settings, Size, TickReport};
 
 /// Something that can paint itself at any time. Time is measured in ticks.
 pub trait Scene {
@@ -18,10 +18,27 @@ pub trait Scene {
     fn background(&self) -> [u8; 4] {
         [0, 0, 0, 255]
     }
+
+    /// The display rectangles of a `size` display whose pixels may differ between the scene
+    /// at time `from` and at time `to`, for [`Compositor::damage`]; `None` when unknown (the
+    /// whole display). Default: `None`.
+    fn damage(&self, size: Size, from: f64, to: f64) -> Option<Vec<PixelRect>> {
+        let _ = (size, from, to);
+        None
+    }
 }
 
-/// Runs one tick of `compositor` with `scene` at the tick's own time.
+/// Runs one tick of `compositor` with `scene` at the tick's own time. With damage tracking,
+/// the scene's own damage since the previous tick is reported first.
 pub fn tick(compositor: &mut Compositor, scene: &mut dyn Scene) -> TickReport {
+    let now = compositor.next_tick();
+    if compositor.settings().damage_tracking() && now > 0 {
+        let (from, to) = ((now - 1) as f64, now as f64);
+        match scene.damage(compositor.size(), from, to) {
+            Some(rects) => rects.iter().for_each(|r| compositor.damage(*r)),
+            None => compositor.damage_all(),
+        }
+    }
     compositor.tick(|target| {
         let time = target.tick() as f64;
         scene.paint(target, time);
@@ -219,6 +236,10 @@ struct Still {
 }
 
 impl Scene for Still {
+    fn damage(&self, _size: Size, _from: f64, _to: f64) -> Option<Vec<PixelRect>> {
+        Some(Vec::new())
+    }
+
     fn paint(&mut self, target: &mut PhaseTarget, _time: f64) {
         let aa = self.options.anti_alias;
         let s = target.display_size();
@@ -406,11 +427,37 @@ impl Scene for Drag {
                 id,
             );
         }
+        let (x, y, ww, wh) = self.window_at(s, time);
+        window(target, x, y, ww, wh, u, aa);
+    }
+
+    fn damage(&self, size: Size, from: f64, to: f64) -> Option<Vec<PixelRect>> {
+        let u = size.width().min(size.height()) as f32 / 240.0;
+        let [a, b] = [from, to].map(|t| {
+            let (x, y, ww, wh) = self.window_at(size, t);
+            // The window and its shadow, with a pixel for anti-aliasing.
+            PixelRect::covering(
+                x - 2.0,
+                y - 2.0,
+                x + ww + 6.0 * u + 2.0,
+                y + wh + 8.0 * u + 2.0,
+                size,
+            )
+        });
+        Some(if a == b { Vec::new() } else { vec![a, b] })
+    }
+}
+
+impl Drag {
+    /// The dragged window's rectangle at `time`.
+    fn window_at(&self, s: Size, time: f64) -> (f32, f32, f32, f32) {
+        let (w, h) = (s.width() as f32, s.height() as f32);
+        let u = w.min(h) / 240.0;
         let (ww, wh) = (w * 0.45, h * 0.5);
         let (vx, vy) = self.options.velocity.unwrap_or((6.0 * u, 2.5 * u));
         let x = bounce(w * 0.1, vx, time, w - ww - 8.0 * u);
         let y = bounce(h * 0.1, vy, time, h - wh - 10.0 * u);
-        window(target, x, y, ww, wh, u, aa);
+        (x, y, ww, wh)
     }
 }
 
@@ -457,6 +504,25 @@ impl Scene for Spin {
             id,
         );
     }
+
+    fn damage(&self, size: Size, from: f64, to: f64) -> Option<Vec<PixelRect>> {
+        let (w, h) = (size.width() as f32, size.height() as f32);
+        let (cx, cy, r) = (w / 2.0, h / 2.0, w.min(h) * 0.4);
+        // The blades turn inside a circle of 0.9 r (their tips, rounded).
+        let same = (from * 6.0).rem_euclid(360.0) == (to * 6.0).rem_euclid(360.0);
+        let reach = r * 0.9 + 2.0;
+        Some(if same {
+            Vec::new()
+        } else {
+            vec![PixelRect::covering(
+                cx - reach,
+                cy - reach,
+                cx + reach,
+                cy + reach,
+                size,
+            )]
+        })
+    }
 }
 
 struct Fade {
@@ -492,6 +558,34 @@ impl Scene for Fade {
                 id,
             );
         }
+    }
+
+    fn damage(&self, size: Size, from: f64, to: f64) -> Option<Vec<PixelRect>> {
+        let (w, h) = (size.width() as f32, size.height() as f32);
+        let u = w.min(h) / 240.0;
+        let (a, b) = (from.floor() as i64, to.floor() as i64);
+        let mut rects = Vec::new();
+        if (a.rem_euclid(24) < 12) != (b.rem_euclid(24) < 12) {
+            let (x, y, ww, wh) = (w * 0.2, h * 0.2, w * 0.6, h * 0.5);
+            rects.push(PixelRect::covering(
+                x - 2.0,
+                y - 2.0,
+                x + ww + 6.0 * u + 2.0,
+                y + wh + 8.0 * u + 2.0,
+                size,
+            ));
+        }
+        if (a.rem_euclid(8) < 4) != (b.rem_euclid(8) < 4) {
+            let (x, y) = (w * 0.61, h * 0.79);
+            rects.push(PixelRect::covering(
+                x - 2.0,
+                y - 2.0,
+                x + 1.5 * u + 2.0,
+                y + 10.0 * u + 2.0,
+                size,
+            ));
+        }
+        Some(rects)
     }
 }
 

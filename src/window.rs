@@ -25,6 +25,9 @@ pub struct WindowOptions {
     /// tests, screenshots and timing). Nothing ticks while the window is minimized, so the
     /// count pauses then. Default: `None`.
     pub exit_after_ticks: Option<u64>,
+    /// Close the window after this much time, ticking only as needed (for tests of idling).
+    /// Default: `None`.
+    pub exit_after: Option<Duration>,
 }
 
 impl Default for WindowOptions {
@@ -34,6 +37,7 @@ impl Default for WindowOptions {
             size: (1280.0, 800.0),
             grid: Grid::default(),
             exit_after_ticks: None,
+            exit_after: None,
         }
     }
 }
@@ -82,6 +86,7 @@ pub fn run_egui(
         .build()
         .map_err(|e| Error::Window(no_window(&e.to_string())))?;
     let mut runner = Runner {
+        deadline: options.exit_after.map(|d| Instant::now() + d),
         options,
         app,
         running: None,
@@ -122,14 +127,14 @@ struct Running {
     /// egui wants a new frame (input arrived, or its repaint time came).
     wants_frame: bool,
     repaint_at: Option<Instant>,
-    /// Ticks still needed for the display to converge on the current frame.
-    ticks_owed: u32,
     /// The window has a zero side (minimized): nothing is drawn, the last frame stays.
     hidden: bool,
 }
 
 struct Runner<A> {
     options: WindowOptions,
+    /// When to close, from `exit_after`.
+    deadline: Option<Instant>,
     app: A,
     running: Option<Running>,
     error: Option<Error>,
@@ -165,7 +170,11 @@ impl<A: FnMut(&mut egui::Ui)> Runner<A> {
         let inner = window.inner_size();
         let size = Size::new(inner.width.max(1), inner.height.max(1))?;
         let background = egui.egui_ctx().global_style().visuals.panel_fill.to_array();
-        let settings = Settings::new(self.options.grid).with_background(background);
+        // Only what changed between egui frames is repainted; the rasterizer converges
+        // exactly, so nothing needs refining, and a still UI costs nothing.
+        let settings = Settings::new(self.options.grid)
+            .with_background(background)
+            .with_damage_tracking(true);
         let mut running = Running {
             window,
             surface,
@@ -175,7 +184,6 @@ impl<A: FnMut(&mut egui::Ui)> Runner<A> {
             compositor: Compositor::new(size, settings),
             wants_frame: true,
             repaint_at: None,
-            ticks_owed: 0,
             hidden: inner.width == 0 || inner.height == 0,
         };
         resize_surface(&mut running, inner.width, inner.height)?;
@@ -212,10 +220,19 @@ impl<A: FnMut(&mut egui::Ui)> Runner<A> {
                 .egui_ctx()
                 .tessellate(output.shapes, output.pixels_per_point);
             r.rasterizer.set_frame(&primitives, output.pixels_per_point);
-            r.ticks_owed = r.compositor.settings().grid().phase_count();
+            // The theme's panel colour is what eframe clears to; it follows a theme switch.
+            let panel = r.egui.egui_ctx().global_style().visuals.panel_fill;
+            r.compositor.set_background(panel.to_array());
+            for rect in r.rasterizer.frame_damage(r.compositor.size()) {
+                r.compositor.damage(rect);
+            }
         }
-        // Converged and idle: nothing to draw (unless a fixed number of ticks was asked for).
-        if r.ticks_owed == 0 && self.options.exit_after_ticks.is_none() {
+        if self.options.exit_after_ticks.is_some() {
+            // A fixed number of ticks was asked for: every tick paints.
+            r.compositor.damage_all();
+        }
+        // Converged and idle: nothing to draw.
+        if r.compositor.is_settled() {
             return Ok(());
         }
         let rasterizer = &mut r.rasterizer;
@@ -227,9 +244,8 @@ impl<A: FnMut(&mut egui::Ui)> Runner<A> {
                 }
             });
         } else {
-            r.compositor.tick(|target| rasterizer.paint_frame(target));
+            r.compositor.tick_with(rasterizer);
         }
-        r.ticks_owed = r.ticks_owed.saturating_sub(1);
         self.report.ticks += 1;
         let mut buffer = r
             .surface
@@ -238,15 +254,20 @@ impl<A: FnMut(&mut egui::Ui)> Runner<A> {
         let age = buffer.age();
         let stats = r.compositor.present_into(&mut buffer, age)?;
         self.report.pixels_presented += stats.pixels_written as u64;
-        let size = r.compositor.size();
-        let damage = softbuffer::Rect {
-            x: 0,
-            y: 0,
-            width: NonZeroU32::new(size.width()).expect("sizes are non-zero"),
-            height: NonZeroU32::new(size.height()).expect("sizes are non-zero"),
-        };
+        let damage: Vec<softbuffer::Rect> = stats
+            .damage
+            .iter()
+            .filter_map(|d| {
+                Some(softbuffer::Rect {
+                    x: d.x0,
+                    y: d.y0,
+                    width: NonZeroU32::new(d.width())?,
+                    height: NonZeroU32::new(d.height())?,
+                })
+            })
+            .collect();
         buffer
-            .present_with_damage(&[damage])
+            .present_with_damage(&damage)
             .map_err(|e| Error::Window(e.to_string()))?;
         Ok(())
     }
@@ -300,7 +321,9 @@ impl<A: FnMut(&mut egui::Ui)> ApplicationHandler for Runner<A> {
             return;
         };
         let response = r.egui.on_window_event(&r.window, &event);
-        if response.repaint {
+        // egui-winit asks for a repaint on every RedrawRequested; those are ours (a tick),
+        // and answering them with a new egui frame would never let the display settle.
+        if response.repaint && !matches!(event, WindowEvent::RedrawRequested) {
             r.wants_frame = true;
         }
         let result = match event {
@@ -330,11 +353,17 @@ impl<A: FnMut(&mut egui::Ui)> ApplicationHandler for Runner<A> {
         let Some(r) = self.running.as_ref() else {
             return;
         };
-        let busy = r.wants_frame || r.ticks_owed > 0 || self.options.exit_after_ticks.is_some();
+        if self.deadline.is_some_and(|at| Instant::now() >= at) {
+            event_loop.exit();
+            return;
+        }
+        let busy =
+            r.wants_frame || !r.compositor.is_settled() || self.options.exit_after_ticks.is_some();
+        let wake = [r.repaint_at, self.deadline].into_iter().flatten().min();
         if busy && !r.hidden {
             r.window.request_redraw();
             event_loop.set_control_flow(ControlFlow::Poll);
-        } else if let Some(at) = r.repaint_at {
+        } else if let Some(at) = wake {
             event_loop.set_control_flow(ControlFlow::WaitUntil(at));
         } else {
             event_loop.set_control_flow(ControlFlow::Wait);
@@ -342,8 +371,10 @@ impl<A: FnMut(&mut egui::Ui)> ApplicationHandler for Runner<A> {
     }
 
     fn new_events(&mut self, _event_loop: &ActiveEventLoop, cause: winit::event::StartCause) {
+        // Woken by egui's repaint time (not by the exit deadline): run a frame.
         if let (winit::event::StartCause::ResumeTimeReached { .. }, Some(r)) =
             (cause, self.running.as_mut())
+            && r.repaint_at.is_some_and(|at| Instant::now() >= at)
         {
             r.wants_frame = true;
             r.window.request_redraw();

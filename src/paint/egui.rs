@@ -5,6 +5,7 @@ use std::collections::{HashMap, HashSet};
 use epaint::textures::{TextureFilter, TextureOptions, TextureWrapMode, TexturesDelta};
 use epaint::{ClippedPrimitive, Color32, ImageData, Primitive, TextureId, Vertex};
 
+use super::egui_damage::CellHashes;
 use super::mesh::{self, Fixed, PixelBox, Pixels, Shade, Strided};
 use crate::{Error, PhaseTarget, Size};
 
@@ -127,6 +128,11 @@ pub struct EguiRasterizer {
     /// The prepared frame.
     batches: Vec<Batch>,
     items: Vec<Item>,
+    /// The version of each texture's contents, bumped by every change.
+    versions: HashMap<TextureId, u64>,
+    /// The damage cells of the frame given to `set_frame`, and of the one before.
+    cells: Option<CellHashes>,
+    previous_cells: Option<CellHashes>,
 }
 
 impl EguiRasterizer {
@@ -145,8 +151,10 @@ impl EguiRasterizer {
     pub fn update_textures(&mut self, mut delta: TexturesDelta) {
         for id in std::mem::take(&mut self.pending_free) {
             self.textures.remove(&id);
+            *self.versions.entry(id).or_default() += 1;
         }
         for (id, deltas) in &delta.set {
+            *self.versions.entry(*id).or_default() += 1;
             for d in deltas {
                 let ImageData::Color(image) = &d.image;
                 let [w, h] = image.size;
@@ -242,6 +250,11 @@ impl EguiRasterizer {
     ///
     /// [`update_textures`]: EguiRasterizer::update_textures
     pub fn set_frame(&mut self, primitives: &[ClippedPrimitive], pixels_per_point: f32) {
+        let versions = &self.versions;
+        let cells = CellHashes::of_frame(primitives, pixels_per_point, |id| {
+            versions.get(&id).copied().unwrap_or(0)
+        });
+        self.previous_cells = self.cells.replace(cells);
         self.batches.clear();
         self.items.clear();
         if !(pixels_per_point.is_finite() && pixels_per_point > 0.0) {
@@ -302,6 +315,18 @@ impl EguiRasterizer {
         self.hide_occluded();
     }
 
+    /// The display rectangles where the frame given to the last
+    /// [`set_frame`](EguiRasterizer::set_frame) differs from the one before it, for
+    /// [`Compositor::damage`](crate::Compositor::damage): exact, since a rectangle whose
+    /// triangles, clip and textures are all the same as last frame's shows the same pixels.
+    /// The whole display for the first frame.
+    pub fn frame_damage(&self, size: Size) -> Vec<crate::PixelRect> {
+        match (&self.cells, &self.previous_cells) {
+            (Some(cells), Some(previous)) => cells.changed_since(previous, size),
+            _ => vec![crate::PixelRect::of_size(size)],
+        }
+    }
+
     /// Occlusion: where a later opaque fill (a window's or panel's background) surely
     /// overwrites a flat fill drawn before it (the window's shadow, a window further back),
     /// the earlier fill skips those pixels. What is shown does not change, since an opaque
@@ -350,6 +375,7 @@ impl EguiRasterizer {
     /// target's phase, at the phase's sample positions only.
     pub fn paint_frame(&mut self, target: &mut PhaseTarget) {
         let display = target.display_size();
+        let region = target.clip();
         let grid = target.grid();
         let phase = target.phase();
         let stride = target.size().width() as usize;
@@ -360,7 +386,7 @@ impl EguiRasterizer {
             i64::from(phase.dx()),
             i64::from(phase.dy()),
         );
-        self.rasterize(dst, display);
+        self.rasterize(dst, display, region);
     }
 
     /// Rasterizes the frame given to [`set_frame`](EguiRasterizer::set_frame) at full
@@ -407,18 +433,26 @@ impl EguiRasterizer {
             });
         }
         let dst = Strided::new(pixels, size.width() as usize, 1, 0, 0);
-        self.rasterize(dst, size);
+        self.rasterize(dst, size, crate::PixelRect::of_size(size));
         Ok(())
     }
 
-    fn rasterize<P: Pixels + ?Sized>(&self, mut dst: Strided<'_, P>, display: Size) {
+    /// Only the pixels of `region` are drawn: the same samples as a whole frame, fewer of them.
+    fn rasterize<P: Pixels + ?Sized>(
+        &self,
+        mut dst: Strided<'_, P>,
+        display: Size,
+        region: crate::PixelRect,
+    ) {
         let (dw, dh) = (i64::from(display.width()), i64::from(display.height()));
+        let (rx0, ry0) = (i64::from(region.x0), i64::from(region.y0));
+        let (rx1, ry1) = (i64::from(region.x1).min(dw), i64::from(region.y1).min(dh));
         for batch in &self.batches {
             let clip = PixelBox {
-                x0: batch.clip.x0.clamp(0, dw),
-                y0: batch.clip.y0.clamp(0, dh),
-                x1: batch.clip.x1.clamp(0, dw),
-                y1: batch.clip.y1.clamp(0, dh),
+                x0: batch.clip.x0.clamp(rx0, rx1.max(rx0)),
+                y0: batch.clip.y0.clamp(ry0, ry1.max(ry0)),
+                x1: batch.clip.x1.clamp(rx0, rx1.max(rx0)),
+                y1: batch.clip.y1.clamp(ry0, ry1.max(ry0)),
             };
             if clip.x0 >= clip.x1 || clip.y0 >= clip.y1 {
                 continue;
@@ -1031,6 +1065,19 @@ fn prepare_mesh(
     problem.map_or(Ok(()), Err)
 }
 
+/// The rasterizer paints the frame given to [`set_frame`](EguiRasterizer::set_frame), and
+/// converges exactly: it samples the display pixel centres of each phase, so nothing it
+/// paints needs refining. Tick with `compositor.tick_with(&mut rasterizer)`.
+impl crate::Painter for EguiRasterizer {
+    fn paint(&mut self, target: &mut PhaseTarget) {
+        self.paint_frame(target);
+    }
+
+    fn converges_exactly(&self) -> bool {
+        true
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -1071,6 +1118,7 @@ mod tests {
                     i64::from(phase.dy()),
                 ),
                 size,
+                crate::PixelRect::of_size(size),
             );
             for (i, px) in t.data().chunks_exact(4).enumerate() {
                 let (x, y) = (

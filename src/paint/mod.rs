@@ -30,6 +30,8 @@ impl<F: FnMut(&mut PhaseTarget)> Painter for F {
 
 #[cfg(feature = "egui")]
 pub(crate) mod egui;
+#[cfg(feature = "egui")]
+mod egui_damage;
 #[cfg(feature = "tiny-skia")]
 pub(crate) mod guard;
 #[cfg(feature = "egui")]

@@ -7,6 +7,7 @@ use tiny_skia::{
 };
 
 use super::guard::{guard_path, needs_guard};
+use crate::geometry::PixelRect;
 use crate::target::{PhaseTarget, PhaseTransform};
 
 impl PhaseTarget {
@@ -36,6 +37,7 @@ impl PhaseTarget {
             phase_ts: compose(phase, Transform::identity()),
             display_width: display.width(),
             display_height: display.height(),
+            clip: self.clip(),
             pixmap: self.pixmap(),
         }
     }
@@ -62,6 +64,8 @@ pub struct Canvas<'a> {
     phase_ts: Transform,
     display_width: u32,
     display_height: u32,
+    /// The display pixels this paint call must get right ([`PhaseTarget::clip`]).
+    clip: PixelRect,
 }
 
 impl std::fmt::Debug for Canvas<'_> {
@@ -103,12 +107,62 @@ impl<'a> Canvas<'a> {
     /// without this a full-window background would converge to a dark frame at `n > 1`.
     pub fn fill_rect(&mut self, rect: Rect, paint: &Paint, transform: Transform) {
         let rect = self.extend_past_border(rect, transform).unwrap_or(rect);
+        if let Some(clipped) = self.clip_rect(rect, transform) {
+            // Only the clip's pixels are used: an axis-aligned rectangle cut down to them
+            // (with a margin wider than any pixel's footprint) keeps every edge that reaches
+            // them, so they come out the same, and much less is drawn.
+            let paint = shader_in_device_space(paint, transform);
+            self.fill_path(
+                &PathBuilder::from_rect(clipped),
+                &paint,
+                FillRule::Winding,
+                Transform::identity(),
+            );
+            return;
+        }
         self.fill_path(
             &PathBuilder::from_rect(rect),
             paint,
             FillRule::Winding,
             transform,
         );
+    }
+
+    /// The device-space part of an axis-aligned `rect` that the clip needs, when that is
+    /// much less than the whole (a window's background under a small damaged region).
+    fn clip_rect(&self, rect: Rect, transform: Transform) -> Option<Rect> {
+        /// Well beyond the widest pixel footprint (4 display pixels) and the anti-aliasing.
+        const MARGIN: f32 = 16.0;
+        if transform.has_skew() || !transform.is_finite() {
+            return None;
+        }
+        let device = rect.transform(transform)?;
+        let c = self.clip;
+        let keep = Rect::from_ltrb(
+            c.x0 as f32 - MARGIN,
+            c.y0 as f32 - MARGIN,
+            c.x1 as f32 + MARGIN,
+            c.y1 as f32 + MARGIN,
+        )?;
+        let cut = Rect::from_ltrb(
+            device.left().max(keep.left()),
+            device.top().max(keep.top()),
+            device.right().min(keep.right()),
+            device.bottom().min(keep.bottom()),
+        )?;
+        let saved = device.width() * device.height() - cut.width() * cut.height();
+        (saved > 4096.0).then_some(cut)
+    }
+
+    /// True when device-space `bounds` cannot reach the clip's pixels: the shape is skipped.
+    fn misses_clip(&self, bounds: Rect) -> bool {
+        // A phase pixel covers up to n display pixels; anti-aliasing reaches one more.
+        let margin = self.phase.scale().recip() as f32 + 1.0;
+        let c = self.clip;
+        bounds.right() < c.x0 as f32 - margin
+            || bounds.bottom() < c.y0 as f32 - margin
+            || bounds.left() > c.x1 as f32 + margin
+            || bounds.top() > c.y1 as f32 + margin
     }
 
     /// `rect` grown (in its own space) past the display border, for scale-and-translate
@@ -284,6 +338,9 @@ impl<'a> Canvas<'a> {
             log::warn!("skipped a shape: its transformed coordinates are not finite");
             return None;
         };
+        if self.misses_clip(device.bounds()) {
+            return None;
+        }
         if needs_guard(device.bounds(), self.display_width, self.display_height) {
             guard_path(&device, self.display_width, self.display_height, fill)
         } else {

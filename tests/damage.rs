@@ -1,0 +1,230 @@
+//! Damage tracking and refinement: only what changed is painted, a still display becomes
+//! exactly full redraw for every painter, and then costs nothing at all.
+
+use frameless::scenes::{self, Scene, SceneOptions};
+use frameless::{Compositor, Display, Grid, PixelRect, Settings, Size};
+
+#[path = "../examples/common/svg.rs"]
+#[allow(
+    dead_code,
+    reason = "shared by the examples and tests, each uses a part"
+)]
+mod svg;
+
+#[path = "../examples/common/egui_scene.rs"]
+#[allow(
+    dead_code,
+    reason = "shared by the examples and tests, each uses a part"
+)]
+mod egui_scene;
+
+/// SplitMix64, for reproducible damage.
+struct Rng(u64);
+impl Rng {
+    fn next(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+        z ^ (z >> 31)
+    }
+    fn below(&mut self, n: u32) -> u32 {
+        (self.next() % u64::from(n.max(1))) as u32
+    }
+}
+
+fn tracked(size: Size, n: u32, background: [u8; 4]) -> Compositor {
+    let settings = Settings::new(Grid::new(n).unwrap())
+        .with_background(background)
+        .with_damage_tracking(true);
+    Compositor::new(size, settings)
+}
+
+fn reference(scene: &mut dyn Scene, size: Size, background: [u8; 4]) -> Display {
+    scenes::reference(
+        scene,
+        size,
+        Settings::default().with_background(background),
+        0.0,
+    )
+}
+
+/// Random damage for `ticks` ticks (the scene stays still), then ticks until settled; returns
+/// the display and how many ticks settling took.
+fn settle_after_random_damage(scene: &mut dyn Scene, c: &mut Compositor, seed: u64) -> u64 {
+    let size = c.size();
+    let mut rng = Rng(seed);
+    for _ in 0..rng.below(12) {
+        for _ in 0..rng.below(3) {
+            let (x, y) = (rng.below(size.width()), rng.below(size.height()));
+            let rect = PixelRect::from_xywh(x, y, rng.below(200) + 1, rng.below(120) + 1);
+            c.damage(rect);
+        }
+        c.tick(|t| scene.paint(t, 0.0));
+    }
+    let mut ticks = 0;
+    while !c.is_settled() {
+        let report = c.tick(|t| scene.paint(t, 0.0));
+        assert!(
+            report.painted_pixels <= size.area() as u64,
+            "a tick cost more than a full redraw"
+        );
+        ticks += 1;
+        assert!(ticks < 200, "never settled");
+    }
+    ticks
+}
+
+fn assert_exact(scene: &mut dyn Scene, name: &str, size: Size, background: [u8; 4]) {
+    let full = reference(scene, size, background);
+    for n in 2..=4 {
+        for seed in 0..3 {
+            let mut c = tracked(size, n, background);
+            settle_after_random_damage(scene, &mut c, seed);
+            let off = c
+                .display()
+                .pixels()
+                .iter()
+                .zip(full.pixels())
+                .filter(|(a, b)| a != b)
+                .count();
+            assert_eq!(
+                off, 0,
+                "{name}, n = {n}, seed {seed}: {off} pixels differ from full redraw"
+            );
+        }
+    }
+}
+
+#[test]
+fn refined_still_displays_equal_full_redraw_bit_for_bit() {
+    let size = Size::new(320, 200).unwrap();
+    // The anti-aliased `still` scene: converged without refinement it is only 26.6 dB.
+    let mut still = scenes::builtin("still", SceneOptions::default()).unwrap();
+    let background = still.background();
+    assert_exact(still.as_mut(), "still", size, background);
+    // An anti-aliased SVG with a full-window background (the light ring of the plain method).
+    let doc = br##"<svg xmlns="http://www.w3.org/2000/svg" width="320" height="200">
+        <rect width="320" height="200" fill="#204060"/>
+        <circle cx="160" cy="100" r="70" fill="#e0a030" stroke="#fff" stroke-width="1.5"/>
+        <text x="20" y="40" font-size="18" fill="#fff">frameless</text></svg>"##;
+    let mut svg = svg::SvgScene::from_data(doc, (0.0, 0.0), true).unwrap();
+    let background = svg.background();
+    assert_exact(&mut svg, "svg", size, background);
+}
+
+#[test]
+fn the_egui_demo_converges_exactly_with_damage_and_needs_no_refinement() {
+    let size = Size::new(960, 600).unwrap();
+    let mut demo = egui_scene::EguiScene::new(egui_scene::EguiUi::Demo);
+    let background = demo.background();
+    assert_exact(&mut demo, "egui-demo", size, background);
+}
+
+#[test]
+fn a_still_scene_costs_nothing_once_refined() {
+    let size = Size::new(240, 160).unwrap();
+    let mut still = scenes::builtin("still", SceneOptions::default()).unwrap();
+    for n in 2..=4 {
+        let mut c = tracked(size, n, still.background());
+        let mut buffer = vec![0u32; size.area()];
+        let mut refines = 0;
+        while !c.is_settled() {
+            refines += u32::from(scenes::tick(&mut c, still.as_mut()).refined);
+            c.present_into(&mut buffer, 1).unwrap();
+        }
+        assert_eq!(refines, 1, "n = {n}: refined once");
+        let settled = c.display().clone();
+        for _ in 0..10_000 {
+            let report = scenes::tick(&mut c, still.as_mut());
+            assert!(report.is_idle(), "n = {n}: {report:?}");
+            assert_eq!((report.paint_calls, report.resolved_pixels), (0, 0));
+            let presented = c.present_into(&mut buffer, 1).unwrap();
+            assert_eq!(presented.pixels_written, 0, "n = {n}");
+            assert!(presented.damage.is_empty());
+        }
+        assert_eq!(c.display(), &settled);
+        assert_eq!(
+            buffer,
+            settled.pixels(),
+            "the window buffer holds the display"
+        );
+    }
+}
+
+#[test]
+fn damage_never_changes_a_pixel_outside_its_tiles() {
+    let size = Size::new(400, 300).unwrap();
+    let mut still = scenes::builtin("still", SceneOptions::default()).unwrap();
+    for n in 2..=4 {
+        let mut c = tracked(size, n, still.background());
+        while !c.is_settled() {
+            c.tick(|t| still.paint(t, 0.0));
+        }
+        let before = c.display().clone();
+        let damaged = PixelRect::from_xywh(200, 140, 30, 20);
+        c.damage(damaged);
+        // The damaged tiles are those of the tile grid the rectangle touches; here, at most
+        // 3 x 3 tiles of up to 66 px around it.
+        let near = PixelRect::from_xywh(200 - 132, 140 - 132, 30 + 264, 20 + 264);
+        loop {
+            let report = c.tick(|t| still.paint(t, 0.0));
+            for y in 0..300 {
+                for x in 0..400 {
+                    if !near.contains(&PixelRect::from_xywh(x, y, 1, 1)) {
+                        assert_eq!(
+                            c.display().pixel(x, y),
+                            before.pixel(x, y),
+                            "n = {n} ({x},{y})"
+                        );
+                    }
+                }
+            }
+            if report.is_idle() {
+                break;
+            }
+        }
+        assert_eq!(
+            c.display(),
+            &before,
+            "n = {n}: refined back to the same pixels"
+        );
+    }
+}
+
+#[test]
+fn without_refinement_damage_tracking_shows_what_the_plain_method_shows() {
+    // The drag scene reports its own damage; painting only that (and whatever still tiles
+    // owe) must give, tick for tick, the display of painting a phase of everything.
+    let size = Size::new(360, 240).unwrap();
+    for name in ["drag", "fade", "spin"] {
+        for n in 2..=4 {
+            let mut scene = scenes::builtin(name, SceneOptions::default()).unwrap();
+            let plain_settings =
+                Settings::new(Grid::new(n).unwrap()).with_background(scene.background());
+            let mut plain = Compositor::new(size, plain_settings);
+            let mut damaged = Compositor::new(
+                size,
+                plain_settings
+                    .with_damage_tracking(true)
+                    .with_refinement(false),
+            );
+            let mut painted = 0u64;
+            for tick in 0..40 {
+                scenes::tick(&mut plain, scene.as_mut());
+                painted += scenes::tick(&mut damaged, scene.as_mut()).painted_pixels;
+                assert_eq!(
+                    damaged.display(),
+                    plain.display(),
+                    "{name}, n = {n}, tick {tick}"
+                );
+            }
+            let everything = 40 * (u64::from(360u32.div_ceil(n)) * u64::from(240u32.div_ceil(n)));
+            println!("{name}, n = {n}: painted {painted} of {everything} phase pixels");
+            assert!(
+                painted < everything,
+                "{name}, n = {n}: damage saved nothing"
+            );
+        }
+    }
+}

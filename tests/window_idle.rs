@@ -1,0 +1,89 @@
+//! Idle is idle: once egui's demo has converged in a real window (under Xvfb in CI), the
+//! runner runs no tick and no egui frame until input, a repaint request or a resize.
+//! A process can open one winit event loop, so each grid runs in a child process of this
+//! test binary.
+#![cfg(feature = "window")]
+
+use std::process::Command;
+use std::time::{Duration, Instant};
+
+use frameless::Grid;
+use frameless::window::{WindowOptions, run_egui};
+
+const CHILD: &str = "FRAMELESS_IDLE_GRID";
+
+/// Runs in a child: the demo for 3 s with no input, then prints what happened.
+#[test]
+fn idle_child() {
+    let Some(n) = std::env::var(CHILD)
+        .ok()
+        .and_then(|v| v.parse::<u32>().ok())
+    else {
+        return; // Only meaningful as the child of `a_converged_window_does_no_work`.
+    };
+    let started = Instant::now();
+    let mut frames_after_first_second = 0u64;
+    let mut demo = egui_demo_lib::DemoWindows::default();
+    let options = WindowOptions {
+        size: (800.0, 600.0),
+        grid: Grid::new(n).unwrap(),
+        exit_after: Some(Duration::from_secs(3)),
+        ..WindowOptions::default()
+    };
+    let report = run_egui(options, |ui| {
+        if started.elapsed() > Duration::from_secs(1) {
+            frames_after_first_second += 1;
+        }
+        demo.ui(ui);
+    })
+    .expect("the window opens");
+    println!(
+        "RESULT ticks={} frames={} late_frames={frames_after_first_second}",
+        report.ticks, report.egui_frames
+    );
+}
+
+#[test]
+fn a_converged_window_does_no_work() {
+    if std::env::var_os("DISPLAY").is_none() {
+        assert!(
+            std::env::var_os("CI").is_none(),
+            "CI must run this test under xvfb-run"
+        );
+        eprintln!("skipped: no display; run under `xvfb-run -a`");
+        return;
+    }
+    for n in [1u32, 2, 4] {
+        let out = Command::new(std::env::current_exe().unwrap())
+            .args(["--exact", "idle_child", "--nocapture"])
+            .env(CHILD, n.to_string())
+            .output()
+            .unwrap();
+        let stdout = String::from_utf8_lossy(&out.stdout);
+        assert!(
+            out.status.success(),
+            "n = {n}: {stdout}\n{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let line = stdout
+            .lines()
+            .find_map(|l| l.strip_prefix("RESULT "))
+            .unwrap_or_else(|| panic!("n = {n}: no result in {stdout}"));
+        let value = |key: &str| -> u64 {
+            line.split_whitespace()
+                .find_map(|kv| kv.strip_prefix(key)?.strip_prefix('='))
+                .unwrap()
+                .parse()
+                .unwrap()
+        };
+        let (ticks, frames, late) = (value("ticks"), value("frames"), value("late_frames"));
+        println!("n = {n}: {ticks} ticks, {frames} egui frames, {late} after the first second");
+        // egui lays the demo out over its first few frames (windows sized, then faded in);
+        // after that, with no input, nothing runs. Each frame is owed n^2 ticks at most.
+        assert_eq!(late, 0, "n = {n}: egui frames ran in the last two seconds");
+        assert!(
+            ticks <= frames * u64::from(n * n) + 1,
+            "n = {n}: {ticks} ticks for {frames} egui frames"
+        );
+    }
+}
