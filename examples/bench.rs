@@ -40,6 +40,11 @@ struct Cli {
     /// Draw without anti-aliasing.
     #[arg(long)]
     no_aa: bool,
+    /// Also measure damage tracking: the scene's own damage, with refinement, against full
+    /// redraw and against frameless without damage, in the same run (median, worst and
+    /// refining tick).
+    #[arg(long)]
+    damage: bool,
 }
 
 /// Ticks timed in a row per method and round.
@@ -218,6 +223,87 @@ fn run(cli: &Cli) -> Result<(), String> {
     println!(
         "tick = clear + paint + resolve; PSNR: a still frame after n^2 ticks against full redraw"
     );
+    if cli.damage {
+        damage_table(cli, scene.as_mut(), size)?;
+    }
+    Ok(())
+}
+
+/// Times full redraw, frameless and frameless with damage tracking (and refinement) on the
+/// scene's own motion, alternating blocks of ticks, each method over the same tick times.
+fn damage_table(cli: &Cli, scene: &mut dyn scenes::Scene, size: Size) -> Result<(), String> {
+    let background = scene.background();
+    let methods: Vec<(String, Settings)> =
+        [(1, false), (2, false), (2, true), (4, false), (4, true)]
+            .iter()
+            .map(|&(n, damage)| {
+                let grid = Grid::new(n).expect("1..=4");
+                let name = match (n, damage) {
+                    (1, _) => "full redraw (n=1)".to_string(),
+                    (n, false) => format!("frameless n={n}"),
+                    (n, true) => format!("n={n} + damage"),
+                };
+                let settings = Settings::new(grid)
+                    .with_background(background)
+                    .with_damage_tracking(damage);
+                (name, settings)
+            })
+            .collect();
+    let mut compositors: Vec<Compositor> = methods
+        .iter()
+        .map(|(_, s)| Compositor::new(size, *s))
+        .collect();
+    let mut times: Vec<Vec<Duration>> = vec![Vec::new(); methods.len()];
+    let mut worst = vec![Duration::ZERO; methods.len()];
+    let mut refining: Vec<Vec<Duration>> = vec![Vec::new(); methods.len()];
+    let mut painted = vec![0u64; methods.len()];
+    // Warm up past the first fill and the first convergence.
+    for c in &mut compositors {
+        for _ in 0..2 * BLOCK {
+            scenes::tick(c, scene);
+        }
+    }
+    let rounds = cli.samples.div_ceil(BLOCK);
+    for _ in 0..rounds {
+        for (k, c) in compositors.iter_mut().enumerate() {
+            for _ in 0..BLOCK {
+                let start = Instant::now();
+                let report = scenes::tick(c, scene);
+                let elapsed = start.elapsed();
+                black_box(c.display().pixels()[0]);
+                times[k].push(elapsed);
+                worst[k] = worst[k].max(elapsed);
+                painted[k] += report.painted_pixels;
+                if report.refined {
+                    refining[k].push(elapsed);
+                }
+            }
+        }
+    }
+    let full = median(times[0].clone());
+    println!();
+    println!(
+        "damage tracking on the scene's own motion ({} ticks per method, alternating blocks):",
+        times[0].len()
+    );
+    println!(
+        "{:<18} {:>10} {:>12} {:>14} {:>16} {:>16}",
+        "method", "tick ms", "/ full tick", "worst tick ms", "refining tick ms", "painted px/tick"
+    );
+    for (k, (name, _)) in methods.iter().enumerate() {
+        let tick = median(times[k].clone());
+        let refine = if refining[k].is_empty() {
+            "-".to_string()
+        } else {
+            format!("{:.3}", median(refining[k].clone()))
+        };
+        println!(
+            "{name:<18} {tick:>10.3} {:>11.1}% {:>14.3} {refine:>16} {:>16}",
+            100.0 * tick / full,
+            worst[k].as_secs_f64() * 1e3,
+            painted[k] / times[k].len() as u64
+        );
+    }
     Ok(())
 }
 

@@ -3,6 +3,7 @@
 //!
 //! cargo run --release --all-features --example render -- --scene drag --grid 2 --ticks 8 --out out/drag --reference
 
+use std::io::Write as _;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -71,6 +72,17 @@ struct Cli {
     /// Also write the tick sequence as an animated GIF.
     #[arg(long)]
     gif: Option<PathBuf>,
+    /// Track damage: paint only what the scene reports as changed, and refine still regions
+    /// to exactly what full redraw shows.
+    #[arg(long)]
+    damage: bool,
+    /// With --damage: do not refine (the paper's plain method on the damaged tiles).
+    #[arg(long, requires = "damage")]
+    no_refine: bool,
+    /// Write one CSV row per tick: tick,painted_pixels,resolved_pixels,paint_calls,
+    /// presented_pixels,refined (presented: into a window buffer one present old).
+    #[arg(long)]
+    stats: Option<PathBuf>,
 }
 
 fn parse_grid(s: &str) -> Result<u32, String> {
@@ -169,15 +181,49 @@ fn run(cli: Cli) -> Result<(), Failure> {
         )));
     }
     let grid = Grid::new(cli.grid).map_err(|e| usage(e.to_string()))?;
-    let settings = Settings::new(grid).with_background(scene.background());
+    let settings = Settings::new(grid)
+        .with_background(scene.background())
+        .with_damage_tracking(cli.damage)
+        .with_refinement(!cli.no_refine);
 
     // Every output is checked before the first tick: a bad path fails now, not after
     // thousands of PNGs.
     let outputs = Outputs::prepare(&cli.out, cli.gif.as_deref()).map_err(Failure::Run)?;
+    let mut stats = match &cli.stats {
+        Some(path) => {
+            let file = std::fs::File::create(path)
+                .map_err(|e| Failure::Run(format!("cannot write {}: {e}", path.display())))?;
+            let mut w = std::io::BufWriter::new(file);
+            writeln!(
+                w,
+                "tick,painted_pixels,resolved_pixels,paint_calls,presented_pixels,refined"
+            )
+            .map_err(|e| Failure::Run(e.to_string()))?;
+            Some((w, vec![0u32; size.area()]))
+        }
+        None => None,
+    };
     let mut compositor = Compositor::new(size, settings);
     let mut frames = Vec::new();
     for k in 0..cli.ticks {
         let report = scenes::tick(&mut compositor, scene.as_mut());
+        if let Some((w, buffer)) = &mut stats {
+            let age = if k == 0 { 0 } else { 1 };
+            let presented = compositor
+                .present_into(buffer, age)
+                .map_err(|e| Failure::Run(e.to_string()))?;
+            writeln!(
+                w,
+                "{},{},{},{},{},{}",
+                report.tick,
+                report.painted_pixels,
+                report.resolved_pixels,
+                report.paint_calls,
+                presented.pixels_written,
+                u8::from(report.refined)
+            )
+            .map_err(|e| Failure::Run(e.to_string()))?;
+        }
         let image = RgbaImage::from_display(compositor.display());
         save(&image, &cli.out.join(format!("tick-{k:04}.png")))?;
         if cli.reference {

@@ -266,9 +266,27 @@ impl Compositor {
             refined: false,
         };
         self.target.set_phase(tick, phase);
+        // Full-resolution regions are painted in one call over their bounding box, and only
+        // the regions are copied: one painting of the scene, never more than a full redraw.
+        let full_bounds = regions
+            .iter()
+            .filter(|r| r.treatment == Treatment::Full)
+            .fold(PixelRect::default(), |acc, r| acc.union(&r.rect));
+        if !full_bounds.is_empty() {
+            let size = self.display.size();
+            let full = self
+                .full
+                .get_or_insert_with(|| PhaseTarget::new(size, Grid::FULL));
+            full.set_phase(tick, Grid::FULL.phase(0));
+            full.clear_region(full_bounds, background);
+            full.set_clip(full_bounds);
+            painter.paint(full);
+            report.paint_calls += 1;
+            report.painted_pixels += full_bounds.area();
+            report.refined = true;
+        }
         for region in &regions {
             let rect = region.rect;
-            report.paint_calls += 1;
             match region.treatment {
                 Treatment::Fill | Treatment::Phase => {
                     let mode = if region.treatment == Treatment::Fill {
@@ -279,6 +297,7 @@ impl Compositor {
                     self.target.clear_region(rect, background);
                     self.target.set_clip(rect);
                     painter.paint(&mut self.target);
+                    report.paint_calls += 1;
                     report.painted_pixels += u64::from(rect.width().div_ceil(n as u32))
                         * u64::from(rect.height().div_ceil(n as u32));
                     report.resolved_pixels +=
@@ -287,17 +306,8 @@ impl Compositor {
                     self.presents.record(rect, written);
                 }
                 Treatment::Full => {
-                    let size = self.display.size();
-                    let full = self
-                        .full
-                        .get_or_insert_with(|| PhaseTarget::new(size, Grid::FULL));
-                    full.set_phase(tick, Grid::FULL.phase(0));
-                    full.clear_region(rect, background);
-                    full.set_clip(rect);
-                    painter.paint(full);
-                    report.painted_pixels += rect.area();
+                    let full = self.full.as_ref().expect("painted above");
                     report.resolved_pixels += copy_full(full, &mut self.display, rect);
-                    report.refined = true;
                     self.presents.record(rect, None);
                 }
             }

@@ -497,3 +497,41 @@ fn egui_scenes_default_to_a_desktop_size_where_windows_are_dragged() {
     let c = frameless::diff::compare(&first, &last).unwrap();
     assert!(c.differing_pixels > 1000, "nothing was dragged: {c}");
 }
+
+#[test]
+fn renderer_damage_stats_show_a_still_scene_settling_to_no_work() {
+    let dir = std::env::temp_dir().join(format!("frameless-stats-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let csv = dir.join("stats.csv");
+    let (ok, stderr) = run_render(&[
+        "--scene",
+        "still",
+        "--size",
+        "96x64",
+        "--ticks",
+        "12",
+        "--damage",
+        "--stats",
+        csv.to_str().unwrap(),
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(ok, "{stderr}");
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(
+        lines.next(),
+        Some("tick,painted_pixels,resolved_pixels,paint_calls,presented_pixels,refined")
+    );
+    let rows: Vec<Vec<u64>> = lines
+        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+        .collect();
+    assert_eq!(rows.len(), 12);
+    // Four phases, one refinement, then nothing at all.
+    assert_eq!(rows.iter().filter(|r| r[5] == 1).count(), 1, "{text}");
+    for row in &rows[5..] {
+        assert_eq!(&row[1..], &[0, 0, 0, 0, 0], "{text}");
+    }
+    let (code, _, stderr) = run_example("render", &["--no-refine", "--out", dir.to_str().unwrap()]);
+    assert_eq!(code, Some(2), "--no-refine needs --damage: {stderr}");
+}
