@@ -37,6 +37,9 @@ struct Cli {
     /// Timed ticks per method (in rounds of 8 consecutive ticks per method).
     #[arg(long, default_value_t = 96, value_parser = clap::value_parser!(u32).range(3..=100_000))]
     samples: u32,
+    /// The size of the window that the drag scene drags, WIDTHxHEIGHT (drag only).
+    #[arg(long, value_parser = cli::parse_size)]
+    window: Option<Size>,
     /// Draw without anti-aliasing.
     #[arg(long)]
     no_aa: bool,
@@ -59,9 +62,13 @@ fn median(mut v: Vec<Duration>) -> f64 {
 
 fn run(cli: &Cli) -> Result<(), String> {
     let size = cli.size;
-    egui_scene::refuse_ignored_flags(&cli.scene, &[("--no-aa", cli.no_aa)])?;
+    egui_scene::refuse_ignored_flags(
+        &cli.scene,
+        &[("--no-aa", cli.no_aa), ("--window", cli.window.is_some())],
+    )?;
     let options = SceneOptions {
         anti_alias: !cli.no_aa,
+        window: cli.window.map(|s| (s.width() as f32, s.height() as f32)),
         ..SceneOptions::default()
     };
     let mut scene = egui_scene::by_name(&cli.scene, options)?;

@@ -63,6 +63,9 @@ struct Cli {
     /// scene takes it).
     #[arg(long, value_parser = parse_velocity, allow_hyphen_values = true)]
     velocity: Option<(f32, f32)>,
+    /// The size of the window that the drag scene drags, WIDTHxHEIGHT (drag only).
+    #[arg(long, value_parser = cli::parse_size)]
+    window: Option<Size>,
     /// Draw without anti-aliasing (tiny-skia scenes and SVG; egui scenes refuse it).
     #[arg(long)]
     no_aa: bool,
@@ -121,8 +124,8 @@ fn run(cli: Cli) -> Result<(), Failure> {
     let usage = Failure::Usage;
     let (mut scene, size): (Box<dyn Scene>, Size) = match &cli.svg {
         Some(path) => {
-            if cli.seed.is_some() {
-                return Err(usage("--seed does not apply to --svg".into()));
+            if cli.seed.is_some() || cli.window.is_some() {
+                return Err(usage("--seed and --window do not apply to --svg".into()));
             }
             let svg = SvgScene::load(path, cli.velocity.unwrap_or((0.0, 0.0)), !cli.no_aa)
                 .map_err(usage)?;
@@ -139,6 +142,7 @@ fn run(cli: Cli) -> Result<(), Failure> {
                 &[
                     ("--no-aa", cli.no_aa),
                     ("--velocity", cli.velocity.is_some()),
+                    ("--window", cli.window.is_some()),
                     ("--seed", cli.seed.is_some()),
                 ],
             )
@@ -146,6 +150,7 @@ fn run(cli: Cli) -> Result<(), Failure> {
             let options = SceneOptions {
                 anti_alias: !cli.no_aa,
                 velocity: cli.velocity,
+                window: cli.window.map(|s| (s.width() as f32, s.height() as f32)),
                 seed: cli.seed.unwrap_or(1),
             };
             let default = if egui_scene::EguiUi::by_name(name).is_some() {

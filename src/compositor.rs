@@ -174,7 +174,7 @@ impl Compositor {
         let schedule = Schedule::new(settings.grid);
         let mut tiles = Tiles::new(size, settings.grid);
         tiles.damage_all(settings.refinement);
-        Compositor {
+        let mut c = Compositor {
             settings,
             target: PhaseTarget::new(size, settings.grid),
             full: None,
@@ -189,7 +189,9 @@ impl Compositor {
                 regions: Vec::new(),
             },
             schedule,
-        }
+        };
+        c.prepare_full_target();
+        c
     }
 
     /// Like [`Compositor::new`], with the tick counter starting at `tick`.
@@ -276,7 +278,7 @@ impl Compositor {
             let size = self.display.size();
             let full = self
                 .full
-                .get_or_insert_with(|| PhaseTarget::new(size, Grid::FULL));
+                .get_or_insert_with(|| full_target(size, background));
             full.set_phase(tick, Grid::FULL.phase(0));
             full.clear_region(full_bounds, background);
             full.set_clip(full_bounds);
@@ -409,11 +411,22 @@ impl Compositor {
     pub fn set_damage_tracking(&mut self, on: bool) {
         if on != self.settings.damage_tracking {
             self.settings.damage_tracking = on;
+            self.prepare_full_target();
             self.damage_all();
         }
     }
 
+    /// With damage tracking at `n > 1`, the full-resolution image is made up front, so that
+    /// no tick pays for making it.
+    fn prepare_full_target(&mut self) {
+        let s = self.settings;
+        if s.damage_tracking && s.grid.n() > 1 && self.full.is_none() {
+            self.full = Some(full_target(self.display.size(), s.background));
+        }
+    }
+
     fn reset_tiles(&mut self) {
+        self.prepare_full_target();
         self.tiles.reset(self.display.size(), self.settings.grid);
         self.tiles.damage_all(self.settings.refinement);
         self.needs_fill = true;
@@ -451,6 +464,14 @@ impl Compositor {
     pub fn next_tick(&self) -> u64 {
         self.schedule.ticks()
     }
+}
+
+/// The display-sized image refined and crisp regions are painted into, with every page
+/// touched: a fresh allocation is mapped on first write, which a refining tick would pay for.
+fn full_target(size: Size, background: [u8; 4]) -> PhaseTarget {
+    let mut full = PhaseTarget::new(size, Grid::FULL);
+    full.clear(background);
+    full
 }
 
 fn background_pixel(rgba: [u8; 4]) -> u32 {

@@ -19,10 +19,16 @@ pub trait Scene {
         [0, 0, 0, 255]
     }
 
+    /// True when the scene's painter converges bit for bit without refinement (see
+    /// [`Painter::converges_exactly`](crate::Painter::converges_exactly)). Default: `false`.
+    fn converges_exactly(&self) -> bool {
+        false
+    }
+
     /// The display rectangles of a `size` display whose pixels may differ between the scene
     /// at time `from` and at time `to`, for [`Compositor::damage`]; `None` when unknown (the
     /// whole display). Default: `None`.
-    fn damage(&self, size: Size, from: f64, to: f64) -> Option<Vec<PixelRect>> {
+    fn damage(&mut self, size: Size, from: f64, to: f64) -> Option<Vec<PixelRect>> {
         let _ = (size, from, to);
         None
     }
@@ -39,10 +45,21 @@ pub fn tick(compositor: &mut Compositor, scene: &mut dyn Scene) -> TickReport {
             None => compositor.damage_all(),
         }
     }
-    compositor.tick(|target| {
+    compositor.tick_with(&mut ScenePainter(scene))
+}
+
+/// A scene painting at each tick's own time.
+struct ScenePainter<'a>(&'a mut dyn Scene);
+
+impl crate::Painter for ScenePainter<'_> {
+    fn paint(&mut self, target: &mut PhaseTarget) {
         let time = target.tick() as f64;
-        scene.paint(target, time);
-    })
+        self.0.paint(target, time);
+    }
+
+    fn converges_exactly(&self) -> bool {
+        self.0.converges_exactly()
+    }
 }
 
 /// The full-resolution render of `scene` at `time`: what full redraw shows then.
@@ -60,6 +77,9 @@ pub struct SceneOptions {
     /// Motion in display pixels per tick for the scenes that move (`drag`), or `None` for the
     /// scene's own. Default: `None`.
     pub velocity: Option<(f32, f32)>,
+    /// The size in display pixels of the window that `drag` drags, or `None` for the scene's
+    /// own (45% x 50% of the display). Default: `None`.
+    pub window: Option<(f32, f32)>,
     /// Seed for the scenes' pseudo-random detail. Default: 1.
     pub seed: u64,
 }
@@ -69,6 +89,7 @@ impl Default for SceneOptions {
         SceneOptions {
             anti_alias: true,
             velocity: None,
+            window: None,
             seed: 1,
         }
     }
@@ -85,6 +106,8 @@ pub struct OptionsUsed {
     pub anti_alias: bool,
     /// [`SceneOptions::velocity`].
     pub velocity: bool,
+    /// [`SceneOptions::window`].
+    pub window: bool,
     /// [`SceneOptions::seed`].
     pub seed: bool,
 }
@@ -100,6 +123,7 @@ pub fn options_used(name: &str) -> Option<OptionsUsed> {
     Some(OptionsUsed {
         anti_alias: true,
         velocity,
+        window: name == "drag",
         seed,
     })
 }
@@ -236,7 +260,7 @@ struct Still {
 }
 
 impl Scene for Still {
-    fn damage(&self, _size: Size, _from: f64, _to: f64) -> Option<Vec<PixelRect>> {
+    fn damage(&mut self, _size: Size, _from: f64, _to: f64) -> Option<Vec<PixelRect>> {
         Some(Vec::new())
     }
 
@@ -431,7 +455,7 @@ impl Scene for Drag {
         window(target, x, y, ww, wh, u, aa);
     }
 
-    fn damage(&self, size: Size, from: f64, to: f64) -> Option<Vec<PixelRect>> {
+    fn damage(&mut self, size: Size, from: f64, to: f64) -> Option<Vec<PixelRect>> {
         let u = size.width().min(size.height()) as f32 / 240.0;
         let [a, b] = [from, to].map(|t| {
             let (x, y, ww, wh) = self.window_at(size, t);
@@ -453,7 +477,8 @@ impl Drag {
     fn window_at(&self, s: Size, time: f64) -> (f32, f32, f32, f32) {
         let (w, h) = (s.width() as f32, s.height() as f32);
         let u = w.min(h) / 240.0;
-        let (ww, wh) = (w * 0.45, h * 0.5);
+        let (ww, wh) = self.options.window.unwrap_or((w * 0.45, h * 0.5));
+        let (ww, wh) = (ww.clamp(1.0, w), wh.clamp(1.0, h));
         let (vx, vy) = self.options.velocity.unwrap_or((6.0 * u, 2.5 * u));
         let x = bounce(w * 0.1, vx, time, w - ww - 8.0 * u);
         let y = bounce(h * 0.1, vy, time, h - wh - 10.0 * u);
@@ -505,7 +530,7 @@ impl Scene for Spin {
         );
     }
 
-    fn damage(&self, size: Size, from: f64, to: f64) -> Option<Vec<PixelRect>> {
+    fn damage(&mut self, size: Size, from: f64, to: f64) -> Option<Vec<PixelRect>> {
         let (w, h) = (size.width() as f32, size.height() as f32);
         let (cx, cy, r) = (w / 2.0, h / 2.0, w.min(h) * 0.4);
         // The blades turn inside a circle of 0.9 r (their tips, rounded).
@@ -560,7 +585,7 @@ impl Scene for Fade {
         }
     }
 
-    fn damage(&self, size: Size, from: f64, to: f64) -> Option<Vec<PixelRect>> {
+    fn damage(&mut self, size: Size, from: f64, to: f64) -> Option<Vec<PixelRect>> {
         let (w, h) = (size.width() as f32, size.height() as f32);
         let u = w.min(h) / 240.0;
         let (a, b) = (from.floor() as i64, to.floor() as i64);

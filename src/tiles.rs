@@ -144,6 +144,18 @@ impl Tiles {
                 }
             }
         }
+        // Phases a tile owes from before it became crisp are owed at full resolution now.
+        if self.grid.n() > 1 {
+            for t in &mut self.tiles {
+                if t.crisp && (t.owed != 0 || t.refine) {
+                    *t = Tile {
+                        full_now: true,
+                        crisp: true,
+                        ..Tile::default()
+                    };
+                }
+            }
+        }
     }
 
     /// True when no tile owes anything.
@@ -174,16 +186,11 @@ impl Tiles {
             });
             for t in &mut self.tiles {
                 t.owed &= !bit;
-                t.full_now = false;
-            }
-            return;
-        }
-        if exact_painter {
-            for t in &mut self.tiles {
-                if t.owed == 0 {
+                if exact_painter && t.owed == 0 {
                     t.refine = false;
                 }
             }
+            return;
         }
         let waiting = self.tiles.iter().any(|t| t.owed == 0 && t.refine);
         if !waiting {
@@ -228,6 +235,10 @@ impl Tiles {
                 };
             } else {
                 t.owed &= !bit;
+            }
+            if exact_painter && t.owed == 0 {
+                // Its phases are the full-resolution render already.
+                t.refine = false;
             }
         }
         if refine_all {

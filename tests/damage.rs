@@ -119,6 +119,19 @@ fn the_egui_demo_converges_exactly_with_damage_and_needs_no_refinement() {
     let mut demo = egui_scene::EguiScene::new(egui_scene::EguiUi::Demo);
     let background = demo.background();
     assert_exact(&mut demo, "egui-demo", size, background);
+    // Ticked as the exact painter it is, it converges with no refinement at all.
+    let full = reference(&mut demo, size, background);
+    for n in 2..=4 {
+        let mut c = tracked(size, n, background);
+        let mut ticks = 0;
+        while !c.is_settled() {
+            let report = scenes::tick(&mut c, &mut demo);
+            assert!(!report.refined, "n = {n}: refined exact content");
+            ticks += 1;
+        }
+        assert_eq!(ticks, n * n, "n = {n}: settled after its n^2 phases");
+        assert_eq!(c.display(), &full, "n = {n}");
+    }
 }
 
 #[test]
@@ -226,5 +239,48 @@ fn without_refinement_damage_tracking_shows_what_the_plain_method_shows() {
                 "{name}, n = {n}: damage saved nothing"
             );
         }
+    }
+}
+
+#[test]
+fn crisp_regions_show_full_redraw_at_every_tick_and_the_rest_blurs() {
+    // The fade scene's card pops every 12 ticks and its caret blinks every 4. Crisp, the left
+    // half shows exactly what full redraw shows at each tick; the right half still fades.
+    let size = Size::new(360, 240).unwrap();
+    for n in 2..=4 {
+        let mut scene = scenes::builtin("fade", SceneOptions::default()).unwrap();
+        let background = scene.background();
+        let mut c = tracked(size, n, background);
+        let crisp = PixelRect::from_xywh(0, 0, 128, 240);
+        c.set_crisp(&[crisp]);
+        let mut blurred_ticks = 0;
+        for tick in 0..30u32 {
+            scenes::tick(&mut c, scene.as_mut());
+            if tick == 0 {
+                continue; // the first tick fills every block
+            }
+            let full = scenes::reference(
+                scene.as_mut(),
+                size,
+                Settings::default().with_background(background),
+                f64::from(tick),
+            );
+            let mut right_differs = false;
+            for y in 0..240 {
+                for x in 0..360 {
+                    let (got, want) = (c.display().pixel(x, y), full.pixel(x, y));
+                    if x < 128 {
+                        assert_eq!(got, want, "n = {n}, tick {tick}, ({x},{y}) is crisp");
+                    } else {
+                        right_differs |= got != want;
+                    }
+                }
+            }
+            blurred_ticks += u32::from(right_differs);
+        }
+        assert!(
+            blurred_ticks > 0,
+            "n = {n}: the blurred half never differed from full redraw"
+        );
     }
 }

@@ -21,6 +21,7 @@ pub fn options_used(name: &str) -> Result<scenes::OptionsUsed, String> {
         return Ok(scenes::OptionsUsed {
             anti_alias: false,
             velocity: false,
+            window: false,
             seed: false,
         });
     }
@@ -34,13 +35,15 @@ pub fn options_used(name: &str) -> Result<scenes::OptionsUsed, String> {
 
 /// Refuses a flag that scene `name` would ignore, in one line that says which scenes take it.
 /// `given` lists the flags set on the command line with whether each is set:
-/// `("--no-aa", set)` and so on, for the flags `--no-aa`, `--velocity` and `--seed`.
+/// `("--no-aa", set)` and so on, for the flags `--no-aa`, `--velocity`, `--window` and
+/// `--seed`.
 pub fn refuse_ignored_flags(name: &str, given: &[(&str, bool)]) -> Result<(), String> {
     let used = options_used(name)?;
     for &(flag, set) in given {
         let (applies, takers) = match flag {
             "--no-aa" => (used.anti_alias, "the tiny-skia scenes and --svg"),
             "--velocity" => (used.velocity, "drag and --svg"),
+            "--window" => (used.window, "drag"),
             "--seed" => (used.seed, "still and layers"),
             _ => unreachable!("no such scene flag {flag}"),
         };
@@ -223,6 +226,35 @@ impl EguiScene {
 }
 
 impl Scene for EguiScene {
+    /// The egui rasterizer samples exact pixel centres: nothing needs refining.
+    fn converges_exactly(&self) -> bool {
+        true
+    }
+
+    /// Exactly what changed between the egui frames at `from` and `to`
+    /// ([`EguiRasterizer::frame_damage`]); a still UI changes nothing once shown.
+    fn damage(
+        &mut self,
+        size: frameless::Size,
+        from: f64,
+        to: f64,
+    ) -> Option<Vec<frameless::PixelRect>> {
+        let dims = (size.width(), size.height());
+        let shown = self.frame.as_ref().is_some_and(|f| f.size == dims);
+        if self.ui != EguiUi::Drag {
+            return shown.then(Vec::new);
+        }
+        if !self
+            .frame
+            .as_ref()
+            .is_some_and(|f| f.time == from && f.size == dims)
+        {
+            return None;
+        }
+        self.run(to, dims);
+        Some(self.rasterizer.frame_damage(size))
+    }
+
     /// The panel colour, which eframe clears to.
     fn background(&self) -> [u8; 4] {
         self.ctx.global_style().visuals.panel_fill.to_array()
