@@ -284,3 +284,68 @@ fn crisp_regions_show_full_redraw_at_every_tick_and_the_rest_blurs() {
         );
     }
 }
+
+mod properties {
+    use super::*;
+    use proptest::prelude::*;
+
+    fn cases() -> u32 {
+        std::env::var("PROPTEST_CASES")
+            .ok()
+            .and_then(|v| v.parse().ok())
+            .unwrap_or(48)
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(cases()))]
+
+        /// After any sequence of damage, of any size and at any time (with motion in between:
+        /// the drag scene moving, then stopping), the display once settled equals full redraw
+        /// at the final time, bit for bit.
+        #[test]
+        fn any_damage_then_still_is_full_redraw(
+            n in 2u32..=4,
+            w in 1u32..400,
+            h in 1u32..300,
+            steps in proptest::collection::vec((0u32..220, 0u32..160, 1u32..90, 1u32..90, 0u8..3), 0..12),
+            moving in 0u64..10,
+        ) {
+            let size = Size::new(w, h).unwrap();
+            // Fast enough to cross tiles in one tick.
+            let options = SceneOptions { velocity: Some((37.0, 23.0)), ..SceneOptions::default() };
+            let mut scene = scenes::builtin("drag", options).unwrap();
+            let background = scene.background();
+            let mut c = tracked(size, n, background);
+            // Settled at time 0, then the scene moves for `moving` ticks (each reporting the
+            // scene's own damage since the last), then stops at time `stop`.
+            let mut guard = 0;
+            while !c.is_settled() {
+                c.tick(|t| scene.paint(t, 0.0));
+                guard += 1;
+                prop_assert!(guard < 100, "never settled");
+            }
+            for time in 1..=moving {
+                let time = time as f64;
+                for rect in scene.damage(size, time - 1.0, time).unwrap() {
+                    c.damage(rect);
+                }
+                c.tick(|t| scene.paint(t, time));
+            }
+            let stop = moving as f64;
+            for &(x, y, dw, dh, ticks) in &steps {
+                c.damage(PixelRect::from_xywh(x, y, dw, dh));
+                for _ in 0..ticks {
+                    c.tick(|t| scene.paint(t, stop));
+                }
+            }
+            let mut guard = 0;
+            while !c.is_settled() {
+                c.tick(|t| scene.paint(t, stop));
+                guard += 1;
+                prop_assert!(guard < 100, "never settled");
+            }
+            let full = scenes::reference(scene.as_mut(), size, Settings::default().with_background(background), stop);
+            prop_assert_eq!(c.display(), &full);
+        }
+    }
+}
