@@ -226,12 +226,73 @@ fn run(cli: &Cli) -> Result<(), String> {
             cli.samples,
             cli::speed_ratio(full_tick, direct)
         );
+        index_orders(&mut egui, &mut words, size, cli.samples)?;
     }
     println!(
         "tick = clear + paint + resolve; PSNR: a still frame after n^2 ticks against full redraw"
     );
     if cli.damage {
         damage_table(cli, scene.as_mut(), size)?;
+    }
+    Ok(())
+}
+
+/// The same frame with each triangle's indices rotated, and with its winding flipped, timed
+/// against the natural order (alternating blocks), full resolution straight into words: the
+/// fast paths must not depend on the index order a tessellator happens to emit.
+fn index_orders(
+    egui: &mut egui_scene::EguiScene,
+    words: &mut [u32],
+    size: Size,
+    samples: u32,
+) -> Result<(), String> {
+    let natural = egui.primitives().to_vec();
+    let reorder = |f: fn([u32; 3]) -> [u32; 3]| {
+        let mut p = natural.clone();
+        for prim in &mut p {
+            if let egui::epaint::Primitive::Mesh(m) = &mut prim.primitive {
+                for t in m.indices.chunks_exact_mut(3) {
+                    t.copy_from_slice(&f([t[0], t[1], t[2]]));
+                }
+            }
+        }
+        p
+    };
+    let orders = [
+        ("natural order", natural.clone()),
+        ("indices rotated", reorder(|[a, b, c]| [b, c, a])),
+        ("winding flipped", reorder(|[a, b, c]| [a, c, b])),
+        // epaint 0.34 emitted its fans as (rim_i, apex, rim_i+1); 0.37 as (apex, rim_i, ..).
+        ("epaint 0.34 order", reorder(|[a, b, c]| [b, a, c])),
+    ];
+    let mut times = vec![Vec::new(); orders.len()];
+    let mut images: Vec<Vec<u32>> = vec![Vec::new(); orders.len()];
+    for _ in 0..samples.div_ceil(BLOCK) {
+        for (k, (_, p)) in orders.iter().enumerate() {
+            egui.replace_primitives(p);
+            for sample in 0..WARM + BLOCK {
+                let start = Instant::now();
+                egui.paint_xrgb(words, size, 0.0)
+                    .map_err(|e| e.to_string())?;
+                if sample >= WARM {
+                    times[k].push(start.elapsed());
+                }
+                black_box(words[size.area() / 2]);
+            }
+            images[k] = words.to_vec();
+        }
+    }
+    egui.replace_primitives(&natural);
+    if images.iter().any(|i| i != &images[0]) {
+        return Err("an index order changed the image".into());
+    }
+    let natural_ms = median(times[0].clone());
+    for (k, (name, _)) in orders.iter().enumerate() {
+        let ms = median(times[k].clone());
+        println!(
+            "  {name:<16} {ms:.3} ms a frame ({:+.1}% against the natural order; image identical)",
+            100.0 * (ms / natural_ms - 1.0)
+        );
     }
     Ok(())
 }

@@ -69,7 +69,7 @@ pub use grid::{Grid, Phase};
 pub use image::RgbaImage;
 pub use paint::Painter;
 #[cfg(feature = "egui")]
-pub use paint::egui::EguiRasterizer;
+pub use paint::egui::{EguiRasterizer, FrameStats};
 #[cfg(feature = "tiny-skia")]
 pub use paint::tiny_skia::Canvas;
 pub use plan::{Region, TickPlan, Treatment};

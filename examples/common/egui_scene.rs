@@ -84,6 +84,7 @@ struct Frame {
     time: f64,
     size: (u32, u32),
     primitives: Vec<egui::ClippedPrimitive>,
+    pixels_per_point: f32,
 }
 
 /// An egui UI driven at scene time. The UI is run once per distinct time (so a reference
@@ -204,11 +205,20 @@ impl EguiScene {
             time,
             size,
             primitives,
+            pixels_per_point: ppp,
         });
     }
 }
 
 impl EguiScene {
+    /// Has the rasterizer draw `primitives` in place of the current frame's (the same frame
+    /// with its indices reordered, say), until the UI runs again. Needs a frame shown first.
+    pub fn replace_primitives(&mut self, primitives: &[egui::ClippedPrimitive]) {
+        if let Some(f) = &self.frame {
+            self.rasterizer.set_frame(primitives, f.pixels_per_point);
+        }
+    }
+
     /// Renders the scene at `time` at full resolution straight into `pixels` (`0x00RRGGBB`
     /// words): cleared to the background, then rasterized, with no phase image and no
     /// resolve ([`EguiRasterizer::paint_frame_xrgb`]).

@@ -315,6 +315,21 @@ impl EguiRasterizer {
         self.hide_occluded();
     }
 
+    /// How the frame given to [`set_frame`](EguiRasterizer::set_frame) is drawn: how many
+    /// triangles took each fast path. For checking that a mesh producer's output reaches
+    /// them (a tessellator's index order does not matter; its geometry does).
+    pub fn frame_stats(&self) -> FrameStats {
+        let mut stats = FrameStats::default();
+        for item in &self.items {
+            match item {
+                Item::Triangle(..) => stats.triangles += 1,
+                Item::Polygon(..) => stats.polygons += 1,
+                Item::Quad(..) => stats.quads += 1,
+            }
+        }
+        stats
+    }
+
     /// The display rectangles where the frame given to the last
     /// [`set_frame`](EguiRasterizer::set_frame) differs from the one before it, for
     /// [`Compositor::damage`](crate::Compositor::damage): exact, since a rectangle whose
@@ -581,6 +596,17 @@ enum Item {
     Quad(Fixed, Fixed, QuadShading),
 }
 
+/// What [`EguiRasterizer::frame_stats`] counts.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct FrameStats {
+    /// Triangles drawn one by one (the general path).
+    pub triangles: usize,
+    /// Flat convex fans drawn as one polygon each.
+    pub polygons: usize,
+    /// Axis-aligned rectangles (two triangles each): rectangles and glyphs.
+    pub quads: usize,
+}
+
 /// A run of items that share a texture and a clip rectangle.
 #[derive(Clone, Debug)]
 struct Batch {
@@ -756,6 +782,54 @@ fn filter_for(texture: &Texture, c: &[Corner; 3]) -> TextureFilter {
 /// If triangles `t` and `u` form an axis-aligned rectangle whose texture coordinates follow
 /// the axes and whose colour is constant or varies along one axis, returns its low and high
 /// corners and its colour.
+/// A fan of at least three triangles starting at triangle `k`: the vertex they all share
+/// (the apex) and the rim, each triangle adding one rim vertex next to the last, whatever the
+/// order of indices inside each triangle and whichever winding (so that the same fills in
+/// epaint 0.34's order `(rim_i, apex, rim_i+1)`, 0.37's `(apex, rim_i, rim_i+1)` or any
+/// other take this path). Returns the polygon's vertices, apex first, and the triangle after
+/// the fan.
+fn fan_at(
+    tri_at: &impl Fn(usize) -> Option<[usize; 3]>,
+    k: usize,
+    count: usize,
+    flat_vertex: &impl Fn(usize) -> bool,
+) -> Option<(Vec<usize>, usize)> {
+    if k + 2 >= count {
+        return None;
+    }
+    let (t0, t1, t2) = (tri_at(k)?, tri_at(k + 1)?, tri_at(k + 2)?);
+    let distinct = |t: [usize; 3]| t[0] != t[1] && t[1] != t[2] && t[0] != t[2];
+    if !distinct(t0) || !distinct(t1) {
+        return None;
+    }
+    let mut apexes = t0
+        .iter()
+        .copied()
+        .filter(|v| t1.contains(v) && t2.contains(v));
+    let (Some(apex), None) = (apexes.next(), apexes.next()) else {
+        return None;
+    };
+    // The first rim vertex is the one the second triangle does not share.
+    let first = t0.iter().copied().find(|v| *v != apex && !t1.contains(v))?;
+    let second = t0.iter().copied().find(|v| *v != apex && *v != first)?;
+    let mut rim = vec![apex, first, second];
+    let mut end = k + 1;
+    while end < count {
+        let Some(next) = tri_at(end) else { break };
+        let last = rim[rim.len() - 1];
+        if !distinct(next) || !next.contains(&apex) || !next.contains(&last) {
+            break;
+        }
+        let new = next.iter().copied().find(|v| *v != apex && *v != last)?;
+        if rim.contains(&new) || !flat_vertex(new) {
+            break;
+        }
+        rim.push(new);
+        end += 1;
+    }
+    (end - k >= 3).then_some((rim, end))
+}
+
 fn as_quad(
     vs: &[Vertex],
     t: [usize; 3],
@@ -979,27 +1053,17 @@ fn prepare_mesh(
         // in debug builds, that neither is NaN.)
         let uv = |i: usize| [vs[i].uv.x, vs[i].uv.y];
         let flat_vertex = |i: usize| vs[i].color == vs[t[0]].color && uv(i) == uv(t[0]);
-        if t.iter().all(|&i| flat_vertex(i)) {
-            let mut rim = vec![t[0], t[1], t[2]];
-            let mut end = k + 1;
-            while end < count
-                && let Some(next) = tri_at(end)
-                && next[0] == t[0]
-                && next[1] == rim[rim.len() - 1]
-                && flat_vertex(next[2])
-            {
-                rim.push(next[2]);
-                end += 1;
-            }
-            if end - k >= 3
-                && let Some(points) = rim
-                    .iter()
-                    .map(|&i| corners[i].map(|c| c.at))
-                    .collect::<Option<Vec<_>>>()
+        if t.iter().all(|&i| flat_vertex(i))
+            && let Some((rim, end)) = fan_at(&tri_at, k, count, &flat_vertex)
+        {
+            if let Some(points) = rim
+                .iter()
+                .map(|&i| corners[i].map(|c| c.at))
+                .collect::<Option<Vec<_>>>()
                 && let Some(polygon) = mesh::ConvexPolygon::new(&points)
             {
-                let uv = [vs[t[0]].uv.x, vs[t[0]].uv.y];
-                let colour = modulate(vs[t[0]].color, sample(uv, texture.options.magnification));
+                let uv = [vs[rim[0]].uv.x, vs[rim[0]].uv.y];
+                let colour = modulate(vs[rim[0]].color, sample(uv, texture.options.magnification));
                 out.push(Item::Polygon(Box::new(polygon), colour));
                 k = end;
                 continue;
