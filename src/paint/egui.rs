@@ -1055,19 +1055,17 @@ fn prepare_mesh(
         let flat_vertex = |i: usize| vs[i].color == vs[t[0]].color && uv(i) == uv(t[0]);
         if t.iter().all(|&i| flat_vertex(i))
             && let Some((rim, end)) = fan_at(&tri_at, k, count, &flat_vertex)
-        {
-            if let Some(points) = rim
+            && let Some(points) = rim
                 .iter()
                 .map(|&i| corners[i].map(|c| c.at))
                 .collect::<Option<Vec<_>>>()
-                && let Some(polygon) = mesh::ConvexPolygon::new(&points)
-            {
-                let uv = [vs[rim[0]].uv.x, vs[rim[0]].uv.y];
-                let colour = modulate(vs[rim[0]].color, sample(uv, texture.options.magnification));
-                out.push(Item::Polygon(Box::new(polygon), colour));
-                k = end;
-                continue;
-            }
+            && let Some(polygon) = mesh::ConvexPolygon::new(&points)
+        {
+            let uv = [vs[rim[0]].uv.x, vs[rim[0]].uv.y];
+            let colour = modulate(vs[rim[0]].color, sample(uv, texture.options.magnification));
+            out.push(Item::Polygon(Box::new(polygon), colour));
+            k = end;
+            continue;
         }
         let (Some(c0), Some(c1), Some(c2)) = (corners[t[0]], corners[t[1]], corners[t[2]]) else {
             problem = Some(
