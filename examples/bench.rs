@@ -10,7 +10,10 @@ use std::time::{Duration, Instant};
 
 use clap::Parser;
 use frameless::scenes::{self, SceneOptions};
-use frameless::{Compositor, Grid, ResolveMode, RgbaImage, Settings, Size, diff, resolve};
+use frameless::{
+    Compositor, Grid, Hole, HoleMode, ResolveMode, RgbaImage, Settings, Size, TemporalFilter,
+    Variant, diff, resolve,
+};
 
 #[path = "common/cli.rs"]
 #[allow(dead_code, reason = "shared by the examples, each uses a part")]
@@ -48,6 +51,10 @@ struct Cli {
     /// refining tick).
     #[arg(long)]
     damage: bool,
+    /// Also measure the paper's variants (randomized, semi-transparent, bleeding hole)
+    /// against the regular grid and full redraw, in the same run.
+    #[arg(long)]
+    variants: bool,
 }
 
 /// Ticks timed in a row per method and round.
@@ -234,7 +241,46 @@ fn run(cli: &Cli) -> Result<(), String> {
     if cli.damage {
         damage_table(cli, scene.as_mut(), size)?;
     }
+    if cli.variants {
+        variant_table(cli, scene.as_mut(), size)?;
+    }
     Ok(())
+}
+
+/// Times the paper's variants against the regular grid and full redraw, in one run.
+fn variant_table(cli: &Cli, scene: &mut dyn scenes::Scene, size: Size) -> Result<(), String> {
+    let background = scene.background();
+    let (w, h) = (size.width() as f32, size.height() as f32);
+    let hole = Hole {
+        centre: (w / 2.0, h / 2.0),
+        radius: w.min(h) / 4.0,
+        mode: HoleMode::Paper,
+        seed: 1,
+    };
+    let mut methods = vec![(
+        "full redraw (n=1)".to_string(),
+        Settings::new(Grid::FULL).with_background(background),
+    )];
+    for n in [2, 4] {
+        let grid = Grid::new(n).expect("1..=4");
+        for (name, variant) in [
+            ("regular", Variant::Regular),
+            ("random", Variant::Random { seed: 1 }),
+            (
+                "semi ramp",
+                Variant::Semi {
+                    filter: TemporalFilter::Ramp,
+                },
+            ),
+            ("hole", Variant::Hole(hole)),
+        ] {
+            let settings = Settings::new(grid)
+                .with_background(background)
+                .with_variant(variant);
+            methods.push((format!("n={n} {name}"), settings));
+        }
+    }
+    time_methods(cli, scene, size, "the paper's variants", &methods)
 }
 
 /// The same frame with each triangle's indices rotated, and with its winding flipped, timed
@@ -317,6 +363,24 @@ fn damage_table(cli: &Cli, scene: &mut dyn scenes::Scene, size: Size) -> Result<
                 (name, settings)
             })
             .collect();
+    time_methods(
+        cli,
+        scene,
+        size,
+        "damage tracking on the scene's own motion",
+        &methods,
+    )
+}
+
+/// Times each method on `scene`, alternating blocks of ticks, each method over the same
+/// tick times, and prints median, worst and refining ticks against the first method.
+fn time_methods(
+    cli: &Cli,
+    scene: &mut dyn scenes::Scene,
+    size: Size,
+    title: &str,
+    methods: &[(String, Settings)],
+) -> Result<(), String> {
     let mut compositors: Vec<Compositor> = methods
         .iter()
         .map(|(_, s)| Compositor::new(size, *s))
@@ -351,7 +415,7 @@ fn damage_table(cli: &Cli, scene: &mut dyn scenes::Scene, size: Size) -> Result<
     let full = median(times[0].clone());
     println!();
     println!(
-        "damage tracking on the scene's own motion ({} ticks per method, alternating blocks):",
+        "{title} ({} ticks per method, alternating blocks):",
         times[0].len()
     );
     println!(

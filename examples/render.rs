@@ -9,7 +9,9 @@ use std::process::ExitCode;
 
 use clap::Parser;
 use frameless::scenes::{self, Scene, SceneOptions};
-use frameless::{Compositor, Grid, RgbaImage, Settings, Size, diff};
+use frameless::{
+    Compositor, Grid, Hole, HoleMode, RgbaImage, Settings, Size, TemporalFilter, Variant, diff,
+};
 
 #[path = "common/cli.rs"]
 #[allow(dead_code, reason = "shared by the examples, each uses a part")]
@@ -82,10 +84,99 @@ struct Cli {
     /// With --damage: do not refine (the paper's plain method on the damaged tiles).
     #[arg(long, requires = "damage")]
     no_refine: bool,
+    /// The paper's variant: regular grid, locally randomized grid (uses --seed),
+    /// semi-transparent grid (uses --filter) or centroid bleeding hole (uses --hole, --seed).
+    #[arg(long, value_enum, default_value = "regular")]
+    variant: VariantName,
+    /// The semi-transparent grid's temporal filter (--variant semi only). Default: ramp.
+    #[arg(long, value_enum)]
+    filter: Option<FilterName>,
+    /// The bleeding hole's centre and radius in display pixels, X,Y,R (--variant hole only).
+    /// Default: the display's centre, a quarter of its smaller side.
+    #[arg(long, value_parser = parse_hole)]
+    hole: Option<(f32, f32, f32)>,
+    /// Inside the hole: paper (each sample writes its block) or crisp (full resolution).
+    #[arg(long, value_enum)]
+    hole_mode: Option<HoleModeName>,
     /// Write one CSV row per tick: tick,painted_pixels,resolved_pixels,paint_calls,
     /// presented_pixels,refined (presented: into a window buffer one present old).
     #[arg(long)]
     stats: Option<PathBuf>,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+enum VariantName {
+    Regular,
+    Random,
+    Semi,
+    Hole,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+enum FilterName {
+    Box,
+    Ramp,
+    Gentle,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+enum HoleModeName {
+    Paper,
+    Crisp,
+}
+
+fn parse_hole(s: &str) -> Result<(f32, f32, f32), String> {
+    let parts: Vec<&str> = s.split(',').collect();
+    let [x, y, r] = parts[..] else {
+        return Err(format!("'{s}' is not X,Y,R"));
+    };
+    let parse = |v: &str| match v.trim().parse::<f32>() {
+        Ok(f) if f.is_finite() && f.abs() <= 1e6 => Ok(f),
+        _ => Err(format!(
+            "'{v}' is not a finite number of at most 1e6 pixels"
+        )),
+    };
+    let (x, y, r) = (parse(x)?, parse(y)?, parse(r)?);
+    if r < 0.0 {
+        return Err(format!("the radius {r} is negative"));
+    }
+    Ok((x, y, r))
+}
+
+/// The variant the flags ask for, or a usage error for a flag that does not apply to it.
+fn variant(cli: &Cli, size: Size) -> Result<Variant, String> {
+    let refuse = |flag: &str, taker: &str| Err(format!("{flag} applies to --variant {taker} only"));
+    if cli.filter.is_some() && cli.variant != VariantName::Semi {
+        return refuse("--filter", "semi");
+    }
+    if (cli.hole.is_some() || cli.hole_mode.is_some()) && cli.variant != VariantName::Hole {
+        return refuse("--hole and --hole-mode", "hole");
+    }
+    let seed = cli.seed.unwrap_or(1);
+    Ok(match cli.variant {
+        VariantName::Regular => Variant::Regular,
+        VariantName::Random => Variant::Random { seed },
+        VariantName::Semi => Variant::Semi {
+            filter: match cli.filter.unwrap_or(FilterName::Ramp) {
+                FilterName::Box => TemporalFilter::Box,
+                FilterName::Ramp => TemporalFilter::Ramp,
+                FilterName::Gentle => TemporalFilter::Gentle,
+            },
+        },
+        VariantName::Hole => {
+            let (w, h) = (size.width() as f32, size.height() as f32);
+            let (x, y, r) = cli.hole.unwrap_or((w / 2.0, h / 2.0, w.min(h) / 4.0));
+            Variant::Hole(Hole {
+                centre: (x, y),
+                radius: r,
+                mode: match cli.hole_mode.unwrap_or(HoleModeName::Paper) {
+                    HoleModeName::Paper => HoleMode::Paper,
+                    HoleModeName::Crisp => HoleMode::Crisp,
+                },
+                seed,
+            })
+        }
+    })
 }
 
 fn parse_grid(s: &str) -> Result<u32, String> {
@@ -122,10 +213,14 @@ const DEFAULT_SIZE: (u32, u32) = (480, 270);
 
 fn run(cli: Cli) -> Result<(), Failure> {
     let usage = Failure::Usage;
+    let variant_takes_seed = matches!(cli.variant, VariantName::Random | VariantName::Hole);
     let (mut scene, size): (Box<dyn Scene>, Size) = match &cli.svg {
         Some(path) => {
-            if cli.seed.is_some() || cli.window.is_some() {
-                return Err(usage("--seed and --window do not apply to --svg".into()));
+            if (cli.seed.is_some() && !variant_takes_seed) || cli.window.is_some() {
+                return Err(usage(
+                    "--seed (but with --variant random or hole) and --window do not apply to --svg"
+                        .into(),
+                ));
             }
             let svg = SvgScene::load(path, cli.velocity.unwrap_or((0.0, 0.0)), !cli.no_aa)
                 .map_err(usage)?;
@@ -143,7 +238,7 @@ fn run(cli: Cli) -> Result<(), Failure> {
                     ("--no-aa", cli.no_aa),
                     ("--velocity", cli.velocity.is_some()),
                     ("--window", cli.window.is_some()),
-                    ("--seed", cli.seed.is_some()),
+                    ("--seed", cli.seed.is_some() && !variant_takes_seed),
                 ],
             )
             .map_err(usage)?;
@@ -186,7 +281,9 @@ fn run(cli: Cli) -> Result<(), Failure> {
         )));
     }
     let grid = Grid::new(cli.grid).map_err(|e| usage(e.to_string()))?;
+    let variant = variant(&cli, size).map_err(usage)?;
     let settings = Settings::new(grid)
+        .with_variant(variant)
         .with_background(scene.background())
         .with_damage_tracking(cli.damage)
         .with_refinement(!cli.no_refine);

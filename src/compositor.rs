@@ -5,20 +5,22 @@ use crate::display::Display;
 use crate::geometry::{PixelRect, Size};
 use crate::grid::{Grid, Phase};
 use crate::paint::Painter;
-use crate::plan::{TickPlan, Treatment};
+use crate::plan::{HoleMode, TickPlan, Treatment, Variant};
 use crate::present::{PresentStats, PresentTracker};
 use crate::resolve::{ResolveMode, convert, copy_full, resolve_region};
 use crate::schedule::Schedule;
 use crate::target::PhaseTarget;
 use crate::tiles::Tiles;
+use crate::variants::{Permutations, hole_bounds, resolve_variant};
 
 /// How a [`Compositor`] renders.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Settings {
     grid: Grid,
     background: [u8; 4],
     damage_tracking: bool,
     refinement: bool,
+    variant: Variant,
 }
 
 impl Settings {
@@ -56,6 +58,17 @@ impl Settings {
         self.refinement
     }
 
+    /// The paper's mapping from phase image to display. Default: [`Variant::Regular`].
+    pub fn variant(&self) -> Variant {
+        self.variant
+    }
+
+    /// Sets the variant; see [`Settings::variant`].
+    pub fn with_variant(mut self, variant: Variant) -> Settings {
+        self.variant = variant;
+        self
+    }
+
     /// Sets the grid.
     pub fn with_grid(mut self, grid: Grid) -> Settings {
         self.grid = grid;
@@ -90,6 +103,7 @@ impl Default for Settings {
             background: [0, 0, 0, 255],
             damage_tracking: false,
             refinement: true,
+            variant: Variant::Regular,
         }
     }
 }
@@ -166,6 +180,10 @@ pub struct Compositor {
     presents: PresentTracker,
     tiles: Tiles,
     plan: TickPlan,
+    /// The randomized grid's permutations, made when that variant is chosen.
+    permutations: Option<Permutations>,
+    /// The crisp rectangles the caller asked for (the bleeding hole's crisp mode adds its own).
+    crisp: Vec<PixelRect>,
 }
 
 impl Compositor {
@@ -189,8 +207,11 @@ impl Compositor {
                 regions: Vec::new(),
             },
             schedule,
+            permutations: None,
+            crisp: Vec::new(),
         };
         c.prepare_full_target();
+        c.apply_variant();
         c
     }
 
@@ -217,7 +238,46 @@ impl Compositor {
     /// resolution at once, with no blur and no fade, instead of owing the `n^2` phases (for
     /// text a user must read while things move, a caret). Replaces the previous crisp set.
     pub fn set_crisp(&mut self, rects: &[PixelRect]) {
-        self.tiles.set_crisp(rects);
+        self.crisp.clear();
+        self.crisp.extend_from_slice(rects);
+        self.apply_crisp();
+    }
+
+    fn apply_crisp(&mut self) {
+        let n = self.settings.grid.n();
+        match self.settings.variant {
+            Variant::Hole(hole) if hole.mode == HoleMode::Crisp => {
+                let mut rects = self.crisp.clone();
+                rects.push(hole_bounds(&hole, n, self.display.size()));
+                self.tiles.set_crisp(&rects);
+            }
+            _ => self.tiles.set_crisp(&self.crisp),
+        }
+    }
+
+    /// Switches to another variant from the next tick on. The display is kept: each block
+    /// changes over as its pixels are next written, so nothing is shown that is neither the
+    /// old display nor newly painted.
+    pub fn set_variant(&mut self, variant: Variant) {
+        if variant != self.settings.variant {
+            self.settings.variant = variant;
+            self.apply_variant();
+            // Refined tiles are exact under any variant; tiles still owing keep owing.
+        }
+    }
+
+    /// Makes what the variant needs: the permutations, the hole's crisp tiles.
+    fn apply_variant(&mut self) {
+        let (size, grid) = (self.display.size(), self.settings.grid);
+        if let Variant::Random { seed } = self.settings.variant
+            && !self
+                .permutations
+                .as_ref()
+                .is_some_and(|p| p.fits(size, grid, seed))
+        {
+            self.permutations = Some(Permutations::new(size, grid, seed));
+        }
+        self.apply_crisp();
     }
 
     /// True when nothing is owed: with damage tracking, every damaged tile has had its phases
@@ -249,8 +309,9 @@ impl Compositor {
         }
         let mut regions = std::mem::take(&mut self.plan.regions);
         let fill = self.needs_fill;
-        self.tiles
-            .plan(tick, phase, fill, painter.converges_exactly(), &mut regions);
+        // Only the regular grid shows a strided painter's samples as they are.
+        let exact = painter.converges_exactly() && self.settings.variant == Variant::Regular;
+        self.tiles.plan(tick, phase, fill, exact, &mut regions);
         self.needs_fill = false;
         let background = self.settings.background;
         let n = u64::from(self.settings.grid.n());
@@ -302,10 +363,24 @@ impl Compositor {
                     report.paint_calls += 1;
                     report.painted_pixels += u64::from(rect.width().div_ceil(n as u32))
                         * u64::from(rect.height().div_ceil(n as u32));
-                    report.resolved_pixels +=
-                        resolve_region(&self.target, &mut self.display, mode, rect);
-                    let written = (mode == ResolveMode::Scatter).then_some(phase);
-                    self.presents.record(rect, written);
+                    let variant = self.settings.variant;
+                    if mode == ResolveMode::Fill || variant == Variant::Regular {
+                        report.resolved_pixels +=
+                            resolve_region(&self.target, &mut self.display, mode, rect);
+                        let written = (mode == ResolveMode::Scatter).then_some(phase);
+                        self.presents.record(rect, written);
+                    } else {
+                        report.resolved_pixels += resolve_variant(
+                            &self.target,
+                            &mut self.display,
+                            &variant,
+                            self.permutations.as_ref(),
+                            rect,
+                            phase,
+                            tick,
+                        );
+                        self.presents.record(rect, None);
+                    }
                 }
                 Treatment::Full => {
                     let full = self.full.as_ref().expect("painted above");
@@ -427,6 +502,7 @@ impl Compositor {
 
     fn reset_tiles(&mut self) {
         self.prepare_full_target();
+        self.apply_variant();
         self.tiles.reset(self.display.size(), self.settings.grid);
         self.tiles.damage_all(self.settings.refinement);
         self.needs_fill = true;

@@ -58,6 +58,7 @@ pub mod scenes;
 mod schedule;
 mod target;
 mod tiles;
+mod variants;
 #[cfg(feature = "window")]
 pub mod window;
 
@@ -72,7 +73,7 @@ pub use paint::Painter;
 pub use paint::egui::{EguiRasterizer, FrameStats};
 #[cfg(feature = "tiny-skia")]
 pub use paint::tiny_skia::Canvas;
-pub use plan::{Region, TickPlan, Treatment};
+pub use plan::{Hole, HoleMode, Region, TemporalFilter, TickPlan, Treatment, Variant};
 pub use present::PresentStats;
 pub use resolve::{ResolveMode, resolve};
 pub use schedule::Schedule;

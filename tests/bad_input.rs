@@ -270,6 +270,24 @@ fn renderer_refuses_bad_flags_and_files_in_one_line() {
             vec!["--scene", "drag", "--seed", "3"],
             "--seed does not apply to scene 'drag'",
         ),
+        (
+            vec!["--variant", "nope"],
+            "[possible values: regular, random, semi, hole]",
+        ),
+        (
+            vec!["--filter", "ramp"],
+            "--filter applies to --variant semi only",
+        ),
+        (
+            vec!["--variant", "semi", "--filter", "cubic"],
+            "[possible values: box, ramp, gentle]",
+        ),
+        (vec!["--variant", "hole", "--hole", "1,2"], "is not X,Y,R"),
+        (vec!["--variant", "hole", "--hole", "1,2,-3"], "is negative"),
+        (
+            vec!["--hole-mode", "crisp"],
+            "applies to --variant hole only",
+        ),
     ];
     for (args, message) in cases {
         let mut all = args.clone();
@@ -534,4 +552,37 @@ fn renderer_damage_stats_show_a_still_scene_settling_to_no_work() {
     }
     let (code, _, stderr) = run_example("render", &["--no-refine", "--out", dir.to_str().unwrap()]);
     assert_eq!(code, Some(2), "--no-refine needs --damage: {stderr}");
+}
+
+#[test]
+fn renderer_renders_every_variant() {
+    let dir = std::env::temp_dir().join(format!("frameless-variants-{}", std::process::id()));
+    for args in [
+        &["--variant", "random", "--seed", "4"][..],
+        &["--variant", "semi", "--filter", "gentle"],
+        &[
+            "--variant",
+            "hole",
+            "--hole",
+            "30,20,12",
+            "--hole-mode",
+            "crisp",
+        ],
+    ] {
+        let out = dir.join(args[1]);
+        let mut all = vec![
+            "--scene",
+            "drag",
+            "--size",
+            "64x40",
+            "--ticks",
+            "5",
+            "--out",
+            out.to_str().unwrap(),
+        ];
+        all.extend_from_slice(args);
+        let (ok, stderr) = run_render(&all);
+        assert!(ok, "{args:?}: {stderr}");
+        assert!(out.join("tick-0004.png").exists());
+    }
 }

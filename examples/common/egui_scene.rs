@@ -44,7 +44,7 @@ pub fn refuse_ignored_flags(name: &str, given: &[(&str, bool)]) -> Result<(), St
             "--no-aa" => (used.anti_alias, "the tiny-skia scenes and --svg"),
             "--velocity" => (used.velocity, "drag and --svg"),
             "--window" => (used.window, "drag"),
-            "--seed" => (used.seed, "still and layers"),
+            "--seed" => (used.seed, "still and layers, and --variant random or hole"),
             _ => unreachable!("no such scene flag {flag}"),
         };
         if set && !applies {
