@@ -41,6 +41,7 @@
 //! - `png` (default): PNG files for [`RgbaImage`].
 //! - `egui`: the strided egui mesh rasterizer, `EguiRasterizer`.
 //! - `window`: `window::run_egui`, a winit + softbuffer window for unmodified egui apps.
+//! - `kittest`: `kittest::Renderer`, CPU snapshots for egui_kittest test suites.
 
 mod compositor;
 pub mod diff;
@@ -49,6 +50,8 @@ mod error;
 mod geometry;
 mod grid;
 mod image;
+#[cfg(feature = "kittest")]
+pub mod kittest;
 mod paint;
 mod plan;
 mod present;
