@@ -8,9 +8,7 @@ use frameless::kittest::Renderer;
 
 /// Exact: the rasterizer is deterministic, so nothing needs a tolerance.
 fn exact() -> SnapshotOptions {
-    SnapshotOptions::new()
-        .threshold(0.0)
-        .max_failed_pixels(0)
+    SnapshotOptions::new().threshold(0.0).max_failed_pixels(0)
 }
 
 /// A counter a user might test: a button that counts its clicks.
@@ -116,12 +114,16 @@ fn every_demo_of_egui_demo_lib_opened_in_turn_matches_its_snapshot() {
     harness.run();
     // Close what is open at start, so each snapshot shows one demo.
     for open in ["⌨️ Code Example", "🗄️ Widget Gallery"] {
-        harness.get_by_role_and_label(egui::Role::Button, open).click();
+        harness
+            .get_by_role_and_label(egui::Role::Button, open)
+            .click();
         harness.run();
     }
     let mut failures = Vec::new();
     for name in DEMOS {
-        harness.get_by_role_and_label(egui::Role::Button, name).click();
+        harness
+            .get_by_role_and_label(egui::Role::Button, name)
+            .click();
         // Some demos animate (Band, Dancing Strings) and never settle: a fixed number of
         // steps, each of kittest's fixed time step, is deterministic.
         harness.run_steps(8);
@@ -135,7 +137,9 @@ fn every_demo_of_egui_demo_lib_opened_in_turn_matches_its_snapshot() {
         if let Err(e) = harness.try_snapshot_options(format!("demos/{slug}"), &exact()) {
             failures.push(format!("{name}: {e}"));
         }
-        harness.get_by_role_and_label(egui::Role::Button, name).click();
+        harness
+            .get_by_role_and_label(egui::Role::Button, name)
+            .click();
         harness.run_steps(8);
     }
     assert!(failures.is_empty(), "{failures:#?}");
@@ -189,4 +193,34 @@ fn textures_patched_grown_and_freed_render_as_a_fresh_renderer_given_the_same_te
         let want = fresh.render(&ctx, &output).unwrap();
         assert_eq!(got.as_raw(), want.as_raw(), "frame {k}");
     }
+}
+
+#[test]
+fn with_grid_snapshots_show_the_frameless_display_converging_to_full_resolution() {
+    let app = |ui: &mut egui::Ui| {
+        egui::CentralPanel::default().show_inside(ui, |ui| {
+            ui.heading("frameless");
+            ui.label("a still UI converges in n^2 ticks");
+        });
+    };
+    // Full resolution through the same compositor (a 1 x 1 grid), over the same background.
+    let mut full = Harness::builder()
+        .with_size([240.0, 100.0])
+        .renderer(Renderer::with_grid(frameless::Grid::FULL))
+        .build_ui(app);
+    full.run();
+    let want = full.render().unwrap();
+    let mut framed = Harness::builder()
+        .with_size([240.0, 100.0])
+        .renderer(Renderer::with_grid(frameless::Grid::new(2).unwrap()))
+        .build_ui(app);
+    framed.run();
+    let mut images = Vec::new();
+    for _ in 0..4 {
+        framed.step(); // a new pass, so a new render: one tick
+        images.push(framed.render().unwrap());
+    }
+    // The first tick fills blocks (soft), the fourth is full resolution.
+    assert!(images[0].as_raw() != want.as_raw(), "the first tick was already sharp");
+    assert!(images[3].as_raw() == want.as_raw(), "not converged after n^2 ticks");
 }
