@@ -198,7 +198,7 @@ fn textures_patched_grown_and_freed_render_as_a_fresh_renderer_given_the_same_te
 #[test]
 fn with_grid_snapshots_show_the_frameless_display_converging_to_full_resolution() {
     let app = |ui: &mut egui::Ui| {
-        egui::CentralPanel::default().show_inside(ui, |ui| {
+        egui::CentralPanel::default().show(ui, |ui| {
             ui.heading("frameless");
             ui.label("a still UI converges in n^2 ticks");
         });
