@@ -10,9 +10,9 @@ use std::time::{Duration, Instant};
 
 use clap::Parser;
 use frameless::scenes::{self, SceneOptions};
+use frameless::stages::{ResolveMode, resolve};
 use frameless::{
-    Compositor, Grid, Hole, HoleMode, ResolveMode, RgbaImage, Settings, Size, TemporalFilter,
-    Variant, diff, resolve,
+    Compositor, Grid, Hole, HoleMode, RgbaImage, Settings, Size, TemporalFilter, Variant, diff,
 };
 
 #[path = "common/cli.rs"]

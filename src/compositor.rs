@@ -402,6 +402,7 @@ impl Compositor {
     /// background and lets `paint` draw `0x00RRGGBB` words of `size` into it, with no phase
     /// image and no resolve. For painters that write the display's format themselves (the
     /// egui rasterizer); the window runner's full redraw.
+    #[cfg(any(feature = "window", test))]
     pub(crate) fn tick_full_resolution(
         &mut self,
         paint: impl FnOnce(&mut [u32], Size),

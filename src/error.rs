@@ -42,12 +42,18 @@ pub enum Error {
     },
     /// Reading or writing a file failed.
     Io(std::io::Error),
-    /// A PNG file could not be decoded or encoded.
+    /// A PNG file could not be decoded or encoded; the png crate's error is the
+    /// [`source`](std::error::Error::source).
     #[cfg(feature = "png")]
-    Png(String),
-    /// A window could not be opened or presented to.
+    Png(Box<dyn std::error::Error + Send + Sync>),
+    /// There is no display to open a window on (no X server or Wayland compositor); the
+    /// windowing system's error is the source.
     #[cfg(feature = "window")]
-    Window(String),
+    NoDisplay(Box<dyn std::error::Error + Send + Sync>),
+    /// A window could not be opened or presented to; the windowing system's error is the
+    /// source.
+    #[cfg(feature = "window")]
+    Window(Box<dyn std::error::Error + Send + Sync>),
 }
 
 impl fmt::Display for Error {
@@ -80,6 +86,12 @@ impl fmt::Display for Error {
             #[cfg(feature = "png")]
             Error::Png(e) => write!(f, "PNG: {e}"),
             #[cfg(feature = "window")]
+            Error::NoDisplay(e) => write!(
+                f,
+                "no display to open a window on ({e}); set DISPLAY, run under `xvfb-run -a`, \
+                 or render headless: cargo run --release --all-features --example render"
+            ),
+            #[cfg(feature = "window")]
             Error::Window(e) => write!(f, "window: {e}"),
         }
     }
@@ -89,6 +101,10 @@ impl std::error::Error for Error {
     fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
         match self {
             Error::Io(e) => Some(e),
+            #[cfg(feature = "png")]
+            Error::Png(e) => Some(e.as_ref()),
+            #[cfg(feature = "window")]
+            Error::NoDisplay(e) | Error::Window(e) => Some(e.as_ref()),
             _ => None,
         }
     }

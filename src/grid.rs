@@ -90,6 +90,12 @@ const ORDER_4: [(u8, u8); 16] = [
 impl Grid {
     /// Ordinary full redraw: every tick renders every pixel. The baseline for every comparison.
     pub const FULL: Grid = Grid { n: 1 };
+    /// The paper's 2x2 grid: each tick renders a quarter of the pixels.
+    pub const N2: Grid = Grid { n: 2 };
+    /// A 3x3 grid: each tick renders a ninth of the pixels.
+    pub const N3: Grid = Grid { n: 3 };
+    /// A 4x4 grid: each tick renders a sixteenth of the pixels.
+    pub const N4: Grid = Grid { n: 4 };
 
     /// Checks and creates an `n x n` grid.
     ///

@@ -99,10 +99,10 @@ impl RgbaImage {
             encoder.set_depth(png::BitDepth::Eight);
             let mut writer = encoder
                 .write_header()
-                .map_err(|e| Error::Png(e.to_string()))?;
+                .map_err(|e| Error::Png(Box::new(e)))?;
             writer
                 .write_image_data(&self.data)
-                .map_err(|e| Error::Png(e.to_string()))?;
+                .map_err(|e| Error::Png(Box::new(e)))?;
         }
         Ok(out)
     }
@@ -124,7 +124,7 @@ impl RgbaImage {
     /// excessive dimensions.
     #[cfg(feature = "png")]
     pub fn from_png(bytes: &[u8]) -> Result<RgbaImage, Error> {
-        let png_err = |e: png::DecodingError| Error::Png(e.to_string());
+        let png_err = |e: png::DecodingError| Error::Png(Box::new(e));
         let mut decoder = png::Decoder::new(bytes);
         decoder.set_transformations(png::Transformations::normalize_to_color8());
         let mut reader = decoder.read_info().map_err(png_err)?;

@@ -7,7 +7,7 @@
 //! costs up to `n^2` times less per tick. `n = 1` is ordinary full redraw. The method is that of
 //! Wloka, Zeleznik and Miller, *Practically Frameless Rendering* (Brown University, 1995).
 //!
-//! A tick flows through one module per stage: [`schedule`](Schedule) picks the phase, the
+//! A tick flows through one module per stage: [`schedule`](stages::Schedule) picks the phase, the
 //! [`PhaseTarget`] holds the phase image and its sample grid, painters draw into it (tiny-skia
 //! through [`Canvas`]), the resolve step scatters it into the [`Display`], and
 //! [`Compositor::present_into`] copies what a window buffer lacks.
@@ -78,9 +78,15 @@ pub use paint::egui::{EguiRasterizer, FrameStats};
 pub use paint::tiny_skia::Canvas;
 pub use plan::{Hole, HoleMode, Region, TemporalFilter, TickPlan, Treatment, Variant};
 pub use present::PresentStats;
-pub use resolve::{ResolveMode, resolve};
-pub use schedule::Schedule;
-pub use target::{PhaseTarget, PhaseTransform};
+pub use target::PhaseTarget;
+
+/// The stages of a tick, for driving them by hand or measuring them one by one: the
+/// [`Compositor`] runs them for you.
+pub mod stages {
+    pub use crate::resolve::{ResolveMode, resolve};
+    pub use crate::schedule::Schedule;
+    pub use crate::target::PhaseTransform;
+}
 
 /// The tiny-skia this crate draws with, re-exported so callers use the same version.
 #[cfg(feature = "tiny-skia")]

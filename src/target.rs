@@ -67,8 +67,11 @@ impl PhaseTransform {
 /// display pixel each of them stands for.
 ///
 /// Painters draw into it either through [`PhaseTarget::transform`] (the offset method: any
-/// painter that takes a transform) or by evaluating their coverage at
-/// [`PhaseTarget::sample_position`] (the strided method: rasterizers we own). Phase pixels whose
+/// painter that takes a transform, as the tiny-skia [`Canvas`](crate::Canvas) does) or by
+/// evaluating their coverage at the display pixel each phase pixel stands for,
+/// [`PhaseTarget::sample_position`] (the strided method, as the
+/// [`EguiRasterizer`](crate::EguiRasterizer) does through its own scan converter; a painter
+/// of yours can use it per pixel). Phase pixels whose
 /// display pixel falls outside the display (when `n` does not divide the size) are discarded
 /// by the resolve step.
 #[derive(Clone, Debug)]
@@ -85,7 +88,7 @@ pub struct PhaseTarget {
 impl PhaseTarget {
     /// A phase target for a display of `display` pixels and `grid`, at the grid's first phase.
     /// The [`Compositor`](crate::Compositor) owns one; build your own only to drive the
-    /// stages by hand (see [`resolve`](crate::resolve())).
+    /// stages by hand (see [`resolve`](crate::stages::resolve())).
     pub fn new(display: Size, grid: Grid) -> PhaseTarget {
         let size = display.div_ceil(grid.n());
         PhaseTarget {

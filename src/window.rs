@@ -65,9 +65,9 @@ pub struct RunReport {
 /// buffer lacks are copied.
 ///
 /// # Errors
-/// [`Error::Window`] if no window can be opened (for example, no display: set `DISPLAY`, run
-/// under `xvfb-run`, or render headless with the `render` example instead) or presenting
-/// fails.
+/// [`Error::NoDisplay`] when there is no display (set `DISPLAY`, run under `xvfb-run`, or
+/// render headless with the `render` example instead); [`Error::Window`] if the window
+/// cannot be opened or presented to.
 ///
 /// # Platform dependent behavior
 /// On Linux the event loop may run on any thread (tests run off the main thread); a process
@@ -82,9 +82,7 @@ pub fn run_egui(
         winit::platform::x11::EventLoopBuilderExtX11::with_any_thread(&mut builder, true);
         winit::platform::wayland::EventLoopBuilderExtWayland::with_any_thread(&mut builder, true);
     }
-    let event_loop = builder
-        .build()
-        .map_err(|e| Error::Window(no_window(&e.to_string())))?;
+    let event_loop = builder.build().map_err(|e| Error::NoDisplay(Box::new(e)))?;
     let mut runner = Runner {
         deadline: options.exit_after.map(|d| Instant::now() + d),
         options,
@@ -98,9 +96,7 @@ pub fn run_egui(
             display: None,
         },
     };
-    event_loop
-        .run_app(&mut runner)
-        .map_err(|e| Error::Window(e.to_string()))?;
+    event_loop.run_app(&mut runner).map_err(window_error)?;
     if let Some(running) = runner.running.take() {
         runner.report.display = Some(running.compositor.display().clone());
     }
@@ -110,11 +106,14 @@ pub fn run_egui(
     }
 }
 
-fn no_window(cause: &str) -> String {
-    format!(
-        "cannot open a window ({cause}); set DISPLAY, run under `xvfb-run -a`, or render \
-         headless: cargo run --release --all-features --example render -- --scene egui-demo"
-    )
+/// A windowing error, with its cause kept as the source.
+fn window_error(e: impl std::error::Error + Send + Sync + 'static) -> Error {
+    Error::Window(Box::new(e))
+}
+
+/// softbuffer's errors hold raw window handles, which are not `Send`: their text is kept.
+fn softbuffer_error(e: softbuffer::SoftBufferError) -> Error {
+    Error::Window(format!("softbuffer: {e}").into())
 }
 
 struct Running {
@@ -149,15 +148,10 @@ impl<A: FnMut(&mut egui::Ui)> Runner<A> {
                 self.options.size.0,
                 self.options.size.1,
             ));
-        let window = Rc::new(
-            event_loop
-                .create_window(attributes)
-                .map_err(|e| Error::Window(no_window(&e.to_string())))?,
-        );
-        let context = softbuffer::Context::new(window.clone())
-            .map_err(|e| Error::Window(no_window(&e.to_string())))?;
-        let surface = softbuffer::Surface::new(&context, window.clone())
-            .map_err(|e| Error::Window(e.to_string()))?;
+        let window = Rc::new(event_loop.create_window(attributes).map_err(window_error)?);
+        let context = softbuffer::Context::new(window.clone()).map_err(softbuffer_error)?;
+        let surface =
+            softbuffer::Surface::new(&context, window.clone()).map_err(softbuffer_error)?;
         let ctx = egui::Context::default();
         let egui = egui_winit::State::new(
             ctx,
@@ -247,10 +241,7 @@ impl<A: FnMut(&mut egui::Ui)> Runner<A> {
             r.compositor.tick_with(rasterizer);
         }
         self.report.ticks += 1;
-        let mut buffer = r
-            .surface
-            .buffer_mut()
-            .map_err(|e| Error::Window(e.to_string()))?;
+        let mut buffer = r.surface.buffer_mut().map_err(softbuffer_error)?;
         let age = buffer.age();
         let stats = r.compositor.present_into(&mut buffer, age)?;
         self.report.pixels_presented += stats.pixels_written as u64;
@@ -268,7 +259,7 @@ impl<A: FnMut(&mut egui::Ui)> Runner<A> {
             .collect();
         buffer
             .present_with_damage(&damage)
-            .map_err(|e| Error::Window(e.to_string()))?;
+            .map_err(softbuffer_error)?;
         Ok(())
     }
 }
@@ -281,9 +272,7 @@ fn resize_surface(r: &mut Running, width: u32, height: u32) -> Result<(), Error>
     };
     r.hidden = false;
     let size = Size::new(width, height)?;
-    r.surface
-        .resize(w, h)
-        .map_err(|e| Error::Window(e.to_string()))?;
+    r.surface.resize(w, h).map_err(softbuffer_error)?;
     r.compositor.resize(size);
     r.wants_frame = true;
     Ok(())

@@ -221,6 +221,12 @@ fn with_grid_snapshots_show_the_frameless_display_converging_to_full_resolution(
         images.push(framed.render().unwrap());
     }
     // The first tick fills blocks (soft), the fourth is full resolution.
-    assert!(images[0].as_raw() != want.as_raw(), "the first tick was already sharp");
-    assert!(images[3].as_raw() == want.as_raw(), "not converged after n^2 ticks");
+    assert!(
+        images[0].as_raw() != want.as_raw(),
+        "the first tick was already sharp"
+    );
+    assert!(
+        images[3].as_raw() == want.as_raw(),
+        "not converged after n^2 ticks"
+    );
 }

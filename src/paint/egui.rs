@@ -112,10 +112,16 @@ impl Texture {
 ///
 /// let mut rasterizer = EguiRasterizer::default();
 /// rasterizer.update_textures(output.textures_delta);
+/// // Prepared once per egui frame, painted into every phase until the next frame:
+/// rasterizer.set_frame(&primitives, output.pixels_per_point);
 /// let mut compositor = Compositor::new(Size::new(320, 200).unwrap(), Settings::new(Grid::new(2).unwrap()));
 /// for _ in 0..4 {
-///     compositor.tick(|target| rasterizer.paint(target, &primitives, output.pixels_per_point));
+///     compositor.tick_with(&mut rasterizer);
 /// }
+/// // A still UI converges exactly: the 1 x 1 grid shows the same pixels.
+/// let mut full = Compositor::new(Size::new(320, 200).unwrap(), Settings::new(Grid::FULL));
+/// full.tick_with(&mut rasterizer);
+/// assert_eq!(compositor.display(), full.display());
 /// # }
 /// ```
 #[derive(Debug, Default)]

@@ -14,16 +14,6 @@ pub fn run_demo(
     ticks: u64,
     png: &str,
 ) -> Option<(RunReport, Display)> {
-    let has_display =
-        std::env::var_os("DISPLAY").is_some() || std::env::var_os("WAYLAND_DISPLAY").is_some();
-    if !has_display {
-        assert!(
-            std::env::var_os("CI").is_none(),
-            "CI must run this test under xvfb-run"
-        );
-        eprintln!("skipped: no display; run under `xvfb-run -a`");
-        return None;
-    }
     let mut demo = egui_demo_lib::DemoWindows::default();
     let mut calls = 0u64;
     let options = WindowOptions {
@@ -32,11 +22,21 @@ pub fn run_demo(
         exit_after_ticks: Some(ticks),
         ..WindowOptions::default()
     };
-    let mut report = run_egui(options, |ui| {
+    let result = run_egui(options, |ui| {
         calls += 1;
         demo.ui(ui);
-    })
-    .expect("the window opens and presents");
+    });
+    let mut report = match result {
+        Err(frameless::Error::NoDisplay(e)) => {
+            assert!(
+                std::env::var_os("CI").is_none(),
+                "CI must run this test under xvfb-run: {e}"
+            );
+            eprintln!("skipped: no display ({e}); run under `xvfb-run -a`");
+            return None;
+        }
+        other => other.expect("the window opens and presents"),
+    };
     assert_eq!(report.ticks, ticks);
     assert!(report.egui_frames >= 1 && report.egui_frames == calls);
     let display = report.display.take().expect("something was presented");
