@@ -54,7 +54,10 @@ mod image;
 pub mod kittest;
 mod paint;
 mod plan;
+// The strided scan converter is general; without the egui rasterizer nothing uses it yet.
 mod present;
+#[cfg_attr(not(feature = "egui"), allow(dead_code, unused_imports))]
+mod raster;
 mod resolve;
 #[cfg(feature = "tiny-skia")]
 pub mod scenes;

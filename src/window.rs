@@ -1,5 +1,5 @@
-//! Window: runs an unmodified egui app in a winit + softbuffer window, presented through
-//! frameless, in the spirit of eframe's `run_native`.
+//! Window: runs an app (egui, and content of its own below it) in a winit + softbuffer window,
+//! presented through frameless, in the spirit of eframe's `run_native`.
 
 use std::num::NonZeroU32;
 use std::rc::Rc;
@@ -76,6 +76,90 @@ pub fn run_egui(
     options: WindowOptions,
     app: impl FnMut(&mut egui::Ui),
 ) -> Result<RunReport, Error> {
+    run(options, EguiOnly(app))
+}
+
+/// An app that runs in a frameless window through [`run`]: an egui UI on top, and
+/// optionally content of its own painted below it (with the tiny-skia
+/// [`Canvas`](crate::Canvas) or any painter), both in the same tick.
+pub trait WindowApp {
+    /// The egui part, run each egui frame (when egui asks for one: input, animation, a repaint
+    /// request).
+    fn ui(&mut self, ui: &mut egui::Ui);
+
+    /// Paints the content below the UI into `target` for the tick at `target.tick()`.
+    /// Default: nothing (an egui-only app).
+    fn paint_below(&mut self, target: &mut crate::PhaseTarget) {
+        let _ = target;
+    }
+
+    /// True when [`paint_below`](WindowApp::paint_below) draws something; then refinement
+    /// covers it and the full-redraw fast path (which draws egui alone) is not used.
+    /// Default: `false`.
+    fn paints_below(&self) -> bool {
+        false
+    }
+
+    /// The display rectangles of the content below that changed since the last tick, or
+    /// `None` for all of it. Asked before every tick. Default: nothing changed.
+    fn damage_below(&mut self, size: Size) -> Option<Vec<crate::PixelRect>> {
+        let _ = size;
+        Some(Vec::new())
+    }
+
+    /// True while the content below keeps changing by itself (an animation): the runner keeps
+    /// ticking. Default: `false`, so a still window costs nothing.
+    fn animating(&self) -> bool {
+        false
+    }
+
+    /// The settings to render with from the next tick, given the current ones (to switch
+    /// grid, variant or refinement at run time). Default: unchanged.
+    fn settings(&mut self, current: Settings) -> Settings {
+        current
+    }
+}
+
+/// A borrowed app runs as the app does.
+impl<A: WindowApp + ?Sized> WindowApp for &mut A {
+    fn ui(&mut self, ui: &mut egui::Ui) {
+        (**self).ui(ui)
+    }
+    fn paint_below(&mut self, target: &mut crate::PhaseTarget) {
+        (**self).paint_below(target)
+    }
+    fn paints_below(&self) -> bool {
+        (**self).paints_below()
+    }
+    fn damage_below(&mut self, size: Size) -> Option<Vec<crate::PixelRect>> {
+        (**self).damage_below(size)
+    }
+    fn animating(&self) -> bool {
+        (**self).animating()
+    }
+    fn settings(&mut self, current: Settings) -> Settings {
+        (**self).settings(current)
+    }
+}
+
+/// An egui UI alone, as [`run_egui`] runs it.
+struct EguiOnly<F>(F);
+
+impl<F: FnMut(&mut egui::Ui)> WindowApp for EguiOnly<F> {
+    fn ui(&mut self, ui: &mut egui::Ui) {
+        (self.0)(ui)
+    }
+}
+
+/// Runs `app` in a window until it is closed: [`run_egui`] for apps that also paint content
+/// of their own below the egui UI ([`WindowApp`]). Damage is tracked: egui's by what its
+/// frames draw, the content below by [`WindowApp::damage_below`]; once everything has
+/// converged (and been refined) nothing runs until input, a repaint request, a resize or an
+/// animation.
+///
+/// # Errors
+/// As [`run_egui`].
+pub fn run(options: WindowOptions, app: impl WindowApp) -> Result<RunReport, Error> {
     let mut builder = EventLoop::builder();
     #[cfg(target_os = "linux")]
     {
@@ -103,6 +187,22 @@ pub fn run_egui(
     match runner.error {
         Some(e) => Err(e),
         None => Ok(runner.report),
+    }
+}
+
+/// Switches the compositor to `settings` where they differ (each switch keeps the display).
+fn apply_settings(c: &mut Compositor, settings: Settings) {
+    let current = c.settings();
+    if settings.grid() != current.grid() {
+        c.set_grid(settings.grid());
+    }
+    if settings.variant() != current.variant() {
+        c.set_variant(settings.variant());
+    }
+    // The runner always tracks damage; refinement is the app's to switch.
+    if settings.refinement() != current.refinement() {
+        c.set_refinement(settings.refinement());
+        c.damage_all();
     }
 }
 
@@ -140,7 +240,7 @@ struct Runner<A> {
     report: RunReport,
 }
 
-impl<A: FnMut(&mut egui::Ui)> Runner<A> {
+impl<A: WindowApp> Runner<A> {
     fn open(&mut self, event_loop: &ActiveEventLoop) -> Result<Running, Error> {
         let attributes = Window::default_attributes()
             .with_title(self.options.title.clone())
@@ -199,7 +299,7 @@ impl<A: FnMut(&mut egui::Ui)> Runner<A> {
             r.wants_frame = false;
             let input = r.egui.take_egui_input(&r.window);
             let app = &mut self.app;
-            let output = r.egui.egui_ctx().run_ui(input, |ui| app(ui));
+            let output = r.egui.egui_ctx().run_ui(input, |ui| app.ui(ui));
             self.report.egui_frames += 1;
             r.egui
                 .handle_platform_output(&r.window, output.platform_output);
@@ -221,6 +321,12 @@ impl<A: FnMut(&mut egui::Ui)> Runner<A> {
                 r.compositor.damage(rect);
             }
         }
+        let settings = self.app.settings(r.compositor.settings());
+        apply_settings(&mut r.compositor, settings);
+        match self.app.damage_below(r.compositor.size()) {
+            Some(rects) => rects.iter().for_each(|d| r.compositor.damage(*d)),
+            None => r.compositor.damage_all(),
+        }
         if self.options.exit_after_ticks.is_some() {
             // A fixed number of ticks was asked for: every tick paints.
             r.compositor.damage_all();
@@ -230,7 +336,14 @@ impl<A: FnMut(&mut egui::Ui)> Runner<A> {
             return Ok(());
         }
         let rasterizer = &mut r.rasterizer;
-        if r.compositor.settings().grid().n() == 1 {
+        if self.app.paints_below() {
+            // Both in one tick: the app's content, then the UI over it.
+            let app = &mut self.app;
+            r.compositor.tick(|target| {
+                app.paint_below(target);
+                rasterizer.paint_frame(target);
+            });
+        } else if r.compositor.settings().grid().n() == 1 {
             // Full redraw: rasterize straight into the display, no phase image or resolve.
             r.compositor.tick_full_resolution(|pixels, size| {
                 if let Err(e) = rasterizer.paint_frame_xrgb(pixels, size) {
@@ -278,7 +391,7 @@ fn resize_surface(r: &mut Running, width: u32, height: u32) -> Result<(), Error>
     Ok(())
 }
 
-impl<A: FnMut(&mut egui::Ui)> ApplicationHandler for Runner<A> {
+impl<A: WindowApp> ApplicationHandler for Runner<A> {
     fn resumed(&mut self, event_loop: &ActiveEventLoop) {
         if self.running.is_some() {
             return;
@@ -346,8 +459,10 @@ impl<A: FnMut(&mut egui::Ui)> ApplicationHandler for Runner<A> {
             event_loop.exit();
             return;
         }
-        let busy =
-            r.wants_frame || !r.compositor.is_settled() || self.options.exit_after_ticks.is_some();
+        let busy = r.wants_frame
+            || !r.compositor.is_settled()
+            || self.app.animating()
+            || self.options.exit_after_ticks.is_some();
         let wake = [r.repaint_at, self.deadline].into_iter().flatten().min();
         if busy && !r.hidden {
             r.window.request_redraw();

@@ -30,11 +30,7 @@ impl<F: FnMut(&mut PhaseTarget)> Painter for F {
 
 #[cfg(feature = "egui")]
 pub(crate) mod egui;
-#[cfg(feature = "egui")]
-mod egui_damage;
 #[cfg(feature = "tiny-skia")]
 pub(crate) mod guard;
-#[cfg(feature = "egui")]
-pub(crate) mod mesh;
 #[cfg(feature = "tiny-skia")]
 pub(crate) mod tiny_skia;

@@ -1,0 +1,591 @@
+//! What accuracy costs in time: every method on several scenes, its time per tick against
+//! full redraw (same run, alternating blocks of ticks), its error against the sharp full
+//! render R(t) and against the accumulation-buffer motion blur B(t), and how a still scene
+//! converges. Prints a markdown table, writes a CSV and plots (SVG and PNG).
+//!
+//! cargo run --release --all-features --example accuracy_cost
+//! cargo run --release --all-features --example accuracy_cost -- --quick   (seconds, for CI)
+
+use std::fmt::Write as _;
+use std::io::Write as _;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::time::Instant;
+
+use clap::Parser;
+use frameless::scenes::{self, Scene, SceneOptions};
+use frameless::{
+    Compositor, Grid, Hole, HoleMode, PixelRect, RgbaImage, Settings, Size, TemporalFilter,
+    Variant, diff,
+};
+
+#[path = "common/cli.rs"]
+#[allow(dead_code, reason = "shared by the examples, each uses a part")]
+mod cli;
+#[path = "common/egui_scene.rs"]
+#[allow(
+    dead_code,
+    reason = "shared by the examples and tests, each uses a part"
+)]
+mod egui_scene;
+#[path = "common/svg.rs"]
+#[allow(
+    dead_code,
+    reason = "shared by the examples and tests, each uses a part"
+)]
+mod svg;
+
+/// Run every method on every scene; print the table, write the CSV and the plots.
+#[derive(Parser, Debug)]
+#[command(
+    long_about = None,
+    after_help = "Exit status: 0 on success, 2 for a usage error, 1 when writing fails."
+)]
+struct Cli {
+    /// A small version that runs in seconds (160x90, 16 ticks), for CI.
+    #[arg(long)]
+    quick: bool,
+    /// Display size, WIDTHxHEIGHT. Default: 720x400 (160x90 with --quick); egui lays out its
+    /// demo as on a desktop from about 550 points wide.
+    #[arg(long, value_parser = cli::parse_size)]
+    size: Option<Size>,
+    /// Ticks per scene and method. Default: 48 (16 with --quick).
+    #[arg(long, value_parser = clap::value_parser!(u32).range(8..=10_000))]
+    ticks: Option<u32>,
+    /// Output folder for accuracy_cost.csv, accuracy_cost.md and the plots.
+    #[arg(long, default_value = "out/accuracy")]
+    out: PathBuf,
+}
+
+/// Ticks timed in a row per method, before the next method's turn.
+const BLOCK: u32 = 8;
+/// B(t) averages the full renders of this many tick times: the 2x2 grid's `n^2`.
+const BLUR_TICKS: usize = 4;
+
+/// A scene that stops moving at `stop`: the scene's own picture and damage up to then, still
+/// afterwards.
+struct StopsAt {
+    inner: Box<dyn Scene>,
+    stop: f64,
+}
+
+impl Scene for StopsAt {
+    fn paint(&mut self, target: &mut frameless::PhaseTarget, time: f64) {
+        self.inner.paint(target, time.min(self.stop));
+    }
+    fn background(&self) -> [u8; 4] {
+        self.inner.background()
+    }
+    fn damage(&mut self, size: Size, from: f64, to: f64) -> Option<Vec<PixelRect>> {
+        let (from, to) = (from.min(self.stop), to.min(self.stop));
+        if from == to {
+            return Some(Vec::new());
+        }
+        self.inner.damage(size, from, to)
+    }
+}
+
+/// An SVG illustration drifting across the display.
+const ILLUSTRATION: &str = r##"<svg xmlns="http://www.w3.org/2000/svg" width="640" height="360">
+  <defs>
+    <linearGradient id="sky" x1="0" y1="0" x2="0" y2="1">
+      <stop offset="0" stop-color="#1d3557"/><stop offset="1" stop-color="#457b9d"/>
+    </linearGradient>
+    <radialGradient id="sun"><stop offset="0" stop-color="#ffd166"/><stop offset="1" stop-color="#ef476f"/></radialGradient>
+  </defs>
+  <rect x="-200" y="-200" width="1040" height="760" fill="url(#sky)"/>
+  <circle cx="470" cy="110" r="60" fill="url(#sun)"/>
+  <path d="M0 300 Q160 200 320 290 T640 270 L640 360 L0 360 Z" fill="#2a9d8f" stroke="#e9f5db" stroke-width="2"/>
+  <g fill="none" stroke="#f1faee" stroke-width="1">
+    <path d="M40 60 h120 M40 70 h90 M40 80 h110 M40 90 h70"/>
+  </g>
+  <text x="40" y="150" font-family="sans-serif" font-size="28" fill="#f1faee">frameless</text>
+</svg>"##;
+
+/// Builds scene `name` afresh (each method gets its own, since scenes keep state).
+fn scene(name: &str, ticks: u32, anti_alias: bool) -> Box<dyn Scene> {
+    let options = SceneOptions {
+        anti_alias,
+        ..SceneOptions::default()
+    };
+    match name {
+        "desktop" => scenes::builtin("layers", options).expect("built in"),
+        "small-shapes" => scenes::builtin("still", options).expect("built in"),
+        "egui-drag" => Box::new(egui_scene::EguiScene::new(egui_scene::EguiUi::Drag)),
+        "svg" => Box::new(
+            svg::SvgScene::from_data(ILLUSTRATION.as_bytes(), (2.5, 1.0), anti_alias)
+                .expect("the illustration parses"),
+        ),
+        "drag-stops" => Box::new(StopsAt {
+            inner: scenes::builtin("drag", options).expect("built in"),
+            stop: f64::from(ticks / 2),
+        }),
+        _ => unreachable!("no scene {name}"),
+    }
+}
+
+const SCENES: [&str; 5] = ["desktop", "small-shapes", "egui-drag", "svg", "drag-stops"];
+
+/// Whether scene `name` is drawn with tiny-skia (so that anti-aliasing can be turned off).
+fn tiny_skia(name: &str) -> bool {
+    name != "egui-drag"
+}
+
+/// One method: its name, its settings, and whether it draws without anti-aliasing.
+struct Method {
+    name: &'static str,
+    settings: Settings,
+    no_aa: bool,
+}
+
+fn methods(size: Size) -> Vec<Method> {
+    let (w, h) = (size.width() as f32, size.height() as f32);
+    let hole = Variant::Hole(Hole {
+        centre: (w / 2.0, h / 2.0),
+        radius: w.min(h) / 4.0,
+        mode: HoleMode::Paper,
+        seed: 1,
+    });
+    let g = |n| Settings::new(Grid::new(n).expect("1..=4"));
+    let m = |name, settings, no_aa| Method {
+        name,
+        settings,
+        no_aa,
+    };
+    vec![
+        m("full redraw", g(1), false),
+        m("n=2", g(2), false),
+        m("n=3", g(3), false),
+        m("n=4", g(4), false),
+        m(
+            "n=2 random",
+            g(2).with_variant(Variant::Random { seed: 1 }),
+            false,
+        ),
+        m(
+            "n=2 semi ramp",
+            g(2).with_variant(Variant::Semi {
+                filter: TemporalFilter::Ramp,
+            }),
+            false,
+        ),
+        m(
+            "n=2 semi gentle",
+            g(2).with_variant(Variant::Semi {
+                filter: TemporalFilter::Gentle,
+            }),
+            false,
+        ),
+        m("n=2 hole", g(2).with_variant(hole), false),
+        m("n=2 damage+refine", g(2).with_damage_tracking(true), false),
+        m(
+            "n=2 damage no refine",
+            g(2).with_damage_tracking(true).with_refinement(false),
+            false,
+        ),
+        m("n=2 no AA", g(2), true),
+        m("full redraw no AA", g(1), true),
+    ]
+}
+
+/// The errors of one displayed tick.
+#[derive(Clone, Copy, Debug)]
+struct Errors {
+    psnr_r: f64,
+    max_r: u8,
+    flip_r: f32,
+    psnr_b: f64,
+    flip_b: f32,
+}
+
+fn flip(reference: &RgbaImage, test: &RgbaImage) -> f32 {
+    let rgb = |i: &RgbaImage| -> Vec<u8> {
+        i.data()
+            .chunks_exact(4)
+            .flat_map(|p| [p[0], p[1], p[2]])
+            .collect()
+    };
+    let (w, h) = (reference.size().width(), reference.size().height());
+    let r = nv_flip::FlipImageRgb8::with_data(w, h, &rgb(reference));
+    let t = nv_flip::FlipImageRgb8::with_data(w, h, &rgb(test));
+    let map = nv_flip::flip(r, t, nv_flip::DEFAULT_PIXELS_PER_DEGREE);
+    nv_flip::FlipPool::from_image(&map).mean()
+}
+
+/// The mean of `images`, rounded: the accumulation-buffer motion blur.
+fn mean(images: &[&RgbaImage]) -> RgbaImage {
+    let first = images[0];
+    let mut sum = vec![0u32; first.data().len()];
+    for image in images {
+        for (s, &v) in sum.iter_mut().zip(image.data()) {
+            *s += u32::from(v);
+        }
+    }
+    let k = images.len() as u32;
+    let data = sum.iter().map(|&s| ((s + k / 2) / k) as u8).collect();
+    RgbaImage::from_rgba8(first.size().width(), first.size().height(), data).expect("same size")
+}
+
+/// One method's run on one scene.
+struct Run {
+    millis: Vec<f64>,
+    errors: Vec<Errors>,
+    displays: Vec<RgbaImage>,
+}
+
+fn median(v: &[f64]) -> f64 {
+    let mut v = v.to_vec();
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
+fn mean_of(v: impl Iterator<Item = f64>) -> f64 {
+    let (mut sum, mut count) = (0.0f64, 0.0f64);
+    for x in v {
+        sum += x;
+        count += 1.0;
+    }
+    sum / count.max(1.0)
+}
+
+/// PSNR capped for averaging: an exact tick counts as 99 dB.
+fn finite_psnr(p: f64) -> f64 {
+    if p.is_finite() { p } else { 99.0 }
+}
+
+fn run(cli: &Cli) -> Result<(), String> {
+    let size = cli.size.unwrap_or(if cli.quick {
+        Size::new(160, 90).expect("valid")
+    } else {
+        Size::new(640, 360).expect("valid")
+    });
+    let ticks = cli.ticks.unwrap_or(if cli.quick { 16 } else { 48 });
+    std::fs::create_dir_all(&cli.out)
+        .map_err(|e| format!("cannot create {}: {e}", cli.out.display()))?;
+    let methods = methods(size);
+    let total = SCENES.len() as u64 * methods.len() as u64 * u64::from(ticks);
+    let bar = indicatif::ProgressBar::new(total).with_style(
+        indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} ticks {msg}")
+            .expect("a valid template"),
+    );
+    let mut csv = String::from("scene,method,tick,ms,psnr_r,max_diff_r,flip_r,psnr_b,flip_b\n");
+    let mut table = String::new();
+    let mut summary: Vec<(String, String, f64, f64, f64)> = Vec::new(); // scene, method, ratio, flip_r, flip_b
+    let mut stop_curves: Vec<(String, Vec<f32>)> = Vec::new();
+    for scene_name in SCENES {
+        bar.set_message(scene_name);
+        // R(t): the sharp full render at each tick time, once per scene.
+        let mut reference_scene = scene(scene_name, ticks, true);
+        let background = reference_scene.background();
+        let references: Vec<RgbaImage> = (0..ticks)
+            .map(|t| {
+                let full = Settings::default().with_background(background);
+                let d = scenes::reference(reference_scene.as_mut(), size, full, f64::from(t));
+                RgbaImage::from_display(&d)
+            })
+            .collect();
+        let applies = |m: &Method| !m.no_aa || tiny_skia(scene_name);
+        let chosen: Vec<&Method> = methods.iter().filter(|m| applies(m)).collect();
+        let mut states: Vec<(Compositor, Box<dyn Scene>)> = chosen
+            .iter()
+            .map(|m| {
+                let s = scene(scene_name, ticks, !m.no_aa);
+                let settings = m.settings.with_background(s.background());
+                (Compositor::new(size, settings), s)
+            })
+            .collect();
+        let mut runs: Vec<Run> = chosen
+            .iter()
+            .map(|_| Run {
+                millis: Vec::new(),
+                errors: Vec::new(),
+                displays: Vec::new(),
+            })
+            .collect();
+        // Alternating blocks: every method runs ticks b*BLOCK.. before any runs the next block.
+        for block in 0..ticks.div_ceil(BLOCK) {
+            for (k, (compositor, s)) in states.iter_mut().enumerate() {
+                for _ in block * BLOCK..((block + 1) * BLOCK).min(ticks) {
+                    let start = Instant::now();
+                    scenes::tick(compositor, s.as_mut());
+                    runs[k].millis.push(start.elapsed().as_secs_f64() * 1e3);
+                    runs[k]
+                        .displays
+                        .push(RgbaImage::from_display(compositor.display()));
+                    bar.inc(1);
+                }
+            }
+        }
+        // Errors, outside the timing.
+        // B(t): the mean of the full renders at the last four tick times, the motion blur of
+        // the paper's 2x2 grid: one target for every method, full redraw included.
+        let blurs: Vec<RgbaImage> = (0..ticks as usize)
+            .map(|t| {
+                let shown: Vec<&RgbaImage> = (0..BLUR_TICKS)
+                    .map(|j| &references[t.saturating_sub(j)])
+                    .collect();
+                mean(&shown)
+            })
+            .collect();
+        for (k, m) in chosen.iter().enumerate() {
+            let run = &mut runs[k];
+            for (t, display) in run.displays.iter().enumerate() {
+                let (r, b) = (&references[t], &blurs[t]);
+                let cr = diff::compare(r, display).map_err(|e| e.to_string())?;
+                let cb = diff::compare(b, display).map_err(|e| e.to_string())?;
+                let e = Errors {
+                    psnr_r: cr.psnr,
+                    max_r: cr.max_channel_diff,
+                    flip_r: flip(r, display),
+                    psnr_b: cb.psnr,
+                    flip_b: flip(b, display),
+                };
+                run.errors.push(e);
+                let _ = writeln!(
+                    csv,
+                    "{scene_name},{},{t},{:.4},{:.3},{},{:.5},{:.3},{:.5}",
+                    m.name,
+                    run.millis[t],
+                    finite_psnr(e.psnr_r),
+                    e.max_r,
+                    e.flip_r,
+                    finite_psnr(e.psnr_b),
+                    e.flip_b
+                );
+            }
+        }
+        let full_ms = median(&runs[0].millis);
+        // Errors while moving, after the first ticks (whose displays still show the fill and
+        // whose B(t) reaches before tick 0).
+        let moving = match scene_name {
+            "drag-stops" => BLUR_TICKS..ticks as usize / 2,
+            _ => BLUR_TICKS..ticks as usize,
+        };
+        let _ = writeln!(
+            table,
+            "\n### {scene_name} ({}x{}, {ticks} ticks)\n",
+            size.width(),
+            size.height()
+        );
+        let _ = writeln!(
+            table,
+            "| method | tick ms | / full redraw | PSNR vs R | FLIP vs R | PSNR vs B | FLIP vs B | still from | exact from | final PSNR | final max |"
+        );
+        let _ = writeln!(table, "|---|---|---|---|---|---|---|---|---|---|---|");
+        for (k, m) in chosen.iter().enumerate() {
+            let run = &runs[k];
+            let ms = median(&run.millis);
+            let errs = &run.errors[moving.clone()];
+            let psnr_r = mean_of(errs.iter().map(|e| finite_psnr(e.psnr_r)));
+            let flip_r = mean_of(errs.iter().map(|e| f64::from(e.flip_r)));
+            let psnr_b = mean_of(errs.iter().map(|e| finite_psnr(e.psnr_b)));
+            let flip_b = mean_of(errs.iter().map(|e| f64::from(e.flip_b)));
+            // The first tick from which the display no longer changes, and from which it
+            // equals full redraw, if any.
+            let d = &run.displays;
+            let still = (0..d.len())
+                .find(|&t| d[t..].iter().all(|x| x.data() == d[t].data()))
+                .map_or("-".to_string(), |t| t.to_string());
+            let exact = (0..d.len())
+                .find(|&t| (t..d.len()).all(|u| d[u].data() == references[u].data()))
+                .map_or("never".to_string(), |t| t.to_string());
+            let last = run.errors.last().expect("ticks ran");
+            let _ = writeln!(
+                table,
+                "| {} | {ms:.3} | {:.3} | {psnr_r:.1} | {flip_r:.4} | {psnr_b:.1} | {flip_b:.4} | {still} | {exact} | {} | {} |",
+                m.name,
+                ms / full_ms,
+                if last.psnr_r.is_finite() {
+                    format!("{:.1}", last.psnr_r)
+                } else {
+                    "exact".into()
+                },
+                last.max_r
+            );
+            summary.push((
+                scene_name.into(),
+                m.name.into(),
+                ms / full_ms,
+                flip_r,
+                flip_b,
+            ));
+            if scene_name == "drag-stops" {
+                stop_curves.push((m.name.into(), run.errors.iter().map(|e| e.flip_r).collect()));
+            }
+        }
+    }
+    bar.finish_and_clear();
+    let header = format!(
+        "Accuracy and cost, {}x{}, {ticks} ticks per scene and method. R = the sharp full render \
+         at the tick's time, B = the mean of the full renders at the last 4 tick times (the \
+         accumulation-buffer motion blur of the paper's 2x2 grid, one target for every method). \
+         Errors are means over the ticks the scene moves, from tick 4 (drag-stops stops halfway); still/exact from = the first tick from which \
+         the display stops changing / equals full redraw.\n",
+        size.width(),
+        size.height()
+    );
+    println!("{header}{table}");
+    let write = |name: &str, text: &str| -> Result<(), String> {
+        let path = cli.out.join(name);
+        std::fs::File::create(&path)
+            .and_then(|mut f| f.write_all(text.as_bytes()))
+            .map_err(|e| format!("cannot write {}: {e}", path.display()))
+    };
+    write("accuracy_cost.csv", &csv)?;
+    write("accuracy_cost.md", &format!("{header}{table}"))?;
+    plots(&cli.out, &summary, &stop_curves)?;
+    println!(
+        "wrote {} and the plots (pareto-*.svg/png, drag-stops-over-time.svg/png)",
+        cli.out.join("accuracy_cost.csv").display()
+    );
+    Ok(())
+}
+
+/// Per scene, FLIP error against R(t) over cost (the Pareto front of the methods); and the
+/// error of every method over the ticks of the scene that stops halfway.
+fn plots(
+    out: &Path,
+    summary: &[(String, String, f64, f64, f64)],
+    stop_curves: &[(String, Vec<f32>)],
+) -> Result<(), String> {
+    use plotters::prelude::*;
+    static FONT: &[u8] = epaint_default_fonts::UBUNTU_LIGHT;
+    // Registering twice (a second run in one process) is harmless.
+    let _ = plotters::style::register_font("sans-serif", FontStyle::Normal, FONT);
+    let err = |e: &dyn std::fmt::Display| format!("plot: {e}");
+    for scene in SCENES {
+        let points: Vec<_> = summary.iter().filter(|s| s.0 == scene).collect();
+        let max_x = points.iter().map(|p| p.2).fold(1.0, f64::max) * 1.1;
+        let max_y = points.iter().map(|p| p.3).fold(0.01, f64::max) * 1.15;
+        for svg in [true, false] {
+            let path = out.join(format!(
+                "pareto-{scene}.{}",
+                if svg { "svg" } else { "png" }
+            ));
+            macro_rules! draw {
+                ($root:expr) => {{
+                    let root = $root.into_drawing_area();
+                    root.fill(&WHITE).map_err(|e| err(&e))?;
+                    let mut chart = ChartBuilder::on(&root)
+                        .caption(
+                            format!("{scene}: error against time per tick"),
+                            ("sans-serif", 20),
+                        )
+                        .margin(12)
+                        .x_label_area_size(36)
+                        .y_label_area_size(56)
+                        .build_cartesian_2d(0.0..max_x, 0.0..max_y)
+                        .map_err(|e| err(&e))?;
+                    chart
+                        .configure_mesh()
+                        .x_desc("time per tick / full redraw")
+                        .y_desc("mean FLIP against R(t)")
+                        .label_style(("sans-serif", 13))
+                        .draw()
+                        .map_err(|e| err(&e))?;
+                    for (k, p) in points.iter().enumerate() {
+                        let colour = Palette99::pick(k).to_rgba();
+                        chart
+                            .draw_series(std::iter::once(Circle::new(
+                                (p.2, p.3),
+                                5,
+                                colour.filled(),
+                            )))
+                            .map_err(|e| err(&e))?
+                            .label(p.1.clone())
+                            .legend(move |(x, y)| Circle::new((x, y), 4, colour.filled()));
+                    }
+                    chart
+                        .configure_series_labels()
+                        .background_style(WHITE.mix(0.85))
+                        .border_style(BLACK)
+                        .label_font(("sans-serif", 12))
+                        .draw()
+                        .map_err(|e| err(&e))?;
+                    root.present().map_err(|e| err(&e))?;
+                }};
+            }
+            if svg {
+                draw!(SVGBackend::new(&path, (760, 480)));
+            } else {
+                draw!(BitMapBackend::new(&path, (760, 480)));
+            }
+        }
+    }
+    let ticks = stop_curves.first().map_or(1, |c| c.1.len());
+    let max_y = stop_curves
+        .iter()
+        .flat_map(|c| c.1.iter().copied())
+        .fold(0.01f32, f32::max)
+        * 1.1;
+    for svg in [true, false] {
+        let path = out.join(format!(
+            "drag-stops-over-time.{}",
+            if svg { "svg" } else { "png" }
+        ));
+        macro_rules! draw {
+            ($root:expr) => {{
+                let root = $root.into_drawing_area();
+                root.fill(&WHITE).map_err(|e| err(&e))?;
+                let mut chart = ChartBuilder::on(&root)
+                    .caption(
+                        "drag-stops: error against R(t) over the ticks (motion stops halfway)",
+                        ("sans-serif", 18),
+                    )
+                    .margin(12)
+                    .x_label_area_size(36)
+                    .y_label_area_size(56)
+                    .build_cartesian_2d(0..ticks, 0.0f32..max_y)
+                    .map_err(|e| err(&e))?;
+                chart
+                    .configure_mesh()
+                    .x_desc("tick")
+                    .y_desc("mean FLIP against R(t)")
+                    .label_style(("sans-serif", 13))
+                    .draw()
+                    .map_err(|e| err(&e))?;
+                for (k, (name, curve)) in stop_curves.iter().enumerate() {
+                    let colour = Palette99::pick(k).to_rgba();
+                    chart
+                        .draw_series(LineSeries::new(
+                            curve.iter().enumerate().map(|(t, &v)| (t, v)),
+                            colour.stroke_width(2),
+                        ))
+                        .map_err(|e| err(&e))?
+                        .label(name.clone())
+                        .legend(move |(x, y)| {
+                            PathElement::new(vec![(x, y), (x + 16, y)], colour.stroke_width(2))
+                        });
+                }
+                chart
+                    .configure_series_labels()
+                    .background_style(WHITE.mix(0.85))
+                    .border_style(BLACK)
+                    .label_font(("sans-serif", 12))
+                    .draw()
+                    .map_err(|e| err(&e))?;
+                root.present().map_err(|e| err(&e))?;
+            }};
+        }
+        if svg {
+            draw!(SVGBackend::new(&path, (900, 500)));
+        } else {
+            draw!(BitMapBackend::new(&path, (900, 500)));
+        }
+    }
+    Ok(())
+}
+
+fn main() -> ExitCode {
+    let cli = match cli::parse::<Cli>() {
+        Ok(cli) => cli,
+        Err(code) => return code,
+    };
+    match run(&cli) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(message) => {
+            eprintln!("error: {message}");
+            ExitCode::FAILURE
+        }
+    }
+}

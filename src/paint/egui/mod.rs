@@ -1,0 +1,536 @@
+//! The egui painter path: a strided software rasterizer for epaint's meshes and textures.
+
+mod damage;
+mod occlusion;
+mod prepare;
+mod shading;
+mod textures;
+
+use std::collections::{HashMap, HashSet};
+
+use epaint::textures::{TextureFilter, TextureOptions, TextureWrapMode, TexturesDelta};
+use epaint::{ClippedPrimitive, Color32, ImageData, Primitive, TextureId, Vertex};
+
+use crate::raster::{self as mesh, Fixed, PixelBox, Pixels, Shade, Strided};
+use crate::{Error, PhaseTarget, Size};
+use damage::CellHashes;
+use prepare::*;
+use shading::*;
+use textures::*;
+
+/// Renders epaint's output, `ClippedPrimitive`s and `TexturesDelta`s, into a
+/// [`PhaseTarget`], evaluating only the phase's sample positions (paper section 4.2).
+///
+/// The same rasterizer at `n = 1` is a full-resolution software renderer for egui. Coverage
+/// uses exact integer edge functions at pixel centres with the top-left rule, so triangles
+/// that share an edge cover every pixel once, and a still UI converges to the full-resolution
+/// image bit for bit for every grid. Textures are sampled bilinearly (or nearest, as the
+/// texture's options say) and multiplied by the vertex colour; blending is premultiplied
+/// source-over in gamma space, as egui expects. Axis-aligned quads (most of what egui draws:
+/// rectangles and glyphs) take a fast path.
+///
+/// Bad input is skipped with a `log` warning, never a panic: non-finite or huge vertex
+/// positions, indices out of range, unknown texture ids, texture patches outside their
+/// texture, and paint callbacks (which need a GPU).
+///
+/// ```
+/// # #[cfg(feature = "egui")] {
+/// use frameless::{Compositor, EguiRasterizer, Grid, Settings, Size};
+///
+/// let ctx = egui::Context::default();
+/// let input = egui::RawInput {
+///     screen_rect: Some(egui::Rect::from_min_size(egui::Pos2::ZERO, egui::vec2(320.0, 200.0))),
+///     ..Default::default()
+/// };
+/// let output = ctx.run_ui(input, |ui| {
+///     ui.label("Hello");
+/// });
+/// let primitives = ctx.tessellate(output.shapes, output.pixels_per_point);
+///
+/// let mut rasterizer = EguiRasterizer::default();
+/// rasterizer.update_textures(output.textures_delta);
+/// // Prepared once per egui frame, painted into every phase until the next frame:
+/// rasterizer.set_frame(&primitives, output.pixels_per_point);
+/// let mut compositor = Compositor::new(Size::new(320, 200).unwrap(), Settings::new(Grid::new(2).unwrap()));
+/// for _ in 0..4 {
+///     compositor.tick_with(&mut rasterizer);
+/// }
+/// // A still UI converges exactly: the 1 x 1 grid shows the same pixels.
+/// let mut full = Compositor::new(Size::new(320, 200).unwrap(), Settings::new(Grid::FULL));
+/// full.tick_with(&mut rasterizer);
+/// assert_eq!(compositor.display(), full.display());
+/// # }
+/// ```
+#[derive(Debug, Default)]
+pub struct EguiRasterizer {
+    textures: HashMap<TextureId, Texture>,
+    pending_free: Vec<TextureId>,
+    warned: HashSet<String>,
+    /// Each vertex of the mesh being prepared, snapped once; reused across meshes.
+    corners: Vec<Option<Corner>>,
+    /// The prepared frame.
+    batches: Vec<Batch>,
+    items: Vec<Item>,
+    /// The version of each texture's contents, bumped by every change.
+    versions: HashMap<TextureId, u64>,
+    /// The damage cells of the frame given to `set_frame`, and of the one before.
+    cells: Option<CellHashes>,
+    previous_cells: Option<CellHashes>,
+}
+
+impl EguiRasterizer {
+    /// A rasterizer with no textures.
+    pub fn new() -> EguiRasterizer {
+        EguiRasterizer::default()
+    }
+
+    /// Takes one egui frame's texture changes. Call once per egui frame, before painting that
+    /// frame's primitives.
+    ///
+    /// frameless paints a frame's primitives over several ticks (until the next egui frame), so
+    /// the textures this delta frees are kept until the *next* call, when the primitives that
+    /// may still use them have been replaced. The delta is consumed (egui 0.37 asserts that
+    /// no delta is dropped unapplied).
+    pub fn update_textures(&mut self, mut delta: TexturesDelta) {
+        for id in std::mem::take(&mut self.pending_free) {
+            self.textures.remove(&id);
+            *self.versions.entry(id).or_default() += 1;
+        }
+        for (id, deltas) in &delta.set {
+            *self.versions.entry(*id).or_default() += 1;
+            for d in deltas {
+                let ImageData::Color(image) = &d.image;
+                let [w, h] = image.size;
+                let texels: Vec<[u8; 4]> = image.pixels.iter().map(|c| c.to_array()).collect();
+                if texels.len() != w * h || w == 0 || h == 0 {
+                    self.warn(format!(
+                        "texture {id:?} has {} texels for {w}x{h}; skipped",
+                        texels.len()
+                    ));
+                    continue;
+                }
+                match d.pos {
+                    None => {
+                        self.textures.insert(
+                            *id,
+                            Texture {
+                                width: w,
+                                height: h,
+                                additive: !texels.iter().all(|&t| mesh::is_premultiplied(t)),
+                                texels,
+                                options: d.options,
+                            },
+                        );
+                    }
+                    Some([x, y]) => self.patch(*id, [x, y], [w, h], &texels, d.options),
+                }
+            }
+        }
+        self.pending_free.extend(delta.free.iter().copied());
+        delta.clear();
+    }
+
+    fn patch(
+        &mut self,
+        id: TextureId,
+        [x, y]: [usize; 2],
+        [w, h]: [usize; 2],
+        texels: &[[u8; 4]],
+        options: TextureOptions,
+    ) {
+        let Some(tex) = self.textures.get_mut(&id) else {
+            self.warn(format!("patch for unknown texture {id:?}; skipped"));
+            return;
+        };
+        if x.checked_add(w).is_none_or(|r| r > tex.width)
+            || y.checked_add(h).is_none_or(|b| b > tex.height)
+        {
+            let (tw, th) = (tex.width, tex.height);
+            self.warn(format!(
+                "patch {w}x{h} at ({x},{y}) lies outside texture {id:?} of {tw}x{th}; skipped"
+            ));
+            return;
+        }
+        tex.options = options;
+        tex.additive |= !texels.iter().all(|&t| mesh::is_premultiplied(t));
+        for (row, src) in texels.chunks_exact(w).enumerate() {
+            let at = (y + row) * tex.width + x;
+            tex.texels[at..at + w].copy_from_slice(src);
+        }
+    }
+
+    /// Number of textures held.
+    pub fn texture_count(&self) -> usize {
+        self.textures.len()
+    }
+
+    fn warn(&mut self, message: String) {
+        // Once per distinct message: a bad mesh repeats every tick.
+        if self.warned.len() < 1024 && self.warned.insert(message.clone()) {
+            log::warn!("{message}");
+        }
+    }
+
+    /// Paints `primitives` (positions in points) into the target's phase: [`set_frame`]
+    /// and [`paint_frame`] in one call. `pixels_per_point` scales points to display pixels.
+    ///
+    /// [`set_frame`]: EguiRasterizer::set_frame
+    /// [`paint_frame`]: EguiRasterizer::paint_frame
+    pub fn paint(
+        &mut self,
+        target: &mut PhaseTarget,
+        primitives: &[ClippedPrimitive],
+        pixels_per_point: f32,
+    ) {
+        self.set_frame(primitives, pixels_per_point);
+        self.paint_frame(target);
+    }
+
+    /// Takes one egui frame's primitives (after [`update_textures`]) and prepares them:
+    /// snapping, quad detection, flat colours and texture filters are worked out once here,
+    /// since frameless paints the same frame into every phase until the next one arrives.
+    /// A non-finite or non-positive `pixels_per_point` prepares an empty frame.
+    ///
+    /// [`update_textures`]: EguiRasterizer::update_textures
+    pub fn set_frame(&mut self, primitives: &[ClippedPrimitive], pixels_per_point: f32) {
+        let versions = &self.versions;
+        let cells = CellHashes::of_frame(primitives, pixels_per_point, |id| {
+            versions.get(&id).copied().unwrap_or(0)
+        });
+        self.previous_cells = self.cells.replace(cells);
+        self.batches.clear();
+        self.items.clear();
+        if !(pixels_per_point.is_finite() && pixels_per_point > 0.0) {
+            self.warn(format!(
+                "pixels_per_point {pixels_per_point} is not a positive number; nothing painted"
+            ));
+            return;
+        }
+        for primitive in primitives {
+            let r = primitive.clip_rect;
+            // As egui's GPU backends do: scale and round (clamped to the display when painting).
+            let edge = |v: f32| {
+                let p = mesh::round((v * pixels_per_point).clamp(-1e7, 1e7));
+                if v.is_nan() { 0 } else { p }
+            };
+            let clip = PixelBox {
+                x0: edge(r.min.x),
+                y0: edge(r.min.y),
+                x1: edge(r.max.x),
+                y1: edge(r.max.y),
+            };
+            if clip.x0 >= clip.x1 || clip.y0 >= clip.y1 {
+                continue;
+            }
+            match &primitive.primitive {
+                Primitive::Mesh(m) => {
+                    let Some(texture) = self.textures.get(&m.texture_id) else {
+                        let id = m.texture_id;
+                        self.warn(format!("mesh uses unknown texture {id:?}; skipped"));
+                        continue;
+                    };
+                    self.corners.clear();
+                    self.corners
+                        .extend(m.vertices.iter().map(|v| corner(v, pixels_per_point)));
+                    let start = self.items.len();
+                    let result = prepare_mesh(
+                        texture,
+                        &m.vertices,
+                        &self.corners,
+                        &m.indices,
+                        pixels_per_point,
+                        &mut self.items,
+                    );
+                    self.batches.push(Batch {
+                        texture: m.texture_id,
+                        clip,
+                        items: start..self.items.len(),
+                    });
+                    if let Err(message) = result {
+                        self.warn(message);
+                    }
+                }
+                Primitive::Callback(_) => {
+                    self.warn("paint callbacks need a GPU backend; skipped".to_string());
+                }
+            }
+        }
+        self.hide_occluded();
+    }
+
+    /// How the frame given to [`set_frame`](EguiRasterizer::set_frame) is drawn: how many
+    /// triangles took each fast path. For checking that a mesh producer's output reaches
+    /// them (a tessellator's index order does not matter; its geometry does).
+    pub fn frame_stats(&self) -> FrameStats {
+        let mut stats = FrameStats::default();
+        for item in &self.items {
+            match item {
+                Item::Triangle(..) => stats.triangles += 1,
+                Item::Polygon(..) => stats.polygons += 1,
+                Item::Quad(..) => stats.quads += 1,
+            }
+        }
+        stats
+    }
+
+    /// The display rectangles where the frame given to the last
+    /// [`set_frame`](EguiRasterizer::set_frame) differs from the one before it, for
+    /// [`Compositor::damage`](crate::Compositor::damage): exact, since a rectangle whose
+    /// triangles, clip and textures are all the same as last frame's shows the same pixels.
+    /// The whole display for the first frame.
+    pub fn frame_damage(&self, size: Size) -> Vec<crate::PixelRect> {
+        match (&self.cells, &self.previous_cells) {
+            (Some(cells), Some(previous)) => cells.changed_since(previous, size),
+            _ => vec![crate::PixelRect::of_size(size)],
+        }
+    }
+
+    /// Rasterizes the frame given to [`set_frame`](EguiRasterizer::set_frame) into the
+    /// target's phase, at the phase's sample positions only.
+    pub fn paint_frame(&mut self, target: &mut PhaseTarget) {
+        let display = target.display_size();
+        let region = target.clip();
+        let grid = target.grid();
+        let phase = target.phase();
+        let stride = target.size().width() as usize;
+        let dst = Strided::new(
+            target.data_mut(),
+            stride,
+            i64::from(grid.n()),
+            i64::from(phase.dx()),
+            i64::from(phase.dy()),
+        );
+        self.rasterize(dst, display, region);
+    }
+
+    /// Rasterizes the frame given to [`set_frame`](EguiRasterizer::set_frame) at full
+    /// resolution straight into `pixels`, `0x00RRGGBB` words in rows of `size.width()`, such
+    /// as a softbuffer buffer: the full-resolution renderer on its own, without a phase image
+    /// or a resolve. The frame is blended over what `pixels` holds, as over an opaque
+    /// surface, so clear it first. The result is exactly what a [`Compositor`] with a
+    /// 1 x 1 grid shows for the same frame over the same background.
+    ///
+    /// # Errors
+    /// [`Error::BufferSize`] if `pixels` does not hold `size.area()` words; nothing is drawn.
+    ///
+    /// ```
+    /// # #[cfg(feature = "egui")] {
+    /// use frameless::{EguiRasterizer, Size};
+    ///
+    /// let ctx = egui::Context::default();
+    /// let input = egui::RawInput {
+    ///     screen_rect: Some(egui::Rect::from_min_size(egui::Pos2::ZERO, egui::vec2(320.0, 200.0))),
+    ///     ..Default::default()
+    /// };
+    /// let output = ctx.run_ui(input, |ui| {
+    ///     egui::Frame::new().fill(egui::Color32::RED).show(ui, |ui| ui.label("Hello"));
+    /// });
+    /// let primitives = ctx.tessellate(output.shapes, output.pixels_per_point);
+    ///
+    /// let mut rasterizer = EguiRasterizer::new();
+    /// rasterizer.update_textures(output.textures_delta);
+    /// rasterizer.set_frame(&primitives, output.pixels_per_point);
+    /// let size = Size::new(320, 200).unwrap();
+    /// let mut buffer = vec![0u32; size.area()]; // black, as 0x00RRGGBB
+    /// rasterizer.paint_frame_xrgb(&mut buffer, size).unwrap();
+    /// assert_eq!(buffer[size.width() as usize + 1], 0x00ff_0000); // inside the red frame
+    /// assert!(rasterizer.paint_frame_xrgb(&mut buffer[1..], size).is_err());
+    /// # }
+    /// ```
+    ///
+    /// [`Compositor`]: crate::Compositor
+    pub fn paint_frame_xrgb(&mut self, pixels: &mut [u32], size: Size) -> Result<(), Error> {
+        if pixels.len() != size.area() {
+            return Err(Error::BufferSize {
+                expected: size.area(),
+                actual: pixels.len(),
+            });
+        }
+        let dst = Strided::new(pixels, size.width() as usize, 1, 0, 0);
+        self.rasterize(dst, size, crate::PixelRect::of_size(size));
+        Ok(())
+    }
+
+    /// Only the pixels of `region` are drawn: the same samples as a whole frame, fewer of them.
+    fn rasterize<P: Pixels + ?Sized>(
+        &self,
+        mut dst: Strided<'_, P>,
+        display: Size,
+        region: crate::PixelRect,
+    ) {
+        let (dw, dh) = (i64::from(display.width()), i64::from(display.height()));
+        let (rx0, ry0) = (i64::from(region.x0), i64::from(region.y0));
+        let (rx1, ry1) = (i64::from(region.x1).min(dw), i64::from(region.y1).min(dh));
+        for batch in &self.batches {
+            let clip = PixelBox {
+                x0: batch.clip.x0.clamp(rx0, rx1.max(rx0)),
+                y0: batch.clip.y0.clamp(ry0, ry1.max(ry0)),
+                x1: batch.clip.x1.clamp(rx0, rx1.max(rx0)),
+                y1: batch.clip.y1.clamp(ry0, ry1.max(ry0)),
+            };
+            if clip.x0 >= clip.x1 || clip.y0 >= clip.y1 {
+                continue;
+            }
+            // None for a texture freed since set_frame (update_textures without set_frame):
+            // its flat fills are still drawn, since fills before them may count on them to
+            // cover what they skipped (see hide_occluded).
+            let texture = self.textures.get(&batch.texture);
+            for item in &self.items[batch.items.clone()] {
+                match (item, texture) {
+                    (Item::Polygon(p, colour), _) => p.fill(&mut dst, clip, *colour),
+                    (Item::Triangle(t, s), Some(texture)) => {
+                        if s.additive {
+                            t.draw(&mut dst, clip, &Fragment::<true> { texture, s })
+                        } else {
+                            t.draw(&mut dst, clip, &Fragment::<false> { texture, s })
+                        }
+                    }
+                    (Item::Quad(lo, hi, s), Some(texture)) => {
+                        if s.additive {
+                            let shade = QuadFragment::<true> { texture, s };
+                            mesh::quad(&mut dst, *lo, *hi, clip, &shade)
+                        } else {
+                            let shade = QuadFragment::<false> { texture, s };
+                            mesh::quad(&mut dst, *lo, *hi, clip, &shade)
+                        }
+                    }
+                    (_, None) => {}
+                }
+            }
+        }
+    }
+}
+
+/// What [`EguiRasterizer::frame_stats`] counts.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct FrameStats {
+    /// Triangles drawn one by one (the general path).
+    pub triangles: usize,
+    /// Flat convex fans drawn as one polygon each.
+    pub polygons: usize,
+    /// Axis-aligned rectangles (two triangles each): rectangles and glyphs.
+    pub quads: usize,
+}
+
+/// The rasterizer paints the frame given to [`set_frame`](EguiRasterizer::set_frame), and
+/// converges exactly: it samples the display pixel centres of each phase, so nothing it
+/// paints needs refining. Tick with `compositor.tick_with(&mut rasterizer)`.
+impl crate::Painter for EguiRasterizer {
+    fn paint(&mut self, target: &mut PhaseTarget) {
+        self.paint_frame(target);
+    }
+
+    fn converges_exactly(&self) -> bool {
+        true
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::Grid;
+    use epaint::{ColorImage, ImageDelta, Mesh, Pos2, Rect, pos2};
+    use proptest::prelude::*;
+
+    /// A convex fill as egui emits one: a fan `(0, i, i + 1)` over the rim of an ellipse.
+    fn ellipse(cx: f32, cy: f32, rx: f32, ry: f32, k: usize, colour: Color32) -> Mesh {
+        let mut mesh = Mesh::default();
+        for i in 0..k {
+            let a = i as f32 * std::f32::consts::TAU / k as f32;
+            mesh.colored_vertex(pos2(cx + rx * a.cos(), cy + ry * a.sin()), colour);
+        }
+        for i in 1..k as u32 - 1 {
+            mesh.add_triangle(0, i, i + 1);
+        }
+        mesh
+    }
+
+    /// Every phase of `n` painted into one display-sized RGBA image.
+    fn render(r: &EguiRasterizer, size: Size, n: u32) -> Vec<u8> {
+        let grid = Grid::new(n).unwrap();
+        let (w, h) = (size.width() as usize, size.height() as usize);
+        let mut out = vec![0u8; w * h * 4];
+        for k in 0..grid.phase_count() {
+            let phase = grid.phase(k);
+            let mut t = PhaseTarget::new(size, grid);
+            t.set_phase(0, phase);
+            t.clear([9, 9, 9, 255]);
+            let pw = t.size().width() as usize;
+            r.rasterize(
+                Strided::new(
+                    t.data_mut(),
+                    pw,
+                    i64::from(n),
+                    i64::from(phase.dx()),
+                    i64::from(phase.dy()),
+                ),
+                size,
+                crate::PixelRect::of_size(size),
+            );
+            for (i, px) in t.data().chunks_exact(4).enumerate() {
+                let (x, y) = (
+                    (i % pw) * n as usize + phase.dx() as usize,
+                    (i / pw) * n as usize + phase.dy() as usize,
+                );
+                if x < w && y < h {
+                    out[(y * w + x) * 4..(y * w + x) * 4 + 4].copy_from_slice(px);
+                }
+            }
+        }
+        out
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(64))]
+
+        /// Skipping what a later opaque fill overwrites never changes the image: random
+        /// overlapping fills, opaque and translucent, some clipped, at every grid.
+        #[test]
+        fn occlusion_changes_nothing_that_is_shown(
+            shapes in prop::collection::vec(
+                (0.0f32..96.0, 0.0f32..64.0, 4.0f32..60.0, 4.0f32..40.0, 5usize..24,
+                 any::<[u8; 3]>(), prop::sample::select(vec![255u8, 255, 255, 200, 96, 1]),
+                 prop::option::of((0.0f32..96.0, 0.0f32..64.0, 10.0f32..96.0, 10.0f32..64.0))),
+                1..10,
+            ),
+            n in 1u32..=4,
+        ) {
+            let size = Size::new(96, 64).unwrap();
+            let mut r = EguiRasterizer::new();
+            let mut delta = TexturesDelta::default();
+            let white = ColorImage::new([1, 1], vec![Color32::WHITE]);
+            delta.set.insert(TextureId::Managed(0), [ImageDelta::full(white, TextureOptions::LINEAR)].into());
+            r.update_textures(delta);
+            let primitives: Vec<ClippedPrimitive> = shapes
+                .iter()
+                .map(|&(cx, cy, rx, ry, k, [red, g, b], a, clip)| {
+                    let colour = Color32::from_rgba_premultiplied(red.min(a), g.min(a), b.min(a), a);
+                    let clip_rect = clip.map_or(
+                        Rect::from_min_max(Pos2::ZERO, pos2(96.0, 64.0)),
+                        |(x, y, w, h)| Rect::from_min_size(pos2(x, y), epaint::vec2(w, h)),
+                    );
+                    ClippedPrimitive {
+                        clip_rect,
+                        primitive: Primitive::Mesh(ellipse(cx, cy, rx, ry, k, colour)),
+                    }
+                })
+                .collect();
+            r.set_frame(&primitives, 1.0);
+            let with_occlusion = render(&r, size, n);
+            let mut hid = 0;
+            for item in &mut r.items {
+                if let Item::Polygon(p, _) = item {
+                    hid += usize::from(p.inscribed().is_some());
+                    p.unhide();
+                }
+            }
+            let everything = render(&r, size, n);
+            let differing = with_occlusion
+                .chunks_exact(4)
+                .zip(everything.chunks_exact(4))
+                .filter(|(a, b)| a != b)
+                .count();
+            prop_assert_eq!(differing, 0, "{} polygons, n = {}", hid, n);
+        }
+    }
+}

@@ -1,0 +1,59 @@
+//! Occlusion: the pixels of flat fills that a later opaque fill surely overwrites are skipped.
+
+use super::*;
+
+impl EguiRasterizer {
+    /// Occlusion: where a later opaque fill (a window's or panel's background) surely
+    /// overwrites a flat fill drawn before it (the window's shadow, a window further back),
+    /// the earlier fill skips those pixels. What is shown does not change, since an opaque
+    /// colour replaces whatever is under it; the blending is saved.
+    pub(super) fn hide_occluded(&mut self) {
+        /// Occluders smaller than this (in display pixels) save less than they cost a row.
+        const MIN_AREA: i64 = 1024;
+        let area = |r: PixelBox| (r.x1 - r.x0).max(0) * (r.y1 - r.y0).max(0);
+        let mut occluders = Vec::new();
+        for batch in &self.batches {
+            for i in batch.items.clone() {
+                if let Item::Polygon(p, colour) = &self.items[i]
+                    && colour[3] == 255
+                    && let Some(r) = p.inscribed()
+                    && area(intersect(r, batch.clip)) >= MIN_AREA
+                {
+                    occluders.push((i, intersect(r, batch.clip)));
+                }
+            }
+        }
+        if occluders.is_empty() {
+            return;
+        }
+        for (i, item) in self.items.iter_mut().enumerate() {
+            let Item::Polygon(p, _) = item else {
+                continue;
+            };
+            let bounds = p.bounds();
+            let mut overlaps: Vec<(i64, PixelBox)> = occluders
+                .iter()
+                .filter(|(j, _)| *j > i)
+                .map(|&(_, r)| (area(intersect(r, bounds)), r))
+                .filter(|&(a, _)| a >= MIN_AREA)
+                .collect();
+            // The largest overlaps first.
+            overlaps.sort_by_key(|&(a, _)| std::cmp::Reverse(a));
+            for (_, r) in overlaps {
+                if !p.hide(r) {
+                    break;
+                }
+            }
+        }
+    }
+}
+
+/// The pixels in both `a` and `b` (empty if they do not meet).
+pub(super) fn intersect(a: PixelBox, b: PixelBox) -> PixelBox {
+    PixelBox {
+        x0: a.x0.max(b.x0),
+        y0: a.y0.max(b.y0),
+        x1: a.x1.min(b.x1),
+        y1: a.y1.min(b.y1),
+    }
+}

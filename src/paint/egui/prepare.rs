@@ -1,0 +1,491 @@
+//! Frame preparation: epaint's meshes turned once per frame into quads, convex polygons and
+//! triangles with their shading, found by geometry whatever the index order.
+
+use super::*;
+
+/// A vertex in display space.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct Corner {
+    at: Fixed,
+    colour: [f32; 4],
+    uv: [f32; 2],
+}
+
+/// How to shade one triangle: interpolated colour times the texture.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct TriangleShading {
+    pub(super) filter: TextureFilter,
+    pub(super) colour: [[f32; 4]; 3],
+    pub(super) uv: [[f32; 2]; 3],
+    /// The texel, when the texture coordinates are the same at every vertex.
+    pub(super) texel: Option<[u8; 4]>,
+    /// Colour and texture coordinates are the same at every vertex.
+    pub(super) flat: Option<[u8; 4]>,
+    /// With a constant texel: each channel as a plane `v0 + b dx + c dy` in display pixels
+    /// from the first corner (a pure function of the pixel, so every grid computes the same
+    /// value), already multiplied by the texel.
+    pub(super) plane: Option<Planes>,
+    /// A vertex colour or a texel it samples is additive (a channel above alpha).
+    pub(super) additive: bool,
+}
+
+/// Per-channel colour planes about an origin (the triangle's first corner, so that thin
+/// triangles with steep gradients keep their precision).
+#[derive(Clone, Copy, Debug)]
+pub(super) struct Planes {
+    pub(super) origin: [f32; 2],
+    /// Per channel: value at the origin, slope along x, slope along y (four lanes each, so
+    /// that a pixel's four channels are computed side by side).
+    pub(super) at_origin: [f32; 4],
+    pub(super) along_x: [f32; 4],
+    pub(super) along_y: [f32; 4],
+}
+
+/// The plane through three corners' values, `[v0, b, c]` with value `v0 + b dx + c dy` at
+/// offset `(dx, dy)` in display pixels from the first corner, or `None` for a degenerate
+/// triangle.
+pub(super) fn plane(c: &[Corner; 3], value: impl Fn(&Corner) -> f64) -> Option<[f32; 3]> {
+    let p = c.map(|k| (k.at.x as f64 / 256.0, k.at.y as f64 / 256.0, value(&k)));
+    let (ux, uy, uv) = (p[1].0 - p[0].0, p[1].1 - p[0].1, p[1].2 - p[0].2);
+    let (wx, wy, wv) = (p[2].0 - p[0].0, p[2].1 - p[0].1, p[2].2 - p[0].2);
+    let det = ux * wy - uy * wx;
+    if det == 0.0 {
+        return None;
+    }
+    let b = (uv * wy - uy * wv) / det;
+    let cc = (ux * wv - uv * wx) / det;
+    Some([p[0].2 as f32, b as f32, cc as f32])
+}
+
+/// How to shade an axis-aligned quad: constant colour, texture coordinates linear in x and y.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct QuadShading {
+    pub(super) filter: TextureFilter,
+    /// Colour at the low and high side of `axis` (both the same for a flat quad).
+    pub(super) colour: [[f32; 4]; 2],
+    /// 0: colour varies along x; 1: along y.
+    pub(super) axis: usize,
+    /// The colour, when it does not vary (a glyph): the texel is only multiplied by it.
+    pub(super) uniform: Option<[u32; 4]>,
+    pub(super) u: [f32; 2],
+    pub(super) v: [f32; 2],
+    pub(super) flat: Option<[u8; 4]>,
+    /// The colour or a texel it samples is additive (a channel above alpha).
+    pub(super) additive: bool,
+    /// When texels map one to one onto display pixels, aligned to the pixel grid (glyphs at
+    /// integer scale), the texel under display pixel `(px, py)` is `(px + ox, py + oy)`: no
+    /// filtering is needed and none is done.
+    pub(super) aligned: Option<(i64, i64)>,
+}
+
+/// One prepared piece of a mesh, in display space.
+#[derive(Clone, Debug)]
+pub(super) enum Item {
+    Triangle(mesh::Triangle, TriangleShading),
+    /// A flat fan (egui's convex fills), as one polygon, with its colour.
+    Polygon(Box<mesh::ConvexPolygon>, [u8; 4]),
+    Quad(Fixed, Fixed, QuadShading),
+}
+
+/// A run of items that share a texture and a clip rectangle.
+#[derive(Clone, Debug)]
+pub(super) struct Batch {
+    pub(super) texture: TextureId,
+    /// Display pixels, not yet clamped to the display.
+    pub(super) clip: PixelBox,
+    pub(super) items: std::ops::Range<usize>,
+}
+
+pub(super) fn corner(v: &Vertex, ppp: f32) -> Option<Corner> {
+    Some(Corner {
+        at: Fixed::snap(v.pos.x * ppp, v.pos.y * ppp)?,
+        colour: v.color.to_array().map(f32::from),
+        uv: [v.uv.x, v.uv.y],
+    })
+}
+
+pub(super) fn modulate(colour: Color32, texel: [u8; 4]) -> [u8; 4] {
+    times_texel(colour.to_array().map(u32::from), texel)
+}
+
+/// A colour (channels `0..=255`) times a texel. Channels above alpha stay: egui's additive
+/// colours (see [`mesh::blend`]).
+#[inline(always)]
+pub(super) fn times_texel(colour: [u32; 4], texel: [u8; 4]) -> [u8; 4] {
+    std::array::from_fn(|c| mesh::mul_div_255(colour[c], u32::from(texel[c])) as u8)
+}
+
+/// An interpolated channel value rounded to a level `0..=255`.
+#[inline(always)]
+pub(super) fn to_level(v: f32) -> u32 {
+    ((v.max(0.0) + 0.5) as u32).min(255)
+}
+
+/// Which filter applies to a triangle: magnification when a texel covers more than a pixel.
+pub(super) fn filter_for(texture: &Texture, c: &[Corner; 3]) -> TextureFilter {
+    let o = texture.options;
+    if o.magnification == o.minification {
+        return o.magnification;
+    }
+    let screen = ((c[1].at.x - c[0].at.x) as f32 * (c[2].at.y - c[0].at.y) as f32
+        - (c[1].at.y - c[0].at.y) as f32 * (c[2].at.x - c[0].at.x) as f32)
+        .abs()
+        / 65536.0;
+    let tex = ((c[1].uv[0] - c[0].uv[0]) * (c[2].uv[1] - c[0].uv[1])
+        - (c[1].uv[1] - c[0].uv[1]) * (c[2].uv[0] - c[0].uv[0]))
+        .abs()
+        * (texture.width * texture.height) as f32;
+    if tex > screen {
+        o.minification
+    } else {
+        o.magnification
+    }
+}
+
+/// If triangles `t` and `u` form an axis-aligned rectangle whose texture coordinates follow
+/// the axes and whose colour is constant or varies along one axis, returns its low and high
+/// corners and its colour.
+/// A fan of at least three triangles starting at triangle `k`: the vertex they all share
+/// (the apex) and the rim, each triangle adding one rim vertex next to the last, whatever the
+/// order of indices inside each triangle and whichever winding (so that the same fills in
+/// epaint 0.34's order `(rim_i, apex, rim_i+1)`, 0.37's `(apex, rim_i, rim_i+1)` or any
+/// other take this path). Returns the polygon's vertices, apex first, and the triangle after
+/// the fan.
+pub(super) fn fan_at(
+    tri_at: &impl Fn(usize) -> Option<[usize; 3]>,
+    k: usize,
+    count: usize,
+    flat_vertex: &impl Fn(usize) -> bool,
+) -> Option<(Vec<usize>, usize)> {
+    if k + 2 >= count {
+        return None;
+    }
+    let (t0, t1, t2) = (tri_at(k)?, tri_at(k + 1)?, tri_at(k + 2)?);
+    let distinct = |t: [usize; 3]| t[0] != t[1] && t[1] != t[2] && t[0] != t[2];
+    if !distinct(t0) || !distinct(t1) {
+        return None;
+    }
+    let mut apexes = t0
+        .iter()
+        .copied()
+        .filter(|v| t1.contains(v) && t2.contains(v));
+    let (Some(apex), None) = (apexes.next(), apexes.next()) else {
+        return None;
+    };
+    // The first rim vertex is the one the second triangle does not share.
+    let first = t0.iter().copied().find(|v| *v != apex && !t1.contains(v))?;
+    let second = t0.iter().copied().find(|v| *v != apex && *v != first)?;
+    let mut rim = vec![apex, first, second];
+    let mut end = k + 1;
+    while end < count {
+        let Some(next) = tri_at(end) else { break };
+        let last = rim[rim.len() - 1];
+        if !distinct(next) || !next.contains(&apex) || !next.contains(&last) {
+            break;
+        }
+        let new = next.iter().copied().find(|v| *v != apex && *v != last)?;
+        if rim.contains(&new) || !flat_vertex(new) {
+            break;
+        }
+        rim.push(new);
+        end += 1;
+    }
+    (end - k >= 3).then_some((rim, end))
+}
+
+pub(super) fn as_quad(
+    vs: &[Vertex],
+    t: [usize; 3],
+    u: [usize; 3],
+    ppp: f32,
+) -> Option<(Corner, Corner, QuadColour)> {
+    let mut idx = [t[0], t[1], t[2], 0];
+    let mut extra = u.iter().copied().filter(|i| !t.contains(i));
+    let (Some(fourth), None) = (extra.next(), extra.next()) else {
+        return None;
+    };
+    idx[3] = fourth;
+    let v = idx.map(|i| vs[i]);
+    let xs = v.map(|x| x.pos.x);
+    let ys = v.map(|x| x.pos.y);
+    let (x0, x1) = (
+        xs.iter().copied().fold(f32::INFINITY, f32::min),
+        xs.iter().copied().fold(f32::NEG_INFINITY, f32::max),
+    );
+    let (y0, y1) = (
+        ys.iter().copied().fold(f32::INFINITY, f32::min),
+        ys.iter().copied().fold(f32::NEG_INFINITY, f32::max),
+    );
+    if !(x0 < x1 && y0 < y1) {
+        return None;
+    }
+    // Every corner of the rectangle exactly once, with u a function of x and v of y, and the
+    // colour constant or a function of one axis (egui's feathering strips along an edge).
+    let mut lo = None;
+    let mut hi = None;
+    let mut seen = 0u8;
+    let mut u_at = [f32::NAN; 2];
+    let mut v_at = [f32::NAN; 2];
+    let (mut along_x, mut along_y) = (true, true);
+    let mut colour_at = [[None::<Color32>; 2]; 2];
+    for x in &v {
+        let cx = if x.pos.x == x0 {
+            0
+        } else if x.pos.x == x1 {
+            1
+        } else {
+            return None;
+        };
+        let cy = if x.pos.y == y0 {
+            0
+        } else if x.pos.y == y1 {
+            1
+        } else {
+            return None;
+        };
+        seen |= 1 << (cx + 2 * cy);
+        colour_at[cx][cy] = Some(x.color);
+        for (slot, value) in [(&mut u_at[cx], x.uv.x), (&mut v_at[cy], x.uv.y)] {
+            if slot.is_nan() {
+                *slot = value;
+            } else if *slot != value {
+                return None;
+            }
+        }
+        if cx == 0 && cy == 0 {
+            lo = Some(*x);
+        }
+        if cx == 1 && cy == 1 {
+            hi = Some(*x);
+        }
+    }
+    if seen != 0b1111 {
+        return None;
+    }
+    for (c, column) in colour_at.iter().enumerate() {
+        along_x &= column[0] == column[1];
+        along_y &= colour_at[0][c] == colour_at[1][c];
+    }
+    let corner_colour = |cx: usize, cy: usize| colour_at[cx][cy].expect("all four corners seen");
+    let colour = if along_x && along_y {
+        QuadColour::Flat(corner_colour(0, 0))
+    } else if along_x {
+        QuadColour::AlongX([corner_colour(0, 0), corner_colour(1, 0)])
+    } else if along_y {
+        QuadColour::AlongY([corner_colour(0, 0), corner_colour(0, 1)])
+    } else {
+        return None;
+    };
+    // The two triangles must split the rectangle along a diagonal: the vertices they share
+    // are opposite corners. (Sharing a side, they would overlap.)
+    let mut shared = u.iter().filter(|i| t.contains(i)).map(|&i| vs[i].pos);
+    let (Some(p), Some(q)) = (shared.next(), shared.next()) else {
+        return None;
+    };
+    if p.x == q.x || p.y == q.y {
+        return None;
+    }
+    Some((corner(&lo?, ppp)?, corner(&hi?, ppp)?, colour))
+}
+
+/// A quad's colour: constant, or linear along one axis.
+#[derive(Clone, Copy, Debug)]
+pub(super) enum QuadColour {
+    Flat(Color32),
+    AlongX([Color32; 2]),
+    AlongY([Color32; 2]),
+}
+
+/// The texel offset of a quad whose texels map one to one onto whole display pixels, or
+/// `None`. Tolerance 1/1024 of a texel: bilinear weights are quantized to 1/256, so within it
+/// filtering would return the texel itself.
+pub(super) fn aligned_texels(texture: &Texture, lo: &Corner, hi: &Corner) -> Option<(i64, i64)> {
+    const ONE: f32 = 256.0;
+    let axis = |p0: i64, p1: i64, t0: f32, t1: f32, size: usize| -> Option<i64> {
+        let (p0, p1) = (p0 as f32 / ONE, p1 as f32 / ONE);
+        let (t0, t1) = (t0 * size as f32, t1 * size as f32);
+        let near = |a: f32, b: f32| (a - b).abs() < 1.0 / 1024.0;
+        // One texel per pixel, and the quad's corners on whole pixels and whole texels.
+        if !(near(t1 - t0, p1 - p0) && near(p0, p0.round()) && near(t0, t0.round())) {
+            return None;
+        }
+        let offset = t0.round() as i64 - p0.round() as i64;
+        // Every texel read stays inside the texture.
+        let first = p0.round() as i64 + offset;
+        let last = p1.round() as i64 - 1 + offset;
+        (first >= 0 && last < size as i64).then_some(offset)
+    };
+    Some((
+        axis(lo.at.x, hi.at.x, lo.uv[0], hi.uv[0], texture.width)?,
+        axis(lo.at.y, hi.at.y, lo.uv[1], hi.uv[1], texture.height)?,
+    ))
+}
+
+/// Turns a mesh into items: quads where two triangles make an axis-aligned rectangle,
+/// triangles otherwise, with everything that does not depend on the phase worked out once.
+pub(super) fn prepare_mesh(
+    texture: &Texture,
+    vs: &[Vertex],
+    corners: &[Option<Corner>],
+    indices: &[u32],
+    ppp: f32,
+    out: &mut Vec<Item>,
+) -> Result<(), String> {
+    if !indices.len().is_multiple_of(3) {
+        return Err(format!(
+            "mesh has {} indices, not a multiple of 3; the rest skipped",
+            indices.len()
+        ));
+    }
+    let mut problem = None;
+    let tri_at = |k: usize| -> Option<[usize; 3]> {
+        let t = [indices[3 * k], indices[3 * k + 1], indices[3 * k + 2]].map(|i| i as usize);
+        t.iter().all(|&i| i < vs.len()).then_some(t)
+    };
+    // Most triangles use the white texel: sample each distinct coordinate once.
+    let mut last_texel: Option<([f32; 2], TextureFilter, [u8; 4])> = None;
+    let mut sample = |uv: [f32; 2], filter: TextureFilter| match last_texel {
+        Some((at, f, t)) if at == uv && f == filter => t,
+        _ => {
+            let t = texture.sample(uv[0], uv[1], filter);
+            last_texel = Some((uv, filter, t));
+            t
+        }
+    };
+    let count = indices.len() / 3;
+    let mut k = 0;
+    while k < count {
+        let Some(t) = tri_at(k) else {
+            problem = Some(format!(
+                "mesh index out of range (of {} vertices); triangle skipped",
+                vs.len()
+            ));
+            k += 1;
+            continue;
+        };
+        // Fast path: two triangles that make an axis-aligned rectangle.
+        if k + 1 < count
+            && let Some(u) = tri_at(k + 1)
+            && let Some((lo, hi, colour)) = as_quad(vs, t, u, ppp)
+        {
+            let filter = filter_for(
+                texture,
+                &[
+                    lo,
+                    hi,
+                    Corner {
+                        at: Fixed {
+                            x: lo.at.x,
+                            y: hi.at.y,
+                        },
+                        ..lo
+                    },
+                ],
+            );
+            let (ends, axis) = match colour {
+                QuadColour::Flat(c) => ([c, c], 0),
+                QuadColour::AlongX(c) => (c, 0),
+                QuadColour::AlongY(c) => (c, 1),
+            };
+            let flat = match colour {
+                QuadColour::Flat(c) if lo.uv == hi.uv => Some(modulate(c, sample(lo.uv, filter))),
+                _ => None,
+            };
+            let shading = QuadShading {
+                filter,
+                colour: ends.map(|c| c.to_array().map(f32::from)),
+                axis,
+                uniform: match colour {
+                    QuadColour::Flat(c) => Some(c.to_array().map(u32::from)),
+                    _ => None,
+                },
+                u: [lo.uv[0], hi.uv[0]],
+                v: [lo.uv[1], hi.uv[1]],
+                flat,
+                additive: texture.additive
+                    || ends.iter().any(|c| !mesh::is_premultiplied(c.to_array())),
+                aligned: aligned_texels(texture, &lo, &hi),
+            };
+            out.push(Item::Quad(lo.at, hi.at, shading));
+            k += 2;
+            continue;
+        }
+        // Fast path: a flat fan [apex, r_i, r_i+1], [apex, r_i+1, r_i+2], ... (egui's convex
+        // fills) drawn as one convex polygon.
+        // (Texture coordinates compared as plain floats: epaint's `Pos2` equality asserts,
+        // in debug builds, that neither is NaN.)
+        let uv = |i: usize| [vs[i].uv.x, vs[i].uv.y];
+        let flat_vertex = |i: usize| vs[i].color == vs[t[0]].color && uv(i) == uv(t[0]);
+        if t.iter().all(|&i| flat_vertex(i))
+            && let Some((rim, end)) = fan_at(&tri_at, k, count, &flat_vertex)
+            && let Some(points) = rim
+                .iter()
+                .map(|&i| corners[i].map(|c| c.at))
+                .collect::<Option<Vec<_>>>()
+            && let Some(polygon) = mesh::ConvexPolygon::new(&points)
+        {
+            let uv = [vs[rim[0]].uv.x, vs[rim[0]].uv.y];
+            let colour = modulate(vs[rim[0]].color, sample(uv, texture.options.magnification));
+            out.push(Item::Polygon(Box::new(polygon), colour));
+            k = end;
+            continue;
+        }
+        let (Some(c0), Some(c1), Some(c2)) = (corners[t[0]], corners[t[1]], corners[t[2]]) else {
+            problem = Some(
+                "mesh vertex position is not finite or beyond ±2^21 pixels; triangle skipped"
+                    .into(),
+            );
+            k += 1;
+            continue;
+        };
+        let c = [c0, c1, c2];
+        let same_uv = c[1].uv == c[0].uv && c[2].uv == c[0].uv;
+        let same_colour = c[1].colour == c[0].colour && c[2].colour == c[0].colour;
+        let filter = filter_for(texture, &c);
+        let texel = same_uv.then(|| sample(c[0].uv, filter));
+        let flat = texel
+            .filter(|_| same_colour)
+            .map(|texel| modulate(vs[t[0]].color, texel));
+        // A constant texel scales the colour: fold it into per-channel planes.
+        let plane = match (texel, flat) {
+            (Some(t), None) => {
+                let channel = |k: usize| {
+                    plane(&c, |corner| {
+                        f64::from(corner.colour[k]) * f64::from(t[k]) / 255.0
+                    })
+                };
+                match (channel(0), channel(1), channel(2), channel(3)) {
+                    (Some(r), Some(g), Some(b), Some(a)) => {
+                        let ch = [r, g, b, a];
+                        Some(Planes {
+                            origin: [c[0].at.x as f32 / 256.0, c[0].at.y as f32 / 256.0],
+                            at_origin: ch.map(|p| p[0]),
+                            along_x: ch.map(|p| p[1]),
+                            along_y: ch.map(|p| p[2]),
+                        })
+                    }
+                    _ => None,
+                }
+            }
+            _ => None,
+        };
+        let additive = t
+            .iter()
+            .any(|&i| !mesh::is_premultiplied(vs[i].color.to_array()))
+            || texel.map_or(texture.additive, |t| !mesh::is_premultiplied(t));
+        let shading = TriangleShading {
+            filter,
+            colour: [c[0].colour, c[1].colour, c[2].colour],
+            uv: [c[0].uv, c[1].uv, c[2].uv],
+            texel,
+            flat,
+            plane,
+            additive,
+        };
+        if let Some(triangle) = mesh::Triangle::new([c[0].at, c[1].at, c[2].at]) {
+            out.push(Item::Triangle(triangle, shading));
+        }
+        k += 1;
+    }
+    problem.map_or(Ok(()), Err)
+}

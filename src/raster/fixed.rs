@@ -1,0 +1,83 @@
+//! Fixed point: display positions snapped to 1/256 pixel, and the exact integer and float
+//! helpers the scan converter is built on.
+
+/// Sub-pixel precision: 8 bits, 1/256 of a display pixel.
+pub(super) const SUBPIXEL_BITS: u32 = 8;
+pub(super) const ONE: i64 = 1 << SUBPIXEL_BITS;
+pub(super) const HALF: i64 = ONE / 2;
+/// Vertices beyond this many display pixels from the origin are refused: the edge function
+/// products then stay below 2^61 and cannot overflow.
+pub(crate) const MAX_COORDINATE: f32 = (1 << 21) as f32;
+
+/// A display-space vertex snapped to fixed point.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) struct Fixed {
+    pub x: i64,
+    pub y: i64,
+}
+
+impl Fixed {
+    /// Snaps a display-space position, or `None` if it is not finite or too far out.
+    pub(crate) fn snap(x: f32, y: f32) -> Option<Fixed> {
+        let ok = |v: f32| v.is_finite() && v.abs() <= MAX_COORDINATE;
+        (ok(x) && ok(y)).then(|| Fixed {
+            x: round(x * ONE as f32),
+            y: round(y * ONE as f32),
+        })
+    }
+}
+
+/// A rectangle of display pixels, end exclusive, already intersected with the display.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) struct PixelBox {
+    pub x0: i64,
+    pub y0: i64,
+    pub x1: i64,
+    pub y1: i64,
+}
+
+/// `x` in `0.0..=255.0` rounded to the nearest level (ties to even), by the float adder: with
+/// 2^23 added, the units are the low mantissa bits. Unlike `x as u8` this needs no
+/// saturating conversion, so four channels compile to a few vector instructions. NaN gives 0.
+#[inline(always)]
+pub(crate) fn level_of(x: f32) -> u8 {
+    debug_assert!(
+        x.is_nan() || (0.0..=255.0).contains(&x),
+        "{x} is not a level"
+    );
+    (x + 8_388_608.0).to_bits() as u8
+}
+
+/// `floor(x)` for finite `x` within `i64`, without a library call (the baseline x86-64
+/// target has no rounding instruction).
+#[inline(always)]
+pub(crate) fn floor(x: f32) -> i64 {
+    let i = x as i64;
+    i - i64::from((i as f32) > x)
+}
+
+/// `x` rounded half up, for finite `x`.
+#[inline(always)]
+pub(crate) fn round(x: f32) -> i64 {
+    floor(x + 0.5)
+}
+
+/// The least `k >= 0` with `v + k * step >= 0`, for `step > 0`: `ceil(-v / step)`, estimated
+/// in `f64` (a multiply, not a 64-bit division) and then corrected exactly in integers.
+/// For `step < 0` callers pass `(-v - 1, -step)`, which turns `v + k * step >= 0` into
+/// `k < first_inside(-v - 1, -step)`.
+#[inline(always)]
+pub(super) fn first_inside(v: i64, step: i64, inv_step: f64) -> i64 {
+    if v >= 0 {
+        return 0;
+    }
+    let estimate = -(v as f64) * inv_step;
+    let mut k = estimate as i64;
+    while v + k * step < 0 {
+        k += 1;
+    }
+    while k > 0 && v + (k - 1) * step >= 0 {
+        k -= 1;
+    }
+    k
+}

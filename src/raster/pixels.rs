@@ -1,0 +1,211 @@
+//! Pixel stores and blending: premultiplied RGBA8 bytes or `0x00RRGGBB` words, source-over
+//! in gamma space, saturating for egui's additive colours.
+
+/// A row-major store of pixels that premultiplied RGBA8 colours are blended over, source-over
+/// in gamma space, as egui's backends blend.
+///
+/// Two stores: the phase image's premultiplied RGBA8 bytes (`[u8]`, four a pixel), and a
+/// display's `0x00RRGGBB` words (`[u32]`, an opaque surface: alpha is not kept). The colour
+/// channels come out the same in both, so a frame rasterized straight into a display equals
+/// the same frame rasterized into a phase image and resolved.
+pub(crate) trait Pixels {
+    /// Blends `src`, plain premultiplied (no channel above alpha), over pixel `i`.
+    fn blend(&mut self, i: usize, src: [u8; 4]);
+    /// Blends any `src` over pixel `i`: channels above alpha (egui's additive colours) add
+    /// and saturate.
+    fn blend_any(&mut self, i: usize, src: [u8; 4]);
+    /// Blends any `src` over pixels `run`.
+    fn blend_run(&mut self, run: std::ops::Range<usize>, src: [u8; 4]);
+}
+
+impl Pixels for [u8] {
+    #[inline(always)]
+    fn blend(&mut self, i: usize, src: [u8; 4]) {
+        blend(&mut self[4 * i..4 * i + 4], src);
+    }
+
+    #[inline(always)]
+    fn blend_any(&mut self, i: usize, src: [u8; 4]) {
+        blend_any(&mut self[4 * i..4 * i + 4], src);
+    }
+
+    #[inline(always)]
+    fn blend_run(&mut self, run: std::ops::Range<usize>, src: [u8; 4]) {
+        blend_span(&mut self[4 * run.start..4 * run.end], src);
+    }
+}
+
+impl Pixels for [u32] {
+    #[inline(always)]
+    fn blend(&mut self, i: usize, src: [u8; 4]) {
+        debug_assert!(is_premultiplied(src), "{src:?} is additive");
+        let inv = 255 - u32::from(src[3]);
+        let s = xrgb(src);
+        let d = &mut self[i];
+        *d = if inv == 0 { s } else { over(s, *d, inv) };
+    }
+
+    #[inline(always)]
+    fn blend_any(&mut self, i: usize, src: [u8; 4]) {
+        if is_premultiplied(src) {
+            self.blend(i, src);
+        } else {
+            self[i] = xrgb_over_saturating(src, self[i]);
+        }
+    }
+
+    #[inline(always)]
+    fn blend_run(&mut self, run: std::ops::Range<usize>, src: [u8; 4]) {
+        let inv = 255 - u32::from(src[3]);
+        let s = xrgb(src);
+        let words = &mut self[run];
+        if inv == 0 {
+            words.fill(s);
+        } else if src[3] == 0 {
+            // Purely additive (egui's striped rows): a saturating add of each channel.
+            for d in words {
+                *d = add_saturating(*d, s);
+            }
+        } else if !is_premultiplied(src) {
+            for d in words {
+                *d = xrgb_over_saturating(src, *d);
+            }
+        } else {
+            for d in words {
+                *d = over(s, *d, inv);
+            }
+        }
+    }
+}
+
+/// The bytes of `a` and `b` added, each saturating at 255, in one word (SWAR).
+#[inline(always)]
+pub(super) fn add_saturating(a: u32, b: u32) -> u32 {
+    const LOW: u32 = 0x7f7f_7f7f;
+    const HIGH: u32 = 0x8080_8080;
+    // Each byte's low seven bits added, then its top bit: no carry crosses a byte.
+    let sum = ((a & LOW) + (b & LOW)) ^ ((a ^ b) & HIGH);
+    // A byte overflowed where both top bits were set, or one was and the sum's is not.
+    let overflow = ((a & b) | ((a | b) & !sum)) & HIGH;
+    // 0x80 in a byte becomes 0xff.
+    sum | (overflow << 1).wrapping_sub(overflow >> 7)
+}
+
+/// [`over_saturating`] onto a `0x00RRGGBB` word.
+pub(super) fn xrgb_over_saturating(src: [u8; 4], d: u32) -> u32 {
+    let [b, g, r, _] = d.to_le_bytes();
+    xrgb(over_saturating(src, [r, g, b, 255]))
+}
+
+/// The colour channels of a premultiplied RGBA8 colour as a `0x00RRGGBB` word.
+#[inline(always)]
+pub(super) fn xrgb(src: [u8; 4]) -> u32 {
+    u32::from_le_bytes([src[2], src[1], src[0], 0])
+}
+
+/// Blends one colour over a run of phase pixels.
+#[inline(always)]
+pub(super) fn blend_span(row: &mut [u8], src: [u8; 4]) {
+    if src[3] == 255 {
+        for px in row.chunks_exact_mut(4) {
+            px.copy_from_slice(&src);
+        }
+    } else if src[3] == 0 {
+        // Purely additive (egui's striped rows): a saturating add, which vectorizes.
+        for px in row.chunks_exact_mut(4) {
+            for (d, s) in px.iter_mut().zip(src) {
+                *d = d.saturating_add(s);
+            }
+        }
+    } else if !is_premultiplied(src) {
+        for px in row.chunks_exact_mut(4) {
+            let d = [px[0], px[1], px[2], px[3]];
+            px.copy_from_slice(&over_saturating(src, d));
+        }
+    } else {
+        // Four pixels a step in 16-bit lanes: the loop compiles to SSE2 multiplies.
+        let inv = 255 - u16::from(src[3]);
+        let pattern: [u8; 16] = std::array::from_fn(|k| src[k % 4]);
+        let mut chunks = row.chunks_exact_mut(16);
+        for chunk in &mut chunks {
+            for k in 0..16 {
+                let t = u16::from(chunk[k]) * inv + 128;
+                chunk[k] = pattern[k] + ((t + (t >> 8)) >> 8) as u8;
+            }
+        }
+        let s = u32::from_le_bytes(src);
+        for px in chunks.into_remainder().chunks_exact_mut(4) {
+            let d = u32::from_le_bytes([px[0], px[1], px[2], px[3]]);
+            px.copy_from_slice(&over(s, d, u32::from(inv)).to_le_bytes());
+        }
+    }
+}
+
+/// Whether no colour channel is above alpha: plain premultiplied, with no additive part, so
+/// that [`over`] cannot carry out of a channel.
+#[inline(always)]
+pub(crate) fn is_premultiplied(c: [u8; 4]) -> bool {
+    c[0] <= c[3] && c[1] <= c[3] && c[2] <= c[3]
+}
+
+/// Source-over for a colour with an additive part (a channel above alpha, as egui's
+/// `Color32::additive` and `from_additive_luminance` make: alpha 0 adds the colour): each
+/// channel saturates at 255, as a GPU's framebuffer does. The rare path.
+#[inline(never)]
+pub(super) fn over_saturating(s: [u8; 4], d: [u8; 4]) -> [u8; 4] {
+    let inv = 255 - u32::from(s[3]);
+    std::array::from_fn(|k| (u32::from(s[k]) + mul_div_255(u32::from(d[k]), inv)).min(255) as u8)
+}
+
+/// Makes a colour plain premultiplied (no channel above alpha): rounding in interpolation can
+/// put a channel a level above alpha, where egui's colours are not additive.
+#[inline(always)]
+pub(crate) fn premultiplied(c: [u8; 4]) -> [u8; 4] {
+    [c[0].min(c[3]), c[1].min(c[3]), c[2].min(c[3]), c[3]]
+}
+
+/// `s + d * inv / 255` on all four channels at once, two 16-bit lanes at a time; the same
+/// rounding as [`mul_div_255`] per channel. `s` must be plain premultiplied
+/// ([`is_premultiplied`]).
+#[inline(always)]
+pub(super) fn over(s: u32, d: u32, inv: u32) -> u32 {
+    let lanes = |x: u32| {
+        let t = x * inv + 0x0080_0080;
+        ((t + ((t >> 8) & 0x00ff_00ff)) >> 8) & 0x00ff_00ff
+    };
+    let rb = lanes(d & 0x00ff_00ff);
+    let ag = lanes((d >> 8) & 0x00ff_00ff);
+    s + (rb | (ag << 8))
+}
+
+/// Source-over for any RGBA8 colour: [`blend`], or for channels above alpha (egui's
+/// additive colours) [`over_saturating`].
+#[inline(always)]
+pub(crate) fn blend_any(dst: &mut [u8], src: [u8; 4]) {
+    if is_premultiplied(src) {
+        blend(dst, src);
+    } else {
+        let d = [dst[0], dst[1], dst[2], dst[3]];
+        dst.copy_from_slice(&over_saturating(src, d));
+    }
+}
+
+/// Source-over for plain premultiplied RGBA8, in gamma space, as egui's backends blend.
+#[inline(always)]
+pub(crate) fn blend(dst: &mut [u8], src: [u8; 4]) {
+    debug_assert!(is_premultiplied(src), "{src:?} is additive");
+    let inv = 255 - u32::from(src[3]);
+    if inv == 0 {
+        dst.copy_from_slice(&src);
+        return;
+    }
+    let d = u32::from_le_bytes([dst[0], dst[1], dst[2], dst[3]]);
+    dst.copy_from_slice(&over(u32::from_le_bytes(src), d, inv).to_le_bytes());
+}
+
+/// `a * b / 255`, rounded, for `a, b <= 255`.
+#[inline(always)]
+pub(crate) fn mul_div_255(a: u32, b: u32) -> u32 {
+    let x = a * b + 128;
+    (x + (x >> 8)) >> 8
+}
