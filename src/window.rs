@@ -118,6 +118,19 @@ pub trait WindowApp {
     fn settings(&mut self, current: Settings) -> Settings {
         current
     }
+
+    /// The display rectangles that are crisp: rendered at full resolution whenever damaged,
+    /// with no blur (see [`Compositor::set_crisp`](crate::Compositor::set_crisp)). Asked
+    /// before every tick. Default: none.
+    fn crisp(&self) -> Vec<crate::PixelRect> {
+        Vec::new()
+    }
+
+    /// Told after every tick what it did and how long it took (paint and resolve), for live
+    /// statistics. Default: nothing.
+    fn ticked(&mut self, report: &crate::TickReport, took: Duration) {
+        let _ = (report, took);
+    }
 }
 
 /// A borrowed app runs as the app does.
@@ -139,6 +152,12 @@ impl<A: WindowApp + ?Sized> WindowApp for &mut A {
     }
     fn settings(&mut self, current: Settings) -> Settings {
         (**self).settings(current)
+    }
+    fn ticked(&mut self, report: &crate::TickReport, took: Duration) {
+        (**self).ticked(report, took)
+    }
+    fn crisp(&self) -> Vec<crate::PixelRect> {
+        (**self).crisp()
     }
 }
 
@@ -228,6 +247,8 @@ struct Running {
     repaint_at: Option<Instant>,
     /// The window has a zero side (minimized): nothing is drawn, the last frame stays.
     hidden: bool,
+    /// The crisp rectangles in force.
+    crisp: Vec<crate::PixelRect>,
 }
 
 struct Runner<A> {
@@ -279,6 +300,7 @@ impl<A: WindowApp> Runner<A> {
             wants_frame: true,
             repaint_at: None,
             hidden: inner.width == 0 || inner.height == 0,
+            crisp: Vec::new(),
         };
         resize_surface(&mut running, inner.width, inner.height)?;
         Ok(running)
@@ -323,6 +345,14 @@ impl<A: WindowApp> Runner<A> {
         }
         let settings = self.app.settings(r.compositor.settings());
         apply_settings(&mut r.compositor, settings);
+        let crisp = self.app.crisp();
+        if crisp != r.crisp {
+            r.compositor.set_crisp(&crisp);
+            for rect in r.crisp.iter().chain(&crisp) {
+                r.compositor.damage(*rect);
+            }
+            r.crisp = crisp;
+        }
         match self.app.damage_below(r.compositor.size()) {
             Some(rects) => rects.iter().for_each(|d| r.compositor.damage(*d)),
             None => r.compositor.damage_all(),
@@ -336,23 +366,25 @@ impl<A: WindowApp> Runner<A> {
             return Ok(());
         }
         let rasterizer = &mut r.rasterizer;
-        if self.app.paints_below() {
+        let started = Instant::now();
+        let report = if self.app.paints_below() {
             // Both in one tick: the app's content, then the UI over it.
             let app = &mut self.app;
             r.compositor.tick(|target| {
                 app.paint_below(target);
                 rasterizer.paint_frame(target);
-            });
+            })
         } else if r.compositor.settings().grid().n() == 1 {
             // Full redraw: rasterize straight into the display, no phase image or resolve.
             r.compositor.tick_full_resolution(|pixels, size| {
                 if let Err(e) = rasterizer.paint_frame_xrgb(pixels, size) {
                     log::warn!("full redraw skipped: {e}");
                 }
-            });
+            })
         } else {
-            r.compositor.tick_with(rasterizer);
-        }
+            r.compositor.tick_with(rasterizer)
+        };
+        self.app.ticked(&report, started.elapsed());
         self.report.ticks += 1;
         let mut buffer = r.surface.buffer_mut().map_err(softbuffer_error)?;
         let age = buffer.age();

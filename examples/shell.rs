@@ -1,0 +1,604 @@
+//! The demo desktop: windows to drag, widgets that move by themselves, and a control panel
+//! that switches every trade-off of frameless while you watch, with live tick statistics.
+//!
+//! cargo run --release --all-features --example shell
+//! (without a display: xvfb-run -a cargo run --release --all-features --example shell -- --ticks 200 --screenshot shell.png,
+//! or headless: cargo run --release --all-features --example render -- --scene drag)
+
+use std::collections::VecDeque;
+use std::process::ExitCode;
+use std::time::{Duration, Instant};
+
+use clap::Parser;
+use frameless::tiny_skia::{
+    Color, FillRule, GradientStop, LinearGradient, Paint, PathBuilder, Point, Rect, SpreadMode,
+    Transform,
+};
+use frameless::window::{WindowApp, WindowOptions, run};
+use frameless::{
+    Grid, Hole, HoleMode, PhaseTarget, PixelRect, Settings, Size, TemporalFilter, TickReport,
+    Variant,
+};
+
+#[path = "common/cli.rs"]
+#[allow(dead_code, reason = "shared by the examples, each uses a part")]
+mod cli;
+
+/// A small desktop rendered through practically frameless rendering.
+#[derive(Parser, Debug)]
+#[command(
+    long_about = None,
+    after_help = "Keys: 1-4 grid, V variant, F filter, H bleeding hole (follows the pointer), \
+                  R refinement, C crisp windows, P pause the animations, F1 or ? help.\n\
+                  Exit status: 0 on success, 2 for a usage error, 1 when the window fails."
+)]
+struct Cli {
+    /// Grid size n to start with (1 = full redraw).
+    #[arg(long, default_value_t = 2, value_parser = clap::value_parser!(u32).range(1..=4))]
+    grid: u32,
+    /// Render this many ticks (ticking continuously), then close.
+    #[arg(long)]
+    ticks: Option<u64>,
+    /// Save what the window showed last as PNG when it closes.
+    #[arg(long)]
+    screenshot: Option<std::path::PathBuf>,
+    /// Start with the animations paused.
+    #[arg(long)]
+    paused: bool,
+}
+
+/// A desktop window: drawn with tiny-skia, dragged by its title bar.
+struct DeskWindow {
+    title: &'static str,
+    rect: (f32, f32, f32, f32),
+    colour: [u8; 3],
+}
+
+const TITLE: f32 = 26.0;
+const SHADOW: f32 = 10.0;
+
+impl DeskWindow {
+    /// What it covers on the display, shadow and anti-aliasing included.
+    fn bounds(&self, size: Size) -> PixelRect {
+        let (x, y, w, h) = self.rect;
+        PixelRect::covering(
+            x - 2.0,
+            y - 2.0,
+            x + w + SHADOW + 2.0,
+            y + h + SHADOW + 2.0,
+            size,
+        )
+    }
+
+    fn on_title(&self, p: egui::Pos2) -> bool {
+        let (x, y, w, _) = self.rect;
+        p.x >= x && p.x < x + w && p.y >= y && p.y < y + TITLE
+    }
+
+    fn contains(&self, p: egui::Pos2) -> bool {
+        let (x, y, w, h) = self.rect;
+        p.x >= x && p.x < x + w && p.y >= y && p.y < y + h
+    }
+}
+
+/// Everything the control panel switches.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Controls {
+    grid: u32,
+    variant: usize,
+    filter: usize,
+    hole_crisp: bool,
+    refinement: bool,
+    crisp_windows: bool,
+    paused: bool,
+    help: bool,
+}
+
+const VARIANTS: [&str; 4] = ["regular", "random", "semi", "hole"];
+const FILTERS: [TemporalFilter; 3] = [
+    TemporalFilter::Box,
+    TemporalFilter::Ramp,
+    TemporalFilter::Gentle,
+];
+
+struct Shell {
+    windows: Vec<DeskWindow>,
+    drag: Option<(usize, egui::Vec2)>,
+    controls: Controls,
+    pointer: egui::Pos2,
+    size: Size,
+    /// Damage since the last tick, from drags and the panel.
+    damage: Vec<PixelRect>,
+    started: Instant,
+    /// The animation clock in seconds (paused: frozen); with --ticks, ticks / 60.
+    clock: f64,
+    fixed_step: bool,
+    ticks: u64,
+    /// Recent tick times in ms, and painted pixels of the last tick.
+    history: VecDeque<f32>,
+    painted: u64,
+    refined: u64,
+}
+
+/// The animated widgets' rectangles (the dock at the bottom), for their damage.
+fn dock(size: Size) -> (f32, f32, f32, f32) {
+    let (w, h) = (size.width() as f32, size.height() as f32);
+    (w * 0.04, h - 120.0, w * 0.56, 100.0)
+}
+
+impl Shell {
+    fn new(controls: Controls, fixed_step: bool) -> Shell {
+        Shell {
+            windows: vec![
+                DeskWindow {
+                    title: "Notes",
+                    rect: (70.0, 70.0, 360.0, 260.0),
+                    colour: [60, 110, 200],
+                },
+                DeskWindow {
+                    title: "Photos",
+                    rect: (300.0, 200.0, 320.0, 220.0),
+                    colour: [200, 90, 60],
+                },
+                DeskWindow {
+                    title: "Terminal",
+                    rect: (520.0, 90.0, 300.0, 200.0),
+                    colour: [60, 160, 100],
+                },
+            ],
+            drag: None,
+            controls,
+            pointer: egui::pos2(400.0, 300.0),
+            size: Size::new(1, 1).expect("valid"),
+            damage: Vec::new(),
+            started: Instant::now(),
+            clock: 0.0,
+            fixed_step,
+            ticks: 0,
+            history: VecDeque::new(),
+            painted: 0,
+            refined: 0,
+        }
+    }
+
+    fn variant(&self) -> Variant {
+        match self.controls.variant {
+            1 => Variant::Random { seed: 7 },
+            2 => Variant::Semi {
+                filter: FILTERS[self.controls.filter],
+            },
+            3 => Variant::Hole(Hole {
+                centre: (self.pointer.x, self.pointer.y),
+                radius: 90.0,
+                mode: if self.controls.hole_crisp {
+                    HoleMode::Crisp
+                } else {
+                    HoleMode::Paper
+                },
+                seed: 7,
+            }),
+            _ => Variant::Regular,
+        }
+    }
+
+    fn keys(&mut self, ui: &egui::Ui) {
+        let before = self.controls;
+        ui.input(|i| {
+            for (key, n) in [
+                (egui::Key::Num1, 1),
+                (egui::Key::Num2, 2),
+                (egui::Key::Num3, 3),
+                (egui::Key::Num4, 4),
+            ] {
+                if i.key_pressed(key) {
+                    self.controls.grid = n;
+                }
+            }
+            let c = &mut self.controls;
+            if i.key_pressed(egui::Key::V) {
+                c.variant = (c.variant + 1) % VARIANTS.len();
+            }
+            if i.key_pressed(egui::Key::F) {
+                c.filter = (c.filter + 1) % FILTERS.len();
+            }
+            if i.key_pressed(egui::Key::H) {
+                c.variant = if c.variant == 3 { 0 } else { 3 };
+            }
+            if i.key_pressed(egui::Key::R) {
+                c.refinement = !c.refinement;
+            }
+            if i.key_pressed(egui::Key::C) {
+                c.crisp_windows = !c.crisp_windows;
+            }
+            if i.key_pressed(egui::Key::P) {
+                c.paused = !c.paused;
+            }
+            if i.key_pressed(egui::Key::F1) || i.key_pressed(egui::Key::Questionmark) {
+                c.help = !c.help;
+            }
+        });
+        if self.controls != before {
+            self.damage.push(PixelRect::of_size(self.size));
+        }
+    }
+
+    /// Drags desktop windows by their title bars (where the pointer is not over the panel),
+    /// raising a window when it is clicked.
+    fn pointer(&mut self, ui: &egui::Ui) {
+        let ctx = ui.ctx().clone();
+        let over_ui = ctx.is_pointer_over_egui();
+        let (pos, pressed, down) = ctx.input(|i| {
+            (
+                i.pointer.hover_pos(),
+                i.pointer.primary_pressed(),
+                i.pointer.primary_down(),
+            )
+        });
+        let Some(pos) = pos else { return };
+        if pos != self.pointer && self.controls.variant == 3 {
+            // The hole follows the pointer: its old and new places change.
+            self.damage.push(PixelRect::covering(
+                self.pointer.x - 130.0,
+                self.pointer.y - 130.0,
+                self.pointer.x + 130.0,
+                self.pointer.y + 130.0,
+                self.size,
+            ));
+            self.damage.push(PixelRect::covering(
+                pos.x - 130.0,
+                pos.y - 130.0,
+                pos.x + 130.0,
+                pos.y + 130.0,
+                self.size,
+            ));
+        }
+        self.pointer = pos;
+        if pressed && !over_ui {
+            // The topmost window under the pointer comes to the front.
+            if let Some(k) = (0..self.windows.len())
+                .rev()
+                .find(|&k| self.windows[k].contains(pos))
+            {
+                let w = self.windows.remove(k);
+                self.damage.push(w.bounds(self.size));
+                let grab = w
+                    .on_title(pos)
+                    .then(|| pos - egui::pos2(w.rect.0, w.rect.1));
+                self.windows.push(w);
+                self.drag = grab.map(|g| (self.windows.len() - 1, g));
+            }
+        }
+        if !down {
+            self.drag = None;
+        }
+        if let Some((k, grab)) = self.drag {
+            let size = self.size;
+            let w = &mut self.windows[k];
+            let old = w.bounds(size);
+            let to = pos - grab;
+            if (to.x, to.y) != (w.rect.0, w.rect.1) {
+                w.rect.0 = to.x;
+                w.rect.1 = to.y;
+                self.damage.push(old);
+                self.damage.push(w.bounds(size));
+            }
+        }
+    }
+
+    fn panel(&mut self, ui: &mut egui::Ui) {
+        let before = self.controls;
+        egui::Panel::right("controls")
+            .resizable(false)
+            .exact_size(250.0)
+            .show(ui, |ui| {
+                ui.heading("frameless");
+                let c = &mut self.controls;
+                ui.horizontal(|ui| {
+                    ui.label("grid");
+                    for n in 1..=4 {
+                        ui.selectable_value(&mut c.grid, n, format!("{n}"));
+                    }
+                });
+                ui.horizontal_wrapped(|ui| {
+                    ui.label("variant");
+                    for (k, name) in VARIANTS.iter().enumerate() {
+                        ui.selectable_value(&mut c.variant, k, *name);
+                    }
+                });
+                ui.add_enabled_ui(c.variant == 2, |ui| {
+                    ui.horizontal(|ui| {
+                        ui.label("filter");
+                        for (k, name) in ["box", "ramp", "gentle"].iter().enumerate() {
+                            ui.selectable_value(&mut c.filter, k, *name);
+                        }
+                    });
+                });
+                ui.add_enabled_ui(c.variant == 3, |ui| {
+                    ui.checkbox(&mut c.hole_crisp, "hole at full resolution (crisp)");
+                });
+                ui.checkbox(&mut c.refinement, "refine still regions (exact)");
+                ui.checkbox(&mut c.crisp_windows, "the Notes window is crisp");
+                ui.checkbox(&mut c.paused, "pause the animations");
+                ui.separator();
+                let last = self.history.back().copied().unwrap_or(0.0);
+                let mut sorted: Vec<f32> = self.history.iter().copied().collect();
+                sorted.sort_by(f32::total_cmp);
+                let median = sorted.get(sorted.len() / 2).copied().unwrap_or(0.0);
+                ui.label(format!("tick {:.2} ms (median {median:.2})", last));
+                ui.label(format!("painted {} px last tick", self.painted));
+                ui.label(format!("{} ticks, {} refining", self.ticks, self.refined));
+                let (rect, _) =
+                    ui.allocate_exact_size(egui::vec2(230.0, 60.0), egui::Sense::hover());
+                let painter = ui.painter_at(rect);
+                painter.rect_filled(rect, 2.0, egui::Color32::from_gray(24));
+                let top = sorted.last().copied().unwrap_or(1.0).max(0.5);
+                let points: Vec<egui::Pos2> = self
+                    .history
+                    .iter()
+                    .enumerate()
+                    .map(|(k, &ms)| {
+                        egui::pos2(
+                            rect.left() + k as f32 * rect.width() / 120.0,
+                            rect.bottom() - ms / top * rect.height(),
+                        )
+                    })
+                    .collect();
+                painter.add(egui::Shape::line(
+                    points,
+                    egui::Stroke::new(1.5, egui::Color32::LIGHT_GREEN),
+                ));
+                ui.label("tick times, last 120 ticks");
+                if c.help {
+                    ui.separator();
+                    ui.label(
+                        "1-4 grid · V variant · F filter · H hole (follows the pointer) · \
+                         R refinement · C crisp Notes · P pause · F1/? this help. Drag the \
+                         desktop windows by their title bars.",
+                    );
+                } else {
+                    ui.label("F1 or ? for the keys");
+                }
+            });
+        if self.controls != before {
+            self.damage.push(PixelRect::of_size(self.size));
+        }
+    }
+}
+
+fn solid(rgb: [u8; 3], a: u8) -> Paint<'static> {
+    let mut p = Paint::default();
+    p.set_color_rgba8(rgb[0], rgb[1], rgb[2], a);
+    p
+}
+
+fn rect(x: f32, y: f32, w: f32, h: f32) -> Option<Rect> {
+    Rect::from_xywh(x, y, w.max(0.5), h.max(0.5))
+}
+
+impl WindowApp for Shell {
+    fn ui(&mut self, ui: &mut egui::Ui) {
+        self.keys(ui);
+        self.panel(ui);
+        self.pointer(ui);
+        if !self.controls.paused {
+            // The live statistics: a new egui frame ten times a second while things move.
+            ui.ctx().request_repaint_after(Duration::from_millis(100));
+        }
+    }
+
+    fn paints_below(&self) -> bool {
+        true
+    }
+
+    fn crisp(&self) -> Vec<PixelRect> {
+        let notes = self.windows.iter().find(|w| w.title == "Notes");
+        match notes {
+            Some(w) if self.controls.crisp_windows => vec![w.bounds(self.size)],
+            _ => Vec::new(),
+        }
+    }
+
+    fn animating(&self) -> bool {
+        !self.controls.paused
+    }
+
+    fn damage_below(&mut self, size: Size) -> Option<Vec<PixelRect>> {
+        if size != self.size {
+            self.size = size;
+            return None;
+        }
+        let mut damage = std::mem::take(&mut self.damage);
+        if !self.controls.paused {
+            let (x, y, w, h) = dock(size);
+            damage.push(PixelRect::covering(x, y, x + w, y + h, size));
+        }
+        Some(damage)
+    }
+
+    fn settings(&mut self, current: Settings) -> Settings {
+        current
+            .with_grid(Grid::new(self.controls.grid).expect("1..=4"))
+            .with_variant(self.variant())
+            .with_refinement(self.controls.refinement)
+    }
+
+    fn ticked(&mut self, report: &TickReport, took: Duration) {
+        self.ticks += 1;
+        self.painted = report.painted_pixels;
+        self.refined += u64::from(report.refined);
+        self.history.push_back(took.as_secs_f32() * 1e3);
+        if self.history.len() > 120 {
+            self.history.pop_front();
+        }
+        if !self.controls.paused {
+            self.clock = if self.fixed_step {
+                self.clock + 1.0 / 60.0
+            } else {
+                self.started.elapsed().as_secs_f64()
+            };
+        }
+    }
+
+    fn paint_below(&mut self, target: &mut PhaseTarget) {
+        let s = target.display_size();
+        let (w, h) = (s.width() as f32, s.height() as f32);
+        let id = Transform::identity();
+        let mut canvas = target.canvas();
+        // Wallpaper.
+        let mut sky = solid([30, 50, 80], 255);
+        if let Some(shader) = LinearGradient::new(
+            Point::from_xy(0.0, 0.0),
+            Point::from_xy(0.0, h),
+            vec![
+                GradientStop::new(0.0, Color::from_rgba8(40, 72, 118, 255)),
+                GradientStop::new(1.0, Color::from_rgba8(16, 28, 48, 255)),
+            ],
+            SpreadMode::Pad,
+            Transform::identity(),
+        ) {
+            sky.shader = shader;
+        }
+        if let Some(r) = rect(0.0, 0.0, w, h) {
+            canvas.fill_rect(r, &sky, id);
+        }
+        // Windows, back to front.
+        for win in &self.windows {
+            let (x, y, ww, wh) = win.rect;
+            if let Some(r) = rect(x + SHADOW, y + SHADOW, ww, wh) {
+                canvas.fill_rect(r, &solid([0, 0, 0], 70), id);
+            }
+            if let Some(r) = rect(x, y, ww, wh) {
+                canvas.fill_rect(r, &solid([244, 244, 240], 255), id);
+            }
+            if let Some(r) = rect(x, y, ww, TITLE) {
+                canvas.fill_rect(r, &solid(win.colour, 255), id);
+            }
+            for line in 0..((wh - TITLE - 16.0) / 18.0).max(0.0) as usize {
+                let len = ww * (0.4 + 0.5 * (((line * 37) % 11) as f32 / 11.0));
+                if let Some(r) = rect(
+                    x + 14.0,
+                    y + TITLE + 14.0 + 18.0 * line as f32,
+                    len - 28.0,
+                    6.0,
+                ) {
+                    canvas.fill_rect(r, &solid([90, 90, 100], 255), id);
+                }
+            }
+        }
+        // The dock: things that move by themselves.
+        let t = self.clock as f32;
+        let (dx, dy, dw, dh) = dock(s);
+        if let Some(r) = rect(dx, dy, dw, dh) {
+            canvas.fill_rect(r, &solid([20, 24, 34], 230), id);
+        }
+        // A spinner.
+        let (cx, cy) = (dx + 50.0, dy + 50.0);
+        for k in 0..12 {
+            let a = t * 4.0 + k as f32 * std::f32::consts::TAU / 12.0;
+            let alpha = 40 + (k * 18) as u8;
+            if let Some(p) = PathBuilder::from_circle(cx + 28.0 * a.cos(), cy + 28.0 * a.sin(), 5.0)
+            {
+                canvas.fill_path(&p, &solid([240, 240, 250], alpha), FillRule::Winding, id);
+            }
+        }
+        // A progress bar.
+        let progress = (t * 0.15).fract();
+        if let Some(r) = rect(dx + 100.0, dy + 20.0, 200.0, 14.0) {
+            canvas.fill_rect(r, &solid([60, 60, 70], 255), id);
+        }
+        if let Some(r) = rect(dx + 100.0, dy + 20.0, 200.0 * progress, 14.0) {
+            canvas.fill_rect(r, &solid([80, 200, 120], 255), id);
+        }
+        // A ticker scrolling by.
+        for k in 0..12 {
+            let x = dx + 100.0 + ((k as f32 * 40.0 - t * 60.0).rem_euclid(480.0)) - 40.0;
+            if x > dx + 90.0
+                && x < dx + 330.0
+                && let Some(r) = rect(x, dy + 50.0, 30.0, 8.0)
+            {
+                canvas.fill_rect(r, &solid([200, 200, 90], 255), id);
+            }
+        }
+        // A blinking caret.
+        if (t * 2.0) as i64 % 2 == 0
+            && let Some(r) = rect(dx + 100.0, dy + 68.0, 2.0, 20.0)
+        {
+            canvas.fill_rect(r, &solid([250, 250, 250], 255), id);
+        }
+        // A notification that fades in and out.
+        let phase = (t * 0.25).fract();
+        let alpha = (255.0 * (1.0 - (phase * 2.0 - 1.0).abs())) as u8;
+        if let Some(r) = rect(dx + 350.0, dy + 12.0, dw - 370.0, 36.0) {
+            canvas.fill_rect(r, &solid([250, 180, 60], alpha), id);
+        }
+        // An object that changes level of detail every two seconds: a pop that frameless
+        // turns into a fade.
+        let sides = if (t * 0.5) as i64 % 2 == 0 { 5 } else { 24 };
+        let (ox, oy, or) = (dx + 400.0, dy + 72.0, 20.0);
+        let mut pb = PathBuilder::new();
+        for k in 0..sides {
+            let a = k as f32 * std::f32::consts::TAU / sides as f32;
+            let (px, py) = (ox + or * a.cos(), oy + or * a.sin());
+            if k == 0 {
+                pb.move_to(px, py);
+            } else {
+                pb.line_to(px, py);
+            }
+        }
+        pb.close();
+        if let Some(p) = pb.finish() {
+            canvas.fill_path(&p, &solid([120, 180, 250], 255), FillRule::Winding, id);
+        }
+    }
+}
+
+fn main() -> ExitCode {
+    let cli = match cli::parse::<Cli>() {
+        Ok(cli) => cli,
+        Err(code) => return code,
+    };
+    let controls = Controls {
+        grid: cli.grid,
+        variant: 0,
+        filter: 1,
+        hole_crisp: false,
+        refinement: true,
+        crisp_windows: false,
+        paused: cli.paused,
+        help: false,
+    };
+    let mut shell = Shell::new(controls, cli.ticks.is_some());
+    let options = WindowOptions {
+        title: "frameless shell".into(),
+        size: (1100.0, 720.0),
+        grid: Grid::new(cli.grid).expect("range checked by the parser"),
+        exit_after_ticks: cli.ticks,
+        ..WindowOptions::default()
+    };
+    match run(options, &mut shell) {
+        Ok(report) => {
+            println!(
+                "{} ticks, {} egui frames, {} pixels presented",
+                report.ticks, report.egui_frames, report.pixels_presented
+            );
+            if let (Some(path), Some(display)) = (&cli.screenshot, &report.display)
+                && let Err(e) = frameless::RgbaImage::from_display(display).save_png(path)
+            {
+                eprintln!("error: cannot write {}: {e}", path.display());
+                return ExitCode::FAILURE;
+            }
+            ExitCode::SUCCESS
+        }
+        Err(frameless::Error::NoDisplay(_)) => {
+            eprintln!(
+                "error: no display to open the shell on; run it under `xvfb-run -a`, or render \
+                 headless: cargo run --release --all-features --example render -- --scene drag"
+            );
+            ExitCode::FAILURE
+        }
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
