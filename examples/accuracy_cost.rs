@@ -45,7 +45,7 @@ struct Cli {
     /// A small version that runs in seconds (160x90, 16 ticks), for CI.
     #[arg(long)]
     quick: bool,
-    /// Display size, WIDTHxHEIGHT. Default: 720x400 (160x90 with --quick); egui lays out its
+    /// Display size, WIDTHxHEIGHT. Default: 640x360 (160x90 with --quick); egui lays out its
     /// demo as on a desktop from about 550 points wide.
     #[arg(long, value_parser = cli::parse_size)]
     size: Option<Size>,

@@ -381,26 +381,43 @@ fn time_methods(
     title: &str,
     methods: &[(String, Settings)],
 ) -> Result<(), String> {
-    let mut compositors: Vec<Compositor> = methods
+    // Each method gets its own scene: scenes keep state (an egui UI, its input), and methods
+    // tick at their own times.
+    let _ = scene;
+    let options = SceneOptions {
+        anti_alias: !cli.no_aa,
+        window: cli.window.map(|s| (s.width() as f32, s.height() as f32)),
+        ..SceneOptions::default()
+    };
+    let mut compositors: Vec<(Compositor, Box<dyn scenes::Scene>)> = methods
         .iter()
-        .map(|(_, s)| Compositor::new(size, *s))
-        .collect();
+        .map(|(_, s)| {
+            let scene = egui_scene::by_name(&cli.scene, options)?;
+            Ok((Compositor::new(size, *s), scene))
+        })
+        .collect::<Result<_, String>>()?;
     let mut times: Vec<Vec<Duration>> = vec![Vec::new(); methods.len()];
     let mut worst = vec![Duration::ZERO; methods.len()];
     let mut refining: Vec<Vec<Duration>> = vec![Vec::new(); methods.len()];
     let mut painted = vec![0u64; methods.len()];
     // Warm up past the first fill and the first convergence.
-    for c in &mut compositors {
+    for (c, scene) in &mut compositors {
         for _ in 0..2 * BLOCK {
-            scenes::tick(c, scene);
+            scenes::tick(c, scene.as_mut());
         }
     }
     let rounds = cli.samples.div_ceil(BLOCK);
     for _ in 0..rounds {
-        for (k, c) in compositors.iter_mut().enumerate() {
+        for (k, (c, scene)) in compositors.iter_mut().enumerate() {
             for _ in 0..BLOCK {
+                // The scene's own work for this tick (an egui frame: layout and tessellation)
+                // is done before the timing, so that the timing is the renderer's alone.
+                let now = c.next_tick() as f64;
+                if now > 0.0 {
+                    scene.damage(size, now - 1.0, now);
+                }
                 let start = Instant::now();
-                let report = scenes::tick(c, scene);
+                let report = scenes::tick(c, scene.as_mut());
                 let elapsed = start.elapsed();
                 black_box(c.display().pixels()[0]);
                 times[k].push(elapsed);

@@ -98,6 +98,8 @@ pub struct EguiScene {
     frame: Option<Frame>,
     pointer_down: bool,
     grab: Option<egui::Pos2>,
+    /// The damage of the last step asked for, `(from, to, rects)`.
+    last_damage: Option<(f64, f64, Vec<frameless::PixelRect>)>,
 }
 
 impl EguiScene {
@@ -112,6 +114,7 @@ impl EguiScene {
             frame: None,
             pointer_down: false,
             grab: None,
+            last_damage: None,
         }
     }
 
@@ -254,6 +257,15 @@ impl Scene for EguiScene {
         if self.ui != EguiUi::Drag {
             return shown.then(Vec::new);
         }
+        if let Some((f, t, rects)) = &self.last_damage
+            && (*f, *t) == (from, to)
+            && self
+                .frame
+                .as_ref()
+                .is_some_and(|fr| fr.time == to && fr.size == dims)
+        {
+            return Some(rects.clone()); // asked again for the same step
+        }
         if !self
             .frame
             .as_ref()
@@ -262,7 +274,9 @@ impl Scene for EguiScene {
             return None;
         }
         self.run(to, dims);
-        Some(self.rasterizer.frame_damage(size))
+        let rects = self.rasterizer.frame_damage(size);
+        self.last_damage = Some((from, to, rects.clone()));
+        Some(rects)
     }
 
     /// The panel colour, which eframe clears to.
