@@ -187,6 +187,7 @@ pub fn run(options: WindowOptions, app: impl WindowApp) -> Result<RunReport, Err
     }
     let event_loop = builder.build().map_err(|e| Error::NoDisplay(Box::new(e)))?;
     let mut runner = Runner {
+        gone: false,
         deadline: options.exit_after.map(|d| Instant::now() + d),
         options,
         app,
@@ -207,6 +208,32 @@ pub fn run(options: WindowOptions, app: impl WindowApp) -> Result<RunReport, Err
         Some(e) => Err(e),
         None => Ok(runner.report),
     }
+}
+
+thread_local! {
+    /// Set while a window query runs under [`window_query`]: its panic is expected.
+    static QUIET: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+}
+
+/// Runs a query of the window system (egui-winit reading the window's size and state), or
+/// `None` if it panicked. winit panics on X11 when the window was destroyed from outside
+/// between two events (`GetGeometry` fails with `BadWindow`); there is no fallible call to use
+/// instead, so the panic is caught here, kept off stderr, and the run ends cleanly. The app's
+/// own code never runs inside, so its panics are not hidden.
+fn window_query<T>(query: impl FnOnce() -> T) -> Option<T> {
+    static HOOK: std::sync::Once = std::sync::Once::new();
+    HOOK.call_once(|| {
+        let previous = std::panic::take_hook();
+        std::panic::set_hook(Box::new(move |info| {
+            if !QUIET.with(std::cell::Cell::get) {
+                previous(info);
+            }
+        }));
+    });
+    QUIET.with(|q| q.set(true));
+    let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(query));
+    QUIET.with(|q| q.set(false));
+    result.ok()
 }
 
 /// Switches the compositor to `settings` where they differ (each switch keeps the display).
@@ -253,6 +280,8 @@ struct Running {
 
 struct Runner<A> {
     options: WindowOptions,
+    /// The window was destroyed from outside while we queried it.
+    gone: bool,
     /// When to close, from `exit_after`.
     deadline: Option<Instant>,
     app: A,
@@ -262,6 +291,14 @@ struct Runner<A> {
 }
 
 impl<A: WindowApp> Runner<A> {
+    /// The window was destroyed under us: keep the last display for the report and stop.
+    fn close_gone(&mut self, event_loop: &ActiveEventLoop) {
+        if let Some(running) = self.running.take() {
+            self.report.display = Some(running.compositor.display().clone());
+        }
+        event_loop.exit();
+    }
+
     fn open(&mut self, event_loop: &ActiveEventLoop) -> Result<Running, Error> {
         let attributes = Window::default_attributes()
             .with_title(self.options.title.clone())
@@ -319,12 +356,18 @@ impl<A: WindowApp> Runner<A> {
         }
         if r.wants_frame {
             r.wants_frame = false;
-            let input = r.egui.take_egui_input(&r.window);
+            let Some(input) = window_query(|| r.egui.take_egui_input(&r.window)) else {
+                self.gone = true;
+                return Ok(());
+            };
             let app = &mut self.app;
             let output = r.egui.egui_ctx().run_ui(input, |ui| app.ui(ui));
             self.report.egui_frames += 1;
-            r.egui
-                .handle_platform_output(&r.window, output.platform_output);
+            let platform = output.platform_output;
+            if window_query(|| r.egui.handle_platform_output(&r.window, platform)).is_none() {
+                self.gone = true;
+                return Ok(());
+            }
             let delay = output
                 .viewport_output
                 .get(&egui::ViewportId::ROOT)
@@ -441,6 +484,9 @@ impl<A: WindowApp> ApplicationHandler for Runner<A> {
     }
 
     fn window_event(&mut self, event_loop: &ActiveEventLoop, _id: WindowId, event: WindowEvent) {
+        if self.gone {
+            return;
+        }
         if matches!(event, WindowEvent::Destroyed) {
             // Destroyed from outside (`xdotool windowclose`, a killed client): the X window
             // is gone, and any query on it would panic inside winit. Keep the last display
@@ -454,7 +500,11 @@ impl<A: WindowApp> ApplicationHandler for Runner<A> {
         let Some(r) = self.running.as_mut() else {
             return;
         };
-        let response = r.egui.on_window_event(&r.window, &event);
+        let Some(response) = window_query(|| r.egui.on_window_event(&r.window, &event)) else {
+            self.gone = true;
+            self.close_gone(event_loop);
+            return;
+        };
         // egui-winit asks for a repaint on every RedrawRequested; those are ours (a tick),
         // and answering them with a new egui frame would never let the display settle.
         if response.repaint && !matches!(event, WindowEvent::RedrawRequested) {
@@ -472,6 +522,10 @@ impl<A: WindowApp> ApplicationHandler for Runner<A> {
         if let Err(e) = result {
             self.error = Some(e);
             event_loop.exit();
+            return;
+        }
+        if self.gone {
+            self.close_gone(event_loop);
             return;
         }
         if self

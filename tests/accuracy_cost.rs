@@ -5,15 +5,9 @@
 use std::collections::HashMap;
 use std::process::Command;
 
-fn example(name: &str) -> std::path::PathBuf {
-    let mut p = std::env::current_exe().unwrap();
-    p.pop();
-    if p.ends_with("deps") {
-        p.pop();
-    }
-    p.join("examples")
-        .join(format!("{name}{}", std::env::consts::EXE_SUFFIX))
-}
+#[path = "common/support.rs"]
+#[allow(dead_code, reason = "shared by the tests, each uses a part")]
+mod support;
 
 struct Row {
     ms: f64,
@@ -26,7 +20,7 @@ struct Row {
 #[test]
 fn the_quick_run_shows_what_the_methods_promise() {
     let out = std::env::temp_dir().join(format!("frameless-accuracy-{}", std::process::id()));
-    let run = Command::new(example("accuracy_cost"))
+    let run = Command::new(support::example("accuracy_cost"))
         .args(["--quick", "--out", out.to_str().unwrap()])
         .output()
         .expect("run the accuracy_cost example (built by cargo test)");

@@ -1,11 +1,14 @@
 //! Bad input: clear errors from constructors and the renderer, skipped shapes while drawing,
 //! never a panic, and the rest of the frame intact.
 
-use std::path::PathBuf;
 use std::process::Command;
 
 use frameless::tiny_skia::{FillRule, Paint, Path, PathBuilder, Rect, Stroke, Transform};
 use frameless::{Canvas, Compositor, Error, Grid, Settings, Size};
+
+#[path = "common/support.rs"]
+#[allow(dead_code, reason = "shared by the tests, each uses a part")]
+mod support;
 
 fn paint(rgba: [u8; 4], anti_alias: bool) -> Paint<'static> {
     let mut p = Paint::default();
@@ -189,18 +192,6 @@ fn coordinates_of_1e9_neither_panic_nor_corrupt_the_frame() {
     }
 }
 
-/// The renderer example, built by `cargo test` beside the test binaries. (`cargo test --test
-/// bad_input` alone does not rebuild examples: after changing one, run the whole suite.)
-fn render_example() -> PathBuf {
-    let mut p = std::env::current_exe().unwrap();
-    p.pop();
-    if p.ends_with("deps") {
-        p.pop();
-    }
-    p.join("examples")
-        .join(format!("render{}", std::env::consts::EXE_SUFFIX))
-}
-
 fn run_render(args: &[&str]) -> (bool, String) {
     let (code, _, stderr) = run_example("render", args);
     (code == Some(0), stderr)
@@ -208,9 +199,7 @@ fn run_render(args: &[&str]) -> (bool, String) {
 
 /// Runs example `name` and returns its exit code, standard output and standard error.
 fn run_example(name: &str, args: &[&str]) -> (Option<i32>, String, String) {
-    let mut path = render_example();
-    path.set_file_name(format!("{name}{}", std::env::consts::EXE_SUFFIX));
-    let out = Command::new(path)
+    let out = Command::new(support::example(name))
         .args(args)
         .output()
         .expect("run the example");

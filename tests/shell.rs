@@ -6,15 +6,9 @@
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
-fn example(name: &str) -> std::path::PathBuf {
-    let mut p = std::env::current_exe().unwrap();
-    p.pop();
-    if p.ends_with("deps") {
-        p.pop();
-    }
-    p.join("examples")
-        .join(format!("{name}{}", std::env::consts::EXE_SUFFIX))
-}
+#[path = "common/support.rs"]
+#[allow(dead_code, reason = "shared by the tests, each uses a part")]
+mod support;
 
 fn xdotool(args: &[&str]) -> String {
     let out = Command::new("xdotool")
@@ -39,7 +33,7 @@ fn the_shell_drags_a_window_shows_on_screen_what_it_presented_and_closes_cleanly
     let presented = dir.join("presented.png");
     let screen = dir.join("screen.png");
     // Paused: once the drag is over, nothing moves, so the screen can be grabbed still.
-    let shell = Command::new(example("shell"))
+    let shell = Command::new(support::example("shell"))
         .args(["--paused", "--screenshot", presented.to_str().unwrap()])
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())

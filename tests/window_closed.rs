@@ -7,16 +7,14 @@ use std::time::{Duration, Instant};
 
 use frameless::window::{WindowOptions, run_egui};
 
+#[path = "common/support.rs"]
+#[allow(dead_code, reason = "shared by the tests, each uses a part")]
+mod support;
 const TITLE: &str = "frameless-window-closed-test";
 
 #[test]
 fn a_window_destroyed_from_outside_ends_the_run_cleanly() {
-    if std::env::var_os("DISPLAY").is_none() {
-        assert!(
-            std::env::var_os("CI").is_none(),
-            "CI must run this test under xvfb-run"
-        );
-        eprintln!("skipped: no display; run under `xvfb-run -a`");
+    if !support::has_display() {
         return;
     }
     let closer = std::thread::spawn(|| {

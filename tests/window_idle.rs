@@ -10,6 +10,9 @@ use std::time::{Duration, Instant};
 use frameless::Grid;
 use frameless::window::{WindowOptions, run_egui};
 
+#[path = "common/support.rs"]
+#[allow(dead_code, reason = "shared by the tests, each uses a part")]
+mod support;
 const CHILD: &str = "FRAMELESS_IDLE_GRID";
 
 /// Runs in a child: the demo for 3 s with no input, then prints what happened.
@@ -45,12 +48,7 @@ fn idle_child() {
 
 #[test]
 fn a_converged_window_does_no_work() {
-    if std::env::var_os("DISPLAY").is_none() {
-        assert!(
-            std::env::var_os("CI").is_none(),
-            "CI must run this test under xvfb-run"
-        );
-        eprintln!("skipped: no display; run under `xvfb-run -a`");
+    if !support::has_display() {
         return;
     }
     for n in [1u32, 2, 4] {

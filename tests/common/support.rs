@@ -1,0 +1,28 @@
+//! What several test binaries share (`#[path]`-included): finding the examples cargo built
+//! beside them, and deciding whether a window test can run.
+
+/// The example binary `name`, built by `cargo test` beside the test binaries. (`cargo test
+/// --test X` alone does not rebuild examples: after changing one, run the whole suite.)
+pub fn example(name: &str) -> std::path::PathBuf {
+    let mut p = std::env::current_exe().unwrap();
+    p.pop();
+    if p.ends_with("deps") {
+        p.pop();
+    }
+    p.join("examples")
+        .join(format!("{name}{}", std::env::consts::EXE_SUFFIX))
+}
+
+/// False, with a note, when there is no X display to open a window on; in CI that is a
+/// failure, since CI must run the window tests under `xvfb-run`.
+pub fn has_display() -> bool {
+    if std::env::var_os("DISPLAY").is_some() {
+        return true;
+    }
+    assert!(
+        std::env::var_os("CI").is_none(),
+        "CI must run this test under xvfb-run"
+    );
+    eprintln!("skipped: no display; run under `xvfb-run -a`");
+    false
+}
