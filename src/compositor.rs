@@ -5,9 +5,10 @@ use crate::display::Display;
 use crate::geometry::{PixelRect, Size};
 use crate::grid::{Grid, Phase};
 use crate::paint::Painter;
+use crate::pixel::rgba_to_xrgb;
 use crate::plan::{HoleMode, TickPlan, Treatment, Variant};
 use crate::present::{PresentStats, PresentTracker};
-use crate::resolve::{ResolveMode, convert, copy_full, resolve_region};
+use crate::resolve::{ResolveMode, copy_full, resolve_region};
 use crate::schedule::Schedule;
 use crate::target::PhaseTarget;
 use crate::tiles::Tiles;
@@ -552,7 +553,7 @@ fn full_target(size: Size, background: [u8; 4]) -> PhaseTarget {
 }
 
 fn background_pixel(rgba: [u8; 4]) -> u32 {
-    convert(u32::from_le_bytes(rgba))
+    rgba_to_xrgb(rgba)
 }
 
 #[cfg(test)]
@@ -580,7 +581,7 @@ mod tests {
                 assert_eq!(pixels.len(), size.area());
                 for (i, px) in pixels.iter_mut().enumerate() {
                     if lit(i % 7, i / 7) {
-                        *px = u32::from_be_bytes([0, colour[0], colour[1], colour[2]]);
+                        *px = rgba_to_xrgb(colour);
                     }
                 }
             });

@@ -46,7 +46,7 @@ impl Display {
     pub fn to_rgba8(&self) -> Vec<u8> {
         let mut out = Vec::with_capacity(self.pixels.len() * 4);
         for &p in &self.pixels {
-            out.extend_from_slice(&[(p >> 16) as u8, (p >> 8) as u8, p as u8, 255]);
+            out.extend_from_slice(&crate::pixel::xrgb_to_rgba(p));
         }
         out
     }

@@ -53,6 +53,7 @@ mod image;
 #[cfg(feature = "kittest")]
 pub mod kittest;
 mod paint;
+mod pixel;
 mod plan;
 // The strided scan converter is general; without the egui rasterizer nothing uses it yet.
 mod present;

@@ -2,6 +2,7 @@
 
 use crate::display::Display;
 use crate::geometry::PixelRect;
+use crate::pixel::{load_rgba as load, rgba_word_to_xrgb as convert};
 use crate::target::PhaseTarget;
 
 /// How a tick's phase image is written into the display.
@@ -62,17 +63,6 @@ pub(crate) fn resolve_region(
 pub(crate) fn copy_full(target: &PhaseTarget, display: &mut Display, rect: PixelRect) -> u64 {
     debug_assert_eq!(target.grid().n(), 1);
     scatter::<1>(target, display, rect)
-}
-
-/// Converts one premultiplied RGBA8 pixel, read as a little-endian word, to `0x00RRGGBB`.
-#[inline(always)]
-pub(crate) fn convert(word: u32) -> u32 {
-    ((word & 0xff) << 16) | (word & 0xff00) | ((word >> 16) & 0xff)
-}
-
-#[inline(always)]
-fn load(px: &[u8]) -> u32 {
-    u32::from_le_bytes([px[0], px[1], px[2], px[3]])
 }
 
 // `N` is a const so that the strided loops compile to fixed-step code for each grid size.
@@ -149,11 +139,6 @@ mod tests {
             px.copy_from_slice(&[k as u8, (k >> 8) as u8, 7, 255]);
         }
         t
-    }
-
-    #[test]
-    fn conversion_swaps_to_xrgb() {
-        assert_eq!(convert(load(&[0x11, 0x22, 0x33, 0xff])), 0x0011_2233);
     }
 
     #[test]

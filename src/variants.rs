@@ -4,8 +4,8 @@
 use crate::display::Display;
 use crate::geometry::{PixelRect, Size};
 use crate::grid::{Grid, Phase};
+use crate::pixel::{lerp_xrgb as blend, rgba_word_to_xrgb as convert};
 use crate::plan::{Hole, Variant};
-use crate::resolve::convert;
 use crate::target::PhaseTarget;
 
 /// SplitMix64's finaliser: a well-mixed hash of one word.
@@ -82,17 +82,6 @@ impl Permutations {
         let start = k as usize * blocks + (by * self.blocks_wide) as usize;
         &self.offsets[start..start + self.blocks_wide as usize]
     }
-}
-
-/// Moves `old` toward `new` by `weight` 256ths (0 to 256), per channel, rounding to
-/// nearest: `old * (256 - w) + new * w`, red and blue in one word and green in another.
-/// 256 gives `new` exactly, and equal colours stay exactly as they are.
-#[inline(always)]
-fn blend(old: u32, new: u32, weight: u32) -> u32 {
-    let keep = 256 - weight;
-    let rb = ((old & 0xff_00ff) * keep + (new & 0xff_00ff) * weight + 0x80_0080) >> 8;
-    let g = ((old & 0xff00) * keep + (new & 0xff00) * weight + 0x8000) >> 8;
-    (rb & 0xff_00ff) | (g & 0xff00)
 }
 
 /// Resolves `target` (phase `phase`, at tick `tick`) into the blocks of `rect` by `variant`.
@@ -297,20 +286,6 @@ pub(crate) fn hole_bounds(hole: &Hole, n: u32, size: Size) -> PixelRect {
 mod tests {
     use super::*;
     use crate::plan::TemporalFilter;
-
-    #[test]
-    fn blending_is_exact_at_the_ends_and_keeps_equal_colours() {
-        for (a, b) in [
-            (0x0012_3456, 0x00ff_00aa),
-            (0, 0x00ff_ffff),
-            (0x0080_8080, 0x0080_8080),
-        ] {
-            assert_eq!(blend(a, b, 256), b);
-            assert_eq!(blend(a, b, 0), a);
-            assert_eq!(blend(a, a, 128), a);
-        }
-        assert_eq!(blend(0, 0x00ff_ffff, 128), 0x0080_8080);
-    }
 
     #[test]
     fn every_block_is_a_permutation() {

@@ -97,11 +97,7 @@ pub(super) fn xrgb_over_saturating(src: [u8; 4], d: u32) -> u32 {
     xrgb(over_saturating(src, [r, g, b, 255]))
 }
 
-/// The colour channels of a premultiplied RGBA8 colour as a `0x00RRGGBB` word.
-#[inline(always)]
-pub(super) fn xrgb(src: [u8; 4]) -> u32 {
-    u32::from_le_bytes([src[2], src[1], src[0], 0])
-}
+use crate::pixel::rgba_to_xrgb as xrgb;
 
 /// Blends one colour over a run of phase pixels.
 #[inline(always)]

@@ -1,0 +1,66 @@
+//! The pixel formats and the conversions between them, in one place: premultiplied RGBA8 (the
+//! phase image, read as a little-endian word) and `0x00RRGGBB` words (the display, softbuffer's
+//! format, opaque).
+
+/// Premultiplied RGBA8 bytes as the little-endian word the resolve step reads.
+#[inline(always)]
+pub(crate) fn load_rgba(px: &[u8]) -> u32 {
+    u32::from_le_bytes([px[0], px[1], px[2], px[3]])
+}
+
+/// A premultiplied RGBA8 pixel, read as a little-endian word, as `0x00RRGGBB`: its colour
+/// channels composited over black (alpha is dropped, as the display is opaque).
+#[inline(always)]
+pub(crate) fn rgba_word_to_xrgb(word: u32) -> u32 {
+    ((word & 0xff) << 16) | (word & 0xff00) | ((word >> 16) & 0xff)
+}
+
+/// The colour channels of a premultiplied RGBA8 colour as a `0x00RRGGBB` word.
+#[inline(always)]
+pub(crate) fn rgba_to_xrgb(c: [u8; 4]) -> u32 {
+    u32::from_le_bytes([c[2], c[1], c[0], 0])
+}
+
+/// A `0x00RRGGBB` word as straight RGBA8 bytes (alpha 255), e.g. for PNG.
+#[inline(always)]
+pub(crate) fn xrgb_to_rgba(p: u32) -> [u8; 4] {
+    [(p >> 16) as u8, (p >> 8) as u8, p as u8, 255]
+}
+
+/// Moves `old` toward `new` by `weight` 256ths (0 to 256), per channel of `0x00RRGGBB`
+/// words, rounding to nearest: `old * (256 - w) + new * w`, red and blue in one word and green
+/// in another. 256 gives `new` exactly, and equal colours stay exactly as they are.
+#[inline(always)]
+pub(crate) fn lerp_xrgb(old: u32, new: u32, weight: u32) -> u32 {
+    let keep = 256 - weight;
+    let rb = ((old & 0xff_00ff) * keep + (new & 0xff_00ff) * weight + 0x80_0080) >> 8;
+    let g = ((old & 0xff00) * keep + (new & 0xff00) * weight + 0x8000) >> 8;
+    (rb & 0xff_00ff) | (g & 0xff00)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_formats_agree() {
+        let rgba = [0x11, 0x22, 0x33, 0xff];
+        assert_eq!(rgba_word_to_xrgb(load_rgba(&rgba)), 0x0011_2233);
+        assert_eq!(rgba_to_xrgb(rgba), 0x0011_2233);
+        assert_eq!(xrgb_to_rgba(0x0011_2233), rgba);
+    }
+
+    #[test]
+    fn lerp_is_exact_at_the_ends_and_keeps_equal_colours() {
+        for (a, b) in [
+            (0x0012_3456, 0x00ff_00aa),
+            (0, 0x00ff_ffff),
+            (0x0080_8080, 0x0080_8080),
+        ] {
+            assert_eq!(lerp_xrgb(a, b, 256), b);
+            assert_eq!(lerp_xrgb(a, b, 0), a);
+            assert_eq!(lerp_xrgb(a, a, 128), a);
+        }
+        assert_eq!(lerp_xrgb(0, 0x00ff_ffff, 128), 0x0080_8080);
+    }
+}
