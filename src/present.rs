@@ -96,13 +96,13 @@ impl PresentTracker {
             }
             written
         };
+        // The oldest changes age out; their vector is reused for the next tick's.
+        let oldest = std::mem::take(&mut self.history[Self::DEPTH - 1]);
         self.history.rotate_right(1);
-        self.history[0] = std::mem::take(&mut self.pending);
+        self.history[0] = std::mem::replace(&mut self.pending, oldest);
+        self.pending.clear();
         self.reset_history.rotate_right(1);
         self.reset_history[0] = std::mem::take(&mut self.reset);
-        // The vector rotated out is reused for the next tick's changes.
-        self.pending = std::mem::take(&mut self.history[Self::DEPTH - 1]);
-        self.pending.clear();
         Ok(PresentStats {
             pixels_written,
             full_copy,
@@ -150,4 +150,44 @@ fn copy_phase(
         }
     }
     written
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::{Compositor, Grid, PixelRect, Settings, Size};
+
+    /// A swap chain of `count` buffers presented in turn: each buffer's age is the number of
+    /// presents since it was last presented. Every buffer must equal the display after its
+    /// present, whatever changed in between (phases, damaged regions, refinement).
+    #[test]
+    fn buffers_of_every_age_are_brought_up_to_date() {
+        let size = Size::new(70, 50).unwrap();
+        for count in 1..=5usize {
+            for n in 1..=4 {
+                let settings = Settings::new(Grid::new(n).unwrap()).with_damage_tracking(true);
+                let mut c = Compositor::new(size, settings);
+                let mut buffers = vec![vec![0u32; size.area()]; count];
+                let mut last_presented = vec![None::<u64>; count];
+                for tick in 0..40u64 {
+                    if tick % 7 == 0 {
+                        c.damage(PixelRect::from_xywh((tick * 5 % 60) as u32, 3, 9, 30));
+                    }
+                    let colour = [(tick * 13) as u8, 90, (tick * 7) as u8, 255];
+                    c.tick(|t| {
+                        for px in t.data_mut().chunks_exact_mut(4) {
+                            px.copy_from_slice(&colour);
+                        }
+                    });
+                    let k = tick as usize % count;
+                    let age = last_presented[k].map_or(0, |p| (tick - p) as u8);
+                    c.present_into(&mut buffers[k], age).unwrap();
+                    last_presented[k] = Some(tick);
+                    assert!(
+                        buffers[k] == c.display().pixels(),
+                        "{count} buffers, n = {n}, tick {tick}, age {age}"
+                    );
+                }
+            }
+        }
+    }
 }
