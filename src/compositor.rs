@@ -5,7 +5,7 @@ use crate::display::Display;
 use crate::geometry::{PixelRect, Size};
 use crate::grid::{Grid, Phase};
 use crate::paint::Painter;
-use crate::pixel::rgba_to_xrgb;
+use crate::pixel::{Rgba, rgba_to_xrgb};
 use crate::plan::{HoleMode, TickPlan, Treatment, Variant};
 use crate::present::{PresentStats, PresentTracker};
 use crate::resolve::{ResolveMode, copy_full, resolve_region};
@@ -82,6 +82,13 @@ impl Settings {
         let [r, g, b, a] = premultiplied_rgba;
         self.background = [r.min(a), g.min(a), b.min(a), a];
         self
+    }
+
+    /// Sets the background from a straight-alpha colour (what a toolkit user holds); it is
+    /// premultiplied here. Equivalent to [`Settings::with_background`] with
+    /// [`Rgba::premultiplied`].
+    pub fn with_background_color(self, color: Rgba) -> Settings {
+        self.with_background(color.premultiplied())
     }
 
     /// Turns damage tracking on or off; see [`Settings::damage_tracking`].
@@ -476,6 +483,11 @@ impl Compositor {
             self.settings = settings;
             self.damage_all();
         }
+    }
+
+    /// [`Compositor::set_background`] from a straight-alpha colour.
+    pub fn set_background_color(&mut self, color: Rgba) {
+        self.set_background(color.premultiplied());
     }
 
     /// Turns refinement on or off from the next damage on; see [`Settings::refinement`].

@@ -80,6 +80,7 @@ pub use paint::Painter;
 pub use paint::egui::{EguiRasterizer, FrameStats};
 #[cfg(feature = "tiny-skia")]
 pub use paint::tiny_skia::Canvas;
+pub use pixel::Rgba;
 pub use plan::{Hole, HoleMode, Region, TemporalFilter, TickPlan, Treatment, Variant};
 pub use present::PresentStats;
 pub use target::PhaseTarget;

@@ -2,6 +2,40 @@
 //! phase image, read as a little-endian word) and `0x00RRGGBB` words (the display, softbuffer's
 //! format, opaque).
 
+/// A colour with straight (not premultiplied) alpha, 8 bits a channel: what a toolkit user
+/// holds (tiny-skia's `ColorU8`, CSS), for [`Settings::with_background_color`].
+///
+/// [`Settings::with_background_color`]: crate::Settings::with_background_color
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
+pub struct Rgba {
+    /// Red.
+    pub r: u8,
+    /// Green.
+    pub g: u8,
+    /// Blue.
+    pub b: u8,
+    /// Alpha: 255 is opaque.
+    pub a: u8,
+}
+
+impl Rgba {
+    /// An opaque colour.
+    pub const fn rgb(r: u8, g: u8, b: u8) -> Rgba {
+        Rgba { r, g, b, a: 255 }
+    }
+
+    /// A colour with alpha (straight, not premultiplied).
+    pub const fn new(r: u8, g: u8, b: u8, a: u8) -> Rgba {
+        Rgba { r, g, b, a }
+    }
+
+    /// The colour premultiplied by its alpha, rounded, as RGBA8 bytes.
+    pub fn premultiplied(self) -> [u8; 4] {
+        let m = |c: u8| ((u32::from(c) * u32::from(self.a) + 127) / 255) as u8;
+        [m(self.r), m(self.g), m(self.b), self.a]
+    }
+}
+
 /// Premultiplied RGBA8 bytes as the little-endian word the resolve step reads.
 #[inline(always)]
 pub(crate) fn load_rgba(px: &[u8]) -> u32 {
@@ -41,6 +75,16 @@ pub(crate) fn lerp_xrgb(old: u32, new: u32, weight: u32) -> u32 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn straight_colours_premultiply() {
+        assert_eq!(Rgba::rgb(10, 20, 30).premultiplied(), [10, 20, 30, 255]);
+        assert_eq!(
+            Rgba::new(255, 128, 0, 128).premultiplied(),
+            [128, 64, 0, 128]
+        );
+        assert_eq!(Rgba::new(200, 200, 200, 0).premultiplied(), [0, 0, 0, 0]);
+    }
 
     #[test]
     fn the_formats_agree() {
