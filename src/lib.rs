@@ -36,8 +36,8 @@
 //! ```
 //!
 //! # Features
-//! - `tiny-skia` (default): [`PhaseTarget::pixmap`], [`PhaseTarget::canvas`] and the built-in
-//!   [`scenes`].
+//! - `tiny-skia` (default): [`PhaseTarget::pixmap`] and [`PhaseTarget::canvas`].
+//! - `scenes`: the built-in demo scenes (`scenes`) of the renderer, benchmarks and tests.
 //! - `png` (default): PNG files for [`RgbaImage`].
 //! - `egui`: the strided egui mesh rasterizer, `EguiRasterizer`.
 //! - `window`: `window::run_egui`, a winit + softbuffer window for unmodified egui apps.
@@ -60,7 +60,7 @@ mod present;
 #[cfg_attr(not(feature = "egui"), allow(dead_code, unused_imports))]
 mod raster;
 mod resolve;
-#[cfg(feature = "tiny-skia")]
+#[cfg(feature = "scenes")]
 pub mod scenes;
 mod schedule;
 mod target;

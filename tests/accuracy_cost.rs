@@ -1,6 +1,7 @@
 //! The accuracy/cost benchmark's `--quick` run: its table's structure and the invariants
 //! every method must show (full redraw has no error; refinement is exact; ratios are positive
 //! and finite; frameless is closer to the motion blur B(t) than full redraw is).
+#![cfg(all(feature = "scenes", feature = "egui", feature = "png"))]
 
 use std::collections::HashMap;
 use std::process::Command;

@@ -1,5 +1,6 @@
 //! Bad input: clear errors from constructors and the renderer, skipped shapes while drawing,
 //! never a panic, and the rest of the frame intact.
+#![cfg(all(feature = "scenes", feature = "egui", feature = "png"))]
 
 use std::process::Command;
 

@@ -1,4 +1,5 @@
 //! Convergence of still scenes and the write-once-per-cycle invariant, through the public API.
+#![cfg(feature = "scenes")]
 
 use frameless::scenes::{self, SceneOptions};
 use frameless::{Compositor, Grid, RgbaImage, Settings, Size, diff};

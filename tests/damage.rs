@@ -1,5 +1,6 @@
 //! Damage tracking and refinement: only what changed is painted, a still display becomes
 //! exactly full redraw for every painter, and then costs nothing at all.
+#![cfg(all(feature = "scenes", feature = "egui"))]
 
 use frameless::scenes::{self, Scene, SceneOptions};
 use frameless::{Compositor, Display, Grid, PixelRect, Settings, Size};

@@ -1,6 +1,6 @@
 //! The egui backend: exact convergence on egui_demo_lib's UI, a golden screenshot of the
 //! widget gallery, textures, and bad input.
-#![cfg(feature = "egui")]
+#![cfg(all(feature = "egui", feature = "scenes"))]
 
 use std::path::{Path, PathBuf};
 

@@ -3,6 +3,7 @@
 //!
 //! Long cases are sized for CI. `FRAMELESS_LONG=1 cargo test --release --test stability`
 //! runs them ten times longer (or larger, where that is what stresses them).
+#![cfg(feature = "scenes")]
 
 use frameless::scenes::{self, Scene, SceneOptions};
 use frameless::tiny_skia::{FillRule, Paint, PathBuilder, Rect, Stroke, Transform};

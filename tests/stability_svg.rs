@@ -1,6 +1,7 @@
 //! SVG through resvg: huge and non-finite coordinates (tiny-skia panics on some of them, so
 //! what is out of range is clamped into the guard band), filters, text with fonts that are
 //! always there, and broken files.
+#![cfg(feature = "scenes")]
 
 use frameless::scenes::Scene;
 use frameless::{Compositor, Grid, Settings, Size};

@@ -1,5 +1,6 @@
 //! The paper's variants (section 5): the locally randomized grid, the semi-transparent grid
 //! and the centroid bleeding hole, with their guarantees checked without goldens.
+#![cfg(all(feature = "scenes", feature = "egui"))]
 
 use frameless::scenes::{self, Scene, SceneOptions};
 use frameless::{
