@@ -81,3 +81,47 @@ pub(super) fn first_inside(v: i64, step: i64, inv_step: f64) -> i64 {
     }
     k
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn snapping_refuses_non_finite_and_far_vertices() {
+        assert!(Fixed::snap(f32::NAN, 0.0).is_none());
+        assert!(Fixed::snap(0.0, f32::INFINITY).is_none());
+        assert!(Fixed::snap(3e6, 0.0).is_none());
+        assert_eq!(Fixed::snap(1.5, -2.0), Some(Fixed { x: 384, y: -512 }));
+    }
+
+    #[test]
+    fn first_inside_is_the_exact_ceiling() {
+        for v in [-1i64, -255, -256, -257, -1 << 40, -(1 << 61) + 7, 0, 5] {
+            for step in [1i64, 3, 256, 1024, 1 << 20] {
+                let k = first_inside(v, step, 1.0 / step as f64);
+                assert!(v + k * step >= 0, "v {v} step {step}");
+                assert!(k == 0 || v + (k - 1) * step < 0, "v {v} step {step}");
+            }
+        }
+    }
+
+    #[test]
+    fn floor_and_round_match_the_library() {
+        for x in [
+            -2.5f32,
+            -1.0,
+            -0.5,
+            -0.25,
+            0.0,
+            0.25,
+            0.5,
+            1.5,
+            2.49,
+            1e6 + 0.5,
+            -7.75,
+        ] {
+            assert_eq!(floor(x), x.floor() as i64, "{x}");
+            assert_eq!(round(x), (x + 0.5).floor() as i64, "{x}");
+        }
+    }
+}

@@ -16,7 +16,7 @@ mod polygon;
 mod quad;
 mod strided;
 #[cfg(test)]
-mod tests;
+mod test_support;
 mod triangle;
 
 pub(crate) use fixed::*;

@@ -205,3 +205,88 @@ pub(crate) fn mul_div_255(a: u32, b: u32) -> u32 {
     let x = a * b + 128;
     (x + (x >> 8)) >> 8
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn packed_over_matches_the_per_channel_formula() {
+        for sa in [0u32, 1, 77, 128, 254] {
+            for d in [0u32, 1, 100, 200, 255] {
+                for sc in [0, sa / 2, sa] {
+                    let s = u32::from_le_bytes([sc as u8, 0, sc as u8, sa as u8]);
+                    let dst = u32::from_le_bytes([d as u8, 255, (255 - d) as u8, d as u8]);
+                    let got = over(s, dst, 255 - sa).to_le_bytes();
+                    let want: Vec<u8> = dst
+                        .to_le_bytes()
+                        .iter()
+                        .zip(s.to_le_bytes())
+                        .map(|(&dc, sc)| sc + mul_div_255(u32::from(dc), 255 - sa) as u8)
+                        .collect();
+                    assert_eq!(got.to_vec(), want, "sa {sa} d {d} sc {sc}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn span_blending_matches_pixel_blending() {
+        for src in [
+            [10u8, 20, 30, 40],
+            [0, 0, 0, 96],
+            [200, 100, 50, 254],
+            [1, 1, 1, 1],
+            // Additive: channels above alpha.
+            [50, 0, 0, 0],
+            [200, 100, 250, 10],
+        ] {
+            let mut span: Vec<u8> = (0..4 * 23).map(|k| (k * 37 % 256) as u8).collect();
+            let mut each = span.clone();
+            blend_span(&mut span, src);
+            for px in each.chunks_exact_mut(4) {
+                blend_any(px, src);
+            }
+            assert_eq!(span, each, "{src:?}");
+        }
+    }
+
+    #[test]
+    fn word_saturating_add_matches_bytes() {
+        let values = [0u8, 1, 5, 100, 127, 128, 129, 200, 254, 255];
+        for &a in &values {
+            for &b in &values {
+                let (x, y) = (
+                    u32::from_le_bytes([a, b, a, 0]),
+                    u32::from_le_bytes([b, b, 255 - a, 0]),
+                );
+                let want = u32::from_le_bytes([
+                    a.saturating_add(b),
+                    b.saturating_add(b),
+                    a.saturating_add(255 - a),
+                    0,
+                ]);
+                assert_eq!(add_saturating(x, y), want, "{a} {b}");
+            }
+        }
+    }
+
+    #[test]
+    fn blend_is_source_over_premultiplied() {
+        let mut d = [200, 100, 0, 255];
+        blend(&mut d, [0, 0, 128, 128]);
+        assert_eq!(d, [100, 50, 128, 255]);
+        blend(&mut d, [1, 2, 3, 255]);
+        assert_eq!(d, [1, 2, 3, 255]);
+        // Additive colours add and saturate.
+        let mut d = [200, 100, 0, 255];
+        blend_any(&mut d, [100, 50, 20, 0]);
+        assert_eq!(d, [255, 150, 20, 255]);
+        let mut words = [0x00c8_6400u32];
+        words.blend_any(0, [100, 50, 20, 0]);
+        assert_eq!(words[0], 0x00ff_9614);
+        assert_eq!(mul_div_255(255, 255), 255);
+        assert_eq!(mul_div_255(128, 255), 128);
+        assert_eq!(mul_div_255(0, 200), 0);
+    }
+}

@@ -312,3 +312,156 @@ pub(super) fn blend_run_except<P: Pixels + ?Sized>(
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::super::test_support::*;
+    use super::*;
+
+    #[test]
+    fn a_convex_polygon_covers_exactly_what_its_fan_covers_in_every_phase() {
+        // Rounded-rectangle-like and circle-like rims, with vertices on pixel centres and
+        // edges through them, in both windings.
+        let mut rims: Vec<Vec<(f32, f32)>> = vec![
+            vec![
+                (0.5, 2.5),
+                (2.5, 0.5),
+                (12.5, 0.5),
+                (14.5, 2.5),
+                (14.5, 9.5),
+                (12.5, 11.5),
+                (2.5, 11.5),
+                (0.5, 9.5),
+            ],
+            (0..24)
+                .map(|k| {
+                    let a = k as f32 * std::f32::consts::TAU / 24.0;
+                    (7.3 + 6.1 * a.cos(), 6.2 + 5.4 * a.sin())
+                })
+                .collect(),
+            vec![(1.0, 1.0), (14.0, 3.5), (9.5, 11.5)],
+            vec![(3.5, 0.5), (11.5, 0.5), (11.5, 10.5), (3.5, 10.5)],
+            // Long vertical sides, off the pixel grid and on it (rows a vertical edge bounds
+            // alike), and a hexagon whose vertical sides meet slanted ones mid-row.
+            vec![(2.3, 0.7), (13.7, 0.7), (13.7, 12.4), (2.3, 12.4)],
+            vec![(4.0, 1.0), (12.0, 1.0), (12.0, 12.0), (4.0, 12.0)],
+            vec![
+                (8.0, 0.25),
+                (14.5, 3.3),
+                (14.5, 9.6),
+                (8.0, 12.9),
+                (1.5, 9.6),
+                (1.5, 3.3),
+            ],
+        ];
+        let reversed: Vec<_> = rims
+            .iter()
+            .map(|r| r.iter().rev().copied().collect())
+            .collect();
+        rims.extend(reversed);
+        for rim in &rims {
+            let fan: Vec<_> = (1..rim.len() - 1)
+                .map(|i| [rim[0], rim[i], rim[i + 1]])
+                .collect();
+            let fixed: Vec<_> = rim
+                .iter()
+                .map(|&(x, y)| Fixed::snap(x, y).unwrap())
+                .collect();
+            let polygon = ConvexPolygon::new(&fixed).expect("convex");
+            for n in 1..=4 {
+                let by_fan = coverage(16, 13, n, &fan);
+                let by_polygon = polygon_coverage(&polygon, 16, 13, n);
+                assert_eq!(by_polygon, by_fan, "n = {n}, rim {rim:?}");
+            }
+        }
+        // Not convex: refused.
+        let dart = [(0.0, 0.0), (10.0, 5.0), (0.0, 10.0), (4.0, 5.0)]
+            .map(|(x, y)| Fixed::snap(x, y).unwrap());
+        assert!(ConvexPolygon::new(&dart).is_none());
+    }
+
+    #[test]
+    fn an_inscribed_rectangle_is_covered_and_hidden_pixels_are_skipped_in_every_phase() {
+        let (w, h) = (40i64, 30i64);
+        // Rounded rectangles of several radii, a circle, a thin sliver and a triangle, some
+        // reaching past the display.
+        let rounded = |x0: f32, y0: f32, x1: f32, y1: f32, r: f32| -> Vec<(f32, f32)> {
+            let corners = [
+                (x1 - r, y1 - r, 0.0),
+                (x0 + r, y1 - r, 1.0),
+                (x0 + r, y0 + r, 2.0),
+            ];
+            let mut rim = Vec::new();
+            for (cx, cy, quarter) in corners.into_iter().chain([(x1 - r, y0 + r, 3.0)]) {
+                for k in 0..=4 {
+                    let a = (quarter + k as f32 / 4.0) * std::f32::consts::FRAC_PI_2;
+                    rim.push((cx + r * a.cos(), cy + r * a.sin()));
+                }
+            }
+            rim.dedup();
+            rim
+        };
+        let rims = vec![
+            rounded(2.3, 1.7, 35.2, 27.9, 4.0),
+            rounded(-5.0, -3.0, 45.0, 12.0, 1.5),
+            rounded(10.5, 10.5, 24.5, 20.5, 3.0),
+            (0..32)
+                .map(|k| {
+                    let a = k as f32 * std::f32::consts::TAU / 32.0;
+                    (20.1 + 12.7 * a.cos(), 15.3 + 12.2 * a.sin())
+                })
+                .collect(),
+            vec![(1.0, 1.0), (39.0, 2.0), (1.0, 3.2)],
+            vec![(3.0, 2.0), (37.0, 8.0), (12.0, 28.0)],
+        ];
+        let mut tested = 0;
+        for rim in &rims {
+            let fixed: Vec<_> = rim
+                .iter()
+                .map(|&(x, y)| Fixed::snap(x, y).unwrap())
+                .collect();
+            let Some(polygon) = ConvexPolygon::new(&fixed) else {
+                panic!("not convex: {rim:?}");
+            };
+            let full = polygon_coverage(&polygon, w, h, 1);
+            let Some(r) = polygon.inscribed() else {
+                continue;
+            };
+            tested += 1;
+            for y in r.y0.max(0)..r.y1.min(h) {
+                for x in r.x0.max(0)..r.x1.min(w) {
+                    assert_eq!(full[(y * w + x) as usize], 1, "({x},{y}) of {r:?}, {rim:?}");
+                }
+            }
+            let mut hiding = polygon.clone();
+            hiding.hide(r);
+            hiding.hide(PixelBox {
+                x0: 5,
+                y0: 4,
+                x1: 9,
+                y1: 30,
+            });
+            let hidden = |x: i64, y: i64| {
+                (r.x0..r.x1).contains(&x) && (r.y0..r.y1).contains(&y)
+                    || (5..9).contains(&x) && (4..30).contains(&y)
+            };
+            for n in 1..=4 {
+                let got = polygon_coverage(&hiding, w, h, n);
+                for y in 0..h {
+                    for x in 0..w {
+                        let want = if hidden(x, y) {
+                            0
+                        } else {
+                            full[(y * w + x) as usize]
+                        };
+                        assert_eq!(got[(y * w + x) as usize], want, "n {n} ({x},{y}) {rim:?}");
+                    }
+                }
+            }
+        }
+        assert!(
+            tested >= 5,
+            "only {tested} polygons had an inscribed rectangle"
+        );
+    }
+}

@@ -111,3 +111,17 @@ pub(crate) trait Shade {
         false
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn div_small_is_exact_over_its_whole_range() {
+        for n in 1..=4i64 {
+            for a in 0..1i64 << 24 {
+                assert_eq!(div_small(a, reciprocal(n)), a / n, "{a} / {n}");
+            }
+        }
+    }
+}

@@ -201,3 +201,58 @@ pub(crate) fn triangle<P: Pixels + ?Sized>(
         t.draw(dst, clip, shade);
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::super::test_support::*;
+    use super::*;
+
+    #[test]
+    fn triangles_sharing_an_edge_cover_their_union_exactly_once_in_every_phase() {
+        // A quad split along a diagonal through pixel centres and along edges on centres:
+        // the hardest case for a fill rule.
+        let quads = [
+            [(1.0, 1.0), (9.0, 1.5), (8.5, 7.0), (1.5, 6.5)],
+            [(0.5, 0.5), (8.5, 0.5), (8.5, 6.5), (0.5, 6.5)],
+            [(2.5, 0.5), (9.5, 3.5), (4.5, 7.5), (0.5, 3.5)],
+        ];
+        for q in quads {
+            for n in 1..=4 {
+                let both = coverage(10, 8, n, &[[q[0], q[1], q[2]], [q[0], q[2], q[3]]]);
+                let reversed = coverage(10, 8, n, &[[q[0], q[2], q[1]], [q[3], q[2], q[0]]]);
+                assert!(
+                    both.iter().all(|&k| k <= 1),
+                    "n = {n}: a pixel covered twice"
+                );
+                assert_eq!(both, reversed, "winding must not matter");
+                // The union is the same set as at full resolution.
+                assert_eq!(
+                    both,
+                    coverage(10, 8, 1, &[[q[0], q[1], q[2]], [q[0], q[2], q[3]]])
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn a_fan_around_a_centre_on_a_pixel_centre_covers_each_pixel_once() {
+        let c = (5.5, 4.5);
+        let ring = [
+            (0.5, 0.5),
+            (5.5, 0.25),
+            (10.0, 0.5),
+            (10.0, 4.5),
+            (10.0, 8.0),
+            (5.5, 8.0),
+            (0.5, 8.0),
+            (0.5, 4.5),
+        ];
+        let tris: Vec<_> = (0..ring.len())
+            .map(|k| [c, ring[k], ring[(k + 1) % ring.len()]])
+            .collect();
+        for n in 1..=4 {
+            let cov = coverage(11, 9, n, &tris);
+            assert!(cov.iter().all(|&k| k <= 1), "n = {n}");
+        }
+    }
+}
