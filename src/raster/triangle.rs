@@ -205,7 +205,6 @@ pub(crate) fn triangle<P: Pixels + ?Sized>(
 #[cfg(test)]
 mod tests {
     use super::super::test_support::*;
-    use super::*;
 
     #[test]
     fn triangles_sharing_an_edge_cover_their_union_exactly_once_in_every_phase() {
