@@ -1,7 +1,7 @@
 //! The compositor: owns the schedule, the phase target and the display, and runs one tick.
 
-use crate::Error;
 use crate::display::Display;
+use crate::error::Error;
 use crate::geometry::{PixelRect, Size};
 use crate::grid::{Grid, Phase};
 use crate::paint::Painter;
@@ -336,6 +336,30 @@ impl Compositor {
             resolved_pixels: 0,
             refined: false,
         };
+        // Full redraw of the whole display by a painter that writes the display's own format:
+        // straight into it, with no phase image and no resolve.
+        let whole = PixelRect::of_size(self.display.size());
+        let direct = self.settings.grid.n() == 1
+            && self.settings.variant == Variant::Regular
+            && painter.paints_xrgb()
+            && regions.len() == 1
+            && regions[0].rect == whole;
+        if direct {
+            let size = self.display.size();
+            let pixels = self.display.pixels_mut();
+            pixels.fill(background_pixel(background));
+            painter.paint_xrgb(pixels, size);
+            self.presents.record(whole, None);
+            report.paint_calls = 1;
+            report.painted_pixels = whole.area();
+            self.plan = TickPlan {
+                tick,
+                grid: self.settings.grid,
+                phase,
+                regions,
+            };
+            return report;
+        }
         self.target.set_phase(tick, phase);
         // Full-resolution regions are painted in one call over their bounding box, and only
         // the regions are copied: one painting of the scene, never more than a full redraw.
@@ -404,49 +428,6 @@ impl Compositor {
             regions,
         };
         report
-    }
-
-    /// At a 1 x 1 grid, renders one tick straight into the display: clears it to the
-    /// background and lets `paint` draw `0x00RRGGBB` words of `size` into it, with no phase
-    /// image and no resolve. For painters that write the display's format themselves (the
-    /// egui rasterizer); the window runner's full redraw.
-    #[cfg(any(feature = "window", test))]
-    pub(crate) fn tick_full_resolution(
-        &mut self,
-        paint: impl FnOnce(&mut [u32], Size),
-    ) -> TickReport {
-        debug_assert_eq!(
-            self.settings.grid.n(),
-            1,
-            "only a 1x1 grid is full resolution"
-        );
-        let tick = self.schedule.ticks();
-        let phase = self.schedule.advance();
-        let size = self.display.size();
-        let pixels = self.display.pixels_mut();
-        pixels.fill(background_pixel(self.settings.background));
-        paint(pixels, size);
-        self.needs_fill = false;
-        // Every pixel was written, and nothing is owed.
-        let whole = PixelRect::of_size(size);
-        self.presents.record(whole, None);
-        let mut regions = std::mem::take(&mut self.plan.regions);
-        self.tiles.plan(tick, phase, true, true, &mut regions);
-        self.plan = TickPlan {
-            tick,
-            grid: self.settings.grid,
-            phase,
-            regions,
-        };
-        TickReport {
-            tick,
-            phase,
-            mode: ResolveMode::Fill,
-            paint_calls: 1,
-            painted_pixels: whole.area(),
-            resolved_pixels: 0,
-            refined: false,
-        }
     }
 
     /// Changes the display size. The display is cleared to the background and the next tick
@@ -572,6 +553,29 @@ fn background_pixel(rgba: [u8; 4]) -> u32 {
 mod tests {
     use super::*;
 
+    /// Paints lit pixels straight into `0x00RRGGBB` words only: it has no phase-image path.
+    struct Words<F> {
+        colour: [u8; 4],
+        lit: F,
+    }
+
+    impl<F: Fn(usize, usize) -> bool> Painter for Words<F> {
+        fn paint(&mut self, _: &mut PhaseTarget) {
+            panic!("a 1 x 1 grid paints whole-display ticks straight into the display");
+        }
+        fn paints_xrgb(&self) -> bool {
+            true
+        }
+        fn paint_xrgb(&mut self, pixels: &mut [u32], size: Size) {
+            assert_eq!(pixels.len(), size.area());
+            for (i, px) in pixels.iter_mut().enumerate() {
+                if (self.lit)(i % 7, i / 7) {
+                    *px = rgba_to_xrgb(self.colour);
+                }
+            }
+        }
+    }
+
     #[test]
     fn a_full_resolution_tick_shows_what_a_one_by_one_tick_shows() {
         let size = Size::new(7, 5).unwrap();
@@ -589,14 +593,7 @@ mod tests {
                     }
                 }
             });
-            let report = direct.tick_full_resolution(|pixels, size| {
-                assert_eq!(pixels.len(), size.area());
-                for (i, px) in pixels.iter_mut().enumerate() {
-                    if lit(i % 7, i / 7) {
-                        *px = rgba_to_xrgb(colour);
-                    }
-                }
-            });
+            let report = direct.tick_with(&mut Words { colour, lit });
             assert_eq!(report.tick, u64::from(round));
             assert_eq!(through_target.display(), direct.display(), "round {round}");
             // Not lit: the background, cleared every tick.

@@ -1,7 +1,8 @@
 //! Image comparison for screenshot tests and accuracy figures: PSNR, maximum channel
 //! difference, differing-pixel counts and diff images.
 
-use crate::{Error, RgbaImage};
+use crate::error::Error;
+use crate::image::RgbaImage;
 
 /// How two images of the same size differ, over the R, G and B channels.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -1,6 +1,6 @@
 //! Geometry shared by every stage: validated display sizes and pixel rectangles.
 
-use crate::Error;
+use crate::error::Error;
 
 /// The size of a display in pixels, validated once: both sides are in
 /// `1..=`[`Size::MAX_DIMENSION`].

@@ -15,7 +15,7 @@
 //! - `n = 4`: the 4x4 Bayer matrix: the first four ticks put one sample in each 2x2 quadrant of
 //!   the block, and so does every following run of four.
 
-use crate::Error;
+use crate::error::Error;
 
 /// A validated grid size `n` in `1..=4`: each tick renders `1/n^2` of the display.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]

@@ -1,6 +1,8 @@
 //! Straight-alpha RGBA8 images: what renders are saved as, loaded from and compared.
 
-use crate::{Display, Error, Size};
+use crate::display::Display;
+use crate::error::Error;
+use crate::geometry::Size;
 
 /// An owned RGBA8 image with straight (not premultiplied) alpha, row-major, no padding.
 #[derive(Clone, PartialEq, Eq)]

@@ -3,7 +3,11 @@
 
 use egui::TexturesDelta;
 
-use crate::{Compositor, EguiRasterizer, Grid, PhaseTarget, PixelRect, Settings, Size};
+use crate::compositor::{Compositor, Settings};
+use crate::geometry::{PixelRect, Size};
+use crate::grid::Grid;
+use crate::paint::egui::EguiRasterizer;
+use crate::target::PhaseTarget;
 
 /// An [`egui_kittest::TestRenderer`] that renders with the [`EguiRasterizer`].
 ///

@@ -1,8 +1,9 @@
 //! Present: copies the display into a window buffer, only the pixels the buffer lacks.
 
+use crate::display::Display;
+use crate::error::Error;
 use crate::geometry::PixelRect;
 use crate::grid::{Grid, Phase};
-use crate::{Display, Error};
 
 /// What one [`Compositor::present_into`](crate::Compositor::present_into) call wrote.
 #[derive(Clone, Debug, PartialEq, Eq)]

@@ -6,7 +6,11 @@ use tiny_skia::{
     Rect, Shader, SpreadMode, Stroke, Transform,
 };
 
-use crate::{Compositor, Display, Grid, PhaseTarget, PixelRect, Settings, Size, TickReport};
+use crate::compositor::{Compositor, Settings, TickReport};
+use crate::display::Display;
+use crate::geometry::{PixelRect, Size};
+use crate::grid::Grid;
+use crate::target::PhaseTarget;
 
 /// Something that can paint itself at any time. Time is measured in ticks.
 pub trait Scene {

@@ -10,7 +10,12 @@ use winit::event::WindowEvent;
 use winit::event_loop::{ActiveEventLoop, ControlFlow, EventLoop};
 use winit::window::{Window, WindowId};
 
-use crate::{Compositor, Display, EguiRasterizer, Error, Grid, Settings, Size};
+use crate::compositor::{Compositor, Settings};
+use crate::display::Display;
+use crate::error::Error;
+use crate::geometry::Size;
+use crate::grid::Grid;
+use crate::paint::egui::EguiRasterizer;
 
 /// How [`run_egui`] opens its window.
 #[derive(Clone, Debug)]
@@ -417,14 +422,9 @@ impl<A: WindowApp> Runner<A> {
                 app.paint_below(target);
                 rasterizer.paint_frame(target);
             })
-        } else if r.compositor.settings().grid().n() == 1 {
-            // Full redraw: rasterize straight into the display, no phase image or resolve.
-            r.compositor.tick_full_resolution(|pixels, size| {
-                if let Err(e) = rasterizer.paint_frame_xrgb(pixels, size) {
-                    log::warn!("full redraw skipped: {e}");
-                }
-            })
         } else {
+            // At a 1 x 1 grid the compositor paints whole-display ticks straight into the
+            // display (the rasterizer writes its format).
             r.compositor.tick_with(rasterizer)
         };
         self.app.ticked(&report, started.elapsed());

@@ -20,6 +20,20 @@ pub trait Painter {
     fn converges_exactly(&self) -> bool {
         false
     }
+
+    /// True when this painter can also draw a whole frame at full resolution straight into
+    /// `0x00RRGGBB` words ([`paint_xrgb`](Painter::paint_xrgb)): a 1 x 1 grid then paints
+    /// whole-display ticks that way, with no phase image and no resolve. Default: `false`.
+    fn paints_xrgb(&self) -> bool {
+        false
+    }
+
+    /// Draws the scene at full resolution over `pixels` (`0x00RRGGBB`, rows of
+    /// `size.width()`, already cleared to the background). Called only when
+    /// [`paints_xrgb`](Painter::paints_xrgb) is true.
+    fn paint_xrgb(&mut self, pixels: &mut [u32], size: crate::geometry::Size) {
+        let _ = (pixels, size);
+    }
 }
 
 impl<F: FnMut(&mut PhaseTarget)> Painter for F {

@@ -11,8 +11,10 @@ use std::collections::{HashMap, HashSet};
 use epaint::textures::{TextureFilter, TextureOptions, TextureWrapMode, TexturesDelta};
 use epaint::{ClippedPrimitive, Color32, ImageData, Primitive, TextureId, Vertex};
 
+use crate::error::Error;
+use crate::geometry::Size;
 use crate::raster::{self as mesh, Fixed, PixelBox, Pixels, Shade, Strided};
-use crate::{Error, PhaseTarget, Size};
+use crate::target::PhaseTarget;
 use damage::CellHashes;
 use prepare::*;
 use shading::*;
@@ -422,6 +424,16 @@ impl crate::Painter for EguiRasterizer {
 
     fn converges_exactly(&self) -> bool {
         true
+    }
+
+    fn paints_xrgb(&self) -> bool {
+        true
+    }
+
+    fn paint_xrgb(&mut self, pixels: &mut [u32], size: Size) {
+        if let Err(e) = self.paint_frame_xrgb(pixels, size) {
+            log::warn!("full redraw skipped: {e}");
+        }
     }
 }
 
