@@ -33,24 +33,50 @@ fn the_shell_drags_a_window_shows_on_screen_what_it_presented_and_closes_cleanly
     let presented = dir.join("presented.png");
     let screen = dir.join("screen.png");
     // Paused: once the drag is over, nothing moves, so the screen can be grabbed still.
-    let shell = Command::new(support::example("shell"))
-        .args(["--paused", "--screenshot", presented.to_str().unwrap()])
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    let deadline = Instant::now() + Duration::from_secs(30);
-    let window = loop {
-        let id = xdotool(&["search", "--name", "^frameless shell$"]);
-        if !id.is_empty() {
-            break id;
-        }
-        assert!(
-            Instant::now() < deadline,
-            "the shell's window never appeared"
-        );
-        std::thread::sleep(Duration::from_millis(100));
+    let start = || {
+        Command::new(support::example("shell"))
+            .args(["--paused", "--screenshot", presented.to_str().unwrap()])
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap()
     };
+    // Once in four CI runs the window did not appear within 30 s (not reproduced since; the
+    // cause is not known). A second start is allowed, and the first one's state is reported.
+    let mut found = None;
+    for attempt in 1..=2 {
+        let mut shell = start();
+        let deadline = Instant::now() + Duration::from_secs(30);
+        let window = loop {
+            let id = xdotool(&["search", "--name", "^frameless shell$"]);
+            if !id.is_empty() {
+                break Some(id);
+            }
+            if let Some(status) = shell.try_wait().unwrap() {
+                let out = shell.wait_with_output().unwrap();
+                panic!(
+                    "the shell exited ({status}) before its window appeared: {}",
+                    String::from_utf8_lossy(&out.stderr)
+                );
+            }
+            if Instant::now() >= deadline {
+                break None;
+            }
+            std::thread::sleep(Duration::from_millis(100));
+        };
+        match window {
+            Some(id) => {
+                found = Some((shell, id));
+                break;
+            }
+            None => {
+                eprintln!("attempt {attempt}: the shell's window did not appear in 30 s");
+                shell.kill().ok();
+                shell.wait().ok();
+            }
+        }
+    }
+    let (shell, window) = found.expect("the shell's window never appeared, twice");
     std::thread::sleep(Duration::from_millis(800));
     // Drag the Notes window (title bar at y 70..96) by 200, 100, in small steps.
     xdotool(&["mousemove", "150", "80"]);
