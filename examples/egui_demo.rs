@@ -10,6 +10,9 @@ use clap::Parser;
 use frameless::Grid;
 use frameless::window::{WindowOptions, run_egui};
 
+#[path = "common/window_exit.rs"]
+mod window_exit;
+
 #[path = "common/cli.rs"]
 #[allow(dead_code, reason = "shared by the examples, each uses a part")]
 mod cli;
@@ -42,23 +45,8 @@ fn main() -> ExitCode {
         ..WindowOptions::default()
     };
     let mut demo = egui_demo_lib::DemoWindows::default();
-    match run_egui(options, |ui| demo.ui(ui)) {
-        Ok(report) => {
-            println!(
-                "{} ticks, {} egui frames, {} pixels presented",
-                report.ticks, report.egui_frames, report.pixels_presented
-            );
-            if let (Some(path), Some(display)) = (&cli.screenshot, &report.display)
-                && let Err(e) = frameless::RgbaImage::from_display(display).save_png(path)
-            {
-                eprintln!("error: cannot write {}: {e}", path.display());
-                return ExitCode::FAILURE;
-            }
-            ExitCode::SUCCESS
-        }
-        Err(e) => {
-            eprintln!("error: {e}");
-            ExitCode::FAILURE
-        }
-    }
+    window_exit::finish(
+        run_egui(options, |ui| demo.ui(ui)),
+        cli.screenshot.as_deref(),
+    )
 }

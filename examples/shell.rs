@@ -20,6 +20,9 @@ use frameless::{
     Variant,
 };
 
+#[path = "common/window_exit.rs"]
+mod window_exit;
+
 #[path = "common/cli.rs"]
 #[allow(dead_code, reason = "shared by the examples, each uses a part")]
 mod cli;
@@ -575,30 +578,5 @@ fn main() -> ExitCode {
         exit_after_ticks: cli.ticks,
         ..WindowOptions::default()
     };
-    match run(options, &mut shell) {
-        Ok(report) => {
-            println!(
-                "{} ticks, {} egui frames, {} pixels presented",
-                report.ticks, report.egui_frames, report.pixels_presented
-            );
-            if let (Some(path), Some(display)) = (&cli.screenshot, &report.display)
-                && let Err(e) = frameless::RgbaImage::from_display(display).save_png(path)
-            {
-                eprintln!("error: cannot write {}: {e}", path.display());
-                return ExitCode::FAILURE;
-            }
-            ExitCode::SUCCESS
-        }
-        Err(frameless::Error::NoDisplay(_)) => {
-            eprintln!(
-                "error: no display to open the shell on; run it under `xvfb-run -a`, or render \
-                 headless: cargo run --release --all-features --example render -- --scene drag"
-            );
-            ExitCode::FAILURE
-        }
-        Err(e) => {
-            eprintln!("error: {e}");
-            ExitCode::FAILURE
-        }
-    }
+    window_exit::finish(run(options, &mut shell), cli.screenshot.as_deref())
 }
