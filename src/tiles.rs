@@ -16,6 +16,10 @@ const TILE_PIXELS: u32 = 64;
 /// refine its trail every tick; but no longer than this many ticks, so that a display with
 /// something always moving (a spinner) still refines the rest.
 pub(crate) const REFINE_PATIENCE: u64 = 32;
+/// A refining tick renders at most this share of the display (as the bounding box of what it
+/// renders) at full resolution, beside the crisp tiles: the rest of what is owed follows in
+/// the next ticks, so that no tick costs more than a full redraw.
+const REFINE_SHARE: (u64, u64) = (1, 2);
 /// More rectangles than this in one treatment are painted as their bounding box: each
 /// rectangle is one painter call.
 const MAX_RECTS: usize = 24;
@@ -45,6 +49,8 @@ pub(crate) struct Tiles {
     refine_waiting_since: Option<u64>,
     /// Scratch for building rectangles, kept to avoid allocating per tick.
     marks: Vec<bool>,
+    /// Scratch: the tiles rendered at full resolution this tick.
+    full: Vec<bool>,
 }
 
 impl Tiles {
@@ -58,6 +64,7 @@ impl Tiles {
             tiles: Vec::new(),
             refine_waiting_since: None,
             marks: Vec::new(),
+            full: Vec::new(),
         };
         t.reset(size, grid);
         t
@@ -202,17 +209,43 @@ impl Tiles {
         let patience_over = self
             .refine_waiting_since
             .is_some_and(|since| tick.saturating_sub(since) >= REFINE_PATIENCE);
-        // A refining tick renders every tile that owes anything at full resolution: the
-        // still ones become exact, the moving ones are shown sharp at this tick's time. Its
-        // cost is one painting of what those tiles show at full resolution, at most a full
-        // redraw.
+        // A refining tick renders the tiles waiting for their refinement at full resolution,
+        // whole tile rows of them from the top, as long as their bounding box stays within
+        // REFINE_SHARE of the display; the rows after it wait for the next tick. Tiles still
+        // moving inside that box are rendered with them: shown sharp at this tick's time.
         let refine_all = waiting && (!moving || patience_over);
-        let full = |t: &Tile| t.full_now || (refine_all && (t.refine || t.owed != 0));
+        let waits = |t: &Tile| t.owed == 0 && t.refine;
+        let budget = self.size.area() as u64 * REFINE_SHARE.0 / REFINE_SHARE.1;
+        let mut bounds = PixelRect::default();
+        for row in (0..self.rows).filter(|_| refine_all) {
+            let tiles = &self.tiles[(row * self.cols) as usize..][..self.cols as usize];
+            let (Some(first), Some(last)) =
+                (tiles.iter().position(waits), tiles.iter().rposition(waits))
+            else {
+                continue;
+            };
+            let span = self
+                .rect_of(first as u32, row)
+                .union(&self.rect_of(last as u32, row));
+            let grown = bounds.union(&span);
+            if !bounds.is_empty() && grown.area() > budget {
+                break;
+            }
+            bounds = grown;
+        }
+        self.full.clear();
+        for (i, t) in self.tiles.iter().enumerate() {
+            let (col, row) = (i as u32 % self.cols, i as u32 / self.cols);
+            let inside = !bounds.is_empty() && bounds.contains(&self.rect_of(col, row));
+            self.full
+                .push(t.full_now || (inside && (t.refine || t.owed != 0)));
+        }
         self.marks.clear();
-        self.marks.extend(self.tiles.iter().map(full));
+        self.marks.extend_from_slice(&self.full);
         let full_rects = self.rects_of_marks();
         self.marks.clear();
-        let phase_marks = self.tiles.iter().map(|t| !full(t) && t.owed & bit != 0);
+        let phase_marks =
+            (self.tiles.iter().zip(&self.full)).map(|(t, &f)| !f && t.owed & bit != 0);
         self.marks.extend(phase_marks);
         let phase_rects = self.rects_of_marks();
         for rect in phase_rects {
@@ -227,8 +260,8 @@ impl Tiles {
                 treatment: Treatment::Full,
             });
         }
-        for t in &mut self.tiles {
-            if full(t) {
+        for (t, &full) in self.tiles.iter_mut().zip(&self.full) {
+            if full {
                 *t = Tile {
                     crisp: t.crisp,
                     ..Tile::default()
@@ -241,7 +274,8 @@ impl Tiles {
                 t.refine = false;
             }
         }
-        if refine_all {
+        // Refinement left for the next ticks keeps its place: it goes on at once.
+        if refine_all && !self.tiles.iter().any(|t| t.owed == 0 && t.refine) {
             self.refine_waiting_since = None;
         }
     }

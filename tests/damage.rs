@@ -142,12 +142,28 @@ fn a_still_scene_costs_nothing_once_refined() {
     for n in 2..=4 {
         let mut c = tracked(size, n, still.background());
         let mut buffer = vec![0u32; size.area()];
-        let mut refines = 0;
+        let (mut refines, mut refined_pixels) = (0, 0);
         while !c.is_settled() {
-            refines += u32::from(scenes::tick(&mut c, still.as_mut()).refined);
+            let report = scenes::tick(&mut c, still.as_mut());
+            if report.refined {
+                // Half the display a tick at most (or one row of 64-px tiles, if more).
+                let most = (size.area() as u64 / 2).max(u64::from(size.width()) * 66);
+                assert!(report.painted_pixels <= most, "n = {n}: {report:?}");
+                refines += 1;
+                refined_pixels += report.painted_pixels;
+            }
             c.present_into(&mut buffer, 1).unwrap();
         }
-        assert_eq!(refines, 1, "n = {n}: refined once");
+        // 240 x 160: tile rows of 64, 64 and 32 px, and half the display is 1.25 rows.
+        assert!(
+            (2..=3).contains(&refines),
+            "n = {n}: {refines} refining ticks"
+        );
+        assert_eq!(
+            refined_pixels,
+            size.area() as u64,
+            "n = {n}: each pixel refined once"
+        );
         let settled = c.display().clone();
         for _ in 0..10_000 {
             let report = scenes::tick(&mut c, still.as_mut());

@@ -6,8 +6,6 @@
 //! of exactly that sequence; a cell whose hash is the same as last frame's shows the same
 //! pixels, whatever changed elsewhere.
 
-use std::collections::HashMap;
-
 use epaint::{ClippedPrimitive, Primitive, TextureId};
 
 use crate::geometry::{PixelRect, Size};
@@ -15,10 +13,19 @@ use crate::geometry::{PixelRect, Size};
 /// The side of a damage cell, in display pixels.
 pub(crate) const CELL: u32 = 64;
 
-/// The hashes of one frame's cells.
+/// Cells per side at most: [`Size::MAX_DIMENSION`] pixels. Whatever is drawn beyond lands in
+/// the last cell, which no display reaches.
+const MAX_CELLS: u32 = Size::MAX_DIMENSION / CELL + 1;
+
+/// The hash of a cell that no triangle touches.
+const UNTOUCHED: u64 = 0x51_7cc1_b727_220a;
+
+/// The hashes of one frame's cells, row by row over the cells its clip rectangles reach.
 #[derive(Debug, Default)]
 pub(crate) struct CellHashes {
-    cells: HashMap<(u32, u32), u64>,
+    columns: u32,
+    rows: u32,
+    hashes: Vec<u64>,
 }
 
 fn mix(h: u64, v: u64) -> u64 {
@@ -40,19 +47,31 @@ impl CellHashes {
         pixels_per_point: f32,
         version: impl Fn(TextureId) -> u64,
     ) -> CellHashes {
-        let mut cells: HashMap<(u32, u32), u64> = HashMap::new();
         let to_px = |v: f32| (v * pixels_per_point).clamp(-1e7, 1e7);
-        for primitive in primitives {
-            let r = primitive.clip_rect;
+        let clip_of = |p: &ClippedPrimitive| {
+            let r = p.clip_rect;
             let clip = [
                 to_px(r.min.x),
                 to_px(r.min.y),
                 to_px(r.max.x),
                 to_px(r.max.y),
             ];
-            if !(clip[0] < clip[2] && clip[1] < clip[3]) {
+            (clip[0] < clip[2] && clip[1] < clip[3]).then_some(clip)
+        };
+        // Every triangle's bounds are clipped: the clips bound the cells (one pixel of slack).
+        let cell_of = |v: f32| ((v.max(0.0) / CELL as f32) as u32).min(MAX_CELLS - 1);
+        let (mut columns, mut rows) = (0, 0);
+        for clip in primitives.iter().filter_map(clip_of) {
+            columns = columns.max(cell_of(clip[2] + 1.0) + 1);
+            rows = rows.max(cell_of(clip[3] + 1.0) + 1);
+        }
+        let mut hashes = vec![UNTOUCHED; columns as usize * rows as usize];
+        // Each vertex hashed and placed once (triangles share them).
+        let mut vertices: Vec<(u64, f32, f32)> = Vec::new();
+        for primitive in primitives {
+            let Some(clip) = clip_of(primitive) else {
                 continue;
-            }
+            };
             let Primitive::Mesh(mesh) = &primitive.primitive else {
                 continue;
             };
@@ -60,80 +79,79 @@ impl CellHashes {
             for c in clip {
                 base = mix(base, u64::from(c.to_bits()));
             }
+            vertices.clear();
+            vertices.extend(mesh.vertices.iter().map(|v| {
+                let mut h = mix(
+                    u64::from(v.pos.x.to_bits()) << 32 | u64::from(v.pos.y.to_bits()),
+                    u64::from(v.uv.x.to_bits()) << 32 | u64::from(v.uv.y.to_bits()),
+                );
+                h = mix(h, u64::from(u32::from_le_bytes(v.color.to_array())));
+                (h, to_px(v.pos.x), to_px(v.pos.y))
+            }));
             for tri in mesh.indices.chunks_exact(3) {
-                let Some(vs) = tri
-                    .iter()
-                    .map(|&i| mesh.vertices.get(i as usize))
-                    .collect::<Option<Vec<_>>>()
-                else {
+                let (Some(a), Some(b), Some(c)) = (
+                    vertices.get(tri[0] as usize),
+                    vertices.get(tri[1] as usize),
+                    vertices.get(tri[2] as usize),
+                ) else {
                     continue;
                 };
-                let mut h = base;
-                let (mut x0, mut y0, mut x1, mut y1) = (f32::MAX, f32::MAX, f32::MIN, f32::MIN);
-                for v in &vs {
-                    h = mix(
-                        h,
-                        u64::from(v.pos.x.to_bits()) << 32 | u64::from(v.pos.y.to_bits()),
-                    );
-                    h = mix(
-                        h,
-                        u64::from(v.uv.x.to_bits()) << 32 | u64::from(v.uv.y.to_bits()),
-                    );
-                    h = mix(h, u64::from(u32::from_le_bytes(v.color.to_array())));
-                    let (x, y) = (to_px(v.pos.x), to_px(v.pos.y));
-                    x0 = x0.min(x);
-                    y0 = y0.min(y);
-                    x1 = x1.max(x);
-                    y1 = y1.max(y);
-                }
+                let h = mix(mix(mix(base, a.0), b.0), c.0);
+                // (`min` and `max` pass over a NaN; three NaNs stay NaN and are skipped.)
+                let (x0, x1) = (a.1.min(b.1).min(c.1), a.1.max(b.1).max(c.1));
+                let (y0, y1) = (a.2.min(b.2).min(c.2), a.2.max(b.2).max(c.2));
                 if !(x0.is_finite() && y0.is_finite() && x1.is_finite() && y1.is_finite()) {
                     continue;
                 }
                 // One pixel of slack: a pixel counts as touched when its centre may be covered.
-                let (x0, y0) = (
-                    (x0.max(clip[0]) - 1.0).max(0.0),
-                    (y0.max(clip[1]) - 1.0).max(0.0),
-                );
+                let (x0, y0) = (x0.max(clip[0]) - 1.0, y0.max(clip[1]) - 1.0);
                 let (x1, y1) = (x1.min(clip[2]) + 1.0, y1.min(clip[3]) + 1.0);
-                if x0 >= x1 || y0 >= y1 {
+                if x0 >= x1 || y0 >= y1 || x1 < 0.0 || y1 < 0.0 {
                     continue;
                 }
-                let cell = CELL as f32;
-                let (c0, c1) = ((x0 / cell) as u32, (x1 / cell) as u32);
-                let (r0, r1) = ((y0 / cell) as u32, (y1 / cell) as u32);
-                for row in r0..=r1.min(r0 + 4096) {
-                    for col in c0..=c1.min(c0 + 4096) {
-                        let e = cells.entry((col, row)).or_insert(0x51_7cc1_b727_220a);
+                for row in cell_of(y0)..=cell_of(y1) {
+                    let at = row as usize * columns as usize;
+                    for column in cell_of(x0)..=cell_of(x1) {
+                        let e = &mut hashes[at + column as usize];
                         *e = mix(*e, h);
                     }
                 }
             }
         }
-        CellHashes { cells }
+        CellHashes {
+            columns,
+            rows,
+            hashes,
+        }
     }
 
-    /// The display rectangles (cells, clipped to `size`) whose contents differ between
-    /// `self` and `previous`.
+    /// The hash of cell `(column, row)`, [`UNTOUCHED`] beyond the cells this frame reaches.
+    fn get(&self, column: u32, row: u32) -> u64 {
+        if column < self.columns && row < self.rows {
+            self.hashes[(row * self.columns + column) as usize]
+        } else {
+            UNTOUCHED
+        }
+    }
+
+    /// The display rectangles (cells, clipped to `size`), in row order, whose contents differ
+    /// between `self` and `previous`.
     pub(crate) fn changed_since(&self, previous: &CellHashes, size: Size) -> Vec<PixelRect> {
         let whole = PixelRect::of_size(size);
-        let cell_rect = |&(col, row): &(u32, u32)| {
-            PixelRect::from_xywh(col * CELL, row * CELL, CELL, CELL).intersect(&whole)
-        };
-        let mut out: Vec<PixelRect> = self
-            .cells
-            .iter()
-            .filter(|(k, h)| previous.cells.get(k) != Some(h))
-            .map(|(k, _)| cell_rect(k))
-            .chain(
-                previous
-                    .cells
-                    .keys()
-                    .filter(|k| !self.cells.contains_key(k))
-                    .map(cell_rect),
-            )
-            .filter(|r| !r.is_empty())
-            .collect();
-        out.sort_by_key(|r| (r.y0, r.x0));
+        let columns = self.columns.max(previous.columns);
+        let rows = self.rows.max(previous.rows);
+        let mut out = Vec::new();
+        for row in 0..rows {
+            for column in 0..columns {
+                if self.get(column, row) != previous.get(column, row) {
+                    let cell = PixelRect::from_xywh(column * CELL, row * CELL, CELL, CELL);
+                    let r = cell.intersect(&whole);
+                    if !r.is_empty() {
+                        out.push(r);
+                    }
+                }
+            }
+        }
         out
     }
 }

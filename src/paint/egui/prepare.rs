@@ -41,20 +41,27 @@ pub(super) struct Planes {
     pub(super) along_y: [f32; 4],
 }
 
-/// The plane through three corners' values, `[v0, b, c]` with value `v0 + b dx + c dy` at
-/// offset `(dx, dy)` in display pixels from the first corner, or `None` for a degenerate
-/// triangle.
-pub(super) fn plane(c: &[Corner; 3], value: impl Fn(&Corner) -> f64) -> Option<[f32; 3]> {
-    let p = c.map(|k| (k.at.x as f64 / 256.0, k.at.y as f64 / 256.0, value(&k)));
-    let (ux, uy, uv) = (p[1].0 - p[0].0, p[1].1 - p[0].1, p[1].2 - p[0].2);
-    let (wx, wy, wv) = (p[2].0 - p[0].0, p[2].1 - p[0].1, p[2].2 - p[0].2);
+/// The planes through three corners' values of four channels: per channel `[v0, b, c]`, with
+/// value `v0 + b dx + c dy` at offset `(dx, dy)` in display pixels from the first corner, or
+/// `None` for a degenerate triangle.
+pub(super) fn planes(
+    c: &[Corner; 3],
+    value: impl Fn(&Corner, usize) -> f64,
+) -> Option<[[f32; 3]; 4]> {
+    let p = c.map(|k| (k.at.x as f64 / 256.0, k.at.y as f64 / 256.0));
+    let (ux, uy) = (p[1].0 - p[0].0, p[1].1 - p[0].1);
+    let (wx, wy) = (p[2].0 - p[0].0, p[2].1 - p[0].1);
     let det = ux * wy - uy * wx;
     if det == 0.0 {
         return None;
     }
-    let b = (uv * wy - uy * wv) / det;
-    let cc = (ux * wv - uv * wx) / det;
-    Some([p[0].2 as f32, b as f32, cc as f32])
+    Some(std::array::from_fn(|k| {
+        let v0 = value(&c[0], k);
+        let (uv, wv) = (value(&c[1], k) - v0, value(&c[2], k) - v0);
+        let b = (uv * wy - uy * wv) / det;
+        let cc = (ux * wv - uv * wx) / det;
+        [v0 as f32, b as f32, cc as f32]
+    }))
 }
 
 /// How to shade an axis-aligned quad: constant colour, texture coordinates linear in x and y.
@@ -448,25 +455,15 @@ pub(super) fn prepare_mesh(
             .map(|texel| modulate(vs[t[0]].color, texel));
         // A constant texel scales the colour: fold it into per-channel planes.
         let plane = match (texel, flat) {
-            (Some(t), None) => {
-                let channel = |k: usize| {
-                    plane(&c, |corner| {
-                        f64::from(corner.colour[k]) * f64::from(t[k]) / 255.0
-                    })
-                };
-                match (channel(0), channel(1), channel(2), channel(3)) {
-                    (Some(r), Some(g), Some(b), Some(a)) => {
-                        let ch = [r, g, b, a];
-                        Some(Planes {
-                            origin: [c[0].at.x as f32 / 256.0, c[0].at.y as f32 / 256.0],
-                            at_origin: ch.map(|p| p[0]),
-                            along_x: ch.map(|p| p[1]),
-                            along_y: ch.map(|p| p[2]),
-                        })
-                    }
-                    _ => None,
-                }
-            }
+            (Some(t), None) => planes(&c, |corner, k| {
+                f64::from(corner.colour[k]) * f64::from(t[k]) / 255.0
+            })
+            .map(|ch| Planes {
+                origin: [c[0].at.x as f32 / 256.0, c[0].at.y as f32 / 256.0],
+                at_origin: ch.map(|p| p[0]),
+                along_x: ch.map(|p| p[1]),
+                along_y: ch.map(|p| p[2]),
+            }),
             _ => None,
         };
         let additive = t
