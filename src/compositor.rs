@@ -497,8 +497,9 @@ impl Compositor {
 
     fn reset_tiles(&mut self) {
         self.prepare_full_target();
-        self.apply_variant();
+        // New tiles first: the variant's and the caller's crisp marks go onto them.
         self.tiles.reset(self.display.size(), self.settings.grid);
+        self.apply_variant();
         self.tiles.damage_all(self.settings.refinement);
         self.needs_fill = true;
         self.presents.record_reset();

@@ -47,6 +47,8 @@ pub(crate) struct Tiles {
     tiles: Vec<Tile>,
     /// The tick at which a tile first waited for its refinement, if any waits.
     refine_waiting_since: Option<u64>,
+    /// The last refining tick stopped at its budget: the next tick goes on with the rest.
+    refine_continues: bool,
     /// Scratch for building rectangles, kept to avoid allocating per tick.
     marks: Vec<bool>,
     /// Scratch: the tiles rendered at full resolution this tick.
@@ -63,6 +65,7 @@ impl Tiles {
             rows: 0,
             tiles: Vec::new(),
             refine_waiting_since: None,
+            refine_continues: false,
             marks: Vec::new(),
             full: Vec::new(),
         };
@@ -82,6 +85,7 @@ impl Tiles {
         self.tiles
             .resize((self.cols * self.rows) as usize, Tile::default());
         self.refine_waiting_since = None;
+        self.refine_continues = false;
     }
 
     /// The side of a tile in display pixels: a whole number of blocks.
@@ -202,6 +206,7 @@ impl Tiles {
         let waiting = self.tiles.iter().any(|t| t.owed == 0 && t.refine);
         if !waiting {
             self.refine_waiting_since = None;
+            self.refine_continues = false;
         } else if self.refine_waiting_since.is_none() {
             self.refine_waiting_since = Some(tick);
         }
@@ -213,10 +218,11 @@ impl Tiles {
         // whole tile rows of them from the top, as long as their bounding box stays within
         // REFINE_SHARE of the display; the rows after it wait for the next tick. Tiles still
         // moving inside that box are rendered with them: shown sharp at this tick's time.
-        let refine_all = waiting && (!moving || patience_over);
+        let refine_all = waiting && (!moving || patience_over || self.refine_continues);
         let waits = |t: &Tile| t.owed == 0 && t.refine;
         let budget = self.size.area() as u64 * REFINE_SHARE.0 / REFINE_SHARE.1;
         let mut bounds = PixelRect::default();
+        let mut cut = false;
         for row in (0..self.rows).filter(|_| refine_all) {
             let tiles = &self.tiles[(row * self.cols) as usize..][..self.cols as usize];
             let (Some(first), Some(last)) =
@@ -229,6 +235,7 @@ impl Tiles {
                 .union(&self.rect_of(last as u32, row));
             let grown = bounds.union(&span);
             if !bounds.is_empty() && grown.area() > budget {
+                cut = true;
                 break;
             }
             bounds = grown;
@@ -274,9 +281,12 @@ impl Tiles {
                 t.refine = false;
             }
         }
-        // Refinement left for the next ticks keeps its place: it goes on at once.
-        if refine_all && !self.tiles.iter().any(|t| t.owed == 0 && t.refine) {
-            self.refine_waiting_since = None;
+        // Refinement cut short goes on next tick; done, it waits for patience again.
+        if refine_all {
+            self.refine_continues = cut;
+            if !cut {
+                self.refine_waiting_since = None;
+            }
         }
     }
 

@@ -260,7 +260,7 @@ fn without_refinement_damage_tracking_shows_what_the_plain_method_shows() {
 }
 
 #[test]
-fn crisp_regions_show_full_redraw_at_every_tick_and_the_rest_blurs() {
+fn crisp_regions_show_full_redraw_at_every_tick_and_the_rest_blurs_on_any_grid() {
     // The fade scene's card pops every 12 ticks and its caret blinks every 4. Crisp, the left
     // half shows exactly what full redraw shows at each tick; the right half still fades.
     let size = Size::new(360, 240).unwrap();
@@ -272,9 +272,13 @@ fn crisp_regions_show_full_redraw_at_every_tick_and_the_rest_blurs() {
         c.set_crisp(&[crisp]);
         let mut blurred_ticks = 0;
         for tick in 0..30u32 {
+            if tick == 15 {
+                // Crisp stays crisp on another grid (its tiles are new).
+                c.set_grid(Grid::new(if n == 4 { 2 } else { n + 1 }).unwrap());
+            }
             scenes::tick(&mut c, scene.as_mut());
-            if tick == 0 {
-                continue; // the first tick fills every block
+            if tick == 0 || tick == 15 {
+                continue; // the first tick of a grid fills every block
             }
             let full = scenes::reference(
                 scene.as_mut(),
