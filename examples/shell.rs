@@ -32,7 +32,8 @@ mod cli;
 #[command(
     long_about = None,
     after_help = "Keys: 1-4 grid, V variant, F filter, H bleeding hole (follows the pointer), \
-                  R refinement, C crisp windows, P pause the animations, F1 or ? help.\n\
+                  R refinement, C crisp windows, P pause the animations, S split view (full \
+                  redraw left, frameless right), F1 or ? help.\n\
                   Exit status: 0 on success, 2 for a usage error, 1 when the window fails."
 )]
 struct Cli {
@@ -48,6 +49,62 @@ struct Cli {
     /// Start with the animations paused.
     #[arg(long)]
     paused: bool,
+    /// Replay pointer and key input from FILE, one action a line: `TICK move X Y`,
+    /// `TICK down`, `TICK up` or `TICK key K` (K: 1-4, v, f, h, r, c, p, s, ?). Lines
+    /// starting with `#` are comments.
+    #[arg(long, value_name = "FILE")]
+    script: Option<std::path::PathBuf>,
+}
+
+/// One scripted input.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Action {
+    Move(f32, f32),
+    Down,
+    Up,
+    Key(char),
+}
+
+/// The keys the shell answers to, as the script names them.
+const KEYS: &str = "1234vfhrcps?";
+
+/// Parses a script: `(tick, action)` in tick order, or a message naming the bad line.
+fn parse_script(text: &str) -> Result<Vec<(u64, Action)>, String> {
+    let mut out = Vec::new();
+    for (k, line) in text.lines().enumerate() {
+        let line = line.trim();
+        if line.is_empty() || line.starts_with('#') {
+            continue;
+        }
+        let bad = |why: &str| format!("script line {}: {why}: '{line}'", k + 1);
+        let words: Vec<&str> = line.split_whitespace().collect();
+        let tick: u64 = words[0]
+            .parse()
+            .map_err(|_| bad("the first word must be a tick number"))?;
+        let number = |w: Option<&&str>| -> Result<f32, String> {
+            w.and_then(|w| w.parse::<f32>().ok())
+                .filter(|v| v.is_finite() && (-1e5..1e5).contains(v))
+                .ok_or_else(|| bad("move needs two finite coordinates"))
+        };
+        let action = match (words.get(1).copied(), words.len()) {
+            (Some("move"), 4) => Action::Move(number(words.get(2))?, number(words.get(3))?),
+            (Some("down"), 2) => Action::Down,
+            (Some("up"), 2) => Action::Up,
+            (Some("key"), 3) => {
+                let mut chars = words[2].chars();
+                match (chars.next().map(|c| c.to_ascii_lowercase()), chars.next()) {
+                    (Some(c), None) if KEYS.contains(c) => Action::Key(c),
+                    _ => return Err(bad(&format!("key must be one of {KEYS}"))),
+                }
+            }
+            _ => return Err(bad("expected 'move X Y', 'down', 'up' or 'key K'")),
+        };
+        if out.last().is_some_and(|&(t, _)| t > tick) {
+            return Err(bad("ticks must not go back"));
+        }
+        out.push((tick, action));
+    }
+    Ok(out)
 }
 
 /// A desktop window: drawn with tiny-skia, dragged by its title bar.
@@ -95,6 +152,8 @@ struct Controls {
     crisp_windows: bool,
     paused: bool,
     help: bool,
+    /// Left half full redraw (crisp), right half frameless.
+    split: bool,
 }
 
 const VARIANTS: [&str; 4] = ["regular", "random", "semi", "hole"];
@@ -121,6 +180,21 @@ struct Shell {
     history: VecDeque<f32>,
     painted: u64,
     refined: u64,
+    /// Scripted input still to come, and the scripted pointer (position, button down).
+    script: std::collections::VecDeque<(u64, Action)>,
+    scripted: Option<(egui::Pos2, bool)>,
+    was_down: bool,
+    /// Where egui drew last frame (the panel, the egui window): scripted presses there are
+    /// not the desktop's.
+    ui_rects: Vec<egui::Rect>,
+    /// Full redraw of the same desktop, timed now and then beside the ticks: a compositor
+    /// at n = 1 without damage tracking, and its recent times in ms.
+    reference: Option<frameless::Compositor>,
+    full_redraw: VecDeque<f32>,
+    /// The egui window's state.
+    volume: f32,
+    wifi: bool,
+    text: String,
 }
 
 /// The animated widgets' rectangles (the dock at the bottom), for their damage.
@@ -161,6 +235,52 @@ impl Shell {
             history: VecDeque::new(),
             painted: 0,
             refined: 0,
+            script: Default::default(),
+            scripted: None,
+            was_down: false,
+            ui_rects: Vec::new(),
+            reference: None,
+            full_redraw: VecDeque::new(),
+            volume: 0.6,
+            wifi: true,
+            text: "drawn by frameless".into(),
+        }
+    }
+
+    /// Applies what the script says for the ticks up to now.
+    fn replay(&mut self) {
+        while let Some(&(tick, action)) = self.script.front() {
+            if tick > self.ticks {
+                break;
+            }
+            self.script.pop_front();
+            let (at, down) = self.scripted.get_or_insert((self.pointer, false));
+            match action {
+                Action::Move(x, y) => *at = egui::pos2(x, y),
+                Action::Down => *down = true,
+                Action::Up => *down = false,
+                Action::Key(c) => self.key(c),
+            }
+        }
+    }
+
+    /// Does what key `c` (one of [`KEYS`]) switches.
+    fn key(&mut self, c: char) {
+        let before = self.controls;
+        let k = &mut self.controls;
+        match c {
+            '1'..='4' => k.grid = c as u32 - '0' as u32,
+            'v' => k.variant = (k.variant + 1) % VARIANTS.len(),
+            'f' => k.filter = (k.filter + 1) % FILTERS.len(),
+            'h' => k.variant = if k.variant == 3 { 0 } else { 3 },
+            'r' => k.refinement = !k.refinement,
+            'c' => k.crisp_windows = !k.crisp_windows,
+            'p' => k.paused = !k.paused,
+            's' => k.split = !k.split,
+            _ => k.help = !k.help,
+        }
+        if self.controls != before {
+            self.damage.push(PixelRect::of_size(self.size));
         }
     }
 
@@ -185,43 +305,33 @@ impl Shell {
     }
 
     fn keys(&mut self, ui: &egui::Ui) {
-        let before = self.controls;
-        ui.input(|i| {
-            for (key, n) in [
-                (egui::Key::Num1, 1),
-                (egui::Key::Num2, 2),
-                (egui::Key::Num3, 3),
-                (egui::Key::Num4, 4),
-            ] {
-                if i.key_pressed(key) {
-                    self.controls.grid = n;
-                }
-            }
-            let c = &mut self.controls;
-            if i.key_pressed(egui::Key::V) {
-                c.variant = (c.variant + 1) % VARIANTS.len();
-            }
-            if i.key_pressed(egui::Key::F) {
-                c.filter = (c.filter + 1) % FILTERS.len();
-            }
-            if i.key_pressed(egui::Key::H) {
-                c.variant = if c.variant == 3 { 0 } else { 3 };
-            }
-            if i.key_pressed(egui::Key::R) {
-                c.refinement = !c.refinement;
-            }
-            if i.key_pressed(egui::Key::C) {
-                c.crisp_windows = !c.crisp_windows;
-            }
-            if i.key_pressed(egui::Key::P) {
-                c.paused = !c.paused;
-            }
-            if i.key_pressed(egui::Key::F1) || i.key_pressed(egui::Key::Questionmark) {
-                c.help = !c.help;
-            }
+        let keys = [
+            (egui::Key::Num1, '1'),
+            (egui::Key::Num2, '2'),
+            (egui::Key::Num3, '3'),
+            (egui::Key::Num4, '4'),
+            (egui::Key::V, 'v'),
+            (egui::Key::F, 'f'),
+            (egui::Key::H, 'h'),
+            (egui::Key::R, 'r'),
+            (egui::Key::C, 'c'),
+            (egui::Key::P, 'p'),
+            (egui::Key::S, 's'),
+            (egui::Key::F1, '?'),
+            (egui::Key::Questionmark, '?'),
+        ];
+        // Not while typing into the egui window's text field.
+        if ui.ctx().egui_wants_keyboard_input() {
+            return;
+        }
+        let pressed: Vec<char> = ui.input(|i| {
+            keys.iter()
+                .filter(|(key, _)| i.key_pressed(*key))
+                .map(|&(_, c)| c)
+                .collect()
         });
-        if self.controls != before {
-            self.damage.push(PixelRect::of_size(self.size));
+        for c in pressed {
+            self.key(c);
         }
     }
 
@@ -230,13 +340,26 @@ impl Shell {
     fn pointer(&mut self, ui: &egui::Ui) {
         let ctx = ui.ctx().clone();
         let over_ui = ctx.is_pointer_over_egui();
-        let (pos, pressed, down) = ctx.input(|i| {
-            (
-                i.pointer.hover_pos(),
-                i.pointer.primary_pressed(),
-                i.pointer.primary_down(),
-            )
-        });
+        let (pos, pressed, down) = match self.scripted {
+            // Replayed input: a press is the button going down since the last frame.
+            Some((at, down)) => (
+                Some(at),
+                down && self.drag.is_none() && !self.was_down,
+                down,
+            ),
+            None => ctx.input(|i| {
+                (
+                    i.pointer.hover_pos(),
+                    i.pointer.primary_pressed(),
+                    i.pointer.primary_down(),
+                )
+            }),
+        };
+        self.was_down = down;
+        let over_ui = match self.scripted {
+            Some((at, _)) => self.ui_rects.iter().any(|r| r.contains(at)),
+            None => over_ui,
+        };
         let Some(pos) = pos else { return };
         if pos != self.pointer && self.controls.variant == 3 {
             // The hole follows the pointer: its old and new places change.
@@ -290,7 +413,12 @@ impl Shell {
 
     fn panel(&mut self, ui: &mut egui::Ui) {
         let before = self.controls;
-        egui::Panel::right("controls")
+        let full_ms = {
+            let mut t: Vec<f32> = self.full_redraw.iter().copied().collect();
+            t.sort_by(f32::total_cmp);
+            t.get(t.len() / 2).copied()
+        };
+        let panel = egui::Panel::right("controls")
             .resizable(false)
             .exact_size(250.0)
             .show(ui, |ui| {
@@ -322,6 +450,7 @@ impl Shell {
                 ui.checkbox(&mut c.refinement, "refine still regions (exact)");
                 ui.checkbox(&mut c.crisp_windows, "the Notes window is crisp");
                 ui.checkbox(&mut c.paused, "pause the animations");
+                ui.checkbox(&mut c.split, "split: full redraw left, frameless right");
                 ui.separator();
                 let last = self.history.back().copied().unwrap_or(0.0);
                 let mut sorted: Vec<f32> = self.history.iter().copied().collect();
@@ -329,6 +458,13 @@ impl Shell {
                 let median = sorted.get(sorted.len() / 2).copied().unwrap_or(0.0);
                 ui.label(format!("tick {:.2} ms (median {median:.2})", last));
                 ui.label(format!("painted {} px last tick", self.painted));
+                match full_ms {
+                    Some(full) if median > 0.0 => ui.label(format!(
+                        "full redraw of this desktop {full:.2} ms: {:.1}x the median tick",
+                        full / median
+                    )),
+                    _ => ui.label("full redraw: timed once things move"),
+                };
                 ui.label(format!("{} ticks, {} refining", self.ticks, self.refined));
                 let (rect, _) =
                     ui.allocate_exact_size(egui::vec2(230.0, 60.0), egui::Sense::hover());
@@ -355,16 +491,92 @@ impl Shell {
                     ui.separator();
                     ui.label(
                         "1-4 grid · V variant · F filter · H hole (follows the pointer) · \
-                         R refinement · C crisp Notes · P pause · F1/? this help. Drag the \
-                         desktop windows by their title bars.",
+                         R refinement · C crisp Notes · P pause · S split view · F1/? this \
+                         help. Drag the desktop windows by their title bars.",
                     );
                 } else {
                     ui.label("F1 or ? for the keys");
                 }
             });
+        self.ui_rects.clear();
+        self.ui_rects.push(panel.response.rect);
+        self.egui_window(ui);
         if self.controls != before {
             self.damage.push(PixelRect::of_size(self.size));
         }
+    }
+}
+
+impl Shell {
+    /// A desktop window holding an egui UI, drawn by the frameless egui rasterizer in the
+    /// same tick as the tiny-skia desktop under it; egui drags it by its title bar.
+    fn egui_window(&mut self, ui: &mut egui::Ui) {
+        let shown = egui::Window::new("Settings (egui)")
+            .default_pos([560.0, 330.0])
+            .default_width(220.0)
+            .resizable(false)
+            .show(ui.ctx(), |ui| {
+                ui.add(egui::Slider::new(&mut self.volume, 0.0..=1.0).text("volume"));
+                ui.checkbox(&mut self.wifi, "Wi-Fi");
+                ui.text_edit_singleline(&mut self.text);
+                ui.add(egui::ProgressBar::new(self.volume).show_percentage());
+            });
+        if let Some(shown) = shown {
+            self.ui_rects.push(shown.response.rect);
+        }
+        if self.controls.split {
+            let size = self.size;
+            let painter = ui.ctx().layer_painter(egui::LayerId::new(
+                egui::Order::Foreground,
+                egui::Id::unique("split"),
+            ));
+            let mid = self.split_x() as f32;
+            let h = size.height() as f32;
+            painter.line_segment(
+                [egui::pos2(mid, 0.0), egui::pos2(mid, h)],
+                egui::Stroke::new(1.0, egui::Color32::WHITE),
+            );
+            for (x, text) in [(mid - 8.0, "full redraw"), (mid + 8.0, "frameless")] {
+                let align = if x < mid {
+                    egui::Align2::RIGHT_TOP
+                } else {
+                    egui::Align2::LEFT_TOP
+                };
+                painter.text(
+                    egui::pos2(x, 8.0),
+                    align,
+                    text,
+                    egui::FontId::proportional(14.0),
+                    egui::Color32::WHITE,
+                );
+            }
+        }
+    }
+
+    /// Where the split view divides: the middle, down to whole tiles of the compositor (64
+    /// display pixels rounded up to whole blocks), since crisp is granted by the tile.
+    fn split_x(&self) -> u32 {
+        let n = self.controls.grid;
+        let tile = 64u32.div_ceil(n) * n;
+        (self.size.width() / 2 / tile * tile).max(tile)
+    }
+
+    /// Times a full redraw of the desktop (what `--grid 1` does each tick) on the content
+    /// of the tick just shown.
+    fn time_full_redraw(&mut self) {
+        let size = self.size;
+        let mut reference = match self.reference.take() {
+            Some(c) if c.size() == size => c,
+            _ => frameless::Compositor::new(size, Settings::new(Grid::FULL)),
+        };
+        let start = Instant::now();
+        reference.tick(|target| self.paint_below(target));
+        self.full_redraw
+            .push_back(start.elapsed().as_secs_f32() * 1e3);
+        if self.full_redraw.len() > 15 {
+            self.full_redraw.pop_front();
+        }
+        self.reference = Some(reference);
     }
 }
 
@@ -380,6 +592,11 @@ fn rect(x: f32, y: f32, w: f32, h: f32) -> Option<Rect> {
 
 impl WindowApp for Shell {
     fn ui(&mut self, ui: &mut egui::Ui) {
+        self.replay();
+        if !self.script.is_empty() {
+            // An egui frame every tick until the script is done.
+            ui.ctx().request_repaint();
+        }
         self.keys(ui);
         self.panel(ui);
         self.pointer(ui);
@@ -394,11 +611,21 @@ impl WindowApp for Shell {
     }
 
     fn crisp(&self) -> Vec<PixelRect> {
+        let mut crisp = Vec::new();
         let notes = self.windows.iter().find(|w| w.title == "Notes");
-        match notes {
-            Some(w) if self.controls.crisp_windows => vec![w.bounds(self.size)],
-            _ => Vec::new(),
+        if let Some(w) = notes.filter(|_| self.controls.crisp_windows) {
+            crisp.push(w.bounds(self.size));
         }
+        if self.controls.split {
+            // Full resolution whenever it changes: what full redraw shows.
+            crisp.push(PixelRect::from_xywh(
+                0,
+                0,
+                self.split_x(),
+                self.size.height(),
+            ));
+        }
+        crisp
     }
 
     fn animating(&self) -> bool {
@@ -427,6 +654,9 @@ impl WindowApp for Shell {
 
     fn ticked(&mut self, report: &TickReport, took: Duration) {
         self.ticks += 1;
+        if self.ticks % 60 == 1 && !self.controls.paused {
+            self.time_full_redraw();
+        }
         self.painted = report.painted_pixels;
         self.refined += u64::from(report.refined);
         self.history.push_back(took.as_secs_f32() * 1e3);
@@ -569,8 +799,21 @@ fn main() -> ExitCode {
         crisp_windows: false,
         paused: cli.paused,
         help: false,
+        split: false,
     };
     let mut shell = Shell::new(controls, cli.ticks.is_some());
+    if let Some(path) = &cli.script {
+        let script = std::fs::read_to_string(path)
+            .map_err(|e| format!("cannot read script {}: {e}", path.display()))
+            .and_then(|text| parse_script(&text));
+        match script {
+            Ok(script) => shell.script = script.into(),
+            Err(message) => {
+                eprintln!("shell: {message}");
+                return ExitCode::from(2);
+            }
+        }
+    }
     let options = WindowOptions {
         title: "frameless shell".into(),
         size: (1100.0, 720.0),

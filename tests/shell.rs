@@ -18,24 +18,12 @@ fn xdotool(args: &[&str]) -> String {
     String::from_utf8_lossy(&out.stdout).trim().to_string()
 }
 
-#[test]
-fn the_shell_drags_a_window_shows_on_screen_what_it_presented_and_closes_cleanly() {
-    if std::env::var_os("DISPLAY").is_none() {
-        assert!(
-            std::env::var_os("CI").is_none(),
-            "CI must run this test under xvfb-run"
-        );
-        eprintln!("skipped: no display; run under `xvfb-run -a`");
-        return;
-    }
-    let dir = std::env::temp_dir().join(format!("frameless-shell-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let presented = dir.join("presented.png");
-    let screen = dir.join("screen.png");
-    // Paused: once the drag is over, nothing moves, so the screen can be grabbed still.
+/// Starts the shell with `args` and waits for its window: the process and the window's id.
+/// A second start is allowed after a 30 s wait (seen once in four CI runs, cause unknown).
+fn start_shell(args: &[&str]) -> (std::process::Child, String) {
     let start = || {
         Command::new(support::example("shell"))
-            .args(["--paused", "--screenshot", presented.to_str().unwrap()])
+            .args(args)
             .stdout(Stdio::piped())
             .stderr(Stdio::piped())
             .spawn()
@@ -48,16 +36,24 @@ fn the_shell_drags_a_window_shows_on_screen_what_it_presented_and_closes_cleanly
         let mut shell = start();
         let deadline = Instant::now() + Duration::from_secs(30);
         let window = loop {
-            let id = xdotool(&["search", "--name", "^frameless shell$"]);
+            let pid = shell.id().to_string();
+            let id = xdotool(&["search", "--pid", &pid, "--name", "^frameless shell$"]);
             if !id.is_empty() {
                 break Some(id);
             }
             if let Some(status) = shell.try_wait().unwrap() {
-                let out = shell.wait_with_output().unwrap();
-                panic!(
-                    "the shell exited ({status}) before its window appeared: {}",
-                    String::from_utf8_lossy(&out.stderr)
-                );
+                let mut stderr = String::new();
+                if let Some(mut pipe) = shell.stderr.take() {
+                    std::io::Read::read_to_string(&mut pipe, &mut stderr).ok();
+                }
+                // Xvfb resets when its last client leaves (the shell before this one): a
+                // connection in that moment is refused. Once, it is worth a second start.
+                if attempt == 1 && stderr.contains("no display") {
+                    eprintln!("attempt 1: the X server refused the shell ({stderr}); again");
+                    std::thread::sleep(Duration::from_secs(1));
+                    break None;
+                }
+                panic!("the shell exited ({status}) before its window appeared: {stderr}");
             }
             if Instant::now() >= deadline {
                 break None;
@@ -70,13 +66,73 @@ fn the_shell_drags_a_window_shows_on_screen_what_it_presented_and_closes_cleanly
                 break;
             }
             None => {
-                eprintln!("attempt {attempt}: the shell's window did not appear in 30 s");
+                eprintln!("attempt {attempt}: the shell's window did not appear");
                 shell.kill().ok();
                 shell.wait().ok();
             }
         }
     }
-    let (shell, window) = found.expect("the shell's window never appeared, twice");
+    found.expect("the shell's window never appeared, twice")
+}
+
+/// Asks the window to close as a window manager's close button does: a `WM_DELETE_WINDOW`
+/// client message (no window manager runs under Xvfb).
+fn close_like_a_window_manager(window: &str) {
+    use x11rb::connection::Connection as _;
+    use x11rb::protocol::xproto::{ClientMessageEvent, ConnectionExt as _, EventMask};
+    let window: u32 = window.parse().expect("xdotool prints a decimal window id");
+    let (conn, _) = x11rb::connect(None).expect("the X server");
+    let atom = |name: &[u8]| conn.intern_atom(false, name).unwrap().reply().unwrap().atom;
+    let (protocols, delete) = (atom(b"WM_PROTOCOLS"), atom(b"WM_DELETE_WINDOW"));
+    let event = ClientMessageEvent::new(32, window, protocols, [delete, 0, 0, 0, 0]);
+    conn.send_event(false, window, EventMask::NO_EVENT, event)
+        .unwrap();
+    conn.flush().unwrap();
+}
+
+/// Grabs the X server's screen (what is really shown) into `path`.
+fn grab_screen(path: &std::path::Path, w: u32, h: u32) {
+    let grab = Command::new("import")
+        .args([
+            "-window",
+            "root",
+            "-crop",
+            &format!("{w}x{h}+0+0"),
+            "+repage",
+            path.to_str().unwrap(),
+        ])
+        .status()
+        .expect("ImageMagick's import (CI installs it)");
+    assert!(grab.success());
+}
+
+/// The tests share one X server and its pointer: one shell at a time.
+static ONE_AT_A_TIME: std::sync::Mutex<()> = std::sync::Mutex::new(());
+
+fn has_display() -> bool {
+    if std::env::var_os("DISPLAY").is_none() {
+        assert!(
+            std::env::var_os("CI").is_none(),
+            "CI must run this test under xvfb-run"
+        );
+        eprintln!("skipped: no display; run under `xvfb-run -a`");
+        return false;
+    }
+    true
+}
+
+#[test]
+fn the_shell_drags_a_window_shows_on_screen_what_it_presented_and_closes_cleanly() {
+    if !has_display() {
+        return;
+    }
+    let _one = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
+    let dir = std::env::temp_dir().join(format!("frameless-shell-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let presented = dir.join("presented.png");
+    let screen = dir.join("screen.png");
+    // Paused: once the drag is over, nothing moves, so the screen can be grabbed still.
+    let (shell, window) = start_shell(&["--paused", "--screenshot", presented.to_str().unwrap()]);
     std::thread::sleep(Duration::from_millis(800));
     // Drag the Notes window (title bar at y 70..96) by 200, 100, in small steps.
     xdotool(&["mousemove", "150", "80"]);
@@ -93,19 +149,8 @@ fn the_shell_drags_a_window_shows_on_screen_what_it_presented_and_closes_cleanly
     // Move the pointer off the desktop windows and let the display converge and refine.
     xdotool(&["mousemove", "1000", "700"]);
     std::thread::sleep(Duration::from_millis(1500));
-    let grab = Command::new("import")
-        .args([
-            "-window",
-            "root",
-            "-crop",
-            "1100x720+0+0",
-            "+repage",
-            screen.to_str().unwrap(),
-        ])
-        .status()
-        .expect("ImageMagick's import (CI installs it)");
-    assert!(grab.success());
-    xdotool(&["windowclose", &window]);
+    grab_screen(&screen, 1100, 720);
+    close_like_a_window_manager(&window);
     let out = shell.wait_with_output().unwrap();
     assert!(
         out.status.success(),
@@ -132,4 +177,116 @@ fn the_shell_drags_a_window_shows_on_screen_what_it_presented_and_closes_cleanly
         Some(false),
         "the title bar is still at its old place"
     );
+}
+
+#[test]
+fn the_shell_survives_resizing_unmapping_and_rapid_switching_while_dragging() {
+    if !has_display() {
+        return;
+    }
+    let _one = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
+    let dir = std::env::temp_dir().join(format!("frameless-shell-rough-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    // A drag of the Notes window through 300 ticks with a key every 3 ticks: every grid,
+    // variant, filter, refinement, crisp and split switch, over and over; then pause.
+    let mut script = String::from("2 move 150 82\n3 down\n");
+    let keys = [
+        'v', '3', 'f', 's', 'h', '1', 'r', 'c', 'v', '4', 's', 'v', '2', 'r', 'c',
+    ];
+    for t in 4..300u32 {
+        let x = 150.0 + 200.0 * (t as f32 / 40.0).sin();
+        let y = 82.0 + 90.0 * (t as f32 / 55.0).sin().abs();
+        script.push_str(&format!("{t} move {x:.1} {y:.1}\n"));
+        if t % 3 == 0 {
+            script.push_str(&format!(
+                "{t} key {}\n",
+                keys[(t as usize / 3) % keys.len()]
+            ));
+        }
+    }
+    script.push_str("300 up\n301 key p\n");
+    let script_path = dir.join("rough.script");
+    std::fs::write(&script_path, script).unwrap();
+    let presented = dir.join("presented.png");
+    let screen = dir.join("screen.png");
+    let (shell, window) = start_shell(&[
+        "--script",
+        script_path.to_str().unwrap(),
+        "--screenshot",
+        presented.to_str().unwrap(),
+    ]);
+    // Meanwhile: resized smaller and larger, unmapped (minimized) and mapped again.
+    for step in [
+        &["windowsize", &window, "700", "420"][..],
+        &["windowunmap", &window][..],
+        &["windowmap", &window][..],
+        &["windowsize", &window, "1240", "780"][..],
+        &["windowsize", &window, "300", "200"][..],
+        &["windowunmap", &window][..],
+        &["windowmap", &window][..],
+        &["windowsize", &window, "1000", "640"][..],
+    ] {
+        xdotool(step);
+        std::thread::sleep(Duration::from_millis(250));
+    }
+    // Until the script has paused the animations and the display has settled.
+    std::thread::sleep(Duration::from_secs(4));
+    grab_screen(&screen, 1000, 640);
+    close_like_a_window_manager(&window);
+    let out = shell.wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{stderr}");
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    let presented = frameless::RgbaImage::load_png(&presented).unwrap();
+    let s = presented.size();
+    assert_eq!((s.width(), s.height()), (1000, 640));
+    let screen = frameless::RgbaImage::load_png(&screen).unwrap();
+    let c = frameless::diff::compare(&presented, &screen).unwrap();
+    assert_eq!(
+        c.differing_pixels, 0,
+        "screen and presented display differ: {c}"
+    );
+    // No garbage: the wallpaper's gradient at the left edge, the panel at the right.
+    let px = |x, y| presented.pixel(x, y).unwrap();
+    for y in [100, 300, 500] {
+        let [r, g, b, _] = px(4, y);
+        assert!(
+            b > r && b > g && b > 40,
+            "wallpaper at (4,{y}) is {:?}",
+            px(4, y)
+        );
+    }
+}
+
+#[test]
+fn a_bad_script_is_refused_with_the_line_that_is_wrong() {
+    // Refused before any window opens: no display needed.
+    let dir = std::env::temp_dir().join(format!("frameless-shell-script-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    for (text, says) in [
+        (
+            "5 move 1 2\n3 down\n",
+            "script line 2: ticks must not go back",
+        ),
+        ("# fine\n5 jump 1 2\n", "script line 2: expected 'move X Y'"),
+        ("5 move nan 2\n", "move needs two finite coordinates"),
+        ("5 key z\n", "key must be one of"),
+        ("five up\n", "the first word must be a tick number"),
+    ] {
+        let path = dir.join("bad.script");
+        std::fs::write(&path, text).unwrap();
+        let out = Command::new(support::example("shell"))
+            .args(["--script", path.to_str().unwrap()])
+            .output()
+            .unwrap();
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{text:?}: {stderr}");
+        assert!(stderr.contains(says), "{text:?}: {stderr}");
+    }
+    let out = Command::new(support::example("shell"))
+        .args(["--script", dir.join("missing.script").to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("cannot read script"));
 }
