@@ -14,7 +14,7 @@ use frameless::tiny_skia::{
     Color, FillRule, GradientStop, LinearGradient, Paint, PathBuilder, Point, Rect, SpreadMode,
     Transform,
 };
-use frameless::window::{WindowApp, WindowOptions, run};
+use frameless::window::{WindowApp, WindowOptions, run, run_offscreen};
 use frameless::{
     Grid, Hole, HoleMode, PhaseTarget, PixelRect, Settings, Size, TemporalFilter, TickReport,
     Variant,
@@ -54,6 +54,10 @@ struct Cli {
     /// starting with `#` are comments.
     #[arg(long, value_name = "FILE")]
     script: Option<std::path::PathBuf>,
+    /// Render without a window (`window::run_offscreen`): the same frames and ticks until
+    /// idle (or --ticks), with no input but the script's; save them with --screenshot.
+    #[arg(long)]
+    headless: bool,
 }
 
 /// One scripted input.
@@ -801,7 +805,7 @@ fn main() -> ExitCode {
         help: false,
         split: false,
     };
-    let mut shell = Shell::new(controls, cli.ticks.is_some());
+    let mut shell = Shell::new(controls, cli.ticks.is_some() || cli.headless);
     if let Some(path) = &cli.script {
         let script = std::fs::read_to_string(path)
             .map_err(|e| format!("cannot read script {}: {e}", path.display()))
@@ -821,5 +825,11 @@ fn main() -> ExitCode {
         exit_after_ticks: cli.ticks,
         ..WindowOptions::default()
     };
-    window_exit::finish(run(options, &mut shell), cli.screenshot.as_deref())
+    let result = if cli.headless {
+        // An hour of the 60 Hz clock at most: the animations run unless paused.
+        run_offscreen(&options, &mut shell, 216_000)
+    } else {
+        run(options, &mut shell)
+    };
+    window_exit::finish(result, cli.screenshot.as_deref())
 }

@@ -207,12 +207,79 @@ pub fn run(options: WindowOptions, app: impl WindowApp) -> Result<RunReport, Err
     };
     event_loop.run_app(&mut runner).map_err(window_error)?;
     if let Some(running) = runner.running.take() {
-        runner.report.display = Some(running.compositor.display().clone());
+        runner.report.display = Some(running.stage.compositor.display().clone());
     }
     match runner.error {
         Some(e) => Err(e),
         None => Ok(runner.report),
     }
+}
+
+/// Runs `app` as [`run`] does, without a window: the same egui frames, ticks and damage, at
+/// `options.size` in pixels (one pixel a point), with egui's clock at 60 ticks a second and
+/// no input. It stops once idle (the display settled, nothing animating, no egui frame
+/// asked for), or after `options.exit_after_ticks` ticks (each painting everything, as
+/// [`run`] does then), or after `max_ticks` ticks of that clock. `report.display` is what a
+/// window would show: for screenshot tests of an app and for checking what a window showed.
+///
+/// # Errors
+/// [`Error::ZeroSize`] or [`Error::TooLarge`] when `options.size` (rounded; not finite
+/// counts as zero) is not a display size.
+pub fn run_offscreen(
+    options: &WindowOptions,
+    mut app: impl WindowApp,
+    max_ticks: u64,
+) -> Result<RunReport, Error> {
+    let (w, h) = options.size;
+    let side = |v: f64| {
+        if v.is_finite() {
+            v.round().clamp(0.0, 1e9) as u32
+        } else {
+            0
+        }
+    };
+    let size = Size::new(side(w), side(h))?;
+    let ctx = egui::Context::default();
+    let mut stage = Stage::new(&ctx, size, options.grid);
+    let mut report = RunReport {
+        ticks: 0,
+        egui_frames: 0,
+        pixels_presented: 0,
+        display: None,
+    };
+    let every_tick = options.exit_after_ticks.is_some();
+    let last = options
+        .exit_after_ticks
+        .map_or(max_ticks, |n| n.min(max_ticks));
+    // The clock's tick at which egui wants its next frame, if any.
+    let mut frame_due = Some(0u64);
+    let screen = egui::Rect::from_min_size(
+        egui::Pos2::ZERO,
+        egui::vec2(size.width() as f32, size.height() as f32),
+    );
+    let mut clock = 0u64;
+    while clock < max_ticks && report.ticks < last {
+        if frame_due.is_some_and(|due| due <= clock) {
+            let input = egui::RawInput {
+                screen_rect: Some(screen),
+                time: Some(clock as f64 / 60.0),
+                predicted_dt: 1.0 / 60.0,
+                ..Default::default()
+            };
+            let (_, delay) = stage.egui_frame(&ctx, input, &mut app);
+            report.egui_frames += 1;
+            frame_due = (delay < Duration::from_secs(3600))
+                .then(|| clock + ((delay.as_secs_f64() * 60.0).ceil() as u64).max(1));
+        }
+        if stage.tick(&mut app, every_tick).is_some() {
+            report.ticks += 1;
+        } else if frame_due.is_none() && !app.animating() {
+            break;
+        }
+        clock += 1;
+    }
+    report.display = Some(stage.compositor.display().clone());
+    Ok(report)
 }
 
 thread_local! {
@@ -272,15 +339,106 @@ struct Running {
     surface: softbuffer::Surface<Rc<Window>, Rc<Window>>,
     _context: softbuffer::Context<Rc<Window>>,
     egui: egui_winit::State,
-    rasterizer: EguiRasterizer,
-    compositor: Compositor,
+    stage: Stage,
     /// egui wants a new frame (input arrived, or its repaint time came).
     wants_frame: bool,
     repaint_at: Option<Instant>,
     /// The window has a zero side (minimized): nothing is drawn, the last frame stays.
     hidden: bool,
+}
+
+/// What a redraw does apart from the window, shared by [`run`] and [`run_offscreen`]: an
+/// egui frame when one is due, then a tick of the app's content and the UI over it.
+struct Stage {
+    rasterizer: EguiRasterizer,
+    compositor: Compositor,
     /// The crisp rectangles in force.
     crisp: Vec<crate::PixelRect>,
+}
+
+impl Stage {
+    fn new(ctx: &egui::Context, size: Size, grid: Grid) -> Stage {
+        let background = ctx.global_style().visuals.panel_fill.to_array();
+        // Only what changed between egui frames is repainted; the rasterizer converges
+        // exactly, so nothing needs refining, and a still UI costs nothing.
+        let settings = Settings::new(grid)
+            .with_background(background)
+            .with_damage_tracking(true);
+        Stage {
+            rasterizer: EguiRasterizer::new(),
+            compositor: Compositor::new(size, settings),
+            crisp: Vec::new(),
+        }
+    }
+
+    /// Runs one egui frame of `app` on `input` and takes its triangles and the cells they
+    /// change; returns egui's platform output and how soon egui wants its next frame.
+    fn egui_frame(
+        &mut self,
+        ctx: &egui::Context,
+        input: egui::RawInput,
+        app: &mut impl WindowApp,
+    ) -> (egui::PlatformOutput, Duration) {
+        let output = ctx.run_ui(input, |ui| app.ui(ui));
+        let delay = output
+            .viewport_output
+            .get(&egui::ViewportId::ROOT)
+            .map_or(Duration::MAX, |v| v.repaint_delay);
+        self.rasterizer.update_textures(output.textures_delta);
+        let primitives = ctx.tessellate(output.shapes, output.pixels_per_point);
+        self.rasterizer
+            .set_frame(&primitives, output.pixels_per_point);
+        // The theme's panel colour is what eframe clears to; it follows a theme switch.
+        let panel = ctx.global_style().visuals.panel_fill;
+        self.compositor.set_background(panel.to_array());
+        for rect in self.rasterizer.frame_damage(self.compositor.size()) {
+            self.compositor.damage(rect);
+        }
+        (output.platform_output, delay)
+    }
+
+    /// Takes the app's settings, crisp rectangles and damage, and ticks unless everything is
+    /// settled (then `None`). `every_tick`: a fixed number of ticks was asked for, and each
+    /// paints everything.
+    fn tick(&mut self, app: &mut impl WindowApp, every_tick: bool) -> Option<crate::TickReport> {
+        let c = &mut self.compositor;
+        let settings = app.settings(c.settings());
+        apply_settings(c, settings);
+        let crisp = app.crisp();
+        if crisp != self.crisp {
+            c.set_crisp(&crisp);
+            for rect in self.crisp.iter().chain(&crisp) {
+                c.damage(*rect);
+            }
+            self.crisp = crisp;
+        }
+        match app.damage_below(c.size()) {
+            Some(rects) => rects.iter().for_each(|d| c.damage(*d)),
+            None => c.damage_all(),
+        }
+        if every_tick {
+            c.damage_all();
+        }
+        // Converged and idle: nothing to draw.
+        if c.is_settled() {
+            return None;
+        }
+        let rasterizer = &mut self.rasterizer;
+        let started = Instant::now();
+        let report = if app.paints_below() {
+            // Both in one tick: the app's content, then the UI over it.
+            c.tick(|target| {
+                app.paint_below(target);
+                rasterizer.paint_frame(target);
+            })
+        } else {
+            // At a 1 x 1 grid the compositor paints whole-display ticks straight into the
+            // display (the rasterizer writes its format).
+            c.tick_with(rasterizer)
+        };
+        app.ticked(&report, started.elapsed());
+        Some(report)
+    }
 }
 
 struct Runner<A> {
@@ -299,7 +457,7 @@ impl<A: WindowApp> Runner<A> {
     /// The window was destroyed under us: keep the last display for the report and stop.
     fn close_gone(&mut self, event_loop: &ActiveEventLoop) {
         if let Some(running) = self.running.take() {
-            self.report.display = Some(running.compositor.display().clone());
+            self.report.display = Some(running.stage.compositor.display().clone());
         }
         event_loop.exit();
     }
@@ -326,23 +484,16 @@ impl<A: WindowApp> Runner<A> {
         );
         let inner = window.inner_size();
         let size = Size::new(inner.width.max(1), inner.height.max(1))?;
-        let background = egui.egui_ctx().global_style().visuals.panel_fill.to_array();
-        // Only what changed between egui frames is repainted; the rasterizer converges
-        // exactly, so nothing needs refining, and a still UI costs nothing.
-        let settings = Settings::new(self.options.grid)
-            .with_background(background)
-            .with_damage_tracking(true);
+        let stage = Stage::new(egui.egui_ctx(), size, self.options.grid);
         let mut running = Running {
             window,
             surface,
             _context: context,
             egui,
-            rasterizer: EguiRasterizer::new(),
-            compositor: Compositor::new(size, settings),
+            stage,
             wants_frame: true,
             repaint_at: None,
             hidden: inner.width == 0 || inner.height == 0,
-            crisp: Vec::new(),
         };
         resize_surface(&mut running, inner.width, inner.height)?;
         Ok(running)
@@ -365,73 +516,23 @@ impl<A: WindowApp> Runner<A> {
                 self.gone = true;
                 return Ok(());
             };
-            let app = &mut self.app;
-            let output = r.egui.egui_ctx().run_ui(input, |ui| app.ui(ui));
+            let ctx = r.egui.egui_ctx().clone();
+            let (platform, delay) = r.stage.egui_frame(&ctx, input, &mut self.app);
             self.report.egui_frames += 1;
-            let platform = output.platform_output;
             if window_query(|| r.egui.handle_platform_output(&r.window, platform)).is_none() {
                 self.gone = true;
                 return Ok(());
             }
-            let delay = output
-                .viewport_output
-                .get(&egui::ViewportId::ROOT)
-                .map_or(Duration::MAX, |v| v.repaint_delay);
             r.repaint_at = (delay < Duration::from_secs(3600)).then(|| Instant::now() + delay);
-            r.rasterizer.update_textures(output.textures_delta);
-            let primitives = r
-                .egui
-                .egui_ctx()
-                .tessellate(output.shapes, output.pixels_per_point);
-            r.rasterizer.set_frame(&primitives, output.pixels_per_point);
-            // The theme's panel colour is what eframe clears to; it follows a theme switch.
-            let panel = r.egui.egui_ctx().global_style().visuals.panel_fill;
-            r.compositor.set_background(panel.to_array());
-            for rect in r.rasterizer.frame_damage(r.compositor.size()) {
-                r.compositor.damage(rect);
-            }
         }
-        let settings = self.app.settings(r.compositor.settings());
-        apply_settings(&mut r.compositor, settings);
-        let crisp = self.app.crisp();
-        if crisp != r.crisp {
-            r.compositor.set_crisp(&crisp);
-            for rect in r.crisp.iter().chain(&crisp) {
-                r.compositor.damage(*rect);
-            }
-            r.crisp = crisp;
-        }
-        match self.app.damage_below(r.compositor.size()) {
-            Some(rects) => rects.iter().for_each(|d| r.compositor.damage(*d)),
-            None => r.compositor.damage_all(),
-        }
-        if self.options.exit_after_ticks.is_some() {
-            // A fixed number of ticks was asked for: every tick paints.
-            r.compositor.damage_all();
-        }
-        // Converged and idle: nothing to draw.
-        if r.compositor.is_settled() {
+        let every_tick = self.options.exit_after_ticks.is_some();
+        if r.stage.tick(&mut self.app, every_tick).is_none() {
             return Ok(());
         }
-        let rasterizer = &mut r.rasterizer;
-        let started = Instant::now();
-        let report = if self.app.paints_below() {
-            // Both in one tick: the app's content, then the UI over it.
-            let app = &mut self.app;
-            r.compositor.tick(|target| {
-                app.paint_below(target);
-                rasterizer.paint_frame(target);
-            })
-        } else {
-            // At a 1 x 1 grid the compositor paints whole-display ticks straight into the
-            // display (the rasterizer writes its format).
-            r.compositor.tick_with(rasterizer)
-        };
-        self.app.ticked(&report, started.elapsed());
         self.report.ticks += 1;
         let mut buffer = r.surface.buffer_mut().map_err(softbuffer_error)?;
         let age = buffer.age();
-        let stats = r.compositor.present_into(&mut buffer, age)?;
+        let stats = r.stage.compositor.present_into(&mut buffer, age)?;
         self.report.pixels_presented += stats.pixels_written as u64;
         let damage: Vec<softbuffer::Rect> = stats
             .damage
@@ -461,7 +562,7 @@ fn resize_surface(r: &mut Running, width: u32, height: u32) -> Result<(), Error>
     r.hidden = false;
     let size = Size::new(width, height)?;
     r.surface.resize(w, h).map_err(softbuffer_error)?;
-    r.compositor.resize(size);
+    r.stage.compositor.resize(size);
     r.wants_frame = true;
     Ok(())
 }
@@ -492,7 +593,7 @@ impl<A: WindowApp> ApplicationHandler for Runner<A> {
             // is gone, and any query on it would panic inside winit. Keep the last display
             // for the report and stop touching the window.
             if let Some(running) = self.running.take() {
-                self.report.display = Some(running.compositor.display().clone());
+                self.report.display = Some(running.stage.compositor.display().clone());
             }
             event_loop.exit();
             return;
@@ -546,7 +647,7 @@ impl<A: WindowApp> ApplicationHandler for Runner<A> {
             return;
         }
         let busy = r.wants_frame
-            || !r.compositor.is_settled()
+            || !r.stage.compositor.is_settled()
             || self.app.animating()
             || self.options.exit_after_ticks.is_some();
         let wake = [r.repaint_at, self.deadline].into_iter().flatten().min();

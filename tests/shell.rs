@@ -290,3 +290,66 @@ fn a_bad_script_is_refused_with_the_line_that_is_wrong() {
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("cannot read script"));
 }
+
+#[test]
+fn the_screen_shows_what_the_headless_render_of_the_same_input_shows() {
+    if !has_display() {
+        return;
+    }
+    let _one = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
+    let dir = std::env::temp_dir().join(format!("frameless-shell-same-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    // The Photos window dragged and raised, at grid 3 with the randomized grid, then still.
+    let mut script = String::from("1 key 3\n1 key v\n2 move 400 212\n3 down\n");
+    for t in 4..160u32 {
+        let x = 400.0 - 1.5 * t as f32;
+        let y = 212.0 + 0.8 * t as f32;
+        script.push_str(&format!("{t} move {x:.1} {y:.1}\n"));
+    }
+    script.push_str("160 up\n");
+    let script_path = dir.join("same.script");
+    std::fs::write(&script_path, script).unwrap();
+    let screen = dir.join("screen.png");
+    let headless = dir.join("headless.png");
+    // The X pointer away from the window: no egui widget is hovered in either.
+    xdotool(&["mousemove", "1270", "1010"]);
+    let (shell, window) = start_shell(&["--paused", "--script", script_path.to_str().unwrap()]);
+    // Long enough for the script and for the display to settle and refine.
+    std::thread::sleep(Duration::from_secs(5));
+    grab_screen(&screen, 1100, 720);
+    close_like_a_window_manager(&window);
+    let out = shell.wait_with_output().unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let run = Command::new(support::example("shell"))
+        .args(["--headless", "--paused", "--script"])
+        .arg(&script_path)
+        .arg("--screenshot")
+        .arg(&headless)
+        .output()
+        .unwrap();
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let screen = frameless::RgbaImage::load_png(&screen).unwrap();
+    let headless = frameless::RgbaImage::load_png(&headless).unwrap();
+    // The desktop, left of the control panel (whose live timings differ run to run).
+    let mut differing = 0;
+    for y in 0..720 {
+        for x in 0..840 {
+            differing += usize::from(screen.pixel(x, y) != headless.pixel(x, y));
+        }
+    }
+    assert_eq!(differing, 0, "the screen and the headless render differ");
+    // And the drag happened: Photos' title bar (red) where the script left it.
+    let [r, g, b, _] = headless.pixel(200, 336).unwrap();
+    assert!(
+        r > 150 && g < 120 && b < 100,
+        "({r},{g},{b}) is not Photos' title bar"
+    );
+}

@@ -1,0 +1,92 @@
+//! `window::run_offscreen`: a window app rendered with no window, as the window would show it
+//! once idle; no display needed.
+#![cfg(all(feature = "window", feature = "tiny-skia"))]
+
+use frameless::tiny_skia::{FillRule, Paint, PathBuilder, Transform};
+use frameless::window::{WindowApp, WindowOptions, run_offscreen};
+use frameless::{Error, Grid, PhaseTarget};
+
+/// Anti-aliased tiny-skia content below an egui window with text and a slider.
+struct App {
+    value: f32,
+}
+
+impl WindowApp for App {
+    fn ui(&mut self, ui: &mut egui::Ui) {
+        egui::Window::new("offscreen")
+            .default_pos([40.0, 30.0])
+            .show(ui.ctx(), |ui| {
+                ui.label("egui over tiny-skia, no window");
+                ui.add(egui::Slider::new(&mut self.value, 0.0..=1.0));
+            });
+    }
+
+    fn paint_below(&mut self, target: &mut PhaseTarget) {
+        let mut paint = Paint::default();
+        paint.set_color_rgba8(220, 120, 40, 200);
+        paint.anti_alias = true;
+        if let Some(circle) = PathBuilder::from_circle(150.0, 110.0, 77.3) {
+            target
+                .canvas()
+                .fill_path(&circle, &paint, FillRule::Winding, Transform::identity());
+        }
+    }
+
+    fn paints_below(&self) -> bool {
+        true
+    }
+}
+
+fn options(n: u32) -> WindowOptions {
+    WindowOptions {
+        size: (320.0, 240.0),
+        grid: Grid::new(n).unwrap(),
+        ..WindowOptions::default()
+    }
+}
+
+#[test]
+fn once_idle_every_grid_shows_exactly_what_full_redraw_shows() {
+    let full = run_offscreen(&options(1), App { value: 0.3 }, 10_000).unwrap();
+    assert!(full.ticks > 0 && full.egui_frames > 0);
+    let full = full.display.unwrap();
+    for n in 2..=4 {
+        let report = run_offscreen(&options(n), App { value: 0.3 }, 10_000).unwrap();
+        // It stopped by itself: idle long before the clock's limit.
+        assert!(report.ticks < 1_000, "n = {n}: {} ticks", report.ticks);
+        assert!(
+            report.ticks >= u64::from(n * n),
+            "n = {n}: {} ticks",
+            report.ticks
+        );
+        assert_eq!(report.display.unwrap(), full, "n = {n}");
+    }
+}
+
+#[test]
+fn a_fixed_tick_count_is_kept() {
+    let mut o = options(2);
+    o.exit_after_ticks = Some(7);
+    let report = run_offscreen(&o, App { value: 0.3 }, 10_000).unwrap();
+    assert_eq!(report.ticks, 7);
+}
+
+#[test]
+fn sizes_that_are_no_display_are_errors() {
+    for size in [
+        (0.0, 10.0),
+        (f64::NAN, 10.0),
+        (10.0, f64::INFINITY),
+        (1e6, 10.0),
+    ] {
+        let o = WindowOptions {
+            size,
+            ..WindowOptions::default()
+        };
+        let r = run_offscreen(&o, App { value: 0.3 }, 10);
+        assert!(
+            matches!(r, Err(Error::ZeroSize { .. } | Error::TooLarge { .. })),
+            "{size:?}: {r:?}"
+        );
+    }
+}
