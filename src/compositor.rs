@@ -189,7 +189,7 @@ pub struct Compositor {
     tiles: Tiles,
     plan: TickPlan,
     /// The randomized grid's permutations, made when that variant is chosen.
-    permutations: Option<Permutations>,
+    permutations: Option<std::sync::Arc<Permutations>>,
     /// The crisp rectangles the caller asked for (the bleeding hole's crisp mode adds its own).
     crisp: Vec<PixelRect>,
 }
@@ -283,7 +283,7 @@ impl Compositor {
                 .as_ref()
                 .is_some_and(|p| p.fits(size, grid, seed))
         {
-            self.permutations = Some(Permutations::new(size, grid, seed));
+            self.permutations = Some(std::sync::Arc::new(Permutations::new(size, grid, seed)));
         }
         self.apply_crisp();
     }
@@ -317,8 +317,15 @@ impl Compositor {
         }
         let mut regions = std::mem::take(&mut self.plan.regions);
         let fill = self.needs_fill;
-        // Only the regular grid shows a strided painter's samples as they are.
-        let exact = painter.converges_exactly() && self.settings.variant == Variant::Regular;
+        // The regular grid shows a strided painter's samples as they are; the randomized one
+        // too, for a painter that samples where each phase pixel is resolved.
+        let random = matches!(self.settings.variant, Variant::Random { .. });
+        let exact = painter.converges_exactly()
+            && match self.settings.variant {
+                Variant::Regular => true,
+                Variant::Random { .. } => painter.samples_where_resolved(),
+                _ => false,
+            };
         self.tiles.plan(tick, phase, fill, exact, &mut regions);
         self.needs_fill = false;
         let background = self.settings.background;
@@ -361,6 +368,8 @@ impl Compositor {
             return report;
         }
         self.target.set_phase(tick, phase);
+        self.target
+            .set_permutations(self.permutations.clone().filter(|_| random));
         // Full-resolution regions are painted in one call over their bounding box, and only
         // the regions are copied: one painting of the scene, never more than a full redraw.
         let full_bounds = regions
@@ -406,7 +415,7 @@ impl Compositor {
                             &self.target,
                             &mut self.display,
                             &variant,
-                            self.permutations.as_ref(),
+                            self.permutations.as_deref(),
                             rect,
                             phase,
                             tick,

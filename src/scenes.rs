@@ -29,6 +29,13 @@ pub trait Scene {
         false
     }
 
+    /// True when the scene's painter samples where each phase pixel is resolved (see
+    /// [`Painter::samples_where_resolved`](crate::Painter::samples_where_resolved)).
+    /// Default: `false`.
+    fn samples_where_resolved(&self) -> bool {
+        false
+    }
+
     /// The display rectangles of a `size` display whose pixels may differ between the scene
     /// at time `from` and at time `to`, for [`Compositor::damage`]; `None` when unknown (the
     /// whole display). Default: `None`.
@@ -63,6 +70,10 @@ impl crate::Painter for ScenePainter<'_> {
 
     fn converges_exactly(&self) -> bool {
         self.0.converges_exactly()
+    }
+
+    fn samples_where_resolved(&self) -> bool {
+        self.0.samples_where_resolved()
     }
 }
 

@@ -1,7 +1,10 @@
 //! The phase target: the `1/n^2` phase image every painter draws into, with its sample grid.
 
+use std::sync::Arc;
+
 use crate::geometry::{PixelRect, Size};
 use crate::grid::{Grid, Phase};
+use crate::variants::Permutations;
 
 /// Maps display coordinates to phase-image coordinates for one phase (the offset method,
 /// paper section 4.1).
@@ -83,6 +86,9 @@ pub struct PhaseTarget {
     tick: u64,
     clip: PixelRect,
     data: Vec<u8>,
+    /// The randomized grid's permutations while that variant is in use: where each phase
+    /// pixel is resolved into.
+    permutations: Option<Arc<Permutations>>,
 }
 
 impl PhaseTarget {
@@ -99,6 +105,7 @@ impl PhaseTarget {
             tick: 0,
             clip: PixelRect::of_size(display),
             data: vec![0; size.area() * 4],
+            permutations: None,
         }
     }
 
@@ -117,19 +124,16 @@ impl PhaseTarget {
         self.clip = clip.intersect(&PixelRect::of_size(self.display));
     }
 
-    /// Clears the phase pixels that sample display pixels of `rect` to one premultiplied
-    /// RGBA8 colour.
+    /// Clears the phase pixels of the blocks that `rect` touches to one premultiplied RGBA8
+    /// colour.
     pub(crate) fn clear_region(&mut self, rect: PixelRect, premultiplied_rgba: [u8; 4]) {
+        // Every block the region touches, whichever of its pixels this phase samples: under
+        // the randomized grid that differs from block to block.
         let n = self.grid.n();
-        let (dx, dy) = (self.phase.dx(), self.phase.dy());
-        let px0 = rect.x0.saturating_sub(dx).div_ceil(n) as usize;
-        let px1 = (rect.x1.saturating_sub(dx).div_ceil(n) as usize).min(self.size.width() as usize);
-        let py0 = rect.y0.saturating_sub(dy).div_ceil(n);
-        let py1 = rect
-            .y1
-            .saturating_sub(dy)
-            .div_ceil(n)
-            .min(self.size.height());
+        let px0 = (rect.x0 / n) as usize;
+        let px1 = (rect.x1.div_ceil(n) as usize).min(self.size.width() as usize);
+        let py0 = rect.y0 / n;
+        let py1 = rect.y1.div_ceil(n).min(self.size.height());
         let stride = self.size.width() as usize * 4;
         for py in py0..py1 {
             let row = &mut self.data[py as usize * stride..][px0 * 4..px1 * 4];
@@ -204,6 +208,36 @@ impl PhaseTarget {
     pub fn sample_position(&self, x: u32, y: u32) -> (u32, u32) {
         let n = self.grid.n();
         (n * x + self.phase.dx(), n * y + self.phase.dy())
+    }
+
+    /// The display pixel that phase pixel `(x, y)` is resolved into: its
+    /// [`sample_position`](PhaseTarget::sample_position), except under the randomized grid
+    /// ([`Variant::Random`](crate::Variant)), where it is the pixel of its block that this
+    /// phase writes. A painter that shades each phase pixel as the display pixel at this
+    /// position (and says so with
+    /// [`Painter::samples_where_resolved`](crate::Painter::samples_where_resolved), as the
+    /// egui rasterizer does) converges exactly under that grid too.
+    pub fn resolved_position(&self, x: u32, y: u32) -> (u32, u32) {
+        match &self.permutations {
+            Some(p) => {
+                let n = self.grid.n();
+                let o = u32::from(p.row(self.phase.index(), y)[x as usize]);
+                (n * x + o % n, n * y + o / n)
+            }
+            None => self.sample_position(x, y),
+        }
+    }
+
+    /// The permutations phase pixels are resolved through, under the randomized grid (shared,
+    /// so that a painter can hold them while it writes the phase image).
+    pub(crate) fn permutations(&self) -> Option<Arc<Permutations>> {
+        self.permutations.clone()
+    }
+
+    /// Sets the permutations phase pixels are resolved through (`None`: the regular grid's
+    /// positions).
+    pub(crate) fn set_permutations(&mut self, permutations: Option<Arc<Permutations>>) {
+        self.permutations = permutations;
     }
 
     /// The phase image: premultiplied RGBA8, row-major, `4 * width` bytes a row.

@@ -77,7 +77,7 @@ impl Permutations {
 
     /// The offsets phase `k` writes in block row `by`, one byte (`dy * n + dx`) per block.
     #[inline]
-    fn row(&self, k: u32, by: u32) -> &[u8] {
+    pub(crate) fn row(&self, k: u32, by: u32) -> &[u8] {
         let blocks = self.offsets.len() / self.grid.phase_count() as usize;
         let start = k as usize * blocks + (by * self.blocks_wide) as usize;
         &self.offsets[start..start + self.blocks_wide as usize]

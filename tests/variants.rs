@@ -92,6 +92,42 @@ fn settled(scene: &mut dyn Scene, size: Size, s: Settings) -> Display {
 }
 
 #[test]
+fn the_egui_demo_converges_exactly_under_the_randomized_grid_with_no_refinement() {
+    // The egui rasterizer samples each block's own pixel for the phase: after n^2 ticks the
+    // display is full redraw byte for byte, with no refining tick, at any size and seed.
+    let mut demo = egui_scene::EguiScene::new(egui_scene::EguiUi::Demo);
+    let bg = demo.background();
+    for (w, h) in [(640, 400), (643, 401)] {
+        let size = Size::new(w, h).unwrap();
+        let full = scenes::reference(
+            &mut demo,
+            size,
+            Settings::default().with_background(bg),
+            0.0,
+        );
+        for n in 2..=4 {
+            for seed in [1, 99] {
+                let s = settings(n, Variant::Random { seed }).with_background(bg);
+                let mut plain = Compositor::new(size, s);
+                for _ in 0..n * n {
+                    scenes::tick(&mut plain, &mut demo);
+                }
+                assert!(plain.display() == &full, "{w}x{h}, n = {n}, seed {seed}");
+                let mut tracked = Compositor::new(size, s.with_damage_tracking(true));
+                let mut ticks = 0;
+                while !tracked.is_settled() {
+                    let report = scenes::tick(&mut tracked, &mut demo);
+                    assert!(!report.refined, "{w}x{h}, n = {n}, seed {seed}: refined");
+                    ticks += 1;
+                }
+                assert_eq!(ticks, n * n);
+                assert!(tracked.display() == &full, "{w}x{h}, n = {n}, seed {seed}");
+            }
+        }
+    }
+}
+
+#[test]
 fn every_variant_refines_to_full_redraw_bit_for_bit_egui_and_tiny_skia() {
     let size = Size::new(640, 400).unwrap();
     let hole = Hole {

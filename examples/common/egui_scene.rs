@@ -244,6 +244,11 @@ impl Scene for EguiScene {
         true
     }
 
+    /// It samples where the randomized grid resolves each phase pixel: exact there too.
+    fn samples_where_resolved(&self) -> bool {
+        true
+    }
+
     /// Exactly what changed between the egui frames at `from` and `to`
     /// ([`EguiRasterizer::frame_damage`]); a still UI changes nothing once shown.
     fn damage(

@@ -21,6 +21,15 @@ pub trait Painter {
         false
     }
 
+    /// True when this painter shades each phase pixel as the display pixel
+    /// [`PhaseTarget::resolved_position`] names, rather than at the regular phase's
+    /// position: under the randomized grid its samples are then exact, and with
+    /// [`converges_exactly`](Painter::converges_exactly) nothing needs refining there either.
+    /// Default: `false` (the regular phase is painted and scattered, the paper's method).
+    fn samples_where_resolved(&self) -> bool {
+        false
+    }
+
     /// True when this painter can also draw a whole frame at full resolution straight into
     /// `0x00RRGGBB` words ([`paint_xrgb`](Painter::paint_xrgb)): a 1 x 1 grid then paints
     /// whole-display ticks that way, with no phase image and no resolve. Default: `false`.

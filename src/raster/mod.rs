@@ -11,6 +11,7 @@
 //! knows nothing of egui: the egui rasterizer feeds it epaint's meshes.
 
 mod fixed;
+mod permuted;
 mod pixels;
 mod polygon;
 mod quad;
@@ -20,6 +21,7 @@ mod test_support;
 mod triangle;
 
 pub(crate) use fixed::*;
+pub(crate) use permuted::*;
 pub(crate) use pixels::*;
 pub(crate) use polygon::*;
 pub(crate) use quad::*;

@@ -185,6 +185,29 @@ impl ConvexPolygon {
         self.hidden.clear();
     }
 
+    /// Fills the polygon at the randomized grid's sample positions: each block's pixel for
+    /// this phase, covered exactly as at full resolution (hidden rectangles are drawn: an
+    /// opaque fill overwrites them later anyway).
+    pub(crate) fn fill_permuted<P: Pixels + ?Sized>(
+        &self,
+        dst: &mut Permuted<'_, P>,
+        clip: PixelBox,
+        colour: [u8; 4],
+    ) {
+        let area = clipped(self.bounds, clip);
+        let additive = !is_premultiplied(colour);
+        let edges = || {
+            (self.left.iter().chain(&self.right))
+                .map(|c| &c.edge)
+                .chain(&self.level)
+        };
+        dst.each_sample(
+            area,
+            |y| row_inside(edges(), y * ONE + HALF, area.x0, area.x1),
+            |data, i, _, _| blend_sample(data, i, colour, additive),
+        );
+    }
+
     /// Fills the polygon with one colour in the phase, inside `clip`.
     pub(crate) fn fill<P: Pixels + ?Sized>(
         &self,

@@ -56,3 +56,30 @@ pub(crate) fn quad<P: Pixels + ?Sized, S: Shade>(
         }
     }
 }
+
+/// [`quad`] at the randomized grid's sample positions: each block's pixel for this phase,
+/// shaded and blended exactly as at full resolution.
+pub(crate) fn quad_permuted<P: Pixels + ?Sized, S: Shade>(
+    dst: &mut Permuted<'_, P>,
+    lo: Fixed,
+    hi: Fixed,
+    clip: PixelBox,
+    shade: &S,
+) {
+    let area = clipped(quad_bounds(lo, hi), clip);
+    let (w, h) = ((hi.x - lo.x) as f32, (hi.y - lo.y) as f32);
+    let flat = shade.flat();
+    dst.each_sample(
+        area,
+        |_| Some((area.x0, area.x1)),
+        |data, i, x, y| {
+            if let Some(colour) = flat {
+                blend_sample(data, i, colour, !is_premultiplied(colour));
+                return;
+            }
+            let fx = ((x * ONE + HALF) - lo.x) as f32 / w;
+            let fy = ((y * ONE + HALF) - lo.y) as f32 / h;
+            blend_sample(data, i, shade.shade([fx, fy, 0.0], x, y), S::ADDITIVE);
+        },
+    );
+}

@@ -171,6 +171,51 @@ impl Triangle {
     }
 }
 
+impl Triangle {
+    /// Draws the triangle at the randomized grid's sample positions: each block's pixel for
+    /// this phase, shaded and blended exactly as at full resolution.
+    pub(crate) fn draw_permuted<P: Pixels + ?Sized, S: Shade>(
+        &self,
+        dst: &mut Permuted<'_, P>,
+        clip: PixelBox,
+        shade: &S,
+    ) {
+        let area = clipped(self.bounds, clip);
+        let edges = &self.edges;
+        let inv_area = self.inv_area;
+        let flat = shade.flat();
+        let (wb, wc) = if self.swapped { (2, 1) } else { (1, 2) };
+        dst.each_sample(
+            area,
+            |y| row_inside(edges.iter(), y * ONE + HALF, area.x0, area.x1),
+            |data, i, x, y| {
+                if let Some(colour) = flat {
+                    blend_sample(data, i, colour, !is_premultiplied(colour));
+                    return;
+                }
+                let (px, py) = (x * ONE + HALF, y * ONE + HALF);
+                let e = edges.map(|e| e.origin + e.step_x * px + e.step_y * py);
+                let weights = [
+                    e[0] as f32 * inv_area,
+                    e[wb] as f32 * inv_area,
+                    e[wc] as f32 * inv_area,
+                ];
+                blend_sample(data, i, shade.shade(weights, x, y), S::ADDITIVE);
+            },
+        );
+    }
+}
+
+/// The display pixels in both `a` and `b` (possibly empty).
+pub(super) fn clipped(a: PixelBox, b: PixelBox) -> PixelBox {
+    PixelBox {
+        x0: a.x0.max(b.x0),
+        y0: a.y0.max(b.y0),
+        x1: a.x1.min(b.x1),
+        y1: a.y1.min(b.y1),
+    }
+}
+
 /// The edge function of `p -> q` with the top-left rule's bias, for a positive-area walk.
 pub(super) fn edge_of(p: Fixed, q: Fixed) -> Edge {
     let (ex, ey) = (q.x - p.x, q.y - p.y);

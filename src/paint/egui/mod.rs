@@ -13,7 +13,7 @@ use epaint::{ClippedPrimitive, Color32, ImageData, Primitive, TextureId, Vertex}
 
 use crate::error::Error;
 use crate::geometry::Size;
-use crate::raster::{self as mesh, Fixed, PixelBox, Pixels, Shade, Strided};
+use crate::raster::{self as mesh, Fixed, Permuted, PixelBox, Pixels, Shade, Strided};
 use crate::target::PhaseTarget;
 use damage::CellHashes;
 use prepare::*;
@@ -295,10 +295,19 @@ impl EguiRasterizer {
         let grid = target.grid();
         let phase = target.phase();
         let stride = target.size().width() as usize;
+        let n = i64::from(grid.n());
+        if n > 1
+            && let Some(perms) = target.permutations()
+        {
+            // The randomized grid: each block's own pixel for this phase, exact.
+            let dst = Permuted::new(target.data_mut(), stride, n, &perms, phase.index());
+            self.rasterize(dst, display, region);
+            return;
+        }
         let dst = Strided::new(
             target.data_mut(),
             stride,
-            i64::from(grid.n()),
+            n,
             i64::from(phase.dx()),
             i64::from(phase.dy()),
         );
@@ -354,12 +363,7 @@ impl EguiRasterizer {
     }
 
     /// Only the pixels of `region` are drawn: the same samples as a whole frame, fewer of them.
-    fn rasterize<P: Pixels + ?Sized>(
-        &self,
-        mut dst: Strided<'_, P>,
-        display: Size,
-        region: crate::PixelRect,
-    ) {
+    fn rasterize(&self, mut dst: impl Samples, display: Size, region: crate::PixelRect) {
         let (dw, dh) = (i64::from(display.width()), i64::from(display.height()));
         let (rx0, ry0) = (i64::from(region.x0), i64::from(region.y0));
         let (rx1, ry1) = (i64::from(region.x1).min(dw), i64::from(region.y1).min(dh));
@@ -379,27 +383,63 @@ impl EguiRasterizer {
             let texture = self.textures.get(&batch.texture);
             for item in &self.items[batch.items.clone()] {
                 match (item, texture) {
-                    (Item::Polygon(p, colour), _) => p.fill(&mut dst, clip, *colour),
+                    (Item::Polygon(p, colour), _) => dst.polygon(p, clip, *colour),
                     (Item::Triangle(t, s), Some(texture)) => {
                         if s.additive {
-                            t.draw(&mut dst, clip, &Fragment::<true> { texture, s })
+                            dst.triangle(t, clip, &Fragment::<true> { texture, s })
                         } else {
-                            t.draw(&mut dst, clip, &Fragment::<false> { texture, s })
+                            dst.triangle(t, clip, &Fragment::<false> { texture, s })
                         }
                     }
                     (Item::Quad(lo, hi, s), Some(texture)) => {
                         if s.additive {
                             let shade = QuadFragment::<true> { texture, s };
-                            mesh::quad(&mut dst, *lo, *hi, clip, &shade)
+                            dst.quad(*lo, *hi, clip, &shade)
                         } else {
                             let shade = QuadFragment::<false> { texture, s };
-                            mesh::quad(&mut dst, *lo, *hi, clip, &shade)
+                            dst.quad(*lo, *hi, clip, &shade)
                         }
                     }
                     (_, None) => {}
                 }
             }
         }
+    }
+}
+
+/// Where the rasterizer's samples go: a regular phase (or the whole display), or the
+/// randomized grid's permuted positions.
+trait Samples {
+    fn polygon(&mut self, p: &mesh::ConvexPolygon, clip: PixelBox, colour: [u8; 4]);
+    fn triangle<S: Shade>(&mut self, t: &mesh::Triangle, clip: PixelBox, shade: &S);
+    fn quad<S: Shade>(&mut self, lo: Fixed, hi: Fixed, clip: PixelBox, shade: &S);
+}
+
+impl<P: Pixels + ?Sized> Samples for Strided<'_, P> {
+    fn polygon(&mut self, p: &mesh::ConvexPolygon, clip: PixelBox, colour: [u8; 4]) {
+        p.fill(self, clip, colour);
+    }
+
+    fn triangle<S: Shade>(&mut self, t: &mesh::Triangle, clip: PixelBox, shade: &S) {
+        t.draw(self, clip, shade);
+    }
+
+    fn quad<S: Shade>(&mut self, lo: Fixed, hi: Fixed, clip: PixelBox, shade: &S) {
+        mesh::quad(self, lo, hi, clip, shade);
+    }
+}
+
+impl<P: Pixels + ?Sized> Samples for Permuted<'_, P> {
+    fn polygon(&mut self, p: &mesh::ConvexPolygon, clip: PixelBox, colour: [u8; 4]) {
+        p.fill_permuted(self, clip, colour);
+    }
+
+    fn triangle<S: Shade>(&mut self, t: &mesh::Triangle, clip: PixelBox, shade: &S) {
+        t.draw_permuted(self, clip, shade);
+    }
+
+    fn quad<S: Shade>(&mut self, lo: Fixed, hi: Fixed, clip: PixelBox, shade: &S) {
+        mesh::quad_permuted(self, lo, hi, clip, shade);
     }
 }
 
@@ -423,6 +463,10 @@ impl crate::Painter for EguiRasterizer {
     }
 
     fn converges_exactly(&self) -> bool {
+        true
+    }
+
+    fn samples_where_resolved(&self) -> bool {
         true
     }
 
