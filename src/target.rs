@@ -221,8 +221,8 @@ impl PhaseTarget {
         match &self.permutations {
             Some(p) => {
                 let n = self.grid.n();
-                let o = u32::from(p.row(self.phase.index(), y)[x as usize]);
-                (n * x + o % n, n * y + o / n)
+                let (dx, dy) = crate::variants::split(p.row(self.phase.index(), y)[x as usize]);
+                (n * x + dx, n * y + dy)
             }
             None => self.sample_position(x, y),
         }

@@ -24,8 +24,8 @@ pub(crate) struct Permutations {
     blocks_wide: u32,
     seed: u64,
     size: Size,
-    /// `offsets[k * blocks + block]`: the pixel (`dy * n + dx`) that phase `k` writes in
-    /// `block`.
+    /// `offsets[k * blocks + block]`: the pixel that phase `k` writes in `block`, as
+    /// `dy << 2 | dx` (no division to take it apart; `n <= 4`).
     offsets: Vec<u8>,
 }
 
@@ -50,7 +50,8 @@ impl Permutations {
                 perm.swap(i, j);
             }
             for (k, &o) in perm.iter().enumerate().take(count) {
-                offsets[k * blocks + block] = o;
+                let n = n as u8;
+                offsets[k * blocks + block] = ((o / n) << 2) | (o % n);
             }
         }
         Permutations {
@@ -70,18 +71,23 @@ impl Permutations {
     /// The display pixel offset `(dx, dy)` in block `(bx, by)` that phase index `k` writes.
     #[cfg(test)]
     pub(crate) fn offset(&self, bx: u32, by: u32, k: u32) -> (u32, u32) {
-        let n = self.grid.n();
-        let o = u32::from(self.row(k, by)[bx as usize]);
-        (o % n, o / n)
+        split(self.row(k, by)[bx as usize])
     }
 
-    /// The offsets phase `k` writes in block row `by`, one byte (`dy * n + dx`) per block.
+    /// The offsets phase `k` writes in block row `by`, one byte (`dy << 2 | dx`, see
+    /// [`split`]) per block.
     #[inline]
     pub(crate) fn row(&self, k: u32, by: u32) -> &[u8] {
         let blocks = self.offsets.len() / self.grid.phase_count() as usize;
         let start = k as usize * blocks + (by * self.blocks_wide) as usize;
         &self.offsets[start..start + self.blocks_wide as usize]
     }
+}
+
+/// A [`Permutations`] offset byte as the pixel `(dx, dy)` of its block.
+#[inline(always)]
+pub(crate) fn split(o: u8) -> (u32, u32) {
+    (u32::from(o & 3), u32::from(o >> 2))
 }
 
 /// Resolves `target` (phase `phase`, at tick `tick`) into the blocks of `rect` by `variant`.
@@ -118,17 +124,33 @@ pub(crate) fn resolve_variant(
     match variant {
         Variant::Random { .. } => {
             let perms = perms.expect("permutations for the randomized grid");
+            let (nu, w) = (n as usize, width);
             for by in by0..by1 {
                 let offsets = perms.row(phase.index(), by);
-                for (bx, s) in samples(by)
-                    .enumerate()
-                    .skip(bx0 as usize)
-                    .take((bx1 - bx0) as usize)
-                {
-                    let o = u32::from(offsets[bx]);
-                    let (x, y) = (bx as u32 * n + o % n, by * n + o / n);
+                let src = &src[by as usize * stride * 4..][..stride * 4];
+                let sample = |bx: usize| {
+                    let p = &src[bx * 4..bx * 4 + 4];
+                    convert(u32::from_le_bytes([p[0], p[1], p[2], p[3]]))
+                };
+                // Blocks wholly inside the rectangle write without a test.
+                let whole_rows = by * n >= rect.y0 && by * n + n <= rect.y1;
+                let (inner0, inner1) = if whole_rows {
+                    (xs.div_ceil(n).min(bx1), (xe / n).max(bx0))
+                } else {
+                    (bx1, bx1)
+                };
+                let (inner0, inner1) = (inner0.max(bx0), inner1.max(inner0.max(bx0)));
+                let base = by as usize * nu * w;
+                for bx in inner0 as usize..inner1 as usize {
+                    let (dx, dy) = split(offsets[bx]);
+                    pixels[base + dy as usize * w + bx * nu + dx as usize] = sample(bx);
+                }
+                written += u64::from(inner1 - inner0);
+                for bx in (bx0..inner0).chain(inner1..bx1) {
+                    let (dx, dy) = split(offsets[bx as usize]);
+                    let (x, y) = (bx * n + dx, by * n + dy);
                     if x >= xs && x < xe && y >= rect.y0 && y < rect.y1 {
-                        pixels[y as usize * width + x as usize] = s;
+                        pixels[y as usize * w + x as usize] = sample(bx as usize);
                         written += 1;
                     }
                 }

@@ -190,4 +190,27 @@ proptest! {
             prop_assert_eq!(r.frame_stats(), stats);
         }
     }
+
+    #[test]
+    fn random_meshes_in_any_order_converge_exactly_under_the_randomized_grid(seed in any::<u64>(), grid_seed in any::<u64>(), sides in 3usize..12, n in 2u32..=4) {
+        // Permuted sampling: each block's own pixel, exact, whatever the index order.
+        let size = Size::new(130, 90).unwrap();
+        let ctx = egui::Context::default();
+        let mut r = EguiRasterizer::new();
+        let output = ctx.run_ui(egui::RawInput::default(), |_| {});
+        r.update_textures(output.textures_delta);
+        let natural = random_mesh(seed, sides);
+        let full = displays(&mut r, &natural, 1.0, size, 1).pop().unwrap();
+        for order in ORDERS {
+            r.set_frame(&reorder(&natural, order), 1.0);
+            let settings = Settings::new(Grid::new(n).unwrap())
+                .with_background([27, 27, 27, 255])
+                .with_variant(frameless::Variant::Random { seed: grid_seed });
+            let mut c = Compositor::new(size, settings);
+            for _ in 0..n * n {
+                c.tick_with(&mut r);
+            }
+            prop_assert!(c.display() == &full, "{:?}, n = {}", order, n);
+        }
+    }
 }

@@ -2,7 +2,10 @@
 //! at the pixel of the block that this phase writes, shaded exactly as at full resolution.
 
 use super::*;
-use crate::variants::Permutations;
+use crate::variants::{Permutations, split};
+
+/// Blends a run of phase pixels (whole blocks inside a flat shape).
+pub(super) type RunFill<'f, P> = dyn FnMut(&mut P, std::ops::Range<usize>) + 'f;
 
 /// The phase image seen as one sample per block, each at its block's permuted pixel.
 pub(crate) struct Permuted<'a, P: ?Sized> {
@@ -34,40 +37,72 @@ impl<'a, P: Pixels + ?Sized> Permuted<'a, P> {
 
     /// Calls `visit(data, index, x, y)` for each block whose sample, display pixel `(x, y)`,
     /// lies inside `area` and inside the run `span(y)` of its row (display columns, end
-    /// exclusive; `None`: none), in row order. `index` is the block's phase pixel.
+    /// exclusive; `None`: none), in row order. `index` is the block's phase pixel. With
+    /// `inside`, the blocks whose every pixel is inside are handed to it as runs of phase
+    /// pixels instead, untested (their sample is inside wherever it is).
     #[inline]
     pub(super) fn each_sample(
         &mut self,
         area: PixelBox,
         mut span: impl FnMut(i64) -> Option<(i64, i64)>,
         mut visit: impl FnMut(&mut P, usize, i64, i64),
+        mut inside: Option<&mut RunFill<'_, P>>,
     ) {
         if area.x0 >= area.x1 || area.y0 >= area.y1 {
             return;
         }
         let n = self.n;
+        // Per block row: the runs of its n display rows, then one pass over the blocks
+        // under any of them, each testing its own sample against its row's run.
+        let mut runs = [(0i64, 0i64); 4];
         for by in area.y0 / n..=(area.y1 - 1) / n {
+            let (mut lo, mut hi) = (i64::MAX, i64::MIN);
+            // The columns inside on every row of the block row.
+            let (mut all_lo, mut all_hi) = (i64::MIN, i64::MAX);
+            for (sub, run) in runs.iter_mut().enumerate().take(n as usize) {
+                let y = by * n + sub as i64;
+                *run = (0, 0);
+                let found = (area.y0..area.y1)
+                    .contains(&y)
+                    .then(|| span(y))
+                    .flatten()
+                    .map(|(x0, x1)| (x0.max(area.x0), x1.min(area.x1)))
+                    .filter(|(x0, x1)| x0 < x1);
+                match found {
+                    Some((x0, x1)) => {
+                        *run = (x0, x1);
+                        lo = lo.min(x0);
+                        hi = hi.max(x1);
+                        all_lo = all_lo.max(x0);
+                        all_hi = all_hi.min(x1);
+                    }
+                    None => (all_lo, all_hi) = (0, 0),
+                }
+            }
+            if lo >= hi {
+                continue;
+            }
             let offsets = self.perms.row(self.phase, by as u32);
-            for sub in 0..n {
-                let y = by * n + sub;
-                if y < area.y0 || y >= area.y1 {
-                    continue;
-                }
-                let Some((x0, x1)) = span(y) else { continue };
-                let (x0, x1) = (x0.max(area.x0), x1.min(area.x1));
-                if x0 >= x1 {
-                    continue;
-                }
-                for bx in x0 / n..=(x1 - 1) / n {
-                    let o = i64::from(offsets[bx as usize]);
-                    if o / n != sub {
-                        continue;
-                    }
-                    let x = bx * n + o % n;
+            let row = by as usize * self.stride;
+            let mut test = |data: &mut P, blocks: std::ops::Range<i64>| {
+                for bx in blocks {
+                    let (dx, sub) = split(offsets[bx as usize]);
+                    let (sub, x) = (i64::from(sub), bx * n + i64::from(dx));
+                    let (x0, x1) = runs[sub as usize];
                     if x >= x0 && x < x1 {
-                        visit(self.data, by as usize * self.stride + bx as usize, x, y);
+                        visit(data, row + bx as usize, x, by * n + sub);
                     }
                 }
+            };
+            // Whole blocks inside on every row.
+            let (b0, b1) = ((all_lo.max(0) + n - 1) / n, all_hi.max(0) / n);
+            match inside.as_mut() {
+                Some(fill) if b0 < b1 => {
+                    test(self.data, lo / n..b0);
+                    fill(self.data, row + b0 as usize..row + b1 as usize);
+                    test(self.data, b1..(hi - 1) / n + 1);
+                }
+                _ => test(self.data, lo / n..(hi - 1) / n + 1),
             }
         }
     }

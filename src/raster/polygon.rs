@@ -196,15 +196,19 @@ impl ConvexPolygon {
     ) {
         let area = clipped(self.bounds, clip);
         let additive = !is_premultiplied(colour);
-        let edges = || {
+        // A row of a convex polygon is bounded by the edges that span it (both, at a
+        // vertex) and decided by its horizontal edges.
+        let edges = |py: i64| {
             (self.left.iter().chain(&self.right))
+                .filter(move |c| c.y0 <= py && py <= c.y1)
                 .map(|c| &c.edge)
                 .chain(&self.level)
         };
         dst.each_sample(
             area,
-            |y| row_inside(edges(), y * ONE + HALF, area.x0, area.x1),
+            |y| row_inside(edges(y * ONE + HALF), y * ONE + HALF, area.x0, area.x1),
             |data, i, _, _| blend_sample(data, i, colour, additive),
+            Some(&mut |data: &mut P, run| data.blend_run(run, colour)),
         );
     }
 

@@ -69,6 +69,11 @@ pub(crate) fn quad_permuted<P: Pixels + ?Sized, S: Shade>(
     let area = clipped(quad_bounds(lo, hi), clip);
     let (w, h) = ((hi.x - lo.x) as f32, (hi.y - lo.y) as f32);
     let flat = shade.flat();
+    let mut fill = |data: &mut P, run: std::ops::Range<usize>| {
+        if let Some(colour) = flat {
+            data.blend_run(run, colour);
+        }
+    };
     dst.each_sample(
         area,
         |_| Some((area.x0, area.x1)),
@@ -81,5 +86,6 @@ pub(crate) fn quad_permuted<P: Pixels + ?Sized, S: Shade>(
             let fy = ((y * ONE + HALF) - lo.y) as f32 / h;
             blend_sample(data, i, shade.shade([fx, fy, 0.0], x, y), S::ADDITIVE);
         },
+        flat.is_some().then_some(&mut fill as _),
     );
 }

@@ -185,6 +185,11 @@ impl Triangle {
         let inv_area = self.inv_area;
         let flat = shade.flat();
         let (wb, wc) = if self.swapped { (2, 1) } else { (1, 2) };
+        let mut fill = |data: &mut P, run: std::ops::Range<usize>| {
+            if let Some(colour) = flat {
+                data.blend_run(run, colour);
+            }
+        };
         dst.each_sample(
             area,
             |y| row_inside(edges.iter(), y * ONE + HALF, area.x0, area.x1),
@@ -202,6 +207,7 @@ impl Triangle {
                 ];
                 blend_sample(data, i, shade.shade(weights, x, y), S::ADDITIVE);
             },
+            flat.is_some().then_some(&mut fill as _),
         );
     }
 }
