@@ -14,7 +14,7 @@ use frameless::tiny_skia::{
     Color, FillRule, GradientStop, LinearGradient, Paint, PathBuilder, Point, Rect, SpreadMode,
     Transform,
 };
-use frameless::window::{WindowApp, WindowOptions, run, run_offscreen};
+use frameless::window::{TickTimes, WindowApp, WindowOptions, run, run_offscreen};
 use frameless::{
     Grid, Hole, HoleMode, PhaseTarget, PixelRect, Settings, Size, TemporalFilter, TickReport,
     Variant,
@@ -32,7 +32,8 @@ mod cli;
 #[command(
     long_about = None,
     after_help = "Keys: 1-4 grid, V variant, F filter, H bleeding hole (follows the pointer), \
-                  R refinement, C crisp windows, P pause the animations, S split view (full \
+                  D damage tracking, R refinement, C crisp Notes window, P pause the \
+                  animations, S split view (full \
                   redraw left, frameless right), F1 or ? help.\n\
                   Exit status: 0 on success, 2 for a usage error, 1 when the window fails."
 )]
@@ -50,7 +51,7 @@ struct Cli {
     #[arg(long)]
     paused: bool,
     /// Replay pointer and key input from FILE, one action a line: `TICK move X Y`,
-    /// `TICK down`, `TICK up` or `TICK key K` (K: 1-4, v, f, h, r, c, p, s, ?). Lines
+    /// `TICK down`, `TICK up` or `TICK key K` (K: 1-4, v, f, h, r, d, c, p, s, ?). Lines
     /// starting with `#` are comments.
     #[arg(long, value_name = "FILE")]
     script: Option<std::path::PathBuf>,
@@ -70,7 +71,7 @@ enum Action {
 }
 
 /// The keys the shell answers to, as the script names them.
-const KEYS: &str = "1234vfhrcps?";
+const KEYS: &str = "1234vfhrdcps?";
 
 /// Parses a script: `(tick, action)` in tick order, or a message naming the bad line.
 fn parse_script(text: &str) -> Result<Vec<(u64, Action)>, String> {
@@ -153,12 +154,17 @@ struct Controls {
     filter: usize,
     hole_crisp: bool,
     refinement: bool,
-    crisp_windows: bool,
+    damage_tracking: bool,
+    /// Crisp (full resolution when damaged) per desktop window, by title.
+    crisp_windows: [bool; 3],
     paused: bool,
     help: bool,
     /// Left half full redraw (crisp), right half frameless.
     split: bool,
 }
+
+/// The desktop windows, in the order of `Controls::crisp_windows`.
+const WINDOW_TITLES: [&str; 3] = ["Notes", "Photos", "Terminal"];
 
 const VARIANTS: [&str; 4] = ["regular", "random", "semi", "hole"];
 const FILTERS: [TemporalFilter; 3] = [
@@ -182,6 +188,8 @@ struct Shell {
     ticks: u64,
     /// Recent tick times in ms, and painted pixels of the last tick.
     history: VecDeque<f32>,
+    /// The last tick's paint, resolve and present times.
+    times: TickTimes,
     painted: u64,
     refined: u64,
     /// Scripted input still to come, and the scripted pointer (position, button down).
@@ -237,6 +245,7 @@ impl Shell {
             fixed_step,
             ticks: 0,
             history: VecDeque::new(),
+            times: TickTimes::default(),
             painted: 0,
             refined: 0,
             script: Default::default(),
@@ -278,7 +287,8 @@ impl Shell {
             'f' => k.filter = (k.filter + 1) % FILTERS.len(),
             'h' => k.variant = if k.variant == 3 { 0 } else { 3 },
             'r' => k.refinement = !k.refinement,
-            'c' => k.crisp_windows = !k.crisp_windows,
+            'c' => k.crisp_windows[0] = !k.crisp_windows[0],
+            'd' => k.damage_tracking = !k.damage_tracking,
             'p' => k.paused = !k.paused,
             's' => k.split = !k.split,
             _ => k.help = !k.help,
@@ -319,6 +329,7 @@ impl Shell {
             (egui::Key::H, 'h'),
             (egui::Key::R, 'r'),
             (egui::Key::C, 'c'),
+            (egui::Key::D, 'd'),
             (egui::Key::P, 'p'),
             (egui::Key::S, 's'),
             (egui::Key::F1, '?'),
@@ -451,8 +462,19 @@ impl Shell {
                 ui.add_enabled_ui(c.variant == 3, |ui| {
                     ui.checkbox(&mut c.hole_crisp, "hole at full resolution (crisp)");
                 });
-                ui.checkbox(&mut c.refinement, "refine still regions (exact)");
-                ui.checkbox(&mut c.crisp_windows, "the Notes window is crisp");
+                ui.checkbox(
+                    &mut c.damage_tracking,
+                    "damage tracking (off: the plain method)",
+                );
+                ui.add_enabled_ui(c.damage_tracking, |ui| {
+                    ui.checkbox(&mut c.refinement, "refine still regions (exact)");
+                });
+                ui.horizontal(|ui| {
+                    ui.label("crisp");
+                    for (k, title) in WINDOW_TITLES.iter().enumerate() {
+                        ui.checkbox(&mut c.crisp_windows[k], *title);
+                    }
+                });
                 ui.checkbox(&mut c.paused, "pause the animations");
                 ui.checkbox(&mut c.split, "split: full redraw left, frameless right");
                 ui.separator();
@@ -460,7 +482,14 @@ impl Shell {
                 let mut sorted: Vec<f32> = self.history.iter().copied().collect();
                 sorted.sort_by(f32::total_cmp);
                 let median = sorted.get(sorted.len() / 2).copied().unwrap_or(0.0);
-                ui.label(format!("tick {:.2} ms (median {median:.2})", last));
+                ui.label(format!("tick {last:.2} ms, median {median:.2}"));
+                let ms = |d: Duration| d.as_secs_f64() * 1e3;
+                ui.label(format!(
+                    "paint {:.2} · resolve {:.2} · present {:.2} ms",
+                    ms(self.times.paint),
+                    ms(self.times.resolve),
+                    ms(self.times.present)
+                ));
                 ui.label(format!("painted {} px last tick", self.painted));
                 match full_ms {
                     Some(full) if median > 0.0 => ui.label(format!(
@@ -495,8 +524,8 @@ impl Shell {
                     ui.separator();
                     ui.label(
                         "1-4 grid · V variant · F filter · H hole (follows the pointer) · \
-                         R refinement · C crisp Notes · P pause · S split view · F1/? this \
-                         help. Drag the desktop windows by their title bars.",
+                         D damage tracking · R refinement · C crisp Notes · P pause · S split \
+                         view · F1/? this help. Drag the desktop windows by their title bars.",
                     );
                 } else {
                     ui.label("F1 or ? for the keys");
@@ -615,10 +644,24 @@ impl WindowApp for Shell {
     }
 
     fn crisp(&self) -> Vec<PixelRect> {
-        let mut crisp = Vec::new();
-        let notes = self.windows.iter().find(|w| w.title == "Notes");
-        if let Some(w) = notes.filter(|_| self.controls.crisp_windows) {
-            crisp.push(w.bounds(self.size));
+        let mut crisp: Vec<PixelRect> = self
+            .windows
+            .iter()
+            .filter(|w| {
+                let k = WINDOW_TITLES.iter().position(|t| *t == w.title);
+                k.is_some_and(|k| self.controls.crisp_windows[k])
+            })
+            .map(|w| w.bounds(self.size))
+            .collect();
+        // The panel's live numbers stay readable: crisp, not blurred over n^2 ticks.
+        if let Some(panel) = self.ui_rects.first() {
+            crisp.push(PixelRect::covering(
+                panel.min.x,
+                panel.min.y,
+                panel.max.x,
+                panel.max.y,
+                self.size,
+            ));
         }
         if self.controls.split {
             // Full resolution whenever it changes: what full redraw shows.
@@ -654,10 +697,13 @@ impl WindowApp for Shell {
             .with_grid(Grid::new(self.controls.grid).expect("1..=4"))
             .with_variant(self.variant())
             .with_refinement(self.controls.refinement)
+            .with_damage_tracking(self.controls.damage_tracking)
     }
 
-    fn ticked(&mut self, report: &TickReport, took: Duration) {
+    fn ticked(&mut self, report: &TickReport, times: &TickTimes) {
         self.ticks += 1;
+        self.times = *times;
+        let took = times.paint + times.resolve;
         if self.ticks % 60 == 1 && !self.controls.paused {
             self.time_full_redraw();
         }
@@ -800,7 +846,8 @@ fn main() -> ExitCode {
         filter: 1,
         hole_crisp: false,
         refinement: true,
-        crisp_windows: false,
+        damage_tracking: true,
+        crisp_windows: [false; 3],
         paused: cli.paused,
         help: false,
         split: false,

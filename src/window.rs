@@ -131,10 +131,60 @@ pub trait WindowApp {
         Vec::new()
     }
 
-    /// Told after every tick what it did and how long it took (paint and resolve), for live
-    /// statistics. Default: nothing.
-    fn ticked(&mut self, report: &crate::TickReport, took: Duration) {
-        let _ = (report, took);
+    /// Told after every tick (once it is presented) what it did and how long each part took,
+    /// for live statistics. Default: nothing.
+    fn ticked(&mut self, report: &crate::TickReport, times: &TickTimes) {
+        let _ = (report, times);
+    }
+}
+
+/// How long the parts of one tick took, as [`WindowApp::ticked`] is told.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct TickTimes {
+    /// Painting: the app's content and the egui UI, every region.
+    pub paint: Duration,
+    /// The rest of the tick: planning, clearing and resolving into the display.
+    pub resolve: Duration,
+    /// Copying into the window's buffer and presenting it (zero offscreen).
+    pub present: Duration,
+}
+
+impl TickTimes {
+    /// Paint, resolve and present together.
+    pub fn total(&self) -> Duration {
+        self.paint + self.resolve + self.present
+    }
+}
+
+/// A painter that counts the time spent in it.
+struct Timed<'a, P: ?Sized> {
+    painter: &'a mut P,
+    spent: Duration,
+}
+
+impl<P: crate::Painter + ?Sized> crate::Painter for Timed<'_, P> {
+    fn paint(&mut self, target: &mut crate::PhaseTarget) {
+        let start = Instant::now();
+        self.painter.paint(target);
+        self.spent += start.elapsed();
+    }
+
+    fn converges_exactly(&self) -> bool {
+        self.painter.converges_exactly()
+    }
+
+    fn samples_where_resolved(&self) -> bool {
+        self.painter.samples_where_resolved()
+    }
+
+    fn paints_xrgb(&self) -> bool {
+        self.painter.paints_xrgb()
+    }
+
+    fn paint_xrgb(&mut self, pixels: &mut [u32], size: Size) {
+        let start = Instant::now();
+        self.painter.paint_xrgb(pixels, size);
+        self.spent += start.elapsed();
     }
 }
 
@@ -158,8 +208,8 @@ impl<A: WindowApp + ?Sized> WindowApp for &mut A {
     fn settings(&mut self, current: Settings) -> Settings {
         (**self).settings(current)
     }
-    fn ticked(&mut self, report: &crate::TickReport, took: Duration) {
-        (**self).ticked(report, took)
+    fn ticked(&mut self, report: &crate::TickReport, times: &TickTimes) {
+        (**self).ticked(report, times)
     }
     fn crisp(&self) -> Vec<crate::PixelRect> {
         (**self).crisp()
@@ -271,7 +321,8 @@ pub fn run_offscreen(
             frame_due = (delay < Duration::from_secs(3600))
                 .then(|| clock + ((delay.as_secs_f64() * 60.0).ceil() as u64).max(1));
         }
-        if stage.tick(&mut app, every_tick).is_some() {
+        if let Some((tick, times)) = stage.tick(&mut app, every_tick) {
+            app.ticked(&tick, &times);
             report.ticks += 1;
         } else if frame_due.is_none() && !app.animating() {
             break;
@@ -317,7 +368,11 @@ fn apply_settings(c: &mut Compositor, settings: Settings) {
     if settings.variant() != current.variant() {
         c.set_variant(settings.variant());
     }
-    // The runner always tracks damage; refinement is the app's to switch.
+    // Damage tracking is on unless the app turns it off (the paper's plain method: every
+    // tick paints everything, and the runner never idles).
+    if settings.damage_tracking() != current.damage_tracking() {
+        c.set_damage_tracking(settings.damage_tracking());
+    }
     if settings.refinement() != current.refinement() {
         c.set_refinement(settings.refinement());
         c.damage_all();
@@ -398,9 +453,13 @@ impl Stage {
     }
 
     /// Takes the app's settings, crisp rectangles and damage, and ticks unless everything is
-    /// settled (then `None`). `every_tick`: a fixed number of ticks was asked for, and each
-    /// paints everything.
-    fn tick(&mut self, app: &mut impl WindowApp, every_tick: bool) -> Option<crate::TickReport> {
+    /// settled (then `None`): what the tick did, and its paint and resolve times.
+    /// `every_tick`: a fixed number of ticks was asked for, and each paints everything.
+    fn tick(
+        &mut self,
+        app: &mut impl WindowApp,
+        every_tick: bool,
+    ) -> Option<(crate::TickReport, TickTimes)> {
         let c = &mut self.compositor;
         let settings = app.settings(c.settings());
         apply_settings(c, settings);
@@ -425,19 +484,31 @@ impl Stage {
         }
         let rasterizer = &mut self.rasterizer;
         let started = Instant::now();
-        let report = if app.paints_below() {
+        let (report, paint) = if app.paints_below() {
             // Both in one tick: the app's content, then the UI over it.
-            c.tick(|target| {
-                app.paint_below(target);
-                rasterizer.paint_frame(target);
-            })
+            let mut both = Timed {
+                painter: &mut |target: &mut crate::PhaseTarget| {
+                    app.paint_below(target);
+                    rasterizer.paint_frame(target);
+                },
+                spent: Duration::ZERO,
+            };
+            (c.tick_with(&mut both), both.spent)
         } else {
             // At a 1 x 1 grid the compositor paints whole-display ticks straight into the
             // display (the rasterizer writes its format).
-            c.tick_with(rasterizer)
+            let mut ui = Timed {
+                painter: rasterizer,
+                spent: Duration::ZERO,
+            };
+            (c.tick_with(&mut ui), ui.spent)
         };
-        app.ticked(&report, started.elapsed());
-        Some(report)
+        let times = TickTimes {
+            paint,
+            resolve: started.elapsed().saturating_sub(paint),
+            present: Duration::ZERO,
+        };
+        Some((report, times))
     }
 }
 
@@ -526,10 +597,11 @@ impl<A: WindowApp> Runner<A> {
             r.repaint_at = (delay < Duration::from_secs(3600)).then(|| Instant::now() + delay);
         }
         let every_tick = self.options.exit_after_ticks.is_some();
-        if r.stage.tick(&mut self.app, every_tick).is_none() {
+        let Some((report, mut times)) = r.stage.tick(&mut self.app, every_tick) else {
             return Ok(());
-        }
+        };
         self.report.ticks += 1;
+        let presenting = Instant::now();
         let mut buffer = r.surface.buffer_mut().map_err(softbuffer_error)?;
         let age = buffer.age();
         let stats = r.stage.compositor.present_into(&mut buffer, age)?;
@@ -549,6 +621,8 @@ impl<A: WindowApp> Runner<A> {
         buffer
             .present_with_damage(&damage)
             .map_err(softbuffer_error)?;
+        times.present = presenting.elapsed();
+        self.app.ticked(&report, &times);
         Ok(())
     }
 }
