@@ -227,11 +227,17 @@ fn run(cli: &Cli) -> Result<(), String> {
             ));
         }
         let direct = median(direct);
+        // The drag's n = 1 ticks above also run egui's frame of each tick; this loop repaints
+        // one frame: not comparable.
+        let against = if ui == egui_scene::EguiUi::Drag {
+            "one frame repainted; the n=1 ticks above also run egui's frames".to_string()
+        } else {
+            format!("{} than the n=1 tick", cli::speed_ratio(full_tick, direct))
+        };
         println!(
             "egui at full resolution straight into 0x00RRGGBB words (clear + paint, no phase \
-             image, no resolve; {} frames in a row): {direct:.3} ms, {} than the n=1 tick",
+             image, no resolve; {} frames in a row): {direct:.3} ms, {against}",
             cli.samples,
-            cli::speed_ratio(full_tick, direct)
         );
         index_orders(&mut egui, &mut words, size, cli.samples)?;
     }

@@ -78,16 +78,41 @@ fn start_shell(args: &[&str]) -> (std::process::Child, String) {
 /// Asks the window to close as a window manager's close button does: a `WM_DELETE_WINDOW`
 /// client message (no window manager runs under Xvfb).
 fn close_like_a_window_manager(window: &str) {
-    use x11rb::connection::Connection as _;
     use x11rb::protocol::xproto::{ClientMessageEvent, ConnectionExt as _, EventMask};
     let window: u32 = window.parse().expect("xdotool prints a decimal window id");
     let (conn, _) = x11rb::connect(None).expect("the X server");
     let atom = |name: &[u8]| conn.intern_atom(false, name).unwrap().reply().unwrap().atom;
     let (protocols, delete) = (atom(b"WM_PROTOCOLS"), atom(b"WM_DELETE_WINDOW"));
     let event = ClientMessageEvent::new(32, window, protocols, [delete, 0, 0, 0, 0]);
+    // Checked: a round trip, so the server has taken the message before we disconnect.
     conn.send_event(false, window, EventMask::NO_EVENT, event)
-        .unwrap();
-    conn.flush().unwrap();
+        .unwrap()
+        .check()
+        .expect("the X server took the close message");
+}
+
+/// Closes the shell as a window manager does and waits for it to exit. A close that is not
+/// acted upon in 15 s is sent once more (as a user clicks twice; seen once in CI, not
+/// reproduced); a shell still running 15 s later is killed and the test fails, rather than
+/// hanging CI.
+fn close_and_wait(mut shell: std::process::Child, window: &str) -> std::process::Output {
+    for attempt in 1..=2 {
+        close_like_a_window_manager(window);
+        let deadline = Instant::now() + Duration::from_secs(15);
+        while Instant::now() < deadline {
+            if shell.try_wait().unwrap().is_some() {
+                return shell.wait_with_output().unwrap();
+            }
+            std::thread::sleep(Duration::from_millis(50));
+        }
+        eprintln!("attempt {attempt}: the shell did not close within 15 s of WM_DELETE_WINDOW");
+    }
+    shell.kill().ok();
+    let out = shell.wait_with_output().unwrap();
+    panic!(
+        "the shell ignored two window-manager closes: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
 }
 
 /// Grabs the X server's screen (what is really shown) into `path`.
@@ -150,8 +175,7 @@ fn the_shell_drags_a_window_shows_on_screen_what_it_presented_and_closes_cleanly
     xdotool(&["mousemove", "1000", "700"]);
     std::thread::sleep(Duration::from_millis(1500));
     grab_screen(&screen, 1100, 720);
-    close_like_a_window_manager(&window);
-    let out = shell.wait_with_output().unwrap();
+    let out = close_and_wait(shell, &window);
     assert!(
         out.status.success(),
         "{}",
@@ -232,8 +256,7 @@ fn the_shell_survives_resizing_unmapping_and_rapid_switching_while_dragging() {
     // Until the script has paused the animations and the display has settled.
     std::thread::sleep(Duration::from_secs(4));
     grab_screen(&screen, 1000, 640);
-    close_like_a_window_manager(&window);
-    let out = shell.wait_with_output().unwrap();
+    let out = close_and_wait(shell, &window);
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(out.status.success(), "{stderr}");
     assert!(!stderr.contains("panicked"), "{stderr}");
@@ -317,8 +340,7 @@ fn the_screen_shows_what_the_headless_render_of_the_same_input_shows() {
     // Long enough for the script and for the display to settle and refine.
     std::thread::sleep(Duration::from_secs(5));
     grab_screen(&screen, 1100, 720);
-    close_like_a_window_manager(&window);
-    let out = shell.wait_with_output().unwrap();
+    let out = close_and_wait(shell, &window);
     assert!(
         out.status.success(),
         "{}",
