@@ -122,6 +122,15 @@ fn the_demo_frame_is_the_same_in_every_index_order_and_takes_the_same_fast_paths
     }
 }
 
+/// A rasterizer with egui's font texture, whose white texel every untextured mesh samples.
+fn untextured_rasterizer() -> EguiRasterizer {
+    let ctx = egui::Context::default();
+    let mut r = EguiRasterizer::new();
+    let output = ctx.run_ui(egui::RawInput::default(), |_| {});
+    r.update_textures(output.textures_delta);
+    r
+}
+
 /// A random flat convex fan (a regular polygon, jittered) and quads, as one mesh.
 fn random_mesh(seed: u64, sides: usize) -> Vec<ClippedPrimitive> {
     let mut rng = seed;
@@ -173,11 +182,7 @@ proptest! {
     #[test]
     fn random_fans_and_quads_are_the_same_in_every_index_order(seed in any::<u64>(), sides in 3usize..12, n in 1u32..=4) {
         let size = Size::new(130, 90).unwrap();
-        let ctx = egui::Context::default();
-        let mut r = EguiRasterizer::new();
-        // The white texel every untextured mesh samples.
-        let output = ctx.run_ui(egui::RawInput::default(), |_| {});
-        r.update_textures(output.textures_delta);
+        let mut r = untextured_rasterizer();
         let natural = random_mesh(seed, sides);
         let want = displays(&mut r, &natural, 1.0, size, n);
         r.set_frame(&natural, 1.0);
@@ -195,10 +200,7 @@ proptest! {
     fn random_meshes_in_any_order_converge_exactly_under_the_randomized_grid(seed in any::<u64>(), grid_seed in any::<u64>(), sides in 3usize..12, n in 2u32..=4) {
         // Permuted sampling: each block's own pixel, exact, whatever the index order.
         let size = Size::new(130, 90).unwrap();
-        let ctx = egui::Context::default();
-        let mut r = EguiRasterizer::new();
-        let output = ctx.run_ui(egui::RawInput::default(), |_| {});
-        r.update_textures(output.textures_delta);
+        let mut r = untextured_rasterizer();
         let natural = random_mesh(seed, sides);
         let full = displays(&mut r, &natural, 1.0, size, 1).pop().unwrap();
         for order in ORDERS {

@@ -131,6 +131,18 @@ fn grab_screen(path: &std::path::Path, w: u32, h: u32) {
     assert!(grab.success());
 }
 
+/// For a test that opens shells: `None` without a display (outside CI), else the lock that
+/// keeps it the only one running and a fresh folder for its files.
+fn window_test(name: &str) -> Option<(std::sync::MutexGuard<'static, ()>, std::path::PathBuf)> {
+    if !has_display() {
+        return None;
+    }
+    let one = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
+    let dir = std::env::temp_dir().join(format!("frameless-shell-{name}-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    Some((one, dir))
+}
+
 /// The tests share one X server and its pointer: one shell at a time.
 static ONE_AT_A_TIME: std::sync::Mutex<()> = std::sync::Mutex::new(());
 
@@ -148,12 +160,9 @@ fn has_display() -> bool {
 
 #[test]
 fn the_shell_drags_a_window_shows_on_screen_what_it_presented_and_closes_cleanly() {
-    if !has_display() {
+    let Some((_one, dir)) = window_test("drag") else {
         return;
-    }
-    let _one = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
-    let dir = std::env::temp_dir().join(format!("frameless-shell-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    };
     let presented = dir.join("presented.png");
     let screen = dir.join("screen.png");
     // Paused: once the drag is over, nothing moves, so the screen can be grabbed still.
@@ -205,17 +214,14 @@ fn the_shell_drags_a_window_shows_on_screen_what_it_presented_and_closes_cleanly
 
 #[test]
 fn the_shell_survives_resizing_unmapping_and_rapid_switching_while_dragging() {
-    if !has_display() {
+    let Some((_one, dir)) = window_test("rough") else {
         return;
-    }
-    let _one = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
-    let dir = std::env::temp_dir().join(format!("frameless-shell-rough-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    };
     // A drag of the Notes window through 300 ticks with a key every 3 ticks: every grid,
     // variant, filter, refinement, crisp and split switch, over and over; then pause.
     let mut script = String::from("2 move 150 82\n3 down\n");
     let keys = [
-        'v', '3', 'f', 's', 'h', '1', 'r', 'c', 'v', '4', 's', 'v', '2', 'r', 'c',
+        'v', '3', 'f', 's', 'h', '1', 'r', 'c', 'v', '4', 'd', 's', 'v', '2', 'r', 'c', 'd',
     ];
     for t in 4..300u32 {
         let x = 150.0 + 200.0 * (t as f32 / 40.0).sin();
@@ -227,6 +233,12 @@ fn the_shell_survives_resizing_unmapping_and_rapid_switching_while_dragging() {
                 keys[(t as usize / 3) % keys.len()]
             ));
         }
+    }
+    // It ends with damage tracking on (D toggles it), so that the display settles and the
+    // screen can be compared with what was presented.
+    let toggles = script.lines().filter(|l| l.ends_with("key d")).count();
+    if toggles % 2 == 1 {
+        script.push_str("300 key d\n");
     }
     script.push_str("300 up\n301 key p\n");
     let script_path = dir.join("rough.script");
@@ -316,12 +328,9 @@ fn a_bad_script_is_refused_with_the_line_that_is_wrong() {
 
 #[test]
 fn the_screen_shows_what_the_headless_render_of_the_same_input_shows() {
-    if !has_display() {
+    let Some((_one, dir)) = window_test("same") else {
         return;
-    }
-    let _one = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
-    let dir = std::env::temp_dir().join(format!("frameless-shell-same-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    };
     // The Photos window dragged and raised, at grid 3 with the randomized grid, then still.
     let mut script = String::from("1 key 3\n1 key v\n2 move 400 212\n3 down\n");
     for t in 4..160u32 {
