@@ -463,15 +463,5 @@ fn time_methods(
 }
 
 fn main() -> ExitCode {
-    let cli = match cli::parse::<Cli>() {
-        Ok(cli) => cli,
-        Err(code) => return code,
-    };
-    match run(&cli) {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(message) => {
-            eprintln!("error: {message}");
-            ExitCode::FAILURE
-        }
-    }
+    cli::main::<Cli>(run)
 }

@@ -285,6 +285,10 @@ impl Compositor {
         {
             self.permutations = Some(std::sync::Arc::new(Permutations::new(size, grid, seed)));
         }
+        // Phase pixels are resolved (and, by painters that can, sampled) through them.
+        let random = matches!(self.settings.variant, Variant::Random { .. });
+        self.target
+            .set_permutations(self.permutations.clone().filter(|_| random));
         self.apply_crisp();
     }
 
@@ -319,7 +323,6 @@ impl Compositor {
         let fill = self.needs_fill;
         // The regular grid shows a strided painter's samples as they are; the randomized one
         // too, for a painter that samples where each phase pixel is resolved.
-        let random = matches!(self.settings.variant, Variant::Random { .. });
         let exact = painter.converges_exactly()
             && match self.settings.variant {
                 Variant::Regular => true,
@@ -368,8 +371,6 @@ impl Compositor {
             return report;
         }
         self.target.set_phase(tick, phase);
-        self.target
-            .set_permutations(self.permutations.clone().filter(|_| random));
         // Full-resolution regions are painted in one call over their bounding box, and only
         // the regions are copied: one painting of the scene, never more than a full redraw.
         let full_bounds = regions
@@ -415,7 +416,6 @@ impl Compositor {
                             &self.target,
                             &mut self.display,
                             &variant,
-                            self.permutations.as_deref(),
                             rect,
                             phase,
                             tick,

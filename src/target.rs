@@ -230,8 +230,8 @@ impl PhaseTarget {
 
     /// The permutations phase pixels are resolved through, under the randomized grid (shared,
     /// so that a painter can hold them while it writes the phase image).
-    pub(crate) fn permutations(&self) -> Option<Arc<Permutations>> {
-        self.permutations.clone()
+    pub(crate) fn permutations(&self) -> Option<&Arc<Permutations>> {
+        self.permutations.as_ref()
     }
 
     /// Sets the permutations phase pixels are resolved through (`None`: the regular grid's

@@ -91,12 +91,12 @@ pub(crate) fn split(o: u8) -> (u32, u32) {
 }
 
 /// Resolves `target` (phase `phase`, at tick `tick`) into the blocks of `rect` by `variant`.
-/// Returns the display pixels written. `perms` must be given for [`Variant::Random`].
+/// Returns the display pixels written. For [`Variant::Random`] the target holds the
+/// permutations.
 pub(crate) fn resolve_variant(
     target: &PhaseTarget,
     display: &mut Display,
     variant: &Variant,
-    perms: Option<&Permutations>,
     rect: PixelRect,
     phase: Phase,
     tick: u64,
@@ -123,7 +123,9 @@ pub(crate) fn resolve_variant(
     let mut written = 0u64;
     match variant {
         Variant::Random { .. } => {
-            let perms = perms.expect("permutations for the randomized grid");
+            let perms = target
+                .permutations()
+                .expect("the target holds the randomized grid's permutations");
             let (nu, w) = (n as usize, width);
             for by in by0..by1 {
                 let offsets = perms.row(phase.index(), by);

@@ -91,17 +91,21 @@ fn close_like_a_window_manager(window: &str) {
         .expect("the X server took the close message");
 }
 
-/// Closes the shell as a window manager does and waits for it to exit. A close that is not
-/// acted upon in 15 s is sent once more (as a user clicks twice; seen once in CI, not
-/// reproduced); a shell still running 15 s later is killed and the test fails, rather than
-/// hanging CI.
-fn close_and_wait(mut shell: std::process::Child, window: &str) -> std::process::Output {
+/// Closes the shell as a window manager does, waits for it to exit, and checks that it
+/// exited cleanly (status 0, no panic). A close that is not acted upon in 15 s is sent once
+/// more (as a user clicks twice; seen once in CI, not reproduced); a shell still running 15 s
+/// later is killed and the test fails, rather than hanging CI.
+fn close_and_wait(mut shell: std::process::Child, window: &str) {
     for attempt in 1..=2 {
         close_like_a_window_manager(window);
         let deadline = Instant::now() + Duration::from_secs(15);
         while Instant::now() < deadline {
             if shell.try_wait().unwrap().is_some() {
-                return shell.wait_with_output().unwrap();
+                let out = shell.wait_with_output().unwrap();
+                let stderr = String::from_utf8_lossy(&out.stderr);
+                assert!(out.status.success(), "{stderr}");
+                assert!(!stderr.contains("panicked"), "{stderr}");
+                return;
             }
             std::thread::sleep(Duration::from_millis(50));
         }
@@ -184,12 +188,7 @@ fn the_shell_drags_a_window_shows_on_screen_what_it_presented_and_closes_cleanly
     xdotool(&["mousemove", "1000", "700"]);
     std::thread::sleep(Duration::from_millis(1500));
     grab_screen(&screen, 1100, 720);
-    let out = close_and_wait(shell, &window);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    close_and_wait(shell, &window);
     let presented = frameless::RgbaImage::load_png(&presented).unwrap();
     let screen = frameless::RgbaImage::load_png(&screen).unwrap();
     // The X server shows exactly what the shell presented (buffer-age presents included).
@@ -268,10 +267,7 @@ fn the_shell_survives_resizing_unmapping_and_rapid_switching_while_dragging() {
     // Until the script has paused the animations and the display has settled.
     std::thread::sleep(Duration::from_secs(4));
     grab_screen(&screen, 1000, 640);
-    let out = close_and_wait(shell, &window);
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert!(out.status.success(), "{stderr}");
-    assert!(!stderr.contains("panicked"), "{stderr}");
+    close_and_wait(shell, &window);
     let presented = frameless::RgbaImage::load_png(&presented).unwrap();
     let s = presented.size();
     assert_eq!((s.width(), s.height()), (1000, 640));
@@ -349,12 +345,7 @@ fn the_screen_shows_what_the_headless_render_of_the_same_input_shows() {
     // Long enough for the script and for the display to settle and refine.
     std::thread::sleep(Duration::from_secs(5));
     grab_screen(&screen, 1100, 720);
-    let out = close_and_wait(shell, &window);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    close_and_wait(shell, &window);
     let run = Command::new(support::example("shell"))
         .args(["--headless", "--paused", "--script"])
         .arg(&script_path)

@@ -34,6 +34,22 @@ fn one_line(text: &str) -> String {
     line
 }
 
+/// A command-line program's whole `main`: parses `T`, then runs `run`; exit 0, or 1 with the
+/// error printed (2 for a usage error, from [`parse`]).
+pub fn main<T: clap::Parser>(run: impl FnOnce(&T) -> Result<(), String>) -> ExitCode {
+    let cli = match parse::<T>() {
+        Ok(cli) => cli,
+        Err(code) => return code,
+    };
+    match run(&cli) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(message) => {
+            eprintln!("error: {message}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
 /// Parses `WIDTHxHEIGHT` into a checked size (`--size` of every example).
 pub fn parse_size(s: &str) -> Result<frameless::Size, String> {
     let (w, h) = s

@@ -297,7 +297,7 @@ impl EguiRasterizer {
         let stride = target.size().width() as usize;
         let n = i64::from(grid.n());
         if n > 1
-            && let Some(perms) = target.permutations()
+            && let Some(perms) = target.permutations().cloned()
         {
             // The randomized grid: each block's own pixel for this phase, exact.
             let dst = Permuted::new(target.data_mut(), stride, n, &perms, phase.index());
