@@ -63,32 +63,15 @@ impl Pixels for [u32] {
             words.fill(s);
         } else if src[3] == 0 {
             // Purely additive (egui's striped rows): a saturating add of each channel.
-            for d in words {
-                *d = add_saturating(*d, s);
-            }
+            add_bytes(bytemuck::cast_slice_mut(words), s.to_le_bytes());
         } else if !is_premultiplied(src) {
             for d in words {
                 *d = xrgb_over_saturating(src, *d);
             }
         } else {
-            for d in words {
-                *d = over(s, *d, inv);
-            }
+            over_bytes(bytemuck::cast_slice_mut(words), s.to_le_bytes(), inv);
         }
     }
-}
-
-/// The bytes of `a` and `b` added, each saturating at 255, in one word (SWAR).
-#[inline(always)]
-pub(super) fn add_saturating(a: u32, b: u32) -> u32 {
-    const LOW: u32 = 0x7f7f_7f7f;
-    const HIGH: u32 = 0x8080_8080;
-    // Each byte's low seven bits added, then its top bit: no carry crosses a byte.
-    let sum = ((a & LOW) + (b & LOW)) ^ ((a ^ b) & HIGH);
-    // A byte overflowed where both top bits were set, or one was and the sum's is not.
-    let overflow = ((a & b) | ((a | b) & !sum)) & HIGH;
-    // 0x80 in a byte becomes 0xff.
-    sum | (overflow << 1).wrapping_sub(overflow >> 7)
 }
 
 /// [`over_saturating`] onto a `0x00RRGGBB` word.
@@ -107,32 +90,47 @@ pub(super) fn blend_span(row: &mut [u8], src: [u8; 4]) {
             px.copy_from_slice(&src);
         }
     } else if src[3] == 0 {
-        // Purely additive (egui's striped rows): a saturating add, which vectorizes.
-        for px in row.chunks_exact_mut(4) {
-            for (d, s) in px.iter_mut().zip(src) {
-                *d = d.saturating_add(s);
-            }
-        }
+        // Purely additive (egui's striped rows).
+        add_bytes(row, src);
     } else if !is_premultiplied(src) {
         for px in row.chunks_exact_mut(4) {
             let d = [px[0], px[1], px[2], px[3]];
             px.copy_from_slice(&over_saturating(src, d));
         }
     } else {
-        // Four pixels a step in 16-bit lanes: the loop compiles to SSE2 multiplies.
-        let inv = 255 - u16::from(src[3]);
-        let pattern: [u8; 16] = std::array::from_fn(|k| src[k % 4]);
-        let mut chunks = row.chunks_exact_mut(16);
-        for chunk in &mut chunks {
-            for k in 0..16 {
-                let t = u16::from(chunk[k]) * inv + 128;
-                chunk[k] = pattern[k] + ((t + (t >> 8)) >> 8) as u8;
-            }
+        over_bytes(row, src, 255 - u32::from(src[3]));
+    }
+}
+
+/// [`over`] of the pixel `src` (four bytes, in the layout of `pixels`) over every pixel of
+/// `pixels`, four pixels a step in 16-bit lanes: the loop compiles to SSE2's 16-bit
+/// multiplies (measured 1.6x as fast as [`over`] a word at a time). `src` must be plain
+/// premultiplied, `inv` its `255 - alpha`.
+#[inline(always)]
+fn over_bytes(pixels: &mut [u8], src: [u8; 4], inv: u32) {
+    let inv16 = inv as u16;
+    let pattern: [u8; 16] = std::array::from_fn(|k| src[k % 4]);
+    let mut chunks = pixels.chunks_exact_mut(16);
+    for chunk in &mut chunks {
+        for k in 0..16 {
+            let t = u16::from(chunk[k]) * inv16 + 128;
+            chunk[k] = pattern[k] + ((t + (t >> 8)) >> 8) as u8;
         }
-        let s = u32::from_le_bytes(src);
-        for px in chunks.into_remainder().chunks_exact_mut(4) {
-            let d = u32::from_le_bytes([px[0], px[1], px[2], px[3]]);
-            px.copy_from_slice(&over(s, d, u32::from(inv)).to_le_bytes());
+    }
+    let s = u32::from_le_bytes(src);
+    for px in chunks.into_remainder().chunks_exact_mut(4) {
+        let d = u32::from_le_bytes([px[0], px[1], px[2], px[3]]);
+        px.copy_from_slice(&over(s, d, inv).to_le_bytes());
+    }
+}
+
+/// Each byte of `src` (one pixel) added to the same byte of every pixel of `pixels`,
+/// saturating at 255: egui's additive colours with no alpha.
+#[inline(always)]
+fn add_bytes(pixels: &mut [u8], src: [u8; 4]) {
+    for px in pixels.chunks_exact_mut(4) {
+        for (d, s) in px.iter_mut().zip(src) {
+            *d = d.saturating_add(s);
         }
     }
 }
@@ -252,21 +250,29 @@ mod tests {
     }
 
     #[test]
-    fn word_saturating_add_matches_bytes() {
-        let values = [0u8, 1, 5, 100, 127, 128, 129, 200, 254, 255];
-        for &a in &values {
-            for &b in &values {
-                let (x, y) = (
-                    u32::from_le_bytes([a, b, a, 0]),
-                    u32::from_le_bytes([b, b, 255 - a, 0]),
-                );
-                let want = u32::from_le_bytes([
-                    a.saturating_add(b),
-                    b.saturating_add(b),
-                    a.saturating_add(255 - a),
-                    0,
-                ]);
-                assert_eq!(add_saturating(x, y), want, "{a} {b}");
+    fn word_span_blending_matches_word_blending() {
+        // Every length from empty to past a few 16-byte steps, at every start: the vector
+        // loop and its remainder alike.
+        for src in [
+            [10u8, 20, 30, 40],
+            [0, 0, 0, 96],
+            [200, 100, 50, 254],
+            [255, 255, 255, 255],
+            [50, 0, 7, 0],
+            [200, 100, 250, 10],
+        ] {
+            let words: Vec<u32> = (0..23u32)
+                .map(|k| k.wrapping_mul(0x9e37_79b9) >> 8)
+                .collect();
+            for start in 0..4 {
+                for end in start..words.len() {
+                    let (mut span, mut each) = (words.clone(), words.clone());
+                    span.blend_run(start..end, src);
+                    for i in start..end {
+                        each.blend_any(i, src);
+                    }
+                    assert_eq!(span, each, "{src:?} over {start}..{end}");
+                }
             }
         }
     }
