@@ -542,3 +542,41 @@ fn regression_reversed_triangles_keep_their_vertex_colours() {
         );
     }
 }
+
+#[test]
+fn frame_damage_is_the_cells_that_changed_once_asked_for() {
+    let size = Size::new(256, 192).unwrap();
+    let whole = vec![frameless::PixelRect::of_size(size)];
+    let clip = egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(256.0, 192.0));
+    // A red square, and a blue one that moves from cell (2, 1) to cell (3, 2).
+    let frame = |x: f32, y: f32| {
+        vec![
+            primitive(quad_mesh(4.0, 4.0, 40.0, 40.0, Color32::RED), clip),
+            primitive(quad_mesh(x, y, x + 20.0, y + 20.0, Color32::BLUE), clip),
+        ]
+    };
+    let mut r = EguiRasterizer::new();
+    r.update_textures(white_texture());
+    // Never asked, nothing is worked out: the first answer is the whole display, and so is
+    // the next (its frame was prepared before anyone asked).
+    r.set_frame(&frame(140.0, 80.0), 1.0);
+    r.set_frame(&frame(140.0, 80.0), 1.0);
+    assert_eq!(r.frame_damage(size), whole);
+    r.set_frame(&frame(140.0, 80.0), 1.0);
+    assert_eq!(r.frame_damage(size), whole);
+    // From then on, exact: the same frame again changes nothing.
+    r.set_frame(&frame(140.0, 80.0), 1.0);
+    assert_eq!(r.frame_damage(size), vec![]);
+    // A move damages the cells the square left and the ones it entered (one pixel of slack),
+    // nothing else.
+    r.set_frame(&frame(200.0, 140.0), 1.0);
+    let cell = |c: u32, row: u32| frameless::PixelRect::from_xywh(c * 64, row * 64, 64, 64);
+    assert_eq!(r.frame_damage(size), vec![cell(2, 1), cell(3, 2)]);
+    // A texture's new contents damage every cell that samples it.
+    r.update_textures(texture(
+        vec![Color32::GRAY; 4],
+        epaint::textures::TextureOptions::LINEAR,
+    ));
+    r.set_frame(&frame(200.0, 140.0), 1.0);
+    assert_eq!(r.frame_damage(size), vec![cell(0, 0), cell(3, 2)]);
+}

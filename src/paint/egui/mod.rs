@@ -7,6 +7,7 @@ mod shading;
 mod textures;
 
 use std::collections::{HashMap, HashSet};
+use std::sync::atomic::{AtomicBool, Ordering};
 
 use epaint::textures::{TextureFilter, TextureOptions, TextureWrapMode, TexturesDelta};
 use epaint::{ClippedPrimitive, Color32, ImageData, Primitive, TextureId, Vertex};
@@ -78,6 +79,8 @@ pub struct EguiRasterizer {
     /// The damage cells of the frame given to `set_frame`, and of the one before.
     cells: Option<CellHashes>,
     previous_cells: Option<CellHashes>,
+    /// `frame_damage` has been called: `set_frame` works out the cells.
+    damage_wanted: AtomicBool,
 }
 
 impl EguiRasterizer {
@@ -195,11 +198,14 @@ impl EguiRasterizer {
     ///
     /// [`update_textures`]: EguiRasterizer::update_textures
     pub fn set_frame(&mut self, primitives: &[ClippedPrimitive], pixels_per_point: f32) {
-        let versions = &self.versions;
-        let cells = CellHashes::of_frame(primitives, pixels_per_point, |id| {
-            versions.get(&id).copied().unwrap_or(0)
+        // Damage costs about a sixth of preparing a frame: only once someone asks for it.
+        let cells = self.damage_wanted.load(Ordering::Relaxed).then(|| {
+            let versions = &self.versions;
+            CellHashes::of_frame(primitives, pixels_per_point, |id| {
+                versions.get(&id).copied().unwrap_or(0)
+            })
         });
-        self.previous_cells = self.cells.replace(cells);
+        self.previous_cells = std::mem::replace(&mut self.cells, cells);
         self.batches.clear();
         self.items.clear();
         if !(pixels_per_point.is_finite() && pixels_per_point > 0.0) {
@@ -280,7 +286,12 @@ impl EguiRasterizer {
     /// [`Compositor::damage`](crate::Compositor::damage): exact, since a rectangle whose
     /// triangles, clip and textures are all the same as last frame's shows the same pixels.
     /// The whole display for the first frame.
+    ///
+    /// The cells are worked out in [`set_frame`](EguiRasterizer::set_frame) only once this
+    /// has been called (a renderer that never asks does not pay for it), so the first two
+    /// frames after the first call are the whole display too.
     pub fn frame_damage(&self, size: Size) -> Vec<crate::PixelRect> {
+        self.damage_wanted.store(true, Ordering::Relaxed);
         match (&self.cells, &self.previous_cells) {
             (Some(cells), Some(previous)) => cells.changed_since(previous, size),
             _ => vec![crate::PixelRect::of_size(size)],
