@@ -39,7 +39,7 @@ pub(crate) fn quad<P: Pixels + ?Sized, S: Shade>(
     let px0 = n * cols.start + dst.dx;
     for y in rows {
         let py = n * y + dst.dy;
-        if shade.blend_quad_row(dst.data, dst.run(y, cols.start, cols.end), px0, n, py) {
+        if shade.blend_row(dst.data, dst.run(y, cols.start, cols.end), px0, n, py) {
             continue;
         }
         let fy = ((py * ONE + HALF) - lo.y) as f32 / h;

@@ -95,12 +95,12 @@ pub(crate) trait Shade {
     /// fast way. A constant, so that the fast loops are compiled without the check.
     const ADDITIVE: bool = false;
     fn shade(&self, weights: [f32; 3], px: i64, py: i64) -> [u8; 4];
-    /// Blends one row of an axis-aligned quad, the samples at display pixels `px0`,
-    /// `px0 + n`, ... of row `py`, when the shader has a faster way than one [`shade`] call
-    /// a sample; returns whether it did.
+    /// Blends the covered samples of one row (of a quad or a triangle), the samples at
+    /// display pixels `px0`, `px0 + n`, ... of row `py`, when the shader has a faster way
+    /// than one [`shade`] call a sample (which needs the weights); returns whether it did.
     ///
     /// [`shade`]: Shade::shade
-    fn blend_quad_row<P: Pixels + ?Sized>(
+    fn blend_row<P: Pixels + ?Sized>(
         &self,
         _dst: &mut P,
         _run: std::ops::Range<usize>,

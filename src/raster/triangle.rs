@@ -143,6 +143,10 @@ impl Triangle {
                 dst.data.blend_run(run, colour);
                 continue;
             }
+            let (px0, py) = (n * x0 + dst.dx, n * y + dst.dy);
+            if shade.blend_row(dst.data, dst.run(y, x0, x1), px0, n, py) {
+                continue;
+            }
             let mut e = [
                 e0[0] + lo * step[0],
                 e0[1] + lo * step[1],

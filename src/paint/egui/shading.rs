@@ -19,13 +19,8 @@ impl<const ADDITIVE: bool> Shade for Fragment<'_, ADDITIVE> {
     fn shade(&self, w: [f32; 3], px: i64, py: i64) -> [u8; 4] {
         let s = self.s;
         if let Some(planes) = &s.plane {
-            let dx = px as f32 + 0.5 - planes.origin[0];
             let dy = py as f32 + 0.5 - planes.origin[1];
-            let v: [f32; 4] = std::array::from_fn(|k| {
-                let v = planes.at_origin[k] + planes.along_x[k] * dx + planes.along_y[k] * dy;
-                v.clamp(0.0, 255.0)
-            });
-            return plain_unless::<ADDITIVE>(v.map(mesh::level_of));
+            return plain_unless::<ADDITIVE>(planes.colour_at(px, dy));
         }
         let t = match s.texel {
             Some(t) => t,
@@ -39,6 +34,47 @@ impl<const ADDITIVE: bool> Shade for Fragment<'_, ADDITIVE> {
             to_level(w[0] * s.colour[0][c] + w[1] * s.colour[1][c] + w[2] * s.colour[2][c])
         });
         plain_unless::<ADDITIVE>(times_texel(colour, t))
+    }
+
+    /// Colour planes (a gradient over one texel: egui's feathering and shadows) are a
+    /// function of the pixel alone: no weights, no texture.
+    #[inline(always)]
+    fn blend_row<P: Pixels + ?Sized>(
+        &self,
+        dst: &mut P,
+        run: std::ops::Range<usize>,
+        px0: i64,
+        n: i64,
+        py: i64,
+    ) -> bool {
+        let Some(planes) = &self.s.plane else {
+            return false;
+        };
+        let dy = py as f32 + 0.5 - planes.origin[1];
+        let mut px = px0;
+        for i in run {
+            let colour = plain_unless::<ADDITIVE>(planes.colour_at(px, dy));
+            if ADDITIVE {
+                dst.blend_any(i, colour);
+            } else {
+                dst.blend(i, colour);
+            }
+            px += n;
+        }
+        true
+    }
+}
+
+impl Planes {
+    /// The colour at display pixel `px` of the row `dy` below the origin (`py + 0.5 -
+    /// origin[1]`), every channel clamped and rounded to a level.
+    #[inline(always)]
+    pub(super) fn colour_at(&self, px: i64, dy: f32) -> [u8; 4] {
+        let dx = px as f32 + 0.5 - self.origin[0];
+        std::array::from_fn(|k| {
+            let v = self.at_origin[k] + self.along_x[k] * dx + self.along_y[k] * dy;
+            mesh::level_of(v.clamp(0.0, 255.0))
+        })
     }
 }
 
@@ -69,7 +105,7 @@ impl<const ADDITIVE: bool> Shade for QuadFragment<'_, ADDITIVE> {
     /// Glyphs: texels one to one, one colour. Most of a glyph's box is empty, and its texels
     /// are read straight from the row without filtering.
     #[inline(always)]
-    fn blend_quad_row<P: Pixels + ?Sized>(
+    fn blend_row<P: Pixels + ?Sized>(
         &self,
         dst: &mut P,
         run: std::ops::Range<usize>,
