@@ -53,17 +53,18 @@ impl ConvexPolygon {
                 return None;
             }
         }
-        // Turning must sum to one revolution: a strictly convex, simple polygon.
-        let mut angle = 0.0f64;
-        for i in 0..k {
-            let (a, b, c) = (v[i], v[(i + 1) % k], v[(i + 2) % k]);
-            let (d1, d2) = (
-                ((b.x - a.x) as f64, (b.y - a.y) as f64),
-                ((c.x - b.x) as f64, (c.y - b.y) as f64),
-            );
-            angle += (d1.0 * d2.1 - d1.1 * d2.0).atan2(d1.0 * d2.0 + d1.1 * d2.1);
+        // Turning must sum to one revolution: a strictly convex, simple polygon. Each turn is
+        // less than half a revolution (one sign of cross product), so every revolution of
+        // the edges' direction has edges going right and edges going left, in one run each:
+        // the direction of x changes sign twice per revolution (exactly, in integers).
+        let dx = |i: usize| (v[(i + 1) % k].x - v[i].x).signum();
+        let first = (0..k).map(dx).find(|&d| d != 0)?;
+        let (mut changes, mut last) = (0, first);
+        for d in (0..k).map(dx).filter(|&d| d != 0) {
+            changes += usize::from(d != last);
+            last = d;
         }
-        if (angle.abs() - std::f64::consts::TAU).abs() > 1e-3 {
+        if changes + usize::from(last != first) != 2 {
             return None;
         }
         let mut polygon = ConvexPolygon {
@@ -344,6 +345,36 @@ pub(super) fn blend_run_except<P: Pixels + ?Sized>(
 mod tests {
     use super::super::test_support::*;
     use super::*;
+
+    #[test]
+    fn only_simple_convex_rims_make_a_polygon() {
+        let rim = |points: &[(f32, f32)]| -> Vec<Fixed> {
+            points
+                .iter()
+                .map(|&(x, y)| Fixed::snap(x, y).unwrap())
+                .collect()
+        };
+        let star = |order: &[usize]| -> Vec<(f32, f32)> {
+            order
+                .iter()
+                .map(|&i| {
+                    let a = i as f32 * std::f32::consts::TAU / 5.0;
+                    (10.0 + 8.0 * a.cos(), 10.0 + 8.0 * a.sin())
+                })
+                .collect()
+        };
+        // A pentagon in either winding; a rectangle whose first and last edges are vertical.
+        assert!(ConvexPolygon::new(&rim(&star(&[0, 1, 2, 3, 4]))).is_some());
+        assert!(ConvexPolygon::new(&rim(&star(&[4, 3, 2, 1, 0]))).is_some());
+        let rectangle = [(1.0, 1.0), (1.0, 9.0), (9.0, 9.0), (9.0, 1.0)];
+        assert!(ConvexPolygon::new(&rim(&rectangle)).is_some());
+        // A pentagram turns the same way at every vertex but winds twice; a bow tie turns
+        // both ways; collinear points do not turn.
+        assert!(ConvexPolygon::new(&rim(&star(&[0, 2, 4, 1, 3]))).is_none());
+        let bow_tie = [(1.0, 1.0), (9.0, 9.0), (9.0, 1.0), (1.0, 9.0)];
+        assert!(ConvexPolygon::new(&rim(&bow_tie)).is_none());
+        assert!(ConvexPolygon::new(&rim(&[(1.0, 1.0), (5.0, 5.0), (9.0, 9.0)])).is_none());
+    }
 
     #[test]
     fn a_convex_polygon_covers_exactly_what_its_fan_covers_in_every_phase() {

@@ -55,11 +55,13 @@ pub(super) fn planes(
     if det == 0.0 {
         return None;
     }
+    // One division, not eight (in f64, the slopes' f32 values are the same but for ties).
+    let inv_det = 1.0 / det;
     Some(std::array::from_fn(|k| {
         let v0 = value(&c[0], k);
         let (uv, wv) = (value(&c[1], k) - v0, value(&c[2], k) - v0);
-        let b = (uv * wy - uy * wv) / det;
-        let cc = (ux * wv - uv * wx) / det;
+        let b = (uv * wy - uy * wv) * inv_det;
+        let cc = (ux * wv - uv * wx) * inv_det;
         [v0 as f32, b as f32, cc as f32]
     }))
 }
@@ -156,14 +158,15 @@ pub(super) fn filter_for(texture: &Texture, c: &[Corner; 3]) -> TextureFilter {
 /// (the apex) and the rim, each triangle adding one rim vertex next to the last, whatever the
 /// order of indices inside each triangle and whichever winding (so that the same fills in
 /// epaint 0.34's order `(rim_i, apex, rim_i+1)`, 0.37's `(apex, rim_i, rim_i+1)` or any
-/// other take this path). Returns the polygon's vertices, apex first, and the triangle after
-/// the fan.
+/// other take this path). Leaves the polygon's vertices in `rim`, apex first, and returns
+/// the triangle after the fan.
 pub(super) fn fan_at(
     tri_at: &impl Fn(usize) -> Option<[usize; 3]>,
     k: usize,
     count: usize,
     flat_vertex: &impl Fn(usize) -> bool,
-) -> Option<(Vec<usize>, usize)> {
+    rim: &mut Vec<usize>,
+) -> Option<usize> {
     if k + 2 >= count {
         return None;
     }
@@ -182,7 +185,8 @@ pub(super) fn fan_at(
     // The first rim vertex is the one the second triangle does not share.
     let first = t0.iter().copied().find(|v| *v != apex && !t1.contains(v))?;
     let second = t0.iter().copied().find(|v| *v != apex && *v != first)?;
-    let mut rim = vec![apex, first, second];
+    rim.clear();
+    rim.extend([apex, first, second]);
     let mut end = k + 1;
     while end < count {
         let Some(next) = tri_at(end) else { break };
@@ -197,7 +201,7 @@ pub(super) fn fan_at(
         rim.push(new);
         end += 1;
     }
-    (end - k >= 3).then_some((rim, end))
+    (end - k >= 3).then_some(end)
 }
 
 pub(super) fn as_quad(
@@ -312,14 +316,18 @@ pub(super) fn aligned_texels(texture: &Texture, lo: &Corner, hi: &Corner) -> Opt
         let (p0, p1) = (p0 as f32 / ONE, p1 as f32 / ONE);
         let (t0, t1) = (t0 * size as f32, t1 * size as f32);
         let near = |a: f32, b: f32| (a - b).abs() < 1.0 / 1024.0;
+        // (`mesh::round`, not the library's call: this target has no rounding instruction.
+        // They differ on ties only: there `near` fails for `p0` and `t0`, and `p1` below
+        // rounds up, which can only refuse the fast path.)
+        let (whole_p0, whole_t0) = (mesh::round(p0), mesh::round(t0));
         // One texel per pixel, and the quad's corners on whole pixels and whole texels.
-        if !(near(t1 - t0, p1 - p0) && near(p0, p0.round()) && near(t0, t0.round())) {
+        if !(near(t1 - t0, p1 - p0) && near(p0, whole_p0 as f32) && near(t0, whole_t0 as f32)) {
             return None;
         }
-        let offset = t0.round() as i64 - p0.round() as i64;
+        let offset = whole_t0 - whole_p0;
         // Every texel read stays inside the texture.
-        let first = p0.round() as i64 + offset;
-        let last = p1.round() as i64 - 1 + offset;
+        let first = whole_p0 + offset;
+        let last = mesh::round(p1) - 1 + offset;
         (first >= 0 && last < size as i64).then_some(offset)
     };
     Some((
@@ -360,6 +368,8 @@ pub(super) fn prepare_mesh(
         }
     };
     let count = indices.len() / 3;
+    // A fan's rim and its corners, reused from fan to fan.
+    let (mut rim, mut points) = (Vec::new(), Vec::new());
     let mut k = 0;
     while k < count {
         let Some(t) = tri_at(k) else {
@@ -424,11 +434,12 @@ pub(super) fn prepare_mesh(
         let uv = |i: usize| [vs[i].uv.x, vs[i].uv.y];
         let flat_vertex = |i: usize| vs[i].color == vs[t[0]].color && uv(i) == uv(t[0]);
         if t.iter().all(|&i| flat_vertex(i))
-            && let Some((rim, end)) = fan_at(&tri_at, k, count, &flat_vertex)
-            && let Some(points) = rim
-                .iter()
-                .map(|&i| corners[i].map(|c| c.at))
-                .collect::<Option<Vec<_>>>()
+            && let Some(end) = fan_at(&tri_at, k, count, &flat_vertex, &mut rim)
+            && {
+                points.clear();
+                points.extend(rim.iter().map_while(|&i| corners[i].map(|c| c.at)));
+                points.len() == rim.len()
+            }
             && let Some(polygon) = mesh::ConvexPolygon::new(&points)
         {
             let uv = [vs[rim[0]].uv.x, vs[rim[0]].uv.y];
