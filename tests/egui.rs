@@ -580,3 +580,181 @@ fn frame_damage_is_the_cells_that_changed_once_asked_for() {
     r.set_frame(&frame(200.0, 140.0), 1.0);
     assert_eq!(r.frame_damage(size), vec![cell(0, 0), cell(3, 2)]);
 }
+
+/// A flat convex fill as egui emits one: a fan over the rim of an ellipse.
+fn ellipse_mesh(cx: f32, cy: f32, rx: f32, ry: f32, colour: Color32) -> Mesh {
+    let mut mesh = Mesh::default();
+    for i in 0..24 {
+        let a = i as f32 * std::f32::consts::TAU / 24.0;
+        mesh.colored_vertex(egui::pos2(cx + rx * a.cos(), cy + ry * a.sin()), colour);
+    }
+    for i in 1..23 {
+        mesh.add_triangle(0, i, i + 1);
+    }
+    mesh
+}
+
+/// A 2x2 texture `Managed(0)` whose texel (1, 1) is `corner`.
+fn four_texels(corner: Color32) -> epaint::textures::TexturesDelta {
+    texture(
+        vec![Color32::WHITE, Color32::WHITE, Color32::WHITE, corner],
+        epaint::textures::TextureOptions::NEAREST,
+    )
+}
+
+/// Frames drawn by a rasterizer that reuses the last frame's meshes and by one that prepares
+/// every mesh anew, with the same textures: the same pixels.
+fn assert_reuse_changes_nothing(frames: &[(Vec<ClippedPrimitive>, f32, Option<Color32>)]) {
+    let size = Size::new(96, 64).unwrap();
+    let (mut reusing, mut fresh) = (EguiRasterizer::new(), EguiRasterizer::new());
+    fresh.set_reuse(false);
+    for r in [&mut reusing, &mut fresh] {
+        r.update_textures(four_texels(Color32::RED));
+    }
+    for (k, (primitives, ppp, corner)) in frames.iter().enumerate() {
+        let mut images = Vec::new();
+        for r in [&mut reusing, &mut fresh] {
+            if let Some(c) = corner {
+                r.update_textures(four_texels(*c));
+            }
+            r.set_frame(primitives, *ppp);
+            let mut pixels = vec![0x0010_2030u32; size.area()];
+            r.paint_frame_xrgb(&mut pixels, size).unwrap();
+            images.push(pixels);
+        }
+        assert_eq!(
+            differing(&images[0], &images[1]),
+            0,
+            "frame {k}: reused meshes painted differently"
+        );
+    }
+}
+
+#[test]
+fn reused_meshes_paint_what_preparing_them_anew_paints() {
+    let clip = egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(96.0, 64.0));
+    let half = egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(48.0, 64.0));
+    // A window (opaque, large enough to hide what is under it) over its shadow.
+    let shadow = primitive(
+        ellipse_mesh(48.0, 32.0, 46.0, 31.0, Color32::from_black_alpha(90)),
+        clip,
+    );
+    let window = primitive(
+        ellipse_mesh(48.0, 32.0, 40.0, 26.0, Color32::DARK_GRAY),
+        clip,
+    );
+    // A rectangle sampling texel (1, 1) alone: its colour is worked out when prepared.
+    let mut textured = Mesh::default();
+    let texel = egui::pos2(0.75, 0.75);
+    textured.add_rect_with_uv(
+        egui::Rect::from_min_max(egui::pos2(60.0, 8.0), egui::pos2(90.0, 40.0)),
+        egui::Rect::from_min_max(texel, texel),
+        Color32::WHITE,
+    );
+    let textured = primitive(textured, clip);
+    let in_half = |p: &ClippedPrimitive| ClippedPrimitive {
+        clip_rect: half,
+        ..p.clone()
+    };
+    assert_reuse_changes_nothing(&[
+        (
+            vec![shadow.clone(), window.clone(), textured.clone()],
+            1.0,
+            None,
+        ),
+        // The same frame: everything reused.
+        (
+            vec![shadow.clone(), window.clone(), textured.clone()],
+            1.0,
+            None,
+        ),
+        // The window that hid most of the shadow is gone: the reused shadow shows whole.
+        (vec![shadow.clone(), textured.clone()], 1.0, None),
+        // The window back on top; then the shadow over it (an order the cache must follow).
+        (
+            vec![shadow.clone(), window.clone(), textured.clone()],
+            1.0,
+            None,
+        ),
+        (
+            vec![window.clone(), shadow.clone(), textured.clone()],
+            1.0,
+            None,
+        ),
+        // The texture's texel changes: the same mesh must show its new colour.
+        (
+            vec![shadow.clone(), window.clone(), textured.clone()],
+            1.0,
+            Some(Color32::BLUE),
+        ),
+        // Another scale, then another clip for the same meshes.
+        (
+            vec![shadow.clone(), window.clone(), textured.clone()],
+            1.5,
+            None,
+        ),
+        (
+            vec![in_half(&shadow), window.clone(), in_half(&textured)],
+            1.5,
+            None,
+        ),
+        // The same mesh twice in one frame.
+        (
+            vec![textured.clone(), textured.clone(), shadow.clone()],
+            1.0,
+            None,
+        ),
+        (vec![], 1.0, None),
+        (vec![shadow, window, textured], 1.0, None),
+    ]);
+}
+
+#[test]
+fn the_reused_demo_paints_every_frame_as_a_fresh_preparation_would() {
+    // egui's demo with a window dragged: most meshes come again, the dragged one's do not.
+    let size = Size::new(800, 500).unwrap();
+    let (mut reusing, mut fresh) = (EguiRasterizer::new(), EguiRasterizer::new());
+    fresh.set_reuse(false);
+    let ctx = egui::Context::default();
+    let mut demo = egui_demo_lib::DemoWindows::default();
+    let screen = egui::Rect::from_min_size(egui::Pos2::ZERO, egui::vec2(800.0, 500.0));
+    let mut reused_frames = 0;
+    for frame in 0..24 {
+        // A press on the first window's title bar (where egui put it), then a drag.
+        let grab = egui::pos2(420.0, 40.0);
+        let at = grab + egui::vec2(6.0 * frame.max(8) as f32 - 48.0, 0.0);
+        let mut events = vec![egui::Event::PointerMoved(at)];
+        if frame == 8 {
+            events.push(egui::Event::PointerButton {
+                pos: at,
+                button: egui::PointerButton::Primary,
+                pressed: true,
+                modifiers: egui::Modifiers::NONE,
+            });
+        }
+        let input = egui::RawInput {
+            screen_rect: Some(screen),
+            time: Some(f64::from(frame) * 0.25),
+            events,
+            ..Default::default()
+        };
+        let output = ctx.run_ui(input, |ui| demo.ui(ui));
+        let primitives = ctx.tessellate(output.shapes, output.pixels_per_point);
+        let mut images = Vec::new();
+        for r in [&mut reusing, &mut fresh] {
+            r.update_textures(output.textures_delta.clone());
+            r.set_frame(&primitives, output.pixels_per_point);
+            let mut pixels = vec![0u32; size.area()];
+            r.paint_frame_xrgb(&mut pixels, size).unwrap();
+            images.push(pixels);
+        }
+        assert_eq!(differing(&images[0], &images[1]), 0, "frame {frame}");
+        let (reused, meshes) = reusing.meshes_reused();
+        assert_eq!(fresh.meshes_reused(), (0, meshes));
+        reused_frames += usize::from(reused > 0);
+    }
+    assert!(
+        reused_frames > 12,
+        "meshes were reused in only {reused_frames} frames"
+    );
+}

@@ -180,8 +180,8 @@ impl ConvexPolygon {
         room
     }
 
-    /// Forgets the hidden rectangles (to compare against drawing everything).
-    #[cfg(test)]
+    /// Forgets the hidden rectangles: before they are worked out again for a new frame, or
+    /// to compare against drawing everything.
     pub(crate) fn unhide(&mut self) {
         self.hidden.clear();
     }

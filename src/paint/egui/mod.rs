@@ -3,6 +3,7 @@
 mod damage;
 mod occlusion;
 mod prepare;
+mod reuse;
 mod shading;
 mod textures;
 
@@ -10,7 +11,7 @@ use std::collections::{HashMap, HashSet};
 use std::sync::atomic::{AtomicBool, Ordering};
 
 use epaint::textures::{TextureFilter, TextureOptions, TextureWrapMode, TexturesDelta};
-use epaint::{ClippedPrimitive, Color32, ImageData, Primitive, TextureId, Vertex};
+use epaint::{ClippedPrimitive, Color32, ImageData, Mesh, Primitive, TextureId, Vertex};
 
 use crate::error::Error;
 use crate::geometry::Size;
@@ -18,6 +19,7 @@ use crate::raster::{self as mesh, Fixed, Permuted, PixelBox, Pixels, Shade, Stri
 use crate::target::PhaseTarget;
 use damage::CellHashes;
 use prepare::*;
+use reuse::*;
 use shading::*;
 use textures::*;
 
@@ -71,9 +73,13 @@ pub struct EguiRasterizer {
     warned: HashSet<String>,
     /// Each vertex of the mesh being prepared, snapped once; reused across meshes.
     corners: Vec<Option<Corner>>,
-    /// The prepared frame.
+    /// The prepared frame, a batch a mesh.
     batches: Vec<Batch>,
-    items: Vec<Item>,
+    /// Every mesh is prepared anew, and no copy of the last frame's meshes is kept (see
+    /// `reuse`).
+    always_prepare: bool,
+    /// How many batches of the prepared frame came from the frame before.
+    reused: usize,
     /// The version of each texture's contents, bumped by every change.
     versions: HashMap<TextureId, u64>,
     /// The damage cells of the frame given to `set_frame`, and of the one before.
@@ -87,6 +93,22 @@ impl EguiRasterizer {
     /// A rasterizer with no textures.
     pub fn new() -> EguiRasterizer {
         EguiRasterizer::default()
+    }
+
+    /// Whether [`set_frame`](EguiRasterizer::set_frame) reuses the preparation of a mesh
+    /// that came, the same, in the frame before (its vertices, indices, texture contents and
+    /// scale all unchanged; egui emits a mesh per layer and clip, so the windows and panels
+    /// that did not change): on by default. The image is the same either way. Off, every
+    /// mesh is prepared anew, and no copy of the last frame's meshes (24 bytes a vertex and
+    /// 4 an index) is kept to compare against.
+    pub fn set_reuse(&mut self, on: bool) {
+        self.always_prepare = !on;
+        if !on {
+            for batch in &mut self.batches {
+                batch.source.vertices = Vec::new();
+                batch.source.indices = Vec::new();
+            }
+        }
     }
 
     /// Takes one egui frame's texture changes. Call once per egui frame, before painting that
@@ -206,14 +228,17 @@ impl EguiRasterizer {
             })
         });
         self.previous_cells = std::mem::replace(&mut self.cells, cells);
-        self.batches.clear();
-        self.items.clear();
+        let mut previous = Previous::new(std::mem::take(&mut self.batches));
+        self.reused = 0;
         if !(pixels_per_point.is_finite() && pixels_per_point > 0.0) {
             self.warn(format!(
                 "pixels_per_point {pixels_per_point} is not a positive number; nothing painted"
             ));
             return;
         }
+        // First what each primitive needs (a batch of the last frame's, or preparing), so
+        // that the batches no mesh takes are known before any is prepared anew.
+        let mut plans = Vec::with_capacity(primitives.len());
         for primitive in primitives {
             let r = primitive.clip_rect;
             // As egui's GPU backends do: scale and round (clamped to the display when painting).
@@ -232,36 +257,42 @@ impl EguiRasterizer {
             }
             match &primitive.primitive {
                 Primitive::Mesh(m) => {
-                    let Some(texture) = self.textures.get(&m.texture_id) else {
+                    if !self.textures.contains_key(&m.texture_id) {
                         let id = m.texture_id;
                         self.warn(format!("mesh uses unknown texture {id:?}; skipped"));
                         continue;
-                    };
-                    self.corners.clear();
-                    self.corners
-                        .extend(m.vertices.iter().map(|v| corner(v, pixels_per_point)));
-                    let start = self.items.len();
-                    let result = prepare_mesh(
-                        texture,
-                        &m.vertices,
-                        &self.corners,
-                        &m.indices,
-                        pixels_per_point,
-                        &mut self.items,
-                    );
-                    self.batches.push(Batch {
-                        texture: m.texture_id,
-                        clip,
-                        items: start..self.items.len(),
-                    });
-                    if let Err(message) = result {
-                        self.warn(message);
                     }
+                    let version = self.versions.get(&m.texture_id).copied().unwrap_or(0);
+                    let reused = (!self.always_prepare)
+                        .then(|| previous.take(m, version, pixels_per_point))
+                        .flatten();
+                    plans.push((m, clip, version, reused));
                 }
                 Primitive::Callback(_) => {
                     self.warn("paint callbacks need a GPU backend; skipped".to_string());
                 }
             }
+        }
+        let mut spares = previous.into_spares();
+        for (m, clip, version, reused) in plans {
+            let batch = match reused {
+                Some(batch) => {
+                    self.reused += 1;
+                    batch
+                }
+                None => {
+                    let mut batch = spares.pop().unwrap_or_else(|| Batch::new(m.texture_id));
+                    let texture = &self.textures[&m.texture_id];
+                    let keep = !self.always_prepare;
+                    let source = Source::of(m, version, pixels_per_point, keep);
+                    batch.prepare(texture, m, source, &mut self.corners);
+                    batch
+                }
+            };
+            if let Some(problem) = &batch.source.problem {
+                self.warn(problem.clone());
+            }
+            self.batches.push(Batch { clip, ..batch });
         }
         self.hide_occluded();
     }
@@ -271,7 +302,7 @@ impl EguiRasterizer {
     /// them (a tessellator's index order does not matter; its geometry does).
     pub fn frame_stats(&self) -> FrameStats {
         let mut stats = FrameStats::default();
-        for item in &self.items {
+        for item in self.batches.iter().flat_map(|b| &b.items) {
             match item {
                 Item::Triangle(..) => stats.triangles += 1,
                 Item::Polygon(..) => stats.polygons += 1,
@@ -279,6 +310,16 @@ impl EguiRasterizer {
             }
         }
         stats
+    }
+
+    /// How many of the meshes of the frame given to [`set_frame`] were the same as one of
+    /// the frame before's and kept its preparation (see [`set_reuse`]), and how many meshes
+    /// the frame has.
+    ///
+    /// [`set_frame`]: EguiRasterizer::set_frame
+    /// [`set_reuse`]: EguiRasterizer::set_reuse
+    pub fn meshes_reused(&self) -> (usize, usize) {
+        (self.reused, self.batches.len())
     }
 
     /// The display rectangles where the frame given to the last
@@ -392,7 +433,7 @@ impl EguiRasterizer {
             // its flat fills are still drawn, since fills before them may count on them to
             // cover what they skipped (see hide_occluded).
             let texture = self.textures.get(&batch.texture);
-            for item in &self.items[batch.items.clone()] {
+            for item in &batch.items {
                 match (item, texture) {
                     (Item::Polygon(p, colour), _) => dst.polygon(p, clip, *colour),
                     (Item::Triangle(t, s), Some(texture)) => {
@@ -585,7 +626,7 @@ mod tests {
             r.set_frame(&primitives, 1.0);
             let with_occlusion = render(&r, size, n);
             let mut hid = 0;
-            for item in &mut r.items {
+            for item in r.batches.iter_mut().flat_map(|b| &mut b.items) {
                 if let Item::Polygon(p, _) = item {
                     hid += usize::from(p.inscribed().is_some());
                     p.unhide();

@@ -11,22 +11,29 @@ impl EguiRasterizer {
         /// Occluders smaller than this (in display pixels) save less than they cost a row.
         const MIN_AREA: i64 = 1024;
         let area = |r: PixelBox| (r.x1 - r.x0).max(0) * (r.y1 - r.y0).max(0);
+        // Items in drawing order, each with its batch's clip. (A batch reused from the last
+        // frame comes with last frame's hidden parts: they are worked out again.)
         let mut occluders = Vec::new();
-        for batch in &self.batches {
-            for i in batch.items.clone() {
-                if let Item::Polygon(p, colour) = &self.items[i]
-                    && colour[3] == 255
+        let items = self.batches.iter_mut().flat_map(|b| {
+            let clip = b.clip;
+            b.items.iter_mut().map(move |item| (clip, item))
+        });
+        for (i, (clip, item)) in items.enumerate() {
+            if let Item::Polygon(p, colour) = item {
+                p.unhide();
+                if colour[3] == 255
                     && let Some(r) = p.inscribed()
-                    && area(intersect(r, batch.clip)) >= MIN_AREA
+                    && area(intersect(r, clip)) >= MIN_AREA
                 {
-                    occluders.push((i, intersect(r, batch.clip)));
+                    occluders.push((i, intersect(r, clip)));
                 }
             }
         }
         if occluders.is_empty() {
             return;
         }
-        for (i, item) in self.items.iter_mut().enumerate() {
+        let items = self.batches.iter_mut().flat_map(|b| &mut b.items);
+        for (i, item) in items.enumerate() {
             let Item::Polygon(p, _) = item else {
                 continue;
             };

@@ -96,13 +96,59 @@ pub(super) enum Item {
     Quad(Fixed, Fixed, QuadShading),
 }
 
-/// A run of items that share a texture and a clip rectangle.
+/// One mesh prepared: items that share a texture and a clip rectangle.
 #[derive(Clone, Debug)]
 pub(super) struct Batch {
     pub(super) texture: TextureId,
     /// Display pixels, not yet clamped to the display.
     pub(super) clip: PixelBox,
-    pub(super) items: std::ops::Range<usize>,
+    pub(super) items: Vec<Item>,
+    /// What the items were prepared from, for reuse by the same mesh in the next frame.
+    pub(super) source: Source,
+}
+
+impl Batch {
+    /// An empty batch for a mesh of `texture`.
+    pub(super) fn new(texture: TextureId) -> Batch {
+        let clip = PixelBox {
+            x0: 0,
+            y0: 0,
+            x1: 0,
+            y1: 0,
+        };
+        Batch {
+            texture,
+            clip,
+            items: Vec::new(),
+            source: Source::default(),
+        }
+    }
+
+    /// Prepares `mesh`, drawn with `texture`, into this batch's items (in place of what it
+    /// held, in its allocation), with what it is prepared from. `corners` is scratch.
+    pub(super) fn prepare(
+        &mut self,
+        texture: &Texture,
+        mesh: &Mesh,
+        mut source: Source,
+        corners: &mut Vec<Option<Corner>>,
+    ) {
+        let ppp = source.pixels_per_point;
+        corners.clear();
+        corners.extend(mesh.vertices.iter().map(|v| corner(v, ppp)));
+        self.items.clear();
+        let result = prepare_mesh(
+            texture,
+            &mesh.vertices,
+            corners,
+            &mesh.indices,
+            ppp,
+            &mut self.items,
+        );
+        source.problem = result.err();
+        self.texture = mesh.texture_id;
+        self.source = source;
+    }
 }
 
 pub(super) fn corner(v: &Vertex, ppp: f32) -> Option<Corner> {
