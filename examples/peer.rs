@@ -44,7 +44,20 @@ struct Cli {
     /// Run one measurement only.
     #[arg(long)]
     only: Option<Measurement>,
+    /// The still frame the index orders are measured on: the demo once its windows have
+    /// faded in, or its 4th frame, with the windows still fading in (translucent).
+    #[arg(long, value_enum, default_value_t = Still::Settled)]
+    still: Still,
 }
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+enum Still {
+    Settled,
+    FadingIn,
+}
+
+/// Frames of egui's demo before it is settled: its windows have faded in.
+const SETTLE: usize = 8;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 enum Measurement {
@@ -84,12 +97,13 @@ impl Frame {
     }
 }
 
-/// egui 0.34's demo windows at `size`, run `8 + count` times: the first eight settle the
-/// windows (egui sizes them before showing them and fades them in), and in the rest, if
-/// `drag`, the pointer drags the Widget Gallery round a circle, letting go and grabbing again
-/// every 120 frames. Each frame carries the texture changes since the one before (the first,
-/// all of them).
-fn demo_frames(size: Size, count: usize, drag: bool) -> Vec<Frame> {
+/// egui 0.34's demo windows at `size`, run `settle + count` times, a 60th of a second apart:
+/// the first passes settle the windows (egui sizes them before showing them, then fades them
+/// in over a twelfth of a second), and in the rest, if `drag`, the pointer drags the Widget
+/// Gallery round a circle, letting go and grabbing again every 120 frames. The last `count`
+/// frames are kept, each with the texture changes since the one before (the first, all of
+/// them).
+fn demo_frames(size: Size, settle: usize, count: usize, drag: bool) -> Vec<Frame> {
     let ctx = egui034::Context::default();
     let mut demo = egui_demo_lib034::DemoWindows::default();
     let (w, h) = (size.width() as f32, size.height() as f32);
@@ -97,10 +111,10 @@ fn demo_frames(size: Size, count: usize, drag: bool) -> Vec<Frame> {
     let mut frames = Vec::new();
     let mut pending = egui034::TexturesDelta::default();
     let (mut grab, mut down) = (None, false);
-    for pass in 0..8 + count {
+    for pass in 0..settle + count {
         let mut events = Vec::new();
-        if drag && pass >= 8 {
-            let phase = ((pass - 8) % 120) as f32;
+        if drag && pass >= settle {
+            let phase = ((pass - settle) % 120) as f32;
             let g = *grab.get_or_insert_with(|| {
                 let id = egui034::Id::new("Widget Gallery");
                 ctx.memory(|m| m.area_rect(id))
@@ -130,7 +144,7 @@ fn demo_frames(size: Size, count: usize, drag: bool) -> Vec<Frame> {
         };
         let output = ctx.run_ui(input, |ui| demo.ui(ui));
         pending.append(output.textures_delta);
-        if pass >= 8 {
+        if pass >= settle {
             let primitives = ctx.tessellate(output.shapes, output.pixels_per_point);
             frames.push(Frame::new(primitives, std::mem::take(&mut pending)));
         }
@@ -272,7 +286,13 @@ fn full_redraw(
 
 fn index_orders(cli: &Cli) -> Result<(), String> {
     let size = cli.size;
-    let still = demo_frames(size, 1, false).pop().expect("one frame");
+    let (settle, what) = match cli.still {
+        Still::Settled => (SETTLE, "still"),
+        Still::FadingIn => (3, "its 4th frame, the windows fading in"),
+    };
+    let still = demo_frames(size, settle, 1, false)
+        .pop()
+        .expect("one frame");
     let triangles: usize = still
         .primitives37
         .iter()
@@ -282,7 +302,7 @@ fn index_orders(cli: &Cli) -> Result<(), String> {
         })
         .sum();
     println!(
-        "egui 0.34's demo at {}x{}: {} meshes, {triangles} triangles; medians of {} frames each",
+        "egui 0.34's demo at {}x{}, {what}: {} meshes, {triangles} triangles; medians of {} frames each",
         size.width(),
         size.height(),
         still.primitives37.len(),
@@ -393,7 +413,7 @@ fn index_orders(cli: &Cli) -> Result<(), String> {
 
 fn drag(cli: &Cli) -> Result<(), String> {
     let size = cli.size;
-    let frames = demo_frames(size, cli.frames as usize, true);
+    let frames = demo_frames(size, SETTLE, cli.frames as usize, true);
     let names = [
         "egui_software_backend 0.0.3, tile cache (its default)",
         "egui_software_backend 0.0.3, direct",
