@@ -472,9 +472,14 @@ impl Scene for Drag {
 
     fn damage(&mut self, size: Size, from: f64, to: f64) -> Option<Vec<PixelRect>> {
         let u = size.width().min(size.height()) as f32 / 240.0;
-        let [a, b] = [from, to].map(|t| {
-            let (x, y, ww, wh) = self.window_at(size, t);
-            // The window and its shadow, with a pixel for anti-aliasing.
+        let [before, after] = [from, to].map(|t| self.window_at(size, t));
+        if before == after {
+            return Some(Vec::new());
+        }
+        // The window and its shadow, with a pixel for anti-aliasing, where it was and is.
+        // (Compared clipped, the two can be the same display rectangle while the window
+        // moved inside it: a display smaller than the window.)
+        let [a, b] = [before, after].map(|(x, y, ww, wh)| {
             PixelRect::covering(
                 x - 2.0,
                 y - 2.0,
@@ -483,7 +488,7 @@ impl Scene for Drag {
                 size,
             )
         });
-        Some(if a == b { Vec::new() } else { vec![a, b] })
+        Some(if a == b { vec![a] } else { vec![a, b] })
     }
 }
 

@@ -370,3 +370,37 @@ mod properties {
         }
     }
 }
+
+/// Regression (found by `any_damage_then_still_is_full_redraw` in CI): on a display smaller
+/// than the drag scene's window, the window's clipped rectangles before and after a move were
+/// the same display rectangle, and the scene reported no damage although its pixels changed.
+#[test]
+fn regression_a_window_moving_across_a_tiny_display_damages_it() {
+    let size = Size::new(1, 3).unwrap();
+    let options = SceneOptions {
+        velocity: Some((37.0, 23.0)),
+        ..SceneOptions::default()
+    };
+    let mut scene = scenes::builtin("drag", options).unwrap();
+    let background = scene.background();
+    let mut c = tracked(size, 2, background);
+    while !c.is_settled() {
+        c.tick(|t| scene.paint(t, 0.0));
+    }
+    let damage = scene.damage(size, 0.0, 1.0).unwrap();
+    assert!(!damage.is_empty(), "the window moved: {damage:?}");
+    for rect in damage {
+        c.damage(rect);
+    }
+    c.tick(|t| scene.paint(t, 1.0));
+    while !c.is_settled() {
+        c.tick(|t| scene.paint(t, 1.0));
+    }
+    let full = scenes::reference(
+        scene.as_mut(),
+        size,
+        Settings::default().with_background(background),
+        1.0,
+    );
+    assert_eq!(c.display(), &full);
+}
