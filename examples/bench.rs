@@ -263,10 +263,11 @@ fn variant_table(cli: &Cli, scene: &mut dyn scenes::Scene, size: Size) -> Result
         mode: HoleMode::Paper,
         seed: 1,
     };
-    let mut methods = vec![(
+    let mut methods = vec![Method::new(
         "full redraw (n=1)".to_string(),
         Settings::new(Grid::FULL).with_background(background),
     )];
+    let egui = egui_scene::EguiUi::by_name(&cli.scene).is_some();
     for n in [2, 4] {
         let grid = Grid::new(n).expect("1..=4");
         for (name, variant) in [
@@ -283,7 +284,14 @@ fn variant_table(cli: &Cli, scene: &mut dyn scenes::Scene, size: Size) -> Result
             let settings = Settings::new(grid)
                 .with_background(background)
                 .with_variant(variant);
-            methods.push((format!("n={n} {name}"), settings));
+            methods.push(Method::new(format!("n={n} {name}"), settings));
+            if egui && name == "random" {
+                // The paper's way: the regular phase sampled, scattered by the resolve.
+                methods.push(Method {
+                    scattered_random_grid: true,
+                    ..Method::new(format!("n={n} random, scattered"), settings)
+                });
+            }
         }
     }
     time_methods(cli, scene, size, "the paper's variants", &methods)
@@ -353,22 +361,21 @@ fn index_orders(
 /// scene's own motion, alternating blocks of ticks, each method over the same tick times.
 fn damage_table(cli: &Cli, scene: &mut dyn scenes::Scene, size: Size) -> Result<(), String> {
     let background = scene.background();
-    let methods: Vec<(String, Settings)> =
-        [(1, false), (2, false), (2, true), (4, false), (4, true)]
-            .iter()
-            .map(|&(n, damage)| {
-                let grid = Grid::new(n).expect("1..=4");
-                let name = match (n, damage) {
-                    (1, _) => "full redraw (n=1)".to_string(),
-                    (n, false) => format!("frameless n={n}"),
-                    (n, true) => format!("n={n} + damage"),
-                };
-                let settings = Settings::new(grid)
-                    .with_background(background)
-                    .with_damage_tracking(damage);
-                (name, settings)
-            })
-            .collect();
+    let methods: Vec<Method> = [(1, false), (2, false), (2, true), (4, false), (4, true)]
+        .iter()
+        .map(|&(n, damage)| {
+            let grid = Grid::new(n).expect("1..=4");
+            let name = match (n, damage) {
+                (1, _) => "full redraw (n=1)".to_string(),
+                (n, false) => format!("frameless n={n}"),
+                (n, true) => format!("n={n} + damage"),
+            };
+            let settings = Settings::new(grid)
+                .with_background(background)
+                .with_damage_tracking(damage);
+            Method::new(name, settings)
+        })
+        .collect();
     time_methods(
         cli,
         scene,
@@ -378,6 +385,25 @@ fn damage_table(cli: &Cli, scene: &mut dyn scenes::Scene, size: Size) -> Result<
     )
 }
 
+/// A method timed by [`time_methods`].
+struct Method {
+    name: String,
+    settings: Settings,
+    /// An egui scene samples the randomized grid's regular phase, scattered by the resolve
+    /// (`EguiRasterizer::set_exact_random_grid(false)`), instead of each block's own pixel.
+    scattered_random_grid: bool,
+}
+
+impl Method {
+    fn new(name: String, settings: Settings) -> Method {
+        Method {
+            name,
+            settings,
+            scattered_random_grid: false,
+        }
+    }
+}
+
 /// Times each method on `scene`, alternating blocks of ticks, each method over the same
 /// tick times, and prints median, worst and refining ticks against the first method.
 fn time_methods(
@@ -385,7 +411,7 @@ fn time_methods(
     scene: &mut dyn scenes::Scene,
     size: Size,
     title: &str,
-    methods: &[(String, Settings)],
+    methods: &[Method],
 ) -> Result<(), String> {
     // Each method gets its own scene: scenes keep state (an egui UI, its input), and methods
     // tick at their own times.
@@ -397,9 +423,14 @@ fn time_methods(
     };
     let mut compositors: Vec<(Compositor, Box<dyn scenes::Scene>)> = methods
         .iter()
-        .map(|(_, s)| {
-            let scene = egui_scene::by_name(&cli.scene, options)?;
-            Ok((Compositor::new(size, *s), scene))
+        .map(|m| {
+            let scene: Box<dyn scenes::Scene> = match egui_scene::EguiUi::by_name(&cli.scene) {
+                Some(ui) if m.scattered_random_grid => {
+                    Box::new(egui_scene::EguiScene::new(ui).scattering_random_grid())
+                }
+                _ => egui_scene::by_name(&cli.scene, options)?,
+            };
+            Ok((Compositor::new(size, m.settings), scene))
         })
         .collect::<Result<_, String>>()?;
     let mut times: Vec<Vec<Duration>> = vec![Vec::new(); methods.len()];
@@ -442,10 +473,10 @@ fn time_methods(
         times[0].len()
     );
     println!(
-        "{:<18} {:>10} {:>12} {:>14} {:>16} {:>16}",
+        "{:<22} {:>10} {:>12} {:>14} {:>16} {:>16}",
         "method", "tick ms", "/ full tick", "worst tick ms", "refining tick ms", "painted px/tick"
     );
-    for (k, (name, _)) in methods.iter().enumerate() {
+    for (k, Method { name, .. }) in methods.iter().enumerate() {
         let tick = median(times[k].clone());
         let refine = if refining[k].is_empty() {
             "-".to_string()
@@ -453,7 +484,7 @@ fn time_methods(
             format!("{:.3}", median(refining[k].clone()))
         };
         println!(
-            "{name:<18} {tick:>10.3} {:>11.1}% {:>14.3} {refine:>16} {:>16}",
+            "{name:<22} {tick:>10.3} {:>11.1}% {:>14.3} {refine:>16} {:>16}",
             100.0 * tick / full,
             worst[k].as_secs_f64() * 1e3,
             painted[k] / times[k].len() as u64

@@ -128,6 +128,47 @@ fn the_egui_demo_converges_exactly_under_the_randomized_grid_with_no_refinement(
 }
 
 #[test]
+fn the_egui_demo_scattered_under_the_randomized_grid_needs_refining_and_then_is_exact() {
+    // The paper's way (`set_exact_random_grid(false)`): the regular phase is sampled and
+    // the resolve scatters it, so after n^2 ticks each pixel shows a sample from its block,
+    // not its own; damage tracking refines it to full redraw byte for byte.
+    let size = Size::new(640, 400).unwrap();
+    let mut demo = egui_scene::EguiScene::new(egui_scene::EguiUi::Demo).scattering_random_grid();
+    let bg = demo.background();
+    let full = scenes::reference(
+        &mut demo,
+        size,
+        Settings::default().with_background(bg),
+        0.0,
+    );
+    for n in [2, 4] {
+        let s = settings(n, Variant::Random { seed: 7 }).with_background(bg);
+        let mut plain = Compositor::new(size, s);
+        for _ in 0..n * n {
+            scenes::tick(&mut plain, &mut demo);
+        }
+        let wrong = plain
+            .display()
+            .pixels()
+            .iter()
+            .zip(full.pixels())
+            .filter(|(a, b)| a != b)
+            .count();
+        assert!(
+            wrong > 1000,
+            "n = {n}: only {wrong} pixels off before refining"
+        );
+        let mut tracked = Compositor::new(size, s.with_damage_tracking(true));
+        let mut refined = false;
+        while !tracked.is_settled() {
+            refined |= scenes::tick(&mut tracked, &mut demo).refined;
+        }
+        assert!(refined, "n = {n}: settled without refining");
+        assert!(tracked.display() == &full, "n = {n}");
+    }
+}
+
+#[test]
 fn every_variant_refines_to_full_redraw_bit_for_bit_egui_and_tiny_skia() {
     let size = Size::new(640, 400).unwrap();
     let hole = Hole {

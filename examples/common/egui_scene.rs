@@ -118,6 +118,14 @@ impl EguiScene {
         }
     }
 
+    /// The same scene with its rasterizer sampling the randomized grid's regular phase, for
+    /// the resolve to scatter (the paper's way), instead of each block's own pixel
+    /// ([`EguiRasterizer::set_exact_random_grid`]).
+    pub fn scattering_random_grid(mut self) -> EguiScene {
+        self.rasterizer.set_exact_random_grid(false);
+        self
+    }
+
     /// The primitives of the current frame (after at least one paint).
     pub fn primitives(&self) -> &[egui::ClippedPrimitive] {
         self.frame.as_ref().map_or(&[], |f| &f.primitives)
@@ -244,9 +252,10 @@ impl Scene for EguiScene {
         true
     }
 
-    /// It samples where the randomized grid resolves each phase pixel: exact there too.
+    /// It samples where the randomized grid resolves each phase pixel, exact there too (unless
+    /// made to scatter: [`EguiScene::scattering_random_grid`]).
     fn samples_where_resolved(&self) -> bool {
-        true
+        frameless::Painter::samples_where_resolved(&self.rasterizer)
     }
 
     /// Exactly what changed between the egui frames at `from` and `to`

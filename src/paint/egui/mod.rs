@@ -80,6 +80,9 @@ pub struct EguiRasterizer {
     always_prepare: bool,
     /// How many batches of the prepared frame came from the frame before.
     reused: usize,
+    /// Under the randomized grid, the regular phase is sampled and scattered (see
+    /// `set_exact_random_grid`).
+    scattered_random_grid: bool,
     /// The version of each texture's contents, bumped by every change.
     versions: HashMap<TextureId, u64>,
     /// The damage cells of the frame given to `set_frame`, and of the one before.
@@ -109,6 +112,17 @@ impl EguiRasterizer {
                 batch.source.indices = Vec::new();
             }
         }
+    }
+
+    /// Under the randomized grid, whether each phase pixel is shaded where the resolve puts
+    /// it, each block's own permuted pixel: on by default, and exact, so nothing needs
+    /// refining. Off, the regular phase is shaded and the resolve scatters it, as the paper
+    /// does (and as a tiny-skia painter is): each pixel then shows a sample from within its
+    /// `n x n` block until the display is refined, and a tick costs about what the regular
+    /// grid's does instead of about twice (measured in the README). The other grids are not
+    /// affected.
+    pub fn set_exact_random_grid(&mut self, on: bool) {
+        self.scattered_random_grid = !on;
     }
 
     /// Takes one egui frame's texture changes. Call once per egui frame, before painting that
@@ -349,6 +363,7 @@ impl EguiRasterizer {
         let stride = target.size().width() as usize;
         let n = i64::from(grid.n());
         if n > 1
+            && !self.scattered_random_grid
             && let Some(perms) = target.permutations().cloned()
         {
             // The randomized grid: each block's own pixel for this phase, exact.
@@ -519,7 +534,7 @@ impl crate::Painter for EguiRasterizer {
     }
 
     fn samples_where_resolved(&self) -> bool {
-        true
+        !self.scattered_random_grid
     }
 
     fn paints_xrgb(&self) -> bool {
