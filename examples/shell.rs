@@ -153,6 +153,8 @@ struct Controls {
     variant: usize,
     filter: usize,
     hole_crisp: bool,
+    /// Under the randomized grid, egui sampled at each block's own pixel (off: scattered).
+    random_exact: bool,
     refinement: bool,
     damage_tracking: bool,
     /// Crisp (full resolution when damaged) per desktop window, by title.
@@ -459,6 +461,12 @@ impl Shell {
                         }
                     });
                 });
+                ui.add_enabled_ui(c.variant == 1, |ui| {
+                    ui.checkbox(
+                        &mut c.random_exact,
+                        "egui exact at each block's pixel (off: scattered, as the paper)",
+                    );
+                });
                 ui.add_enabled_ui(c.variant == 3, |ui| {
                     ui.checkbox(&mut c.hole_crisp, "hole at full resolution (crisp)");
                 });
@@ -692,6 +700,10 @@ impl WindowApp for Shell {
         Some(damage)
     }
 
+    fn exact_random_grid(&self) -> bool {
+        self.controls.random_exact
+    }
+
     fn settings(&mut self, current: Settings) -> Settings {
         current
             .with_grid(Grid::new(self.controls.grid).expect("1..=4"))
@@ -845,6 +857,7 @@ fn main() -> ExitCode {
         variant: 0,
         filter: 1,
         hole_crisp: false,
+        random_exact: true,
         refinement: true,
         damage_tracking: true,
         crisp_windows: [false; 3],

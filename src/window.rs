@@ -124,6 +124,15 @@ pub trait WindowApp {
         current
     }
 
+    /// Under the randomized grid, whether the egui UI is sampled exactly, at each block's own
+    /// pixel (the default), or painted as the regular phase for the resolve to scatter, the
+    /// paper's way: cheaper, exact once refined (see
+    /// [`EguiRasterizer::set_exact_random_grid`](crate::EguiRasterizer::set_exact_random_grid)).
+    /// Asked before every tick; a change repaints the display. Default: `true`.
+    fn exact_random_grid(&self) -> bool {
+        true
+    }
+
     /// The display rectangles that are crisp: rendered at full resolution whenever damaged,
     /// with no blur (see [`Compositor::set_crisp`](crate::Compositor::set_crisp)). Asked
     /// before every tick. Default: none.
@@ -213,6 +222,9 @@ impl<A: WindowApp + ?Sized> WindowApp for &mut A {
     }
     fn crisp(&self) -> Vec<crate::PixelRect> {
         (**self).crisp()
+    }
+    fn exact_random_grid(&self) -> bool {
+        (**self).exact_random_grid()
     }
 }
 
@@ -474,6 +486,12 @@ impl Stage {
         match app.damage_below(c.size()) {
             Some(rects) => rects.iter().for_each(|d| c.damage(*d)),
             None => c.damage_all(),
+        }
+        let exact = app.exact_random_grid();
+        if exact != crate::Painter::samples_where_resolved(&self.rasterizer) {
+            // What was painted the other way is painted again.
+            self.rasterizer.set_exact_random_grid(exact);
+            c.damage_all();
         }
         if every_tick {
             c.damage_all();

@@ -90,3 +90,45 @@ fn sizes_that_are_no_display_are_errors() {
         );
     }
 }
+
+/// An egui window alone, under the randomized grid, sampled exactly or scattered.
+struct RandomGrid {
+    exact: bool,
+}
+
+impl WindowApp for RandomGrid {
+    fn ui(&mut self, ui: &mut egui::Ui) {
+        egui::Window::new("randomized")
+            .default_pos([20.0, 20.0])
+            .show(ui.ctx(), |ui| {
+                ui.label("egui under the randomized grid");
+                let _ = ui.button("a button");
+            });
+    }
+
+    fn settings(&mut self, current: frameless::Settings) -> frameless::Settings {
+        current.with_variant(frameless::Variant::Random { seed: 3 })
+    }
+
+    fn exact_random_grid(&self) -> bool {
+        self.exact
+    }
+}
+
+#[test]
+fn the_randomized_grid_scattered_settles_later_to_the_same_pixels() {
+    let full = run_offscreen(&options(1), RandomGrid { exact: true }, 10_000).unwrap();
+    for n in [2, 4] {
+        let exact = run_offscreen(&options(n), RandomGrid { exact: true }, 10_000).unwrap();
+        let scattered = run_offscreen(&options(n), RandomGrid { exact: false }, 10_000).unwrap();
+        assert_eq!(exact.display, full.display, "n = {n}, exact");
+        assert_eq!(scattered.display, full.display, "n = {n}, scattered");
+        // Scattered, the display is only exact once refined: more ticks to idle.
+        assert!(
+            scattered.ticks > exact.ticks,
+            "n = {n}: {} ticks scattered, {} exact",
+            scattered.ticks,
+            exact.ticks
+        );
+    }
+}
