@@ -31,8 +31,8 @@ mod cli;
 #[derive(Parser, Debug)]
 #[command(
     long_about = None,
-    after_help = "Keys: 1-4 grid, V variant, F filter, H bleeding hole (follows the pointer), \
-                  D damage tracking, R refinement, C crisp Notes window, P pause the \
+    after_help = "Keys: 1-4 grid, V variant, F filter, X egui exact or scattered under the \
+                  randomized grid, H bleeding hole (follows the pointer), D damage tracking, R refinement, C crisp Notes window, P pause the \
                   animations, S split view (full \
                   redraw left, frameless right), F1 or ? help.\n\
                   Exit status: 0 on success, 2 for a usage error, 1 when the window fails."
@@ -51,7 +51,7 @@ struct Cli {
     #[arg(long)]
     paused: bool,
     /// Replay pointer and key input from FILE, one action a line: `TICK move X Y`,
-    /// `TICK down`, `TICK up` or `TICK key K` (K: 1-4, v, f, h, r, d, c, p, s, ?). Lines
+    /// `TICK down`, `TICK up` or `TICK key K` (K: 1-4, v, f, x, h, r, d, c, p, s, ?). Lines
     /// starting with `#` are comments.
     #[arg(long, value_name = "FILE")]
     script: Option<std::path::PathBuf>,
@@ -71,7 +71,7 @@ enum Action {
 }
 
 /// The keys the shell answers to, as the script names them.
-const KEYS: &str = "1234vfhrdcps?";
+const KEYS: &str = "1234vfxhrdcps?";
 
 /// Parses a script: `(tick, action)` in tick order, or a message naming the bad line.
 fn parse_script(text: &str) -> Result<Vec<(u64, Action)>, String> {
@@ -287,6 +287,7 @@ impl Shell {
             '1'..='4' => k.grid = c as u32 - '0' as u32,
             'v' => k.variant = (k.variant + 1) % VARIANTS.len(),
             'f' => k.filter = (k.filter + 1) % FILTERS.len(),
+            'x' => k.random_exact = !k.random_exact,
             'h' => k.variant = if k.variant == 3 { 0 } else { 3 },
             'r' => k.refinement = !k.refinement,
             'c' => k.crisp_windows[0] = !k.crisp_windows[0],
@@ -328,6 +329,7 @@ impl Shell {
             (egui::Key::Num4, '4'),
             (egui::Key::V, 'v'),
             (egui::Key::F, 'f'),
+            (egui::Key::X, 'x'),
             (egui::Key::H, 'h'),
             (egui::Key::R, 'r'),
             (egui::Key::C, 'c'),
@@ -464,7 +466,7 @@ impl Shell {
                 ui.add_enabled_ui(c.variant == 1, |ui| {
                     ui.checkbox(
                         &mut c.random_exact,
-                        "egui exact at each block's pixel (off: scattered, as the paper)",
+                        "egui exact at each block's pixel (off: scattered, as the paper) (X)",
                     );
                 });
                 ui.add_enabled_ui(c.variant == 3, |ui| {
@@ -531,7 +533,8 @@ impl Shell {
                 if c.help {
                     ui.separator();
                     ui.label(
-                        "1-4 grid · V variant · F filter · H hole (follows the pointer) · \
+                        "1-4 grid · V variant · F filter · X egui exact or scattered (random) · \
+                         H hole (follows the pointer) · \
                          D damage tracking · R refinement · C crisp Notes · P pause · S split \
                          view · F1/? this help. Drag the desktop windows by their title bars.",
                     );

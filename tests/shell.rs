@@ -217,10 +217,12 @@ fn the_shell_survives_resizing_unmapping_and_rapid_switching_while_dragging() {
         return;
     };
     // A drag of the Notes window through 300 ticks with a key every 3 ticks: every grid,
-    // variant, filter, refinement, crisp and split switch, over and over; then pause.
+    // variant, filter, exact or scattered egui, refinement, crisp and split switch, over and
+    // over; then pause.
     let mut script = String::from("2 move 150 82\n3 down\n");
     let keys = [
-        'v', '3', 'f', 's', 'h', '1', 'r', 'c', 'v', '4', 'd', 's', 'v', '2', 'r', 'c', 'd',
+        'v', '3', 'f', 's', 'h', '1', 'r', 'c', 'v', 'x', '4', 'd', 's', 'v', '2', 'x', 'r', 'c',
+        'd',
     ];
     for t in 4..300u32 {
         let x = 150.0 + 200.0 * (t as f32 / 40.0).sin();
