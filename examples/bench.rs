@@ -62,11 +62,6 @@ const BLOCK: u32 = 8;
 /// Ticks run before those of a block are timed (to bring the method's buffers in).
 const WARM: u32 = 2;
 
-fn median(mut v: Vec<Duration>) -> f64 {
-    v.sort();
-    v[v.len() / 2].as_secs_f64() * 1e3
-}
-
 fn run(cli: &Cli) -> Result<(), String> {
     let size = cli.size;
     egui_scene::refuse_ignored_flags(
@@ -166,8 +161,8 @@ fn run(cli: &Cli) -> Result<(), String> {
         }
     }
 
-    let copy = median(copies);
-    let full_tick = median(ticks[0].clone());
+    let copy = cli::median_ms(&copies);
+    let full_tick = cli::median_ms(&ticks[0]);
     println!(
         "scene {}, {}x{}, anti-aliasing {}, {} samples per method, medians on this machine",
         cli.scene,
@@ -181,8 +176,8 @@ fn run(cli: &Cli) -> Result<(), String> {
         "method", "tick ms", "speed-up", "resolve ms", "resolve/copy", "PSNR dB"
     );
     for (k, grid) in grids.iter().enumerate() {
-        let tick = median(ticks[k].clone());
-        let res = median(resolves[k].clone());
+        let tick = cli::median_ms(&ticks[k]);
+        let res = cli::median_ms(&resolves[k]);
         let psnr = psnrs[k];
         let name = if grid.n() == 1 {
             "full redraw (n=1)".to_string()
@@ -226,7 +221,7 @@ fn run(cli: &Cli) -> Result<(), String> {
                 "the direct render differs from full redraw in {differing} pixels"
             ));
         }
-        let direct = median(direct);
+        let direct = cli::median_ms(&direct);
         // The drag's n = 1 ticks above also run egui's frame of each tick; this loop repaints
         // one frame: not comparable.
         let against = if ui == egui_scene::EguiUi::Drag {
@@ -346,9 +341,9 @@ fn index_orders(
     if images.iter().any(|i| i != &images[0]) {
         return Err("an index order changed the image".into());
     }
-    let natural_ms = median(times[0].clone());
+    let natural_ms = cli::median_ms(&times[0]);
     for (k, (name, _)) in orders.iter().enumerate() {
-        let ms = median(times[k].clone());
+        let ms = cli::median_ms(&times[k]);
         println!(
             "  {name:<16} {ms:.3} ms a frame ({:+.1}% against the natural order; image identical)",
             100.0 * (ms / natural_ms - 1.0)
@@ -466,7 +461,7 @@ fn time_methods(
             }
         }
     }
-    let full = median(times[0].clone());
+    let full = cli::median_ms(&times[0]);
     println!();
     println!(
         "{title} ({} ticks per method, alternating blocks):",
@@ -477,11 +472,11 @@ fn time_methods(
         "method", "tick ms", "/ full tick", "worst tick ms", "refining tick ms", "painted px/tick"
     );
     for (k, Method { name, .. }) in methods.iter().enumerate() {
-        let tick = median(times[k].clone());
+        let tick = cli::median_ms(&times[k]);
         let refine = if refining[k].is_empty() {
             "-".to_string()
         } else {
-            format!("{:.3}", median(refining[k].clone()))
+            format!("{:.3}", cli::median_ms(&refining[k]))
         };
         println!(
             "{name:<22} {tick:>10.3} {:>11.1}% {:>14.3} {refine:>16} {:>16}",

@@ -17,7 +17,7 @@
 
 use std::hint::black_box;
 use std::process::ExitCode;
-use std::time::{Duration, Instant};
+use std::time::Instant;
 
 use clap::{Parser, ValueEnum};
 use egui_software_backend::{BufferMutRef, ColorFieldOrder, EguiSoftwareRender};
@@ -236,11 +236,6 @@ fn reordered(
     out
 }
 
-fn median_ms(times: &mut [Duration]) -> f64 {
-    times.sort();
-    times[times.len() / 2].as_secs_f64() * 1e3
-}
-
 /// The peer's buffer and renderer, and its clear: `memset`, as fast a clear as frameless's.
 struct Peer {
     renderer: EguiSoftwareRender,
@@ -370,8 +365,8 @@ fn index_orders(cli: &Cli) -> Result<(), String> {
         "| order | egui_software_backend direct, ms | frameless, a new frame (`set_frame` + clear + paint), ms | / peer | the same frame again, ms | / peer | clear + paint alone, ms | / peer |"
     );
     println!("|---|---|---|---|---|---|---|---|");
-    for ((name, _), t) in orders.iter().zip(&mut times) {
-        let [p, new, paint, again] = t.each_mut().map(|t| median_ms(t));
+    for ((name, _), t) in orders.iter().zip(&times) {
+        let [p, new, paint, again] = t.each_ref().map(|t| cli::median_ms(t));
         println!(
             "| {name} | {p:.2} | {new:.2} | {:.2}x | {again:.2} | {:.2}x | {paint:.2} | {:.2}x |",
             new / p,
@@ -481,10 +476,10 @@ fn drag(cli: &Cli) -> Result<(), String> {
     );
     println!("| renderer | ms a frame (median) | worst | against the peer's direct renderer |");
     println!("|---|---|---|---|");
-    let direct_ms = median_ms(&mut times[1].clone());
-    for (name, t) in names.iter().zip(&mut times) {
+    let direct_ms = cli::median_ms(&times[1]);
+    for (name, t) in names.iter().zip(&times) {
         let worst = t.iter().max().map_or(0.0, |d| d.as_secs_f64() * 1e3);
-        let ms = median_ms(t);
+        let ms = cli::median_ms(t);
         println!("| {name} | {ms:.2} | {worst:.2} | {:.2}x |", ms / direct_ms);
     }
     Ok(())

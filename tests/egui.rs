@@ -656,43 +656,24 @@ fn reused_meshes_paint_what_preparing_them_anew_paints() {
         clip_rect: half,
         ..p.clone()
     };
+    let all = vec![shadow.clone(), window.clone(), textured.clone()];
     assert_reuse_changes_nothing(&[
-        (
-            vec![shadow.clone(), window.clone(), textured.clone()],
-            1.0,
-            None,
-        ),
+        (all.clone(), 1.0, None),
         // The same frame: everything reused.
-        (
-            vec![shadow.clone(), window.clone(), textured.clone()],
-            1.0,
-            None,
-        ),
+        (all.clone(), 1.0, None),
         // The window that hid most of the shadow is gone: the reused shadow shows whole.
         (vec![shadow.clone(), textured.clone()], 1.0, None),
         // The window back on top; then the shadow over it (an order the cache must follow).
-        (
-            vec![shadow.clone(), window.clone(), textured.clone()],
-            1.0,
-            None,
-        ),
+        (all.clone(), 1.0, None),
         (
             vec![window.clone(), shadow.clone(), textured.clone()],
             1.0,
             None,
         ),
         // The texture's texel changes: the same mesh must show its new colour.
-        (
-            vec![shadow.clone(), window.clone(), textured.clone()],
-            1.0,
-            Some(Color32::BLUE),
-        ),
+        (all.clone(), 1.0, Some(Color32::BLUE)),
         // Another scale, then another clip for the same meshes.
-        (
-            vec![shadow.clone(), window.clone(), textured.clone()],
-            1.5,
-            None,
-        ),
+        (all.clone(), 1.5, None),
         (
             vec![in_half(&shadow), window.clone(), in_half(&textured)],
             1.5,
@@ -705,7 +686,7 @@ fn reused_meshes_paint_what_preparing_them_anew_paints() {
             None,
         ),
         (vec![], 1.0, None),
-        (vec![shadow, window, textured], 1.0, None),
+        (all, 1.0, None),
     ]);
 }
 

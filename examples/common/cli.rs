@@ -63,6 +63,13 @@ pub fn parse_size(s: &str) -> Result<frameless::Size, String> {
     frameless::Size::new(parse(w)?, parse(h)?).map_err(|e| e.to_string())
 }
 
+/// The median of `times` in milliseconds (`times` not empty): the benchmarks' statistic.
+pub fn median_ms(times: &[std::time::Duration]) -> f64 {
+    let mut sorted = times.to_vec();
+    sorted.sort();
+    sorted[sorted.len() / 2].as_secs_f64() * 1e3
+}
+
 /// `a / b` in words: "2.00x faster" when `b` took less time than `a`, "1.25x slower" when more.
 pub fn speed_ratio(a_ms: f64, b_ms: f64) -> String {
     if b_ms <= a_ms {

@@ -28,7 +28,7 @@ impl Fixed {
 }
 
 /// A rectangle of display pixels, end exclusive, already intersected with the display.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub(crate) struct PixelBox {
     pub x0: i64,
     pub y0: i64,

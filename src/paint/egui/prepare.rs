@@ -110,15 +110,9 @@ pub(super) struct Batch {
 impl Batch {
     /// An empty batch for a mesh of `texture`.
     pub(super) fn new(texture: TextureId) -> Batch {
-        let clip = PixelBox {
-            x0: 0,
-            y0: 0,
-            x1: 0,
-            y1: 0,
-        };
         Batch {
             texture,
-            clip,
+            clip: PixelBox::default(),
             items: Vec::new(),
             source: Source::default(),
         }
