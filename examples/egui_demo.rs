@@ -8,7 +8,9 @@ use std::process::ExitCode;
 
 use clap::Parser;
 use frameless::Grid;
-use frameless::window::{WindowOptions, run_egui};
+use std::time::Instant;
+
+use frameless::window::{TickTimes, WindowApp, WindowOptions, run};
 
 #[path = "common/window_exit.rs"]
 mod window_exit;
@@ -27,6 +29,17 @@ struct Cli {
     /// Close after this many ticks and print what was done (ticks continuously until then).
     #[arg(long)]
     exit_after_ticks: Option<u64>,
+    /// Close after this many seconds and print what was done (ticking only as needed).
+    #[arg(long, value_parser = window_exit::parse_seconds)]
+    seconds: Option<std::time::Duration>,
+    /// How often to tick while there is work: `display` (the monitor's refresh rate),
+    /// `unlimited`, or a rate in Hz.
+    #[arg(long, default_value = "display", value_parser = window_exit::parse_tick_rate)]
+    tick_rate: frameless::window::TickRate,
+    /// What to show: `demo` (egui_demo_lib's demo windows) or `lone` (one small window with a
+    /// label and a button: an app whose own work is small, for measuring the runner).
+    #[arg(long, default_value = "demo", value_parser = ["demo", "lone"])]
+    app: String,
     /// Save the last displayed frame as PNG when the window closes.
     #[arg(long)]
     screenshot: Option<std::path::PathBuf>,
@@ -42,11 +55,63 @@ fn main() -> ExitCode {
         title: format!("frameless: egui demo, n = {}", grid.n()),
         grid,
         exit_after_ticks: cli.exit_after_ticks,
+        exit_after: cli.seconds,
+        tick_rate: cli.tick_rate,
         ..WindowOptions::default()
     };
-    let mut demo = egui_demo_lib::DemoWindows::default();
-    window_exit::finish(
-        run_egui(options, |ui| demo.ui(ui)),
-        cli.screenshot.as_deref(),
-    )
+    let mut demo = Demo {
+        demo: (cli.app == "demo").then(egui_demo_lib::DemoWindows::default),
+        first_press: None,
+        ticks: 0,
+        frames: 0,
+    };
+    let result = run(options, &mut demo);
+    if let Some(at) = demo.first_press {
+        println!(
+            "since the first press: {} ticks, {} egui frames in {:.3} s",
+            demo.ticks,
+            demo.frames,
+            at.elapsed().as_secs_f64()
+        );
+    }
+    window_exit::finish(result, cli.screenshot.as_deref())
+}
+
+/// egui's demo, counting what runs once a pointer button is first pressed (the start of a
+/// scripted drag: `window_cost` reads the line this prints).
+struct Demo {
+    /// egui's demo windows, or `None` for the lone window.
+    demo: Option<egui_demo_lib::DemoWindows>,
+    first_press: Option<Instant>,
+    ticks: u64,
+    frames: u64,
+}
+
+impl WindowApp for Demo {
+    fn ui(&mut self, ui: &mut egui::Ui) {
+        let pressed = ui.input(|i| {
+            i.events
+                .iter()
+                .any(|e| matches!(e, egui::Event::PointerButton { pressed: true, .. }))
+        });
+        if pressed && self.first_press.is_none() {
+            self.first_press = Some(Instant::now());
+        }
+        self.frames += u64::from(self.first_press.is_some());
+        match &mut self.demo {
+            Some(demo) => demo.ui(ui),
+            None => {
+                egui::Window::new("Lone")
+                    .default_pos([40.0, 40.0])
+                    .show(ui.ctx(), |ui| {
+                        ui.label("A window alone: drag it by its title");
+                        let _ = ui.button("Press");
+                    });
+            }
+        }
+    }
+
+    fn ticked(&mut self, _report: &frameless::TickReport, _times: &TickTimes) {
+        self.ticks += u64::from(self.first_press.is_some());
+    }
 }

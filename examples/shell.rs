@@ -44,6 +44,14 @@ struct Cli {
     /// Render this many ticks (ticking continuously), then close.
     #[arg(long)]
     ticks: Option<u64>,
+    /// Close after this many seconds (ticking only as needed) and print what was done.
+    #[arg(long, value_parser = window_exit::parse_seconds)]
+    seconds: Option<Duration>,
+    /// How often to tick while there is work: `display` (the monitor's refresh rate),
+    /// `unlimited`, or a rate in Hz.
+    /// (Default: display. A window's flag: --headless runs a 60 Hz clock of its own.)
+    #[arg(long, value_parser = window_exit::parse_tick_rate)]
+    tick_rate: Option<frameless::window::TickRate>,
     /// Save what the window showed last as PNG when it closes.
     #[arg(long)]
     screenshot: Option<std::path::PathBuf>,
@@ -192,6 +200,8 @@ struct Shell {
     history: VecDeque<f32>,
     /// The last tick's paint, resolve and present times.
     times: TickTimes,
+    /// Ticks per second, the process's CPU use and input latency, as the panel shows them.
+    meter: Meter,
     painted: u64,
     refined: u64,
     /// Scripted input still to come, and the scripted pointer (position, button down).
@@ -248,6 +258,7 @@ impl Shell {
             ticks: 0,
             history: VecDeque::new(),
             times: TickTimes::default(),
+            meter: Meter::new(),
             painted: 0,
             refined: 0,
             script: Default::default(),
@@ -501,6 +512,7 @@ impl Shell {
                     ms(self.times.present)
                 ));
                 ui.label(format!("painted {} px last tick", self.painted));
+                ui.label(self.meter.summary());
                 match full_ms {
                     Some(full) if median > 0.0 => ui.label(format!(
                         "full redraw of this desktop {full:.2} ms: {:.1}x the median tick",
@@ -624,6 +636,71 @@ impl Shell {
     }
 }
 
+/// What a person meets while the shell ticks: ticks per second, the process's CPU time per
+/// second (user and system, all threads) and how long input waits to be shown, over the last
+/// half second or more.
+struct Meter {
+    since: Instant,
+    cpu_since: Option<cpu_time::ProcessTime>,
+    ticks: u32,
+    /// The last completed window's ticks per second and CPU share of one core.
+    rate: f64,
+    cpu: Option<f64>,
+    /// Recent input latencies, in ms.
+    latency: VecDeque<f64>,
+}
+
+impl Meter {
+    fn new() -> Meter {
+        Meter {
+            since: Instant::now(),
+            cpu_since: cpu_time::ProcessTime::try_now().ok(),
+            ticks: 0,
+            rate: 0.0,
+            cpu: None,
+            latency: VecDeque::new(),
+        }
+    }
+
+    fn ticked(&mut self, latency: Option<Duration>) {
+        self.ticks += 1;
+        if let Some(l) = latency {
+            self.latency.push_back(l.as_secs_f64() * 1e3);
+            if self.latency.len() > 100 {
+                self.latency.pop_front();
+            }
+        }
+        let wall = self.since.elapsed();
+        if wall >= Duration::from_millis(500) {
+            let cpu_now = cpu_time::ProcessTime::try_now().ok();
+            self.cpu = match (self.cpu_since, cpu_now) {
+                (Some(before), Some(now)) => {
+                    Some(now.duration_since(before).as_secs_f64() / wall.as_secs_f64())
+                }
+                _ => None,
+            };
+            self.rate = f64::from(self.ticks) / wall.as_secs_f64();
+            self.ticks = 0;
+            self.since = Instant::now();
+            self.cpu_since = cpu_now;
+        }
+    }
+
+    fn summary(&self) -> String {
+        let cpu = self.cpu.map_or("CPU -".to_string(), |c| {
+            format!("CPU {:.0}% of a core", c * 100.0)
+        });
+        let mut recent: Vec<f64> = self.latency.iter().copied().collect();
+        recent.sort_by(f64::total_cmp);
+        let latency = recent
+            .get(recent.len() / 2)
+            .map_or("input latency -".to_string(), |m| {
+                format!("input latency {m:.1} ms")
+            });
+        format!("{:.0} ticks/s · {cpu} · {latency}", self.rate)
+    }
+}
+
 fn solid(rgb: [u8; 3], a: u8) -> Paint<'static> {
     let mut p = Paint::default();
     p.set_color_rgba8(rgb[0], rgb[1], rgb[2], a);
@@ -718,6 +795,7 @@ impl WindowApp for Shell {
     fn ticked(&mut self, report: &TickReport, times: &TickTimes) {
         self.ticks += 1;
         self.times = *times;
+        self.meter.ticked(times.latency);
         let took = times.paint + times.resolve;
         if self.ticks % 60 == 1 && !self.controls.paused {
             self.time_full_redraw();
@@ -886,11 +964,23 @@ fn main() -> ExitCode {
         size: (1100.0, 720.0),
         grid: Grid::new(cli.grid).expect("range checked by the parser"),
         exit_after_ticks: cli.ticks,
-        ..WindowOptions::default()
+        exit_after: cli.seconds,
+        tick_rate: cli.tick_rate.unwrap_or_default(),
     };
     let result = if cli.headless {
-        // An hour of the 60 Hz clock at most: the animations run unless paused.
-        run_offscreen(&options, &mut shell, 216_000)
+        if cli.tick_rate.is_some() {
+            eprintln!(
+                "shell: --tick-rate paces a window; --headless runs its own 60 Hz clock \
+                 (use --seconds or --ticks there)"
+            );
+            return ExitCode::from(2);
+        }
+        // An hour of the 60 Hz clock at most (or --seconds of it): the animations run
+        // unless paused.
+        let ticks = cli
+            .seconds
+            .map_or(216_000, |s| (s.as_secs_f64() * 60.0).ceil() as u64);
+        run_offscreen(&options, &mut shell, ticks)
     } else {
         run(options, &mut shell)
     };

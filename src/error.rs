@@ -54,6 +54,10 @@ pub enum Error {
     /// source.
     #[cfg(feature = "window")]
     Window(Box<dyn std::error::Error + Send + Sync>),
+    /// A tick rate that is not a positive, finite number of hertz (see
+    /// [`TickRate::Hz`](crate::window::TickRate::Hz)).
+    #[cfg(feature = "window")]
+    TickRate(f32),
 }
 
 impl fmt::Display for Error {
@@ -93,6 +97,14 @@ impl fmt::Display for Error {
             ),
             #[cfg(feature = "window")]
             Error::Window(e) => write!(f, "window: {e}"),
+            #[cfg(feature = "window")]
+            Error::TickRate(hz) => write!(
+                f,
+                "tick rate {hz} Hz is not a positive, finite rate; use a rate from {} to {} Hz, \
+                 TickRate::Display or TickRate::Unlimited",
+                crate::window::TickRate::MIN_HZ,
+                crate::window::TickRate::MAX_HZ
+            ),
         }
     }
 }

@@ -17,6 +17,11 @@ use crate::geometry::Size;
 use crate::grid::Grid;
 use crate::paint::egui::EguiRasterizer;
 
+mod pace;
+
+use pace::{InputClock, Pacer};
+pub use pace::{Latency, TickRate};
+
 /// How [`run_egui`] opens its window.
 #[derive(Clone, Debug)]
 pub struct WindowOptions {
@@ -33,6 +38,10 @@ pub struct WindowOptions {
     /// Close the window after this much time, ticking only as needed (for tests of idling).
     /// Default: `None`.
     pub exit_after: Option<Duration>,
+    /// How often the window may tick while there is work. Pacing changes when ticks happen,
+    /// never what they draw. Default: [`TickRate::Display`], once per refresh of the
+    /// window's monitor.
+    pub tick_rate: TickRate,
 }
 
 impl Default for WindowOptions {
@@ -43,6 +52,7 @@ impl Default for WindowOptions {
             grid: Grid::default(),
             exit_after_ticks: None,
             exit_after: None,
+            tick_rate: TickRate::Display,
         }
     }
 }
@@ -59,6 +69,49 @@ pub struct RunReport {
     pub pixels_presented: u64,
     /// The display as last presented, if anything was.
     pub display: Option<Display>,
+    /// How long the run lasted: from the window's opening to its closing ([`run_offscreen`]:
+    /// the time of its simulated 60 Hz clock).
+    pub elapsed: Duration,
+    /// The time between ticks the runner kept to at the end (`None`: unlimited).
+    pub tick_interval: Option<Duration>,
+    /// When the last tick started, counted from the window's opening (offscreen: on the
+    /// simulated clock); `None` if nothing ticked. A run that idled ends well after it.
+    pub last_tick: Option<Duration>,
+    /// How long input events waited to be shown (empty offscreen, where there is no input).
+    pub latency: Latency,
+}
+
+impl RunReport {
+    fn new() -> RunReport {
+        RunReport {
+            ticks: 0,
+            egui_frames: 0,
+            pixels_presented: 0,
+            display: None,
+            elapsed: Duration::ZERO,
+            tick_interval: None,
+            last_tick: None,
+            latency: Latency::default(),
+        }
+    }
+
+    /// Ticks per second over the run (0 for a run of no time).
+    pub fn tick_rate(&self) -> f64 {
+        per_second(self.ticks, self.elapsed)
+    }
+
+    /// egui frames per second over the run (0 for a run of no time).
+    pub fn egui_frame_rate(&self) -> f64 {
+        per_second(self.egui_frames, self.elapsed)
+    }
+}
+
+fn per_second(count: u64, over: Duration) -> f64 {
+    if over.is_zero() {
+        0.0
+    } else {
+        count as f64 / over.as_secs_f64()
+    }
 }
 
 /// Runs `app` (called with egui's root `Ui` each egui frame) in a window until it is closed.
@@ -66,13 +119,16 @@ pub struct RunReport {
 /// Input reaches egui through egui-winit. Each redraw is one frameless tick: a new egui frame
 /// is run only when egui asks for one (input, animation, a repaint request); between them the
 /// same frame is painted into the remaining phases until the display has converged, and then
-/// nothing is drawn at all. Presentation uses softbuffer's buffer age, so only the phases a
-/// buffer lacks are copied.
+/// nothing is drawn at all. Ticks are paced by [`WindowOptions::tick_rate`] (by default once
+/// per refresh of the monitor): input that arrives between two ticks is batched into the
+/// next tick's egui frame, so there is at most one egui frame per tick. Presentation uses
+/// softbuffer's buffer age, so only the phases a buffer lacks are copied.
 ///
 /// # Errors
 /// [`Error::NoDisplay`] when there is no display (set `DISPLAY`, run under `xvfb-run`, or
 /// render headless with the `render` example instead); [`Error::Window`] if the window
-/// cannot be opened or presented to.
+/// cannot be opened or presented to; [`Error::TickRate`] for a fixed tick rate that is not
+/// a positive, finite number of hertz in range.
 ///
 /// # Platform dependent behavior
 /// On Linux the event loop may run on any thread (tests run off the main thread); a process
@@ -156,6 +212,9 @@ pub struct TickTimes {
     pub resolve: Duration,
     /// Copying into the window's buffer and presenting it (zero offscreen).
     pub present: Duration,
+    /// The longest any input event shown for the first time by this tick's present waited,
+    /// from its arrival to the end of the present; `None` when it showed no new input.
+    pub latency: Option<Duration>,
 }
 
 impl TickTimes {
@@ -246,6 +305,7 @@ impl<F: FnMut(&mut egui::Ui)> WindowApp for EguiOnly<F> {
 /// # Errors
 /// As [`run_egui`].
 pub fn run(options: WindowOptions, app: impl WindowApp) -> Result<RunReport, Error> {
+    let rate = options.tick_rate.validate()?;
     let mut builder = EventLoop::builder();
     #[cfg(target_os = "linux")]
     {
@@ -260,17 +320,18 @@ pub fn run(options: WindowOptions, app: impl WindowApp) -> Result<RunReport, Err
         app,
         running: None,
         error: None,
-        report: RunReport {
-            ticks: 0,
-            egui_frames: 0,
-            pixels_presented: 0,
-            display: None,
-        },
+        report: RunReport::new(),
+        pacer: Pacer::new(rate),
+        inputs: InputClock::default(),
+        opened: None,
     };
     event_loop.run_app(&mut runner).map_err(window_error)?;
     if let Some(running) = runner.running.take() {
         runner.report.display = Some(running.stage.compositor.display().clone());
     }
+    runner.report.elapsed = runner.opened.map_or(Duration::ZERO, |at| at.elapsed());
+    runner.report.tick_interval = runner.pacer.interval();
+    runner.report.latency = runner.inputs.latency();
     match runner.error {
         Some(e) => Err(e),
         None => Ok(runner.report),
@@ -303,12 +364,7 @@ pub fn run_offscreen(
     let size = Size::new(side(w), side(h))?;
     let ctx = egui::Context::default();
     let mut stage = Stage::new(&ctx, size, options.grid);
-    let mut report = RunReport {
-        ticks: 0,
-        egui_frames: 0,
-        pixels_presented: 0,
-        display: None,
-    };
+    let mut report = RunReport::new();
     let every_tick = options.exit_after_ticks.is_some();
     let last = options
         .exit_after_ticks
@@ -336,12 +392,15 @@ pub fn run_offscreen(
         if let Some((tick, times)) = stage.tick(&mut app, every_tick) {
             app.ticked(&tick, &times);
             report.ticks += 1;
+            report.last_tick = Some(Duration::from_secs_f64(clock as f64 / 60.0));
         } else if frame_due.is_none() && !app.animating() {
             break;
         }
         clock += 1;
     }
     report.display = Some(stage.compositor.display().clone());
+    report.elapsed = Duration::from_secs_f64(clock as f64 / 60.0);
+    report.tick_interval = TickRate::Hz(60.0).interval(None);
     Ok(report)
 }
 
@@ -524,7 +583,7 @@ impl Stage {
         let times = TickTimes {
             paint,
             resolve: started.elapsed().saturating_sub(paint),
-            present: Duration::ZERO,
+            ..TickTimes::default()
         };
         Some((report, times))
     }
@@ -540,6 +599,12 @@ struct Runner<A> {
     running: Option<Running>,
     error: Option<Error>,
     report: RunReport,
+    /// When the next tick may start.
+    pacer: Pacer,
+    /// Input from its arrival to its present.
+    inputs: InputClock,
+    /// When the window opened.
+    opened: Option<Instant>,
 }
 
 impl<A: WindowApp> Runner<A> {
@@ -592,13 +657,16 @@ impl<A: WindowApp> Runner<A> {
         let Some(r) = self.running.as_mut() else {
             return Ok(());
         };
-        if r.hidden {
+        let now = Instant::now();
+        // A redraw the window system asks for between two ticks waits for the next one.
+        if r.hidden || !self.pacer.due(now) {
             return Ok(());
         }
-        if r.repaint_at.is_some_and(|at| Instant::now() >= at) {
+        if r.repaint_at.is_some_and(|at| now >= at) {
             r.wants_frame = true;
             r.repaint_at = None;
         }
+        let mut framed = false;
         if r.wants_frame {
             r.wants_frame = false;
             let Some(input) = window_query(|| r.egui.take_egui_input(&r.window)) else {
@@ -607,6 +675,8 @@ impl<A: WindowApp> Runner<A> {
             };
             let ctx = r.egui.egui_ctx().clone();
             let (platform, delay) = r.stage.egui_frame(&ctx, input, &mut self.app);
+            self.inputs.frame_ran();
+            framed = true;
             self.report.egui_frames += 1;
             if window_query(|| r.egui.handle_platform_output(&r.window, platform)).is_none() {
                 self.gone = true;
@@ -616,9 +686,17 @@ impl<A: WindowApp> Runner<A> {
         }
         let every_tick = self.options.exit_after_ticks.is_some();
         let Some((report, mut times)) = r.stage.tick(&mut self.app, every_tick) else {
+            if framed {
+                // The frame changed nothing: what it saw is on screen already, and the next
+                // frame waits for the next tick all the same.
+                self.pacer.started(now);
+                self.inputs.shown(Instant::now());
+            }
             return Ok(());
         };
+        self.pacer.started(now);
         self.report.ticks += 1;
+        self.report.last_tick = self.opened.map(|at| now - at);
         let presenting = Instant::now();
         let mut buffer = r.surface.buffer_mut().map_err(softbuffer_error)?;
         let age = buffer.age();
@@ -640,6 +718,7 @@ impl<A: WindowApp> Runner<A> {
             .present_with_damage(&damage)
             .map_err(softbuffer_error)?;
         times.present = presenting.elapsed();
+        times.latency = self.inputs.shown(Instant::now());
         self.app.ticked(&report, &times);
         Ok(())
     }
@@ -666,6 +745,8 @@ impl<A: WindowApp> ApplicationHandler for Runner<A> {
         }
         match self.open(event_loop) {
             Ok(running) => {
+                self.pacer.set_monitor(monitor_rate(&running.window));
+                self.opened = Some(Instant::now());
                 running.window.request_redraw();
                 self.running = Some(running);
             }
@@ -693,6 +774,7 @@ impl<A: WindowApp> ApplicationHandler for Runner<A> {
         let Some(r) = self.running.as_mut() else {
             return;
         };
+        let arrived = Instant::now();
         let Some(response) = window_query(|| r.egui.on_window_event(&r.window, &event)) else {
             self.gone = true;
             self.close_gone(event_loop);
@@ -702,10 +784,18 @@ impl<A: WindowApp> ApplicationHandler for Runner<A> {
         // and answering them with a new egui frame would never let the display settle.
         if response.repaint && !matches!(event, WindowEvent::RedrawRequested) {
             r.wants_frame = true;
+            if is_input(&event) {
+                self.inputs.arrived(arrived);
+            }
         }
         let result = match event {
             WindowEvent::CloseRequested => {
                 event_loop.exit();
+                Ok(())
+            }
+            WindowEvent::Moved(_) | WindowEvent::ScaleFactorChanged { .. } => {
+                // Perhaps on another monitor now, refreshing at another rate.
+                self.pacer.set_monitor(monitor_rate(&r.window));
                 Ok(())
             }
             WindowEvent::Resized(size) => resize_surface(r, size.width, size.height),
@@ -734,33 +824,58 @@ impl<A: WindowApp> ApplicationHandler for Runner<A> {
         let Some(r) = self.running.as_ref() else {
             return;
         };
-        if self.deadline.is_some_and(|at| Instant::now() >= at) {
+        let now = Instant::now();
+        if self.deadline.is_some_and(|at| now >= at) {
             event_loop.exit();
             return;
         }
-        let busy = r.wants_frame
+        let frame_due = r.wants_frame || r.repaint_at.is_some_and(|at| now >= at);
+        let busy = frame_due
             || !r.stage.compositor.is_settled()
             || self.app.animating()
             || self.options.exit_after_ticks.is_some();
-        let wake = [r.repaint_at, self.deadline].into_iter().flatten().min();
+        // Only times still to come: a repaint time that has passed is work for the next tick,
+        // and waiting until a past time would spin the loop until then.
+        let mut wake = [r.repaint_at, self.deadline]
+            .into_iter()
+            .flatten()
+            .filter(|&at| at > now)
+            .min();
         if busy && !r.hidden {
-            r.window.request_redraw();
-            event_loop.set_control_flow(ControlFlow::Poll);
-        } else if let Some(at) = wake {
-            event_loop.set_control_flow(ControlFlow::WaitUntil(at));
-        } else {
-            event_loop.set_control_flow(ControlFlow::Wait);
+            if self.pacer.due(now) {
+                r.window.request_redraw();
+            } else {
+                // Sleep until the interval since the last tick has passed.
+                wake = wake.into_iter().chain(self.pacer.next_tick()).min();
+            }
         }
+        event_loop.set_control_flow(match wake {
+            Some(at) => ControlFlow::WaitUntil(at),
+            None => ControlFlow::Wait,
+        });
     }
+}
 
-    fn new_events(&mut self, _event_loop: &ActiveEventLoop, cause: winit::event::StartCause) {
-        // Woken by egui's repaint time (not by the exit deadline): run a frame.
-        if let (winit::event::StartCause::ResumeTimeReached { .. }, Some(r)) =
-            (cause, self.running.as_mut())
-            && r.repaint_at.is_some_and(|at| Instant::now() >= at)
-        {
-            r.wants_frame = true;
-            r.window.request_redraw();
-        }
-    }
+/// The refresh rate of the monitor `window` is on, in millihertz, if it says.
+fn monitor_rate(window: &Window) -> Option<u32> {
+    window_query(|| window.current_monitor())
+        .flatten()
+        .and_then(|m| m.refresh_rate_millihertz())
+}
+
+/// True for the events a person causes (pointer, keys, touch): the ones whose latency counts.
+fn is_input(event: &WindowEvent) -> bool {
+    matches!(
+        event,
+        WindowEvent::KeyboardInput { .. }
+            | WindowEvent::Ime(_)
+            | WindowEvent::CursorMoved { .. }
+            | WindowEvent::MouseWheel { .. }
+            | WindowEvent::MouseInput { .. }
+            | WindowEvent::Touch(_)
+            | WindowEvent::PinchGesture { .. }
+            | WindowEvent::PanGesture { .. }
+            | WindowEvent::RotationGesture { .. }
+            | WindowEvent::DoubleTapGesture { .. }
+    )
 }

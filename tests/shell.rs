@@ -10,6 +10,10 @@ use std::time::{Duration, Instant};
 #[allow(dead_code, reason = "shared by the tests, each uses a part")]
 mod support;
 
+#[path = "../examples/common/x11_drive.rs"]
+#[allow(dead_code, reason = "shared with window_cost, each uses a part")]
+mod x11_drive;
+
 fn xdotool(args: &[&str]) -> String {
     let out = Command::new("xdotool")
         .args(args)
@@ -75,29 +79,17 @@ fn start_shell(args: &[&str]) -> (std::process::Child, String) {
     found.expect("the shell's window never appeared, twice")
 }
 
-/// Asks the window to close as a window manager's close button does: a `WM_DELETE_WINDOW`
-/// client message (no window manager runs under Xvfb).
-fn close_like_a_window_manager(window: &str) {
-    use x11rb::protocol::xproto::{ClientMessageEvent, ConnectionExt as _, EventMask};
-    let window: u32 = window.parse().expect("xdotool prints a decimal window id");
-    let (conn, _) = x11rb::connect(None).expect("the X server");
-    let atom = |name: &[u8]| conn.intern_atom(false, name).unwrap().reply().unwrap().atom;
-    let (protocols, delete) = (atom(b"WM_PROTOCOLS"), atom(b"WM_DELETE_WINDOW"));
-    let event = ClientMessageEvent::new(32, window, protocols, [delete, 0, 0, 0, 0]);
-    // Checked: a round trip, so the server has taken the message before we disconnect.
-    conn.send_event(false, window, EventMask::NO_EVENT, event)
-        .unwrap()
-        .check()
-        .expect("the X server took the close message");
-}
-
 /// Closes the shell as a window manager does, waits for it to exit, and checks that it
 /// exited cleanly (status 0, no panic). A close that is not acted upon in 15 s is sent once
 /// more (as a user clicks twice; seen once in CI, not reproduced); a shell still running 15 s
 /// later is killed and the test fails, rather than hanging CI.
 fn close_and_wait(mut shell: std::process::Child, window: &str) {
     for attempt in 1..=2 {
-        close_like_a_window_manager(window);
+        let window: u32 = window.parse().expect("xdotool prints a decimal window id");
+        // No window manager runs under Xvfb: the message its close button sends.
+        x11_drive::X11::connect()
+            .and_then(|x| x.close(window))
+            .expect("the X server took the close message");
         let deadline = Instant::now() + Duration::from_secs(15);
         while Instant::now() < deadline {
             if shell.try_wait().unwrap().is_some() {

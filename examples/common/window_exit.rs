@@ -1,9 +1,57 @@
-//! How the window examples end (`#[path]`-included): print what the run did, save the last
-//! display if asked, or say in one line why the window could not run.
+//! What the window examples share (`#[path]`-included): the `--tick-rate` flag, and how a
+//! run ends: print what it did, save the last display if asked, or say in one line why the
+//! window could not run.
 
 use std::process::ExitCode;
 
-use frameless::window::RunReport;
+use frameless::window::{RunReport, TickRate};
+
+/// Parses `--tick-rate`: `display` (the monitor's refresh rate), `unlimited`, or a rate in
+/// hertz.
+pub fn parse_tick_rate(s: &str) -> Result<TickRate, String> {
+    match s {
+        "display" => Ok(TickRate::Display),
+        "unlimited" => Ok(TickRate::Unlimited),
+        hz => hz
+            .parse::<f32>()
+            .ok()
+            .map(TickRate::Hz)
+            .ok_or_else(|| format!("'{hz}' is not 'display', 'unlimited' or a rate in Hz"))
+            .and_then(|rate| rate.validate().map_err(|e| e.to_string())),
+    }
+}
+
+/// `--seconds`: a finite, positive number of seconds, at most a day.
+pub fn parse_seconds(s: &str) -> Result<std::time::Duration, String> {
+    s.parse::<f64>()
+        .ok()
+        .filter(|v| v.is_finite() && *v > 0.0 && *v <= 86_400.0)
+        .map(std::time::Duration::from_secs_f64)
+        .ok_or_else(|| format!("'{s}' is not a number of seconds from 0 to 86400"))
+}
+
+/// The report's rates and input latency in one line.
+fn rates(report: &RunReport) -> String {
+    let ms = |d: Option<std::time::Duration>| {
+        d.map_or("-".to_string(), |d| format!("{:.1}", d.as_secs_f64() * 1e3))
+    };
+    let secs = |d: Option<std::time::Duration>| {
+        d.map_or("-".to_string(), |d| format!("{:.3}", d.as_secs_f64()))
+    };
+    format!(
+        "{:.1} s: {:.1} ticks/s, {:.1} egui frames/s; tick interval {} ms; last tick at {} s; \
+         input latency over {} events: p50 {} ms, p99 {} ms, max {} ms",
+        report.elapsed.as_secs_f64(),
+        report.tick_rate(),
+        report.egui_frame_rate(),
+        ms(report.tick_interval),
+        secs(report.last_tick),
+        report.latency.count(),
+        ms(report.latency.p50()),
+        ms(report.latency.p99()),
+        ms(report.latency.max()),
+    )
+}
 
 /// The exit status of a window run: its report printed and, with `screenshot`, the last
 /// display saved as PNG; with no display, the headless command to run instead.
@@ -17,6 +65,7 @@ pub fn finish(
                 "{} ticks, {} egui frames, {} pixels presented",
                 report.ticks, report.egui_frames, report.pixels_presented
             );
+            println!("{}", rates(&report));
             if let (Some(path), Some(display)) = (screenshot, &report.display)
                 && let Err(e) = frameless::RgbaImage::from_display(display).save_png(path)
             {

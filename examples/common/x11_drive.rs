@@ -1,0 +1,205 @@
+//! Driving a window from outside, as a person and a window manager would (`#[path]`-included
+//! by `window_cost` and the window tests): find a process's window, move and press the pointer
+//! through the XTEST extension, close the window with `WM_DELETE_WINDOW`, and read a
+//! process's CPU time.
+
+use std::time::{Duration, Instant};
+
+use x11rb::connection::Connection;
+use x11rb::protocol::xproto::{
+    AtomEnum, ClientMessageEvent, ConnectionExt as _, EventMask, Window,
+};
+use x11rb::protocol::xtest::ConnectionExt as _;
+use x11rb::rust_connection::RustConnection;
+
+/// A connection to the X server of `DISPLAY`, with XTEST.
+pub struct X11 {
+    conn: RustConnection,
+    root: Window,
+}
+
+impl X11 {
+    /// Connects to `DISPLAY` and checks that XTEST is there.
+    pub fn connect() -> Result<X11, String> {
+        let (conn, screen) = x11rb::connect(None)
+            .map_err(|e| format!("cannot connect to the X server (run under xvfb-run -a): {e}"))?;
+        let root = conn.setup().roots[screen].root;
+        conn.xtest_get_version(2, 2)
+            .map_err(|e| e.to_string())?
+            .reply()
+            .map_err(|e| format!("the X server has no XTEST extension: {e}"))?;
+        Ok(X11 { conn, root })
+    }
+
+    fn atom(&self, name: &[u8]) -> Result<u32, String> {
+        Ok(self
+            .conn
+            .intern_atom(false, name)
+            .map_err(|e| e.to_string())?
+            .reply()
+            .map_err(|e| e.to_string())?
+            .atom)
+    }
+
+    /// The top-level window of process `pid` (by its `_NET_WM_PID`), waiting up to `timeout`
+    /// for it to be mapped; `None` if `still_running` says the process ended first.
+    pub fn find_window(
+        &self,
+        pid: u32,
+        timeout: Duration,
+        mut still_running: impl FnMut() -> bool,
+    ) -> Result<Option<Window>, String> {
+        let net_wm_pid = self.atom(b"_NET_WM_PID")?;
+        let deadline = Instant::now() + timeout;
+        while Instant::now() < deadline && still_running() {
+            let tree = self
+                .conn
+                .query_tree(self.root)
+                .map_err(|e| e.to_string())?
+                .reply()
+                .map_err(|e| e.to_string())?;
+            for w in tree.children {
+                let Ok(Ok(prop)) = self
+                    .conn
+                    .get_property(false, w, net_wm_pid, AtomEnum::CARDINAL, 0, 1)
+                    .map(|c| c.reply())
+                else {
+                    continue;
+                };
+                let mapped = self
+                    .conn
+                    .get_window_attributes(w)
+                    .ok()
+                    .and_then(|c| c.reply().ok())
+                    .is_some_and(|a| a.map_state == x11rb::protocol::xproto::MapState::VIEWABLE);
+                if mapped && prop.value32().and_then(|mut v| v.next()) == Some(pid) {
+                    return Ok(Some(w));
+                }
+            }
+            std::thread::sleep(Duration::from_millis(50));
+        }
+        Ok(None)
+    }
+
+    /// Where `window`'s top-left corner is on the screen.
+    pub fn origin(&self, window: Window) -> Result<(i16, i16), String> {
+        let at = self
+            .conn
+            .translate_coordinates(window, self.root, 0, 0)
+            .map_err(|e| e.to_string())?
+            .reply()
+            .map_err(|e| e.to_string())?;
+        Ok((at.dst_x, at.dst_y))
+    }
+
+    /// Moves the pointer to `(x, y)` on the screen.
+    pub fn move_to(&self, x: i16, y: i16) -> Result<(), String> {
+        const MOTION: u8 = 6;
+        self.fake(MOTION, 0, x, y)
+    }
+
+    /// Presses (`down`) or releases the left pointer button.
+    pub fn button(&self, down: bool) -> Result<(), String> {
+        const PRESS: u8 = 4;
+        const RELEASE: u8 = 5;
+        self.fake(if down { PRESS } else { RELEASE }, 1, 0, 0)
+    }
+
+    fn fake(&self, kind: u8, detail: u8, x: i16, y: i16) -> Result<(), String> {
+        self.conn
+            .xtest_fake_input(kind, detail, 0, self.root, x, y, 0)
+            .map_err(|e| e.to_string())?;
+        self.conn.flush().map_err(|e| e.to_string())
+    }
+
+    /// Drags with the left button from `start` round a circle of `radius` pixels below it
+    /// (one turn every two seconds) for `length`, at `rate` pointer events a second, each
+    /// sent on its own schedule. Returns how many motion events were sent.
+    pub fn drag_circle(
+        &self,
+        start: (i16, i16),
+        radius: f32,
+        length: Duration,
+        rate: f64,
+    ) -> Result<u64, String> {
+        self.move_to(start.0, start.1)?;
+        std::thread::sleep(Duration::from_millis(100));
+        self.button(true)?;
+        let began = Instant::now();
+        let events = (length.as_secs_f64() * rate).round() as u64;
+        for k in 1..=events {
+            let at = began + Duration::from_secs_f64(k as f64 / rate);
+            if let Some(wait) = at.checked_duration_since(Instant::now()) {
+                std::thread::sleep(wait);
+            }
+            let angle = (k as f64 / rate) * std::f64::consts::PI;
+            let (sin, cos) = angle.sin_cos();
+            let x = f64::from(start.0) + f64::from(radius) * sin;
+            let y = f64::from(start.1) + f64::from(radius) * (1.0 - cos);
+            self.move_to(x.round() as i16, y.round() as i16)?;
+        }
+        self.button(false)?;
+        Ok(events)
+    }
+
+    /// Asks `window` to close as a window manager's close button does: a `WM_DELETE_WINDOW`
+    /// client message, taken by the server before this returns.
+    pub fn close(&self, window: Window) -> Result<(), String> {
+        let (protocols, delete) = (self.atom(b"WM_PROTOCOLS")?, self.atom(b"WM_DELETE_WINDOW")?);
+        let event = ClientMessageEvent::new(32, window, protocols, [delete, 0, 0, 0, 0]);
+        self.conn
+            .send_event(false, window, EventMask::NO_EVENT, event)
+            .map_err(|e| e.to_string())?
+            .check()
+            .map_err(|e| format!("the X server refused the close message: {e}"))
+    }
+}
+
+/// Process `pid`'s CPU time so far (user and system, all threads), from `/proc`.
+pub fn cpu_time(pid: u32) -> Option<Duration> {
+    let stat = std::fs::read_to_string(format!("/proc/{pid}/stat")).ok()?;
+    // The command name (field 2) may hold spaces; the fields after its ')' are plain.
+    let fields: Vec<&str> = stat.rsplit_once(')')?.1.split_whitespace().collect();
+    // utime and stime are fields 14 and 15 of the whole line, 12 and 13 after the name.
+    let ticks: u64 = fields.get(11)?.parse::<u64>().ok()? + fields.get(12)?.parse::<u64>().ok()?;
+    Some(Duration::from_secs_f64(
+        ticks as f64 / clock_ticks_per_second(),
+    ))
+}
+
+/// The kernel's clock ticks per second for `/proc` times (`getconf CLK_TCK`; 100 on Linux
+/// wherever it is not said).
+fn clock_ticks_per_second() -> f64 {
+    static TICKS: std::sync::OnceLock<f64> = std::sync::OnceLock::new();
+    *TICKS.get_or_init(|| {
+        std::process::Command::new("getconf")
+            .arg("CLK_TCK")
+            .output()
+            .ok()
+            .and_then(|o| String::from_utf8(o.stdout).ok())
+            .and_then(|s| s.trim().parse().ok())
+            .filter(|&t: &f64| t > 0.0)
+            .unwrap_or(100.0)
+    })
+}
+
+/// The process id of the X server of `DISPLAY` (`Xvfb :99`, `Xorg :0`): a process whose
+/// command line names the display, for its CPU time.
+pub fn x_server_pid() -> Option<u32> {
+    let display = std::env::var("DISPLAY").ok()?;
+    let number = display.rsplit_once(':')?.1.split('.').next()?.to_string();
+    let wanted = format!(":{number}");
+    std::fs::read_dir("/proc")
+        .ok()?
+        .flatten()
+        .find_map(|entry| {
+            let pid: u32 = entry.file_name().to_str()?.parse().ok()?;
+            let cmdline = std::fs::read(entry.path().join("cmdline")).ok()?;
+            let mut args = cmdline.split(|&b| b == 0).map(String::from_utf8_lossy);
+            let program = args.next()?;
+            let server = ["Xvfb", "Xorg", "X", "Xwayland"]
+                .iter()
+                .any(|name| program.rsplit('/').next() == Some(name));
+            (server && args.any(|a| a == wanted)).then_some(pid)
+        })
+}

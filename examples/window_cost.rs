@@ -1,0 +1,328 @@
+//! What frameless costs in a real window, as a person meets it: process CPU time per second
+//! (the app's and the X server's), ticks and egui frames per second, and input latency, for
+//! a scripted drag in egui's demo (frameless at n = 1, 2, 4, and egui_software_backend's own
+//! runner) and for the shell's animations (n = 1, 2, 4). One run per row, all in one sitting.
+//!
+//! cargo build --release --all-features --examples
+//! env -u WAYLAND_DISPLAY xvfb-run -a -s "-screen 0 1280x1024x24" cargo run --release --all-features --example window_cost
+//!
+//! The drag: the Widget Gallery's title bar pressed and moved round a circle (one turn every
+//! two seconds) by XTEST pointer events at `--rate` a second for `--seconds`. CPU is measured
+//! from the press to the release; rates from the press to the close; latency is what the
+//! frameless runner reports (the peer's runner does not measure it).
+
+use std::process::{Child, Command, ExitCode, Stdio};
+use std::time::{Duration, Instant};
+
+use clap::Parser;
+
+#[path = "common/cli.rs"]
+#[allow(dead_code, reason = "shared by the examples, each uses a part")]
+mod cli;
+
+#[path = "common/x11_drive.rs"]
+mod x11_drive;
+
+use x11_drive::X11;
+
+/// Measure CPU and latency of frameless in a real window against full redraw and the peer.
+#[derive(Parser, Debug)]
+#[command(long_about = None)]
+struct Cli {
+    /// How long each drag and each animation is measured, in seconds.
+    #[arg(long, default_value_t = 8.0)]
+    seconds: f64,
+    /// Pointer events a second during the drag.
+    #[arg(long, default_value_t = 60.0)]
+    rate: f64,
+    /// Which runs: `all`, `drag` (egui's demo and the peer) or `shell`.
+    #[arg(long, default_value = "all", value_parser = ["all", "drag", "shell"])]
+    only: String,
+    /// Arguments passed on to every frameless app (for example `--tick-rate=unlimited`).
+    #[arg(long, allow_hyphen_values = true)]
+    app_args: Vec<String>,
+}
+
+/// Where the drag presses: on the Widget Gallery's title bar, in window coordinates, at the
+/// default 1280x800 size (the same place in egui 0.34's and 0.37's demos).
+const PRESS: (i16, i16) = (880, 57);
+/// The circle's radius in pixels.
+const RADIUS: f32 = 130.0;
+/// Time for a new window to lay out and fade in before measuring.
+const SETTLE: Duration = Duration::from_millis(1500);
+
+/// One measured run.
+struct Row {
+    run: String,
+    app_cpu: f64,
+    x_cpu: Option<f64>,
+    ticks: Option<f64>,
+    frames: Option<f64>,
+    latency: Option<String>,
+}
+
+fn main() -> ExitCode {
+    cli::main::<Cli>(|cli| {
+        if !(cli.seconds.is_finite() && cli.seconds > 0.0 && cli.seconds <= 600.0) {
+            return Err(format!("--seconds {} must be from 0 to 600", cli.seconds));
+        }
+        if !(cli.rate.is_finite() && cli.rate >= 1.0 && cli.rate <= 1000.0) {
+            return Err(format!(
+                "--rate {} must be from 1 to 1000 events a second",
+                cli.rate
+            ));
+        }
+        let x11 = X11::connect()?;
+        let x_pid = x11_drive::x_server_pid();
+        if x_pid.is_none() {
+            eprintln!("note: the X server's process was not found; its CPU is not measured");
+        }
+        let length = Duration::from_secs_f64(cli.seconds);
+        let mut rows = Vec::new();
+        if cli.only != "shell" {
+            for n in [1, 2, 4] {
+                let mut args = vec![format!("--grid={n}")];
+                args.extend(cli.app_args.iter().cloned());
+                let run = format!("egui demo, drag, frameless n = {n}");
+                rows.push(drag(
+                    &x11,
+                    x_pid,
+                    &run,
+                    "egui_demo",
+                    &args,
+                    length,
+                    cli.rate,
+                )?);
+            }
+            let run = "egui 0.34 demo, drag, egui_software_backend's runner".to_string();
+            rows.push(drag(
+                &x11,
+                x_pid,
+                &run,
+                "peer_window",
+                &[],
+                length,
+                cli.rate,
+            )?);
+        }
+        if cli.only != "drag" {
+            for n in [1, 2, 4] {
+                let mut args = vec![format!("--grid={n}")];
+                args.extend(cli.app_args.iter().cloned());
+                let run = format!("shell, animating, frameless n = {n}");
+                rows.push(animate(&x11, x_pid, &run, &args, length)?);
+            }
+        }
+        print_table(&rows);
+        Ok(())
+    })
+}
+
+/// The example `name`, built beside this one.
+fn example(name: &str) -> Result<std::path::PathBuf, String> {
+    let path = std::env::current_exe()
+        .map_err(|e| e.to_string())?
+        .with_file_name(format!("{name}{}", std::env::consts::EXE_SUFFIX));
+    if path.exists() {
+        Ok(path)
+    } else {
+        Err(format!(
+            "{} is not built; run `cargo build --release --all-features --examples` first",
+            path.display()
+        ))
+    }
+}
+
+/// Starts example `name` and waits for its window.
+fn open(x11: &X11, name: &str, args: &[String]) -> Result<(Child, u32), String> {
+    let mut child = Command::new(example(name)?)
+        .args(args)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .map_err(|e| format!("cannot start {name}: {e}"))?;
+    let window = x11.find_window(child.id(), Duration::from_secs(30), || {
+        child.try_wait().ok().flatten().is_none()
+    })?;
+    match window {
+        Some(w) => Ok((child, w)),
+        None => {
+            child.kill().ok();
+            let out = child.wait_with_output().map_err(|e| e.to_string())?;
+            Err(format!(
+                "{name}'s window did not appear: {}",
+                String::from_utf8_lossy(&out.stderr).trim()
+            ))
+        }
+    }
+}
+
+/// Closes the window and returns what the app printed.
+fn close(x11: &X11, mut child: Child, window: u32, name: &str) -> Result<String, String> {
+    x11.close(window)?;
+    let deadline = Instant::now() + Duration::from_secs(15);
+    while child.try_wait().map_err(|e| e.to_string())?.is_none() {
+        if Instant::now() > deadline {
+            child.kill().ok();
+            return Err(format!(
+                "{name} did not close within 15 s of WM_DELETE_WINDOW"
+            ));
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    let out = child.wait_with_output().map_err(|e| e.to_string())?;
+    if !out.status.success() {
+        return Err(format!(
+            "{name} exited with {}: {}",
+            out.status,
+            String::from_utf8_lossy(&out.stderr).trim()
+        ));
+    }
+    Ok(String::from_utf8_lossy(&out.stdout).into_owned())
+}
+
+/// CPU seconds of the app and the X server so far.
+fn cpu(app: u32, x: Option<u32>) -> Result<(Duration, Option<Duration>), String> {
+    let app = x11_drive::cpu_time(app).ok_or("cannot read the app's CPU time")?;
+    Ok((app, x.and_then(x11_drive::cpu_time)))
+}
+
+fn drag(
+    x11: &X11,
+    x_pid: Option<u32>,
+    run: &str,
+    name: &str,
+    args: &[String],
+    length: Duration,
+    rate: f64,
+) -> Result<Row, String> {
+    eprintln!("{run} ...");
+    let (child, window) = open(x11, name, args)?;
+    std::thread::sleep(SETTLE);
+    let (ox, oy) = x11.origin(window)?;
+    let (app0, x0) = cpu(child.id(), x_pid)?;
+    let began = Instant::now();
+    x11.drag_circle((ox + PRESS.0, oy + PRESS.1), RADIUS, length, rate)?;
+    let wall = began.elapsed().as_secs_f64();
+    let (app1, x1) = cpu(child.id(), x_pid)?;
+    let out = close(x11, child, window, name)?;
+    // "since the first press: T ticks, F egui frames in S s" (the peer: "F egui frames in S s").
+    let since = out
+        .lines()
+        .find_map(|l| l.strip_prefix("since the first press: "))
+        .ok_or_else(|| format!("{name} printed no count since the press: {out}"))?;
+    let words: Vec<&str> = since.split_whitespace().collect();
+    let number = |before: &str| -> Option<f64> {
+        let k = words
+            .iter()
+            .position(|w| w.trim_end_matches(',') == before)?;
+        words.get(k.checked_sub(1)?)?.parse().ok()
+    };
+    let seconds = words
+        .iter()
+        .rev()
+        .nth(1)
+        .and_then(|w| w.parse::<f64>().ok())
+        .filter(|&s| s > 0.0)
+        .ok_or_else(|| format!("{name}: no duration in '{since}'"))?;
+    Ok(Row {
+        run: run.to_string(),
+        app_cpu: (app1 - app0).as_secs_f64() / wall,
+        x_cpu: x0.zip(x1).map(|(a, b)| (b - a).as_secs_f64() / wall),
+        ticks: number("ticks").map(|t| t / seconds),
+        frames: number("egui").map(|f| f / seconds),
+        latency: latency(&out),
+    })
+}
+
+fn animate(
+    x11: &X11,
+    x_pid: Option<u32>,
+    run: &str,
+    args: &[String],
+    length: Duration,
+) -> Result<Row, String> {
+    eprintln!("{run} ...");
+    let (child, window) = open(x11, "shell", args)?;
+    // Park the pointer outside the window, so that only the animations run.
+    x11.move_to(1279, 1023)?;
+    std::thread::sleep(SETTLE);
+    let (app0, x0) = cpu(child.id(), x_pid)?;
+    let began = Instant::now();
+    std::thread::sleep(length);
+    let wall = began.elapsed().as_secs_f64();
+    let (app1, x1) = cpu(child.id(), x_pid)?;
+    let out = close(x11, child, window, "shell")?;
+    // "N ticks, M egui frames, P pixels presented", then "S s: R ticks/s, F egui frames/s; ..."
+    let rates = out
+        .lines()
+        .find(|l| l.contains(" ticks/s, "))
+        .ok_or_else(|| format!("the shell printed no rates: {out}"))?;
+    let rate_of = |unit: &str| -> Option<f64> {
+        let words: Vec<&str> = rates.split_whitespace().collect();
+        let k = words
+            .iter()
+            .position(|w| w.trim_end_matches([',', ';']) == unit)?;
+        words.get(k.checked_sub(1)?)?.parse().ok()
+    };
+    Ok(Row {
+        run: run.to_string(),
+        app_cpu: (app1 - app0).as_secs_f64() / wall,
+        x_cpu: x0.zip(x1).map(|(a, b)| (b - a).as_secs_f64() / wall),
+        ticks: rate_of("ticks/s"),
+        frames: rate_of("frames/s"),
+        latency: None,
+    })
+}
+
+/// "p50 / p99 / max" from a frameless app's printed latency line.
+fn latency(out: &str) -> Option<String> {
+    let line = out.lines().find(|l| l.contains("input latency over"))?;
+    let value = |key: &str| -> Option<String> {
+        let rest = line.split(key).nth(1)?;
+        Some(rest.split_whitespace().next()?.to_string())
+    };
+    Some(format!(
+        "{} / {} / {}",
+        value("p50 ")?,
+        value("p99 ")?,
+        value("max ")?
+    ))
+}
+
+fn print_table(rows: &[Row]) {
+    let pct = |v: f64| format!("{:.0}%", v * 100.0);
+    let opt = |v: Option<f64>, f: &dyn Fn(f64) -> String| v.map_or("-".to_string(), f);
+    println!(
+        "| run | app CPU (of one core) | X server CPU | ticks/s | egui frames/s | input latency p50 / p99 / max, ms |"
+    );
+    println!("|---|---|---|---|---|---|");
+    for r in rows {
+        println!(
+            "| {} | {} | {} | {} | {} | {} |",
+            r.run,
+            pct(r.app_cpu),
+            opt(r.x_cpu, &pct),
+            opt(r.ticks, &|v| format!("{v:.0}")),
+            opt(r.frames, &|v| format!("{v:.0}")),
+            r.latency.as_deref().unwrap_or("-"),
+        );
+    }
+    let cpu_of = |run: &str| rows.iter().find(|r| r.run == run).map(|r| r.app_cpu);
+    let ratio = |a: &str, b: &str, label: &str| {
+        if let (Some(a), Some(b)) = (cpu_of(a), cpu_of(b))
+            && b > 0.0
+        {
+            println!("- {label}: {:.2}", a / b);
+        }
+    };
+    println!();
+    println!("App CPU ratios:");
+    let drag = |n: u32| format!("egui demo, drag, frameless n = {n}");
+    let shell = |n: u32| format!("shell, animating, frameless n = {n}");
+    let peer = "egui 0.34 demo, drag, egui_software_backend's runner";
+    ratio(&drag(2), &drag(1), "drag, n = 2 / n = 1");
+    ratio(&drag(2), peer, "drag, n = 2 / egui_software_backend");
+    ratio(&drag(4), &drag(2), "drag, n = 4 / n = 2");
+    ratio(&shell(2), &shell(1), "shell, n = 2 / n = 1");
+}
