@@ -325,6 +325,8 @@ pub fn run(options: WindowOptions, app: impl WindowApp) -> Result<RunReport, Err
         inputs: InputClock::default(),
         opened: None,
     };
+    // The window and what holds its objects are released in `exiting`, while the event loop
+    // (which `run_app` consumes) still holds the connection to the display.
     event_loop.run_app(&mut runner).map_err(window_error)?;
     if let Some(running) = runner.running.take() {
         runner.report.display = Some(running.stage.compositor.display().clone());
@@ -462,8 +464,8 @@ fn softbuffer_error(e: softbuffer::SoftBufferError) -> Error {
 
 struct Running {
     window: Rc<Window>,
-    surface: softbuffer::Surface<Rc<Window>, Rc<Window>>,
-    _context: softbuffer::Context<Rc<Window>>,
+    surface: softbuffer::Surface<winit::event_loop::OwnedDisplayHandle, Rc<Window>>,
+    _context: softbuffer::Context<winit::event_loop::OwnedDisplayHandle>,
     egui: egui_winit::State,
     stage: Stage,
     /// egui wants a new frame (input arrived, or its repaint time came).
@@ -624,7 +626,8 @@ impl<A: WindowApp> Runner<A> {
                 self.options.size.1,
             ));
         let window = Rc::new(event_loop.create_window(attributes).map_err(window_error)?);
-        let context = softbuffer::Context::new(window.clone()).map_err(softbuffer_error)?;
+        let context = softbuffer::Context::new(event_loop.owned_display_handle())
+            .map_err(softbuffer_error)?;
         let surface =
             softbuffer::Surface::new(&context, window.clone()).map_err(softbuffer_error)?;
         let ctx = egui::Context::default();
@@ -817,6 +820,18 @@ impl<A: WindowApp> ApplicationHandler for Runner<A> {
             .is_some_and(|n| self.report.ticks >= n)
         {
             event_loop.exit();
+        }
+    }
+
+    fn exiting(&mut self, _event_loop: &ActiveEventLoop) {
+        // The order matters: on Wayland, egui-winit's clipboard runs a thread with its own
+        // queue on the event loop's display connection, and the softbuffer surface and the
+        // window hold objects of it too. `EventLoop::run_app` drops the connection when it
+        // returns; anything of it destroyed later destroys its proxies on a closed display
+        // (smithay-clipboard's thread segfaulted in `wl_proxy_destroy` at every exit). So
+        // everything of the window goes here, while the connection is still open.
+        if let Some(running) = self.running.take() {
+            self.report.display = Some(running.stage.compositor.display().clone());
         }
     }
 
