@@ -404,3 +404,68 @@ fn regression_a_window_moving_across_a_tiny_display_damages_it() {
     );
     assert_eq!(c.display(), &full);
 }
+
+/// A real SVG, not written for these tests: a plot plotters drew for the README (a white
+/// full-window background, anti-aliased lines and text).
+const PLOT_SVG: &[u8] = include_bytes!("../docs/accuracy/pareto-svg.svg");
+
+#[test]
+fn a_still_svg_finds_no_damage_and_refines_to_full_redraw() {
+    // The renderer's route (`render --svg F --damage`): the scene's own damage through
+    // `scenes::tick`. Before the SVG scene reported damage, every tick damaged everything and
+    // a still SVG never refined (33 dB after 16 ticks).
+    let mut scene = svg::SvgScene::from_data(PLOT_SVG, (0.0, 0.0), true).unwrap();
+    let size = scene.size().unwrap();
+    let full = scenes::reference(&mut scene, size, Settings::default(), 0.0);
+    for n in 2..=4 {
+        let mut c = Compositor::new(
+            size,
+            Settings::new(Grid::new(n).unwrap()).with_damage_tracking(true),
+        );
+        let mut ticks = 0;
+        while !c.is_settled() {
+            scenes::tick(&mut c, &mut scene);
+            ticks += 1;
+            assert!(ticks < 100, "n = {n}: never settled");
+        }
+        assert!(
+            c.display() == &full,
+            "n = {n}: settled after {ticks} ticks, but not to full redraw"
+        );
+        for _ in 0..20 {
+            let report = scenes::tick(&mut c, &mut scene);
+            assert_eq!(report.painted_pixels, 0, "n = {n}: a still SVG painted");
+        }
+    }
+}
+
+#[test]
+fn a_moving_svg_damages_what_it_covered_and_covers() {
+    // Without refinement, painting only the SVG's own damage shows, tick for tick, what
+    // painting everything shows. It moves further than a 64-pixel tile each tick, so what it
+    // covered is in tiles of its own (reporting the new bounds alone fails here: checked).
+    let doc = br##"<svg xmlns="http://www.w3.org/2000/svg" width="90" height="60">
+        <circle cx="45" cy="30" r="26" fill="#e0a030" stroke="#203040" stroke-width="1.5"/>
+        <path d="M5 55 L85 5" stroke="#c02020" stroke-width="0.7"/></svg>"##;
+    let mut scene = svg::SvgScene::from_data(doc, (70.0, 45.0), true).unwrap();
+    let size = Size::new(900, 600).unwrap();
+    for n in [2, 3] {
+        let plain_settings =
+            Settings::new(Grid::new(n).unwrap()).with_background(scene.background());
+        let mut plain = Compositor::new(size, plain_settings);
+        let mut damaged = Compositor::new(
+            size,
+            plain_settings
+                .with_damage_tracking(true)
+                .with_refinement(false),
+        );
+        let mut painted = 0u64;
+        for tick in 0..12 {
+            scenes::tick(&mut plain, &mut scene);
+            painted += scenes::tick(&mut damaged, &mut scene).painted_pixels;
+            assert!(damaged.display() == plain.display(), "n = {n}, tick {tick}");
+        }
+        let everything = 12 * u64::from(900u32.div_ceil(n)) * u64::from(600u32.div_ceil(n));
+        assert!(painted < everything, "n = {n}: damage saved nothing");
+    }
+}

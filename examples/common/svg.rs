@@ -6,7 +6,7 @@ use std::sync::{Arc, OnceLock};
 
 use frameless::scenes::Scene;
 use frameless::tiny_skia::{self, Transform};
-use frameless::{Canvas, PhaseTarget, Size};
+use frameless::{Canvas, PhaseTarget, PixelRect, Size};
 use resvg::usvg;
 
 /// Device coordinates beyond this are not given to resvg: tiny-skia shifts path bounds left by
@@ -122,14 +122,48 @@ impl SvgScene {
     }
 }
 
+impl SvgScene {
+    /// Where the document is drawn at `time`: moved by its velocity.
+    fn shift(&self, time: f64) -> Transform {
+        Transform::from_translate(
+            (f64::from(self.velocity.0) * time) as f32,
+            (f64::from(self.velocity.1) * time) as f32,
+        )
+    }
+}
+
+/// How far past a shape's bounds a grid's anti-aliasing reaches: a phase pixel's footprint
+/// is `n` display pixels wide (`n` at most 4), plus one for rounding.
+const DAMAGE_MARGIN: f32 = 5.0;
+
 impl Scene for SvgScene {
     fn paint(&mut self, target: &mut PhaseTarget, time: f64) {
         target.canvas().fill(tiny_skia::Color::WHITE);
-        let shift = Transform::from_translate(
-            (f64::from(self.velocity.0) * time) as f32,
-            (f64::from(self.velocity.1) * time) as f32,
-        );
-        render_guarded(&self.tree, shift, target);
+        render_guarded(&self.tree, self.shift(time), target);
+    }
+
+    /// A still document changes nothing. A moving one changes what it covered at `from` and
+    /// covers at `to`: its painted bounds (strokes, filters and all) at both times; the white
+    /// under it stays.
+    fn damage(&mut self, size: Size, from: f64, to: f64) -> Option<Vec<PixelRect>> {
+        if self.velocity == (0.0, 0.0) {
+            return Some(Vec::new());
+        }
+        let Some(bounds) = self.tree.root().abs_layer_bounding_box() else {
+            return Some(Vec::new()); // Nothing is drawn.
+        };
+        let at = |time: f64| {
+            let moved = bounds.transform(self.shift(time))?;
+            Some(PixelRect::covering(
+                moved.left() - DAMAGE_MARGIN,
+                moved.top() - DAMAGE_MARGIN,
+                moved.right() + DAMAGE_MARGIN,
+                moved.bottom() + DAMAGE_MARGIN,
+                size,
+            ))
+        };
+        // A shift that cannot be worked out (not finite): everything, to be safe.
+        Some(vec![at(from)?, at(to)?])
     }
 }
 
