@@ -26,6 +26,9 @@ struct Cli {
     /// Grid size n: each tick renders 1/n^2 of the pixels (1 = full redraw).
     #[arg(long, default_value_t = 2, value_parser = clap::value_parser!(u32).range(1..=4))]
     grid: u32,
+    /// The window's inner size in logical points, WIDTHxHEIGHT.
+    #[arg(long, default_value = "1280x800", value_parser = cli::parse_size)]
+    size: frameless::Size,
     /// Close after this many ticks and print what was done (ticks continuously until then).
     #[arg(long)]
     exit_after_ticks: Option<u64>,
@@ -55,6 +58,7 @@ fn main() -> ExitCode {
         title: format!("frameless: egui demo, n = {}", grid.n()),
         grid,
         exit_after_ticks: cli.exit_after_ticks,
+        size: (f64::from(cli.size.width()), f64::from(cli.size.height())),
         exit_after: cli.seconds,
         tick_rate: cli.tick_rate,
         ..WindowOptions::default()

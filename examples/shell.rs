@@ -966,6 +966,7 @@ fn main() -> ExitCode {
         exit_after_ticks: cli.ticks,
         exit_after: cli.seconds,
         tick_rate: cli.tick_rate.unwrap_or_default(),
+        ..WindowOptions::default()
     };
     let result = if cli.headless {
         if cli.tick_rate.is_some() {

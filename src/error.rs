@@ -58,6 +58,10 @@ pub enum Error {
     /// [`TickRate::Hz`](crate::window::TickRate::Hz)).
     #[cfg(feature = "window")]
     TickRate(f32),
+    /// A scale factor for [`run_offscreen`](crate::window::run_offscreen) outside 0.25 to 8
+    /// (or not finite), or one given to a window, whose monitor decides its own.
+    #[cfg(feature = "window")]
+    PixelsPerPoint(f32),
 }
 
 impl fmt::Display for Error {
@@ -104,6 +108,12 @@ impl fmt::Display for Error {
                  TickRate::Display or TickRate::Unlimited",
                 crate::window::TickRate::MIN_HZ,
                 crate::window::TickRate::MAX_HZ
+            ),
+            #[cfg(feature = "window")]
+            Error::PixelsPerPoint(ppp) => write!(
+                f,
+                "pixels per point {ppp}: offscreen, the scale must be from 0.25 to 8; a \
+                 window takes its monitor's scale factor, so leave pixels_per_point at None"
             ),
         }
     }

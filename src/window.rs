@@ -42,6 +42,11 @@ pub struct WindowOptions {
     /// never what they draw. Default: [`TickRate::Display`], once per refresh of the
     /// window's monitor.
     pub tick_rate: TickRate,
+    /// Offscreen ([`run_offscreen`]): the scale factor to render at, in pixels per point, as
+    /// a monitor's would be (from 0.25 to 8); the display is `size` times it, rounded. In a
+    /// window the monitor's scale factor rules, so [`run`] refuses `Some`. Default: `None`,
+    /// one pixel a point.
+    pub pixels_per_point: Option<f32>,
 }
 
 impl Default for WindowOptions {
@@ -53,6 +58,7 @@ impl Default for WindowOptions {
             exit_after_ticks: None,
             exit_after: None,
             tick_rate: TickRate::Display,
+            pixels_per_point: None,
         }
     }
 }
@@ -306,6 +312,9 @@ impl<F: FnMut(&mut egui::Ui)> WindowApp for EguiOnly<F> {
 /// As [`run_egui`].
 pub fn run(options: WindowOptions, app: impl WindowApp) -> Result<RunReport, Error> {
     let rate = options.tick_rate.validate()?;
+    if let Some(ppp) = options.pixels_per_point {
+        return Err(Error::PixelsPerPoint(ppp));
+    }
     let mut builder = EventLoop::builder();
     #[cfg(target_os = "linux")]
     {
@@ -341,22 +350,30 @@ pub fn run(options: WindowOptions, app: impl WindowApp) -> Result<RunReport, Err
 }
 
 /// Runs `app` as [`run`] does, without a window: the same egui frames, ticks and damage, at
-/// `options.size` in pixels (one pixel a point), with egui's clock at 60 ticks a second and
-/// no input. It stops once idle (the display settled, nothing animating, no egui frame
+/// `options.size` in points, times `options.pixels_per_point` (default 1) in pixels, as a
+/// window of that logical size on a monitor of that scale factor; with egui's clock at 60
+/// ticks a second and no input. It stops once idle (the display settled, nothing animating, no egui frame
 /// asked for), or after `options.exit_after_ticks` ticks (each painting everything, as
 /// [`run`] does then), or after `max_ticks` ticks of that clock. `report.display` is what a
 /// window would show: for screenshot tests of an app and for checking what a window showed.
 ///
 /// # Errors
-/// [`Error::ZeroSize`] or [`Error::TooLarge`] when `options.size` (rounded; not finite
-/// counts as zero) is not a display size.
+/// [`Error::ZeroSize`] or [`Error::TooLarge`] when `options.size` times the scale (rounded;
+/// not finite counts as zero) is not a display size; [`Error::PixelsPerPoint`] for a scale
+/// outside 0.25 to 8.
 pub fn run_offscreen(
     options: &WindowOptions,
     mut app: impl WindowApp,
     max_ticks: u64,
 ) -> Result<RunReport, Error> {
+    let ppp = options.pixels_per_point.unwrap_or(1.0);
+    if !(0.25..=8.0).contains(&ppp) {
+        return Err(Error::PixelsPerPoint(ppp));
+    }
     let (w, h) = options.size;
+    // As winit turns a logical size into a physical one: rounded.
     let side = |v: f64| {
+        let v = v * f64::from(ppp);
         if v.is_finite() {
             v.round().clamp(0.0, 1e9) as u32
         } else {
@@ -373,19 +390,25 @@ pub fn run_offscreen(
         .map_or(max_ticks, |n| n.min(max_ticks));
     // The clock's tick at which egui wants its next frame, if any.
     let mut frame_due = Some(0u64);
+    // egui's screen in points, as egui-winit makes it from the physical size.
     let screen = egui::Rect::from_min_size(
         egui::Pos2::ZERO,
-        egui::vec2(size.width() as f32, size.height() as f32),
+        egui::vec2(size.width() as f32, size.height() as f32) / ppp,
     );
     let mut clock = 0u64;
     while clock < max_ticks && report.ticks < last {
         if frame_due.is_some_and(|due| due <= clock) {
-            let input = egui::RawInput {
+            let mut input = egui::RawInput {
                 screen_rect: Some(screen),
                 time: Some(clock as f64 / 60.0),
                 predicted_dt: 1.0 / 60.0,
                 ..Default::default()
             };
+            input
+                .viewports
+                .entry(egui::ViewportId::ROOT)
+                .or_default()
+                .native_pixels_per_point = Some(ppp);
             let (_, delay) = stage.egui_frame(&ctx, input, &mut app);
             report.egui_frames += 1;
             frame_due = (delay < Duration::from_secs(3600))
