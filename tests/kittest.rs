@@ -230,3 +230,31 @@ fn with_grid_snapshots_show_the_frameless_display_converging_to_full_resolution(
         "not converged after n^2 ticks"
     );
 }
+
+#[test]
+fn fractional_scale_factors_match_their_snapshots() {
+    // egui_software_backend's users saw clipped text at 1.0833 and 1.5; vertices land off
+    // the pixel grid at these scales, and glyphs are rasterized at fractional sizes.
+    let mut results = egui_kittest::SnapshotResults::new();
+    for ppp in [1.0833f32, 1.25, 1.5] {
+        let mut harness = Harness::builder()
+            .with_size([240.0, 120.0])
+            .with_pixels_per_point(ppp)
+            .renderer(Renderer::new())
+            .build_ui_state(
+                |ui, count: &mut u32| {
+                    ui.heading("Counter");
+                    if ui.button("Add one").clicked() {
+                        *count += 1;
+                    }
+                    ui.label(format!("Clicked {count} times"));
+                },
+                0u32,
+            );
+        harness.get_by_label("Add one").click();
+        harness.run();
+        harness.snapshot_options(&format!("counter-ppp-{ppp}"), &exact());
+        results.extend_harness(&mut harness);
+    }
+    results.unwrap();
+}
