@@ -11,7 +11,7 @@
 //! from the press to the release; rates from the press to the close; latency is what the
 //! frameless runner reports (the peer's runner does not measure it).
 
-use std::process::{Child, Command, ExitCode, Stdio};
+use std::process::{Child, ExitCode};
 use std::time::{Duration, Instant};
 
 use clap::Parser;
@@ -135,26 +135,8 @@ fn example(name: &str) -> Result<std::path::PathBuf, String> {
 
 /// Starts example `name` and waits for its window.
 fn open(x11: &X11, name: &str, args: &[String]) -> Result<(Child, u32), String> {
-    let mut child = Command::new(example(name)?)
-        .args(args)
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .map_err(|e| format!("cannot start {name}: {e}"))?;
-    let window = x11.find_window(child.id(), Duration::from_secs(30), || {
-        child.try_wait().ok().flatten().is_none()
-    })?;
-    match window {
-        Some(w) => Ok((child, w)),
-        None => {
-            child.kill().ok();
-            let out = child.wait_with_output().map_err(|e| e.to_string())?;
-            Err(format!(
-                "{name}'s window did not appear: {}",
-                String::from_utf8_lossy(&out.stderr).trim()
-            ))
-        }
-    }
+    let args: Vec<&str> = args.iter().map(String::as_str).collect();
+    x11.start(&example(name)?, &args, &[])
 }
 
 /// Closes the window and returns what the app printed.

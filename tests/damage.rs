@@ -222,6 +222,39 @@ fn damage_never_changes_a_pixel_outside_its_tiles() {
     }
 }
 
+/// Ticks `scene` for `ticks` ticks at grid `n` twice, painting everything (the plain method)
+/// and painting only its damage without refinement, and checks that both show the same after
+/// every tick; returns the phase pixels the damaged run painted and the plain run's total.
+fn damage_shows_what_the_plain_method_shows(
+    scene: &mut dyn Scene,
+    name: &str,
+    size: Size,
+    n: u32,
+    ticks: u32,
+) -> (u64, u64) {
+    let plain_settings = Settings::new(Grid::new(n).unwrap()).with_background(scene.background());
+    let mut plain = Compositor::new(size, plain_settings);
+    let mut damaged = Compositor::new(
+        size,
+        plain_settings
+            .with_damage_tracking(true)
+            .with_refinement(false),
+    );
+    let mut painted = 0u64;
+    for tick in 0..ticks {
+        scenes::tick(&mut plain, scene);
+        painted += scenes::tick(&mut damaged, scene).painted_pixels;
+        assert!(
+            damaged.display() == plain.display(),
+            "{name}, n = {n}, tick {tick}: damage tracking shows other pixels"
+        );
+    }
+    let everything = u64::from(ticks)
+        * u64::from(size.width().div_ceil(n))
+        * u64::from(size.height().div_ceil(n));
+    (painted, everything)
+}
+
 #[test]
 fn without_refinement_damage_tracking_shows_what_the_plain_method_shows() {
     // The drag scene reports its own damage; painting only that (and whatever still tiles
@@ -230,26 +263,8 @@ fn without_refinement_damage_tracking_shows_what_the_plain_method_shows() {
     for name in ["drag", "fade", "spin"] {
         for n in 2..=4 {
             let mut scene = scenes::builtin(name, SceneOptions::default()).unwrap();
-            let plain_settings =
-                Settings::new(Grid::new(n).unwrap()).with_background(scene.background());
-            let mut plain = Compositor::new(size, plain_settings);
-            let mut damaged = Compositor::new(
-                size,
-                plain_settings
-                    .with_damage_tracking(true)
-                    .with_refinement(false),
-            );
-            let mut painted = 0u64;
-            for tick in 0..40 {
-                scenes::tick(&mut plain, scene.as_mut());
-                painted += scenes::tick(&mut damaged, scene.as_mut()).painted_pixels;
-                assert_eq!(
-                    damaged.display(),
-                    plain.display(),
-                    "{name}, n = {n}, tick {tick}"
-                );
-            }
-            let everything = 40 * (u64::from(360u32.div_ceil(n)) * u64::from(240u32.div_ceil(n)));
+            let (painted, everything) =
+                damage_shows_what_the_plain_method_shows(scene.as_mut(), name, size, n, 40);
             println!("{name}, n = {n}: painted {painted} of {everything} phase pixels");
             assert!(
                 painted < everything,
@@ -450,22 +465,8 @@ fn a_moving_svg_damages_what_it_covered_and_covers() {
     let mut scene = svg::SvgScene::from_data(doc, (70.0, 45.0), true).unwrap();
     let size = Size::new(900, 600).unwrap();
     for n in [2, 3] {
-        let plain_settings =
-            Settings::new(Grid::new(n).unwrap()).with_background(scene.background());
-        let mut plain = Compositor::new(size, plain_settings);
-        let mut damaged = Compositor::new(
-            size,
-            plain_settings
-                .with_damage_tracking(true)
-                .with_refinement(false),
-        );
-        let mut painted = 0u64;
-        for tick in 0..12 {
-            scenes::tick(&mut plain, &mut scene);
-            painted += scenes::tick(&mut damaged, &mut scene).painted_pixels;
-            assert!(damaged.display() == plain.display(), "n = {n}, tick {tick}");
-        }
-        let everything = 12 * u64::from(900u32.div_ceil(n)) * u64::from(600u32.div_ceil(n));
+        let (painted, everything) =
+            damage_shows_what_the_plain_method_shows(&mut scene, "moving svg", size, n, 12);
         assert!(painted < everything, "n = {n}: damage saved nothing");
     }
 }

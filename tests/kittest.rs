@@ -253,7 +253,7 @@ fn fractional_scale_factors_match_their_snapshots() {
             );
         harness.get_by_label("Add one").click();
         harness.run();
-        harness.snapshot_options(&format!("counter-ppp-{ppp}"), &exact());
+        harness.snapshot_options(format!("counter-ppp-{ppp}"), &exact());
         results.extend_harness(&mut harness);
     }
     results.unwrap();

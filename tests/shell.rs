@@ -258,8 +258,10 @@ fn the_shell_survives_resizing_unmapping_and_rapid_switching_while_dragging() {
         xdotool(step);
         std::thread::sleep(Duration::from_millis(250));
     }
-    // Until the script has paused the animations and the display has settled.
-    std::thread::sleep(Duration::from_secs(4));
+    // Until the script has paused the animations and the display has settled: its 301
+    // ticks take 5 s at the default 60 Hz pace (none run while unmapped), counted from the
+    // shell's start, 2 s before this.
+    std::thread::sleep(Duration::from_secs(7));
     grab_screen(&screen, 1000, 640);
     close_and_wait(shell, &window);
     let presented = frameless::RgbaImage::load_png(&presented).unwrap();

@@ -4,7 +4,7 @@
 //! pixels per point.
 #![cfg(all(feature = "window", feature = "tiny-skia"))]
 
-use std::process::{Command, Stdio};
+use std::process::Command;
 use std::time::Duration;
 
 use frameless::window::{WindowApp, WindowOptions, run_egui, run_offscreen};
@@ -52,26 +52,24 @@ fn scaled_windows_show_what_they_present_and_what_offscreen_renders() {
     std::fs::create_dir_all(&dir).unwrap();
     for scale in [1.25f32, 1.5, 2.0] {
         let presented = dir.join(format!("presented-{scale}.png"));
-        let app = Command::new(support::example("egui_demo"))
-            .args([
-                "--size",
-                &format!("{}x{}", POINTS.0, POINTS.1),
-                "--grid",
-                "2",
-                "--seconds",
-                "3",
-                "--screenshot",
-                presented.to_str().unwrap(),
-            ])
-            .env("WINIT_X11_SCALE_FACTOR", scale.to_string())
-            .stdout(Stdio::piped())
-            .stderr(Stdio::piped())
-            .spawn()
+        let size = format!("{}x{}", POINTS.0, POINTS.1);
+        let scale_factor = scale.to_string();
+        let (app, window) = x11
+            .start(
+                &support::example("egui_demo"),
+                &[
+                    "--size",
+                    &size,
+                    "--grid",
+                    "2",
+                    "--seconds",
+                    "3",
+                    "--screenshot",
+                    presented.to_str().unwrap(),
+                ],
+                &[("WINIT_X11_SCALE_FACTOR", &scale_factor)],
+            )
             .unwrap();
-        let window = x11
-            .find_window(app.id(), Duration::from_secs(30), || true)
-            .unwrap()
-            .expect("the window appears");
         // Converged and idle well before this (the last tick comes at about 0.3 s).
         std::thread::sleep(Duration::from_millis(2000));
         let (w, h) = (

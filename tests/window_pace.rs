@@ -3,7 +3,7 @@
 //! Counted, not timed: each check has an upper or lower bound with room for a loaded machine.
 #![cfg(all(feature = "window", feature = "tiny-skia"))]
 
-use std::process::{Command, Output, Stdio};
+use std::process::{Command, Output};
 use std::sync::Mutex;
 use std::time::Duration;
 
@@ -108,16 +108,13 @@ fn a_drag_is_shown_within_two_tick_intervals() {
     }
     let _one = ONE_WINDOW.lock().unwrap_or_else(|e| e.into_inner());
     let x11 = x11_drive::X11::connect().unwrap();
-    let app = Command::new(support::example("egui_demo"))
-        .args(["--app", "lone", "--grid", "2", "--seconds", "5"])
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
+    let (app, window) = x11
+        .start(
+            &support::example("egui_demo"),
+            &["--app", "lone", "--grid", "2", "--seconds", "5"],
+            &[],
+        )
         .unwrap();
-    let window = x11
-        .find_window(app.id(), Duration::from_secs(30), || true)
-        .unwrap()
-        .expect("the app's window appears");
     std::thread::sleep(Duration::from_millis(1000));
     let (ox, oy) = x11.origin(window).unwrap();
     // The lone window's title bar, dragged round a circle at 60 pointer events a second.

@@ -81,6 +81,38 @@ impl X11 {
         Ok(None)
     }
 
+    /// Starts `program` with `args` and `envs` (stdout and stderr piped) and waits up to 30 s
+    /// for its window: the process and the window, or why not (with what it printed).
+    pub fn start(
+        &self,
+        program: &std::path::Path,
+        args: &[&str],
+        envs: &[(&str, &str)],
+    ) -> Result<(std::process::Child, Window), String> {
+        let mut child = std::process::Command::new(program)
+            .args(args)
+            .envs(envs.iter().copied())
+            .stdout(std::process::Stdio::piped())
+            .stderr(std::process::Stdio::piped())
+            .spawn()
+            .map_err(|e| format!("cannot start {}: {e}", program.display()))?;
+        let window = self.find_window(child.id(), Duration::from_secs(30), || {
+            child.try_wait().ok().flatten().is_none()
+        })?;
+        match window {
+            Some(w) => Ok((child, w)),
+            None => {
+                child.kill().ok();
+                let out = child.wait_with_output().map_err(|e| e.to_string())?;
+                Err(format!(
+                    "{}'s window did not appear: {}",
+                    program.display(),
+                    String::from_utf8_lossy(&out.stderr).trim()
+                ))
+            }
+        }
+    }
+
     /// Where `window`'s top-left corner is on the screen.
     pub fn origin(&self, window: Window) -> Result<(i16, i16), String> {
         let at = self
