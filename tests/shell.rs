@@ -111,22 +111,6 @@ fn close_and_wait(mut shell: std::process::Child, window: &str) {
     );
 }
 
-/// Grabs the X server's screen (what is really shown) into `path`.
-fn grab_screen(path: &std::path::Path, w: u32, h: u32) {
-    let grab = Command::new("import")
-        .args([
-            "-window",
-            "root",
-            "-crop",
-            &format!("{w}x{h}+0+0"),
-            "+repage",
-            path.to_str().unwrap(),
-        ])
-        .status()
-        .expect("ImageMagick's import (CI installs it)");
-    assert!(grab.success());
-}
-
 /// For a test that opens shells: `None` without a display (outside CI), else the lock that
 /// keeps it the only one running and a fresh folder for its files.
 fn window_test(name: &str) -> Option<(std::sync::MutexGuard<'static, ()>, std::path::PathBuf)> {
@@ -179,7 +163,7 @@ fn the_shell_drags_a_window_shows_on_screen_what_it_presented_and_closes_cleanly
     // Move the pointer off the desktop windows and let the display converge and refine.
     xdotool(&["mousemove", "1000", "700"]);
     std::thread::sleep(Duration::from_millis(1500));
-    grab_screen(&screen, 1100, 720);
+    support::grab_screen(&screen, (0, 0), 1100, 720);
     close_and_wait(shell, &window);
     let presented = frameless::RgbaImage::load_png(&presented).unwrap();
     let screen = frameless::RgbaImage::load_png(&screen).unwrap();
@@ -262,7 +246,7 @@ fn the_shell_survives_resizing_unmapping_and_rapid_switching_while_dragging() {
     // ticks take 5 s at the default 60 Hz pace (none run while unmapped), counted from the
     // shell's start, 2 s before this.
     std::thread::sleep(Duration::from_secs(7));
-    grab_screen(&screen, 1000, 640);
+    support::grab_screen(&screen, (0, 0), 1000, 640);
     close_and_wait(shell, &window);
     let presented = frameless::RgbaImage::load_png(&presented).unwrap();
     let s = presented.size();
@@ -340,7 +324,7 @@ fn the_screen_shows_what_the_headless_render_of_the_same_input_shows() {
     let (shell, window) = start_shell(&["--paused", "--script", script_path.to_str().unwrap()]);
     // Long enough for the script and for the display to settle and refine.
     std::thread::sleep(Duration::from_secs(5));
-    grab_screen(&screen, 1100, 720);
+    support::grab_screen(&screen, (0, 0), 1100, 720);
     close_and_wait(shell, &window);
     let run = Command::new(support::example("shell"))
         .args(["--headless", "--paused", "--script"])

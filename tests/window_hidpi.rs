@@ -4,7 +4,6 @@
 //! pixels per point.
 #![cfg(all(feature = "window", feature = "tiny-skia"))]
 
-use std::process::Command;
 use std::time::Duration;
 
 use frameless::window::{WindowApp, WindowOptions, run_egui, run_offscreen};
@@ -78,18 +77,7 @@ fn scaled_windows_show_what_they_present_and_what_offscreen_renders() {
         );
         let (ox, oy) = x11.origin(window).unwrap();
         let screen_png = dir.join(format!("screen-{scale}.png"));
-        let grab = Command::new("import")
-            .args([
-                "-window",
-                "root",
-                "-crop",
-                &format!("{w}x{h}+{ox}+{oy}"),
-                "+repage",
-                screen_png.to_str().unwrap(),
-            ])
-            .status()
-            .expect("ImageMagick's import (CI installs it)");
-        assert!(grab.success());
+        support::grab_screen(&screen_png, (ox, oy), w, h);
         let out = app.wait_with_output().unwrap();
         assert!(
             out.status.success(),

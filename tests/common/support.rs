@@ -26,3 +26,20 @@ pub fn has_display() -> bool {
     eprintln!("skipped: no display; run under `xvfb-run -a`");
     false
 }
+
+/// Grabs the `w` x `h` part of the X server's screen (what is really shown) at `(x, y)` into
+/// `path`, with ImageMagick's `import`.
+pub fn grab_screen(path: &std::path::Path, (x, y): (i16, i16), w: u32, h: u32) {
+    let grab = std::process::Command::new("import")
+        .args([
+            "-window",
+            "root",
+            "-crop",
+            &format!("{w}x{h}+{x}+{y}"),
+            "+repage",
+            path.to_str().unwrap(),
+        ])
+        .status()
+        .expect("ImageMagick's import (CI installs it)");
+    assert!(grab.success());
+}
