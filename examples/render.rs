@@ -77,10 +77,12 @@ struct Cli {
     /// Also write the tick sequence as an animated GIF.
     #[arg(long)]
     gif: Option<PathBuf>,
-    /// Track damage: paint only what the scene reports as changed, and refine still regions
-    /// to exactly what full redraw shows.
-    #[arg(long)]
-    damage: bool,
+    /// Track damage: paint only what changed, and refine still regions to exactly what full
+    /// redraw shows. `reported` (the default): what the scene reports; `auto`: found by
+    /// comparing each tick's drawing calls with the last (the scene's reports ignored; an SVG
+    /// is one call, keyed by its document and position).
+    #[arg(long, value_enum, num_args = 0..=1, default_missing_value = "reported")]
+    damage: Option<DamageSource>,
     /// With --damage: do not refine (the paper's plain method on the damaged tiles).
     #[arg(long, requires = "damage")]
     no_refine: bool,
@@ -102,6 +104,12 @@ struct Cli {
     /// presented_pixels,refined (presented: into a window buffer one present old).
     #[arg(long)]
     stats: Option<PathBuf>,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+enum DamageSource {
+    Reported,
+    Auto,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
@@ -280,12 +288,19 @@ fn run(cli: Cli) -> Result<(), Failure> {
             size.height()
         )));
     }
+    if cli.damage == Some(DamageSource::Auto) && scene.record(size, 0.0).is_none() {
+        return Err(usage(
+            "--damage auto compares drawing calls, and this scene draws none a recording holds \
+             (the egui scenes find their own damage: use --damage)"
+                .into(),
+        ));
+    }
     let grid = Grid::new(cli.grid).map_err(|e| usage(e.to_string()))?;
     let variant = variant(&cli, size).map_err(usage)?;
     let settings = Settings::new(grid)
         .with_variant(variant)
         .with_background(scene.background())
-        .with_damage_tracking(cli.damage)
+        .with_damage_tracking(cli.damage.is_some())
         .with_refinement(!cli.no_refine);
 
     // Every output is checked before the first tick: a bad path fails now, not after
@@ -308,7 +323,11 @@ fn run(cli: Cli) -> Result<(), Failure> {
     let mut compositor = Compositor::new(size, settings);
     let mut frames = Vec::new();
     for k in 0..cli.ticks {
-        let report = scenes::tick(&mut compositor, scene.as_mut());
+        let report = if cli.damage == Some(DamageSource::Auto) {
+            scenes::tick_auto(&mut compositor, scene.as_mut())
+        } else {
+            scenes::tick(&mut compositor, scene.as_mut())
+        };
         if let Some((w, buffer)) = &mut stats {
             let age = if k == 0 { 0 } else { 1 };
             let presented = compositor

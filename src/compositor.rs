@@ -5,6 +5,8 @@ use crate::error::Error;
 use crate::geometry::{PixelRect, Size};
 use crate::grid::{Grid, Phase};
 use crate::paint::Painter;
+#[cfg(feature = "tiny-skia")]
+use crate::paint::recording::{Bounds, Recording, Signature, diff};
 use crate::pixel::{Rgba, rgba_to_xrgb};
 use crate::plan::{HoleMode, TickPlan, Treatment, Variant};
 use crate::present::{PresentStats, PresentTracker};
@@ -192,6 +194,10 @@ pub struct Compositor {
     permutations: Option<std::sync::Arc<Permutations>>,
     /// The crisp rectangles the caller asked for (the bleeding hole's crisp mode adds its own).
     crisp: Vec<PixelRect>,
+    /// What the last recording given to [`Compositor::damage_recording`] drew, for the next
+    /// to be compared with.
+    #[cfg(feature = "tiny-skia")]
+    recorded: Option<Vec<Signature>>,
 }
 
 impl Compositor {
@@ -217,6 +223,8 @@ impl Compositor {
             schedule,
             permutations: None,
             crisp: Vec::new(),
+            #[cfg(feature = "tiny-skia")]
+            recorded: None,
         };
         c.prepare_full_target();
         c.apply_variant();
@@ -240,6 +248,49 @@ impl Compositor {
     /// Reports that anything may have changed (for example, the scene was replaced).
     pub fn damage_all(&mut self) {
         self.tiles.damage_all(self.settings.refinement);
+    }
+
+    /// Finds the damage of `recording` by itself: compares it with the recording given here
+    /// last and damages the bounds of every call that moved, changed, appeared or went (see
+    /// [`Recording`]). The first recording damages everything. Explicit [`damage`]
+    /// (Compositor::damage) can be reported beside it, for drawing the recording does not
+    /// hold.
+    #[cfg(feature = "tiny-skia")]
+    pub fn damage_recording(&mut self, recording: &Recording) {
+        let current: Vec<Signature> = recording.signatures().collect();
+        let Some(previous) = self.recorded.replace(current) else {
+            self.damage_all();
+            return;
+        };
+        let current = self.recorded.as_deref().expect("just stored");
+        // A phase pixel's footprint reaches `n` display pixels, anti-aliasing one more.
+        let margin = self.settings.grid.n() as f32 + 2.0;
+        let size = self.display.size();
+        let refine = self.settings.refinement;
+        let mut all = false;
+        diff(&previous, current, |bounds| match bounds {
+            Bounds::Nothing => {}
+            Bounds::Everywhere => all = true,
+            Bounds::Rect([l, t, r, b]) if !all => {
+                let rect =
+                    PixelRect::covering(l - margin, t - margin, r + margin, b + margin, size);
+                self.tiles.damage(&rect, refine);
+            }
+            Bounds::Rect(_) => {}
+        });
+        if all {
+            self.damage_all();
+        }
+    }
+
+    /// One tick of the content `recording` holds, with its damage found automatically:
+    /// [`Compositor::damage_recording`], then a [`tick`](Compositor::tick) that plays the
+    /// recording into every region planned. An unchanged recording, once its tiles are
+    /// refined, costs the comparison alone.
+    #[cfg(feature = "tiny-skia")]
+    pub fn tick_recording(&mut self, recording: &Recording) -> TickReport {
+        self.damage_recording(recording);
+        self.tick(|target| recording.play(&mut target.canvas()))
     }
 
     /// Makes the tiles that `rects` touch crisp: when damaged they are rendered at full

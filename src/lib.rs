@@ -79,6 +79,8 @@ pub use paint::Painter;
 #[cfg(feature = "egui")]
 pub use paint::egui::{EguiRasterizer, FrameStats};
 #[cfg(feature = "tiny-skia")]
+pub use paint::recording::Recording;
+#[cfg(feature = "tiny-skia")]
 pub use paint::tiny_skia::Canvas;
 pub use pixel::Rgba;
 pub use plan::{Hole, HoleMode, Region, TemporalFilter, TickPlan, Treatment, Variant};

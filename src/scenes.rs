@@ -10,12 +10,26 @@ use crate::compositor::{Compositor, Settings, TickReport};
 use crate::display::Display;
 use crate::geometry::{PixelRect, Size};
 use crate::grid::Grid;
+use crate::paint::recording::Recording;
 use crate::target::PhaseTarget;
 
 /// Something that can paint itself at any time. Time is measured in ticks.
 pub trait Scene {
-    /// Paints the scene as it is at `time` into `target`, in display coordinates.
-    fn paint(&mut self, target: &mut PhaseTarget, time: f64);
+    /// Paints the scene as it is at `time` into `target`, in display coordinates. Default:
+    /// plays the scene's [`record`](Scene::record)ing, if it has one.
+    fn paint(&mut self, target: &mut PhaseTarget, time: f64) {
+        if let Some(recording) = self.record(target.display_size(), time) {
+            recording.play(&mut target.canvas());
+        }
+    }
+
+    /// The scene at `time` on a display of `size` as a [`Recording`], for automatic damage
+    /// ([`tick_auto`]); `None` when it draws in ways a recording does not hold. Default:
+    /// `None`.
+    fn record(&mut self, size: Size, time: f64) -> Option<Recording<'_>> {
+        let _ = (size, time);
+        None
+    }
 
     /// The premultiplied RGBA8 colour to clear to before painting, for
     /// [`Settings::with_background`]. Default: opaque black.
@@ -57,6 +71,19 @@ pub fn tick(compositor: &mut Compositor, scene: &mut dyn Scene) -> TickReport {
         }
     }
     compositor.tick_with(&mut ScenePainter(scene))
+}
+
+/// Runs one tick of `compositor` with `scene` at the tick's own time, its damage found
+/// automatically ([`Compositor::tick_recording`]) and its own reports ignored. A scene with no
+/// [`record`](Scene::record)ing damages everything every tick.
+pub fn tick_auto(compositor: &mut Compositor, scene: &mut dyn Scene) -> TickReport {
+    let now = compositor.next_tick();
+    if let Some(recording) = scene.record(compositor.size(), now as f64) {
+        compositor.tick_recording(&recording)
+    } else {
+        compositor.damage_all();
+        compositor.tick_with(&mut ScenePainter(scene))
+    }
 }
 
 /// A scene painting at each tick's own time.
@@ -132,7 +159,7 @@ pub fn options_used(name: &str) -> Option<OptionsUsed> {
     let (velocity, seed) = match name {
         "still" | "layers" => (false, true),
         "drag" => (true, false),
-        "spin" | "fade" => (false, false),
+        "spin" | "fade" | "dashboard" => (false, false),
         _ => return None,
     };
     Some(OptionsUsed {
@@ -149,7 +176,9 @@ pub fn options_used(name: &str) -> Option<OptionsUsed> {
 /// - `spin`: a propeller turning 6 degrees a tick over a still dial;
 /// - `fade`: a card that pops in and out every 12 ticks, and a blinking caret;
 /// - `layers`: large overlapping translucent gradients, slowly turning: pixel-bound work for
-///   the benchmark.
+///   the benchmark;
+/// - `dashboard`: a still wall of 336 cards of six small shapes each (about 2,000 calls):
+///   call-bound work, for the cost of finding that nothing changed.
 pub fn builtin(name: &str, options: SceneOptions) -> Option<Box<dyn Scene>> {
     let scene: Box<dyn Scene> = match name {
         "still" => Box::new(Still { options }),
@@ -157,6 +186,7 @@ pub fn builtin(name: &str, options: SceneOptions) -> Option<Box<dyn Scene>> {
         "spin" => Box::new(Spin { options }),
         "fade" => Box::new(Fade { options }),
         "layers" => Box::new(Layers { options }),
+        "dashboard" => Box::new(Dashboard { options }),
         _ => return None,
     };
     Some(scene)
@@ -232,21 +262,30 @@ impl Rng {
 
 /// Paints `path` if it could be built; scene geometry that degenerates at tiny sizes is
 /// simply left out.
-fn fill(target: &mut PhaseTarget, path: Option<Path>, paint: &Paint, ts: Transform) {
+fn fill(
+    target: &mut Recording<'static>,
+    path: Option<Path>,
+    paint: &Paint<'static>,
+    ts: Transform,
+) {
     if let Some(path) = path {
-        target
-            .canvas()
-            .fill_path(&path, paint, FillRule::Winding, ts);
+        target.fill_path(&path, paint, FillRule::Winding, ts);
     }
 }
 
-fn stroke(target: &mut PhaseTarget, path: Option<Path>, paint: &Paint, width: f32, ts: Transform) {
+fn stroke(
+    target: &mut Recording<'static>,
+    path: Option<Path>,
+    paint: &Paint<'static>,
+    width: f32,
+    ts: Transform,
+) {
     if let Some(path) = path {
         let stroke = Stroke {
             width,
             ..Stroke::default()
         };
-        target.canvas().stroke_path(&path, paint, &stroke, ts);
+        target.stroke_path(&path, paint, &stroke, ts);
     }
 }
 
@@ -257,8 +296,7 @@ fn line(x0: f32, y0: f32, x1: f32, y1: f32) -> Option<Path> {
     pb.finish()
 }
 
-fn desktop(target: &mut PhaseTarget, aa: bool) {
-    let s = target.display_size();
+fn desktop(target: &mut Recording<'static>, s: Size, aa: bool) {
     let (w, h) = (s.width() as f32, s.height() as f32);
     let bg = shaded(
         vertical_gradient(0.0, h, rgba(38, 70, 110, 255), rgba(18, 32, 52, 255)),
@@ -266,7 +304,7 @@ fn desktop(target: &mut PhaseTarget, aa: bool) {
         aa,
     );
     if let Some(rect) = Rect::from_xywh(0.0, 0.0, w, h) {
-        target.canvas().fill_rect(rect, &bg, Transform::identity());
+        target.fill_rect(rect, &bg, Transform::identity());
     }
 }
 
@@ -279,12 +317,13 @@ impl Scene for Still {
         Some(Vec::new())
     }
 
-    fn paint(&mut self, target: &mut PhaseTarget, _time: f64) {
+    fn record(&mut self, s: Size, _time: f64) -> Option<Recording<'_>> {
+        let mut rec = Recording::new();
+        let target = &mut rec;
         let aa = self.options.anti_alias;
-        let s = target.display_size();
         let (w, h) = (s.width() as f32, s.height() as f32);
         let u = w.min(h) / 240.0;
-        desktop(target, aa);
+        desktop(target, s, aa);
         let id = Transform::identity();
         // Shapes with curved, diagonal and axis-aligned edges.
         fill(
@@ -315,7 +354,7 @@ impl Scene for Still {
             pb.finish()
         };
         if let Some(star) = star {
-            target.canvas().fill_path(
+            target.fill_path(
                 &star,
                 &solid([250, 210, 70, 230], aa),
                 FillRule::EvenOdd,
@@ -371,11 +410,12 @@ impl Scene for Still {
             let r = 0.5 + rng.unit() * 2.0;
             fill(target, PathBuilder::from_circle(x, y, r), &dot, id);
         }
+        Some(rec)
     }
 }
 
 /// A window of `ww x wh` at `(x, y)`: shadow, frame, title bar, buttons and text lines.
-fn window(target: &mut PhaseTarget, x: f32, y: f32, ww: f32, wh: f32, u: f32, aa: bool) {
+fn window(target: &mut Recording<'static>, x: f32, y: f32, ww: f32, wh: f32, u: f32, aa: bool) {
     let id = Transform::identity();
     let shadow = solid([0, 0, 0, 70], aa);
     fill(
@@ -444,12 +484,13 @@ struct Drag {
 }
 
 impl Scene for Drag {
-    fn paint(&mut self, target: &mut PhaseTarget, time: f64) {
+    fn record(&mut self, s: Size, time: f64) -> Option<Recording<'_>> {
+        let mut rec = Recording::new();
+        let target = &mut rec;
         let aa = self.options.anti_alias;
-        let s = target.display_size();
         let (w, h) = (s.width() as f32, s.height() as f32);
         let u = w.min(h) / 240.0;
-        desktop(target, aa);
+        desktop(target, s, aa);
         let id = Transform::identity();
         let icon = solid([200, 210, 230, 200], aa);
         for k in 0..((h / u - 20.0) / 40.0).max(0.0) as usize {
@@ -468,6 +509,7 @@ impl Scene for Drag {
         }
         let (x, y, ww, wh) = self.window_at(s, time);
         window(target, x, y, ww, wh, u, aa);
+        Some(rec)
     }
 
     fn damage(&mut self, size: Size, from: f64, to: f64) -> Option<Vec<PixelRect>> {
@@ -511,12 +553,13 @@ struct Spin {
 }
 
 impl Scene for Spin {
-    fn paint(&mut self, target: &mut PhaseTarget, time: f64) {
+    fn record(&mut self, s: Size, time: f64) -> Option<Recording<'_>> {
+        let mut rec = Recording::new();
+        let target = &mut rec;
         let aa = self.options.anti_alias;
-        let s = target.display_size();
         let (w, h) = (s.width() as f32, s.height() as f32);
         let (cx, cy, r) = (w / 2.0, h / 2.0, w.min(h) * 0.4);
-        desktop(target, aa);
+        desktop(target, s, aa);
         let id = Transform::identity();
         stroke(
             target,
@@ -548,6 +591,7 @@ impl Scene for Spin {
             &solid([250, 250, 250, 255], aa),
             id,
         );
+        Some(rec)
     }
 
     fn damage(&mut self, size: Size, from: f64, to: f64) -> Option<Vec<PixelRect>> {
@@ -575,12 +619,13 @@ struct Fade {
 }
 
 impl Scene for Fade {
-    fn paint(&mut self, target: &mut PhaseTarget, time: f64) {
+    fn record(&mut self, s: Size, time: f64) -> Option<Recording<'_>> {
+        let mut rec = Recording::new();
+        let target = &mut rec;
         let aa = self.options.anti_alias;
-        let s = target.display_size();
         let (w, h) = (s.width() as f32, s.height() as f32);
         let u = w.min(h) / 240.0;
-        desktop(target, aa);
+        desktop(target, s, aa);
         let id = Transform::identity();
         let tick = time.floor() as i64;
         // The card is shown for 12 ticks, hidden for 12: a pop, which frameless turns into
@@ -603,6 +648,7 @@ impl Scene for Fade {
                 id,
             );
         }
+        Some(rec)
     }
 
     fn damage(&mut self, size: Size, from: f64, to: f64) -> Option<Vec<PixelRect>> {
@@ -639,11 +685,12 @@ struct Layers {
 }
 
 impl Scene for Layers {
-    fn paint(&mut self, target: &mut PhaseTarget, time: f64) {
+    fn record(&mut self, s: Size, time: f64) -> Option<Recording<'_>> {
+        let mut rec = Recording::new();
+        let target = &mut rec;
         let aa = self.options.anti_alias;
-        let s = target.display_size();
         let (w, h) = (s.width() as f32, s.height() as f32);
-        desktop(target, aa);
+        desktop(target, s, aa);
         let mut rng = Rng(self.options.seed);
         for k in 0..10 {
             let (cx, cy) = (rng.unit() * w, rng.unit() * h);
@@ -676,5 +723,88 @@ impl Scene for Layers {
                 ts,
             );
         }
+        Some(rec)
+    }
+}
+
+struct Dashboard {
+    options: SceneOptions,
+}
+
+impl Dashboard {
+    const COLUMNS: usize = 24;
+    const ROWS: usize = 14;
+}
+
+impl Scene for Dashboard {
+    fn damage(&mut self, _size: Size, _from: f64, _to: f64) -> Option<Vec<PixelRect>> {
+        Some(Vec::new())
+    }
+
+    fn record(&mut self, s: Size, _time: f64) -> Option<Recording<'_>> {
+        let mut rec = Recording::new();
+        let target = &mut rec;
+        let aa = self.options.anti_alias;
+        let (w, h) = (s.width() as f32, s.height() as f32);
+        desktop(target, s, aa);
+        let id = Transform::identity();
+        let (cw, ch) = (w / Dashboard::COLUMNS as f32, h / Dashboard::ROWS as f32);
+        let card = solid([236, 240, 246, 255], aa);
+        let header = solid([70, 90, 130, 255], aa);
+        let line = solid([40, 120, 220, 255], aa);
+        let mut rng = Rng(7);
+        for row in 0..Dashboard::ROWS {
+            for col in 0..Dashboard::COLUMNS {
+                let (x, y) = (col as f32 * cw + 3.0, row as f32 * ch + 3.0);
+                let (iw, ih) = (cw - 6.0, ch - 6.0);
+                fill(target, rounded_rect(x, y, iw, ih, 4.0), &card, id);
+                fill(
+                    target,
+                    rect_path(x + 4.0, y + 4.0, iw * 0.6, 5.0),
+                    &header,
+                    id,
+                );
+                let ok = rng.unit() < 0.8;
+                let status = solid(
+                    if ok {
+                        [60, 190, 90, 255]
+                    } else {
+                        [230, 80, 60, 255]
+                    },
+                    aa,
+                );
+                fill(
+                    target,
+                    PathBuilder::from_circle(x + iw - 7.0, y + 7.0, 3.5),
+                    &status,
+                    id,
+                );
+                let mut pb = PathBuilder::new();
+                for k in 0..8 {
+                    let px = x + 4.0 + (iw - 8.0) * k as f32 / 7.0;
+                    let py = y + ih * (0.35 + 0.3 * rng.unit());
+                    if k == 0 {
+                        pb.move_to(px, py);
+                    } else {
+                        pb.line_to(px, py);
+                    }
+                }
+                stroke(target, pb.finish(), &line, 1.2, id);
+                for (k, colour) in [[120, 160, 230, 255], [240, 170, 60, 255]]
+                    .into_iter()
+                    .enumerate()
+                {
+                    let share = 0.2 + 0.75 * rng.unit();
+                    let by = y + ih - 14.0 + 6.0 * k as f32;
+                    fill(
+                        target,
+                        rect_path(x + 4.0, by, (iw - 8.0) * share, 4.0),
+                        &solid(colour, aa),
+                        id,
+                    );
+                }
+            }
+        }
+        Some(rec)
     }
 }

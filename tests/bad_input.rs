@@ -540,8 +540,40 @@ fn renderer_damage_stats_show_a_still_scene_settling_to_no_work() {
     for row in &rows[5..] {
         assert_eq!(&row[1..], &[0, 0, 0, 0, 0], "{text}");
     }
+    // Found automatically, the same columns and the same life: the still scene's recording
+    // matches the last tick's, so nothing is damaged after the first tick.
+    let auto_csv = dir.join("auto.csv");
+    let (ok, stderr) = run_render(&[
+        "--scene",
+        "still",
+        "--size",
+        "96x64",
+        "--ticks",
+        "12",
+        "--damage",
+        "auto",
+        "--stats",
+        auto_csv.to_str().unwrap(),
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(ok, "{stderr}");
+    assert_eq!(std::fs::read_to_string(&auto_csv).unwrap(), text);
     let (code, _, stderr) = run_example("render", &["--no-refine", "--out", dir.to_str().unwrap()]);
     assert_eq!(code, Some(2), "--no-refine needs --damage: {stderr}");
+    for (args, says) in [
+        (&["--damage", "sometimes"][..], "sometimes"),
+        (
+            &["--scene", "egui-demo", "--damage", "auto"],
+            "--damage auto",
+        ),
+    ] {
+        let mut all = args.to_vec();
+        all.extend(["--out", dir.to_str().unwrap()]);
+        let (code, _, stderr) = run_example("render", &all);
+        assert_eq!(code, Some(2), "{args:?}: {stderr}");
+        assert!(stderr.contains(says), "{args:?}: {stderr}");
+    }
 }
 
 #[test]

@@ -6,7 +6,7 @@ use std::sync::{Arc, OnceLock};
 
 use frameless::scenes::Scene;
 use frameless::tiny_skia::{self, Transform};
-use frameless::{Canvas, PhaseTarget, PixelRect, Size};
+use frameless::{Canvas, PhaseTarget, PixelRect, Recording, Size};
 use resvg::usvg;
 
 /// Device coordinates beyond this are not given to resvg: tiny-skia shifts path bounds left by
@@ -64,6 +64,8 @@ pub fn font_database(system: bool) -> usvg::fontdb::Database {
 pub struct SvgScene {
     tree: usvg::Tree,
     velocity: (f32, f32),
+    /// Stands for the document and its rendering options in recordings' keys.
+    document: u64,
 }
 
 impl SvgScene {
@@ -94,7 +96,17 @@ impl SvgScene {
         }
         let tree =
             usvg::Tree::from_data(data, &options).map_err(|e| format!("not a valid SVG: {e}"))?;
-        Ok(SvgScene { tree, velocity })
+        let document = {
+            use std::hash::{Hash, Hasher};
+            let mut h = std::hash::DefaultHasher::new();
+            (data, anti_alias).hash(&mut h);
+            h.finish()
+        };
+        Ok(SvgScene {
+            tree,
+            velocity,
+            document,
+        })
     }
 
     /// Reads and parses an SVG file.
@@ -138,8 +150,36 @@ const DAMAGE_MARGIN: f32 = 5.0;
 
 impl Scene for SvgScene {
     fn paint(&mut self, target: &mut PhaseTarget, time: f64) {
-        target.canvas().fill(tiny_skia::Color::WHITE);
-        render_guarded(&self.tree, self.shift(time), target);
+        let mut canvas = target.canvas();
+        canvas.fill(tiny_skia::Color::WHITE);
+        render_guarded(&self.tree, self.shift(time), &mut canvas);
+    }
+
+    /// A white page and the document as one call that the recording cannot look into, keyed
+    /// by the document and where it is, within its painted bounds there.
+    fn record(&mut self, _size: Size, time: f64) -> Option<Recording<'_>> {
+        let shift = self.shift(time);
+        let key =
+            self.document ^ (u64::from(shift.tx.to_bits()) << 32 | u64::from(shift.ty.to_bits()));
+        let bounds = self
+            .tree
+            .root()
+            .abs_layer_bounding_box()
+            .and_then(|b| b.transform(shift));
+        let mut recording = Recording::new();
+        recording.fill(tiny_skia::Color::WHITE);
+        let tree = &self.tree;
+        match bounds {
+            Some(b) => recording.draw_with(Some(key), Some(b.to_rect()), move |canvas| {
+                render_guarded(tree, shift, canvas)
+            }),
+            // Nothing is drawn, or where cannot be worked out: changed everywhere, every tick.
+            None if self.tree.root().abs_layer_bounding_box().is_none() => {}
+            None => recording.draw_with(None, None, move |canvas| {
+                render_guarded(tree, shift, canvas)
+            }),
+        }
+        Some(recording)
     }
 
     /// A still document changes nothing. A moving one changes what it covered at `from` and
@@ -182,14 +222,14 @@ fn is_safe(bbox: Option<tiny_skia::NonZeroRect>, t: Transform) -> bool {
 /// clamped into the guard band by the [`Canvas`] (exact for what is visible); anything else
 /// out of range (an image) is skipped with a warning. A group that had to be opened loses its
 /// own opacity, mask and filter.
-pub fn render_guarded(tree: &usvg::Tree, scene: Transform, target: &mut PhaseTarget) {
-    let device = target.tiny_skia_transform(scene);
+pub fn render_guarded(tree: &usvg::Tree, scene: Transform, canvas: &mut Canvas<'_>) {
+    let device = canvas.tiny_skia_transform(scene);
     if is_safe(tree.root().abs_layer_bounding_box(), device) {
-        resvg::render(tree, device, &mut target.pixmap());
+        resvg::render(tree, device, canvas.pixmap());
         return;
     }
     for node in tree.root().children() {
-        render_node_guarded(node, Transform::identity(), scene, target);
+        render_node_guarded(node, Transform::identity(), scene, canvas);
     }
 }
 
@@ -197,32 +237,32 @@ fn render_node_guarded(
     node: &usvg::Node,
     parent: Transform,
     scene: Transform,
-    target: &mut PhaseTarget,
+    canvas: &mut Canvas<'_>,
 ) {
-    let device = target.tiny_skia_transform(scene);
+    let device = canvas.tiny_skia_transform(scene);
     let bbox = node.abs_layer_bounding_box();
     if is_safe(bbox, device) {
         if let Some(b) = bbox {
             // render_node renders the node alone, translated by minus its layer box.
             let ts = device.pre_concat(parent).pre_translate(b.x(), b.y());
-            resvg::render_node(node, ts, &mut target.pixmap());
+            resvg::render_node(node, ts, canvas.pixmap());
         }
         return;
     }
     match node {
         usvg::Node::Group(group) => {
             for child in group.children() {
-                render_node_guarded(child, group.abs_transform(), scene, target);
+                render_node_guarded(child, group.abs_transform(), scene, canvas);
             }
         }
         usvg::Node::Text(text) => {
             for child in text.flattened().children() {
-                render_node_guarded(child, text.flattened().abs_transform(), scene, target);
+                render_node_guarded(child, text.flattened().abs_transform(), scene, canvas);
             }
         }
         usvg::Node::Path(path) => {
             let transform = scene.pre_concat(path.abs_transform());
-            draw_path_clamped(path, transform, &mut target.canvas());
+            draw_path_clamped(path, transform, canvas);
         }
         usvg::Node::Image(_) => eprintln!(
             "warning: skipped an SVG image '{}' reaching beyond ±2^24 pixels",

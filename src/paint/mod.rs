@@ -56,4 +56,6 @@ pub(crate) mod egui;
 #[cfg(feature = "tiny-skia")]
 pub(crate) mod guard;
 #[cfg(feature = "tiny-skia")]
+pub(crate) mod recording;
+#[cfg(feature = "tiny-skia")]
 pub(crate) mod tiny_skia;

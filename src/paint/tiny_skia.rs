@@ -323,6 +323,13 @@ impl<'a> Canvas<'a> {
         self.phase_ts
     }
 
+    /// The phase transform applied after `scene`, composed in `f64` and rounded once, as
+    /// [`PhaseTarget::tiny_skia_transform`] gives it: for drawing into
+    /// [`pixmap`](Canvas::pixmap) far from the origin.
+    pub fn tiny_skia_transform(&self, scene: Transform) -> Transform {
+        compose(self.phase, scene)
+    }
+
     /// The pixmap underneath, for calls the canvas does not wrap. Draw with
     /// `phase_transform().pre_concat(your_transform)`.
     pub fn pixmap(&mut self) -> &mut PixmapMut<'a> {

@@ -1,0 +1,671 @@
+//! Automatic damage for tiny-skia content: a [`Recording`] of drawing calls, each with its
+//! device bounds and a fingerprint of what it draws, compared with the previous tick's.
+//!
+//! A pixel's final colour depends only on the calls whose bounds contain it, in their order.
+//! If every call whose bounds contain a pixel is matched, in order, by an identical call of the
+//! previous recording, the pixel is unchanged. So any order-preserving matching of identical
+//! calls is correct: the bounds of the unmatched calls (the removed ones where they were, the
+//! added ones where they are) are all the damage there is. [`diff`] finds such a matching
+//! greedily, which is exact for moved, changed, added, removed and reordered calls, and at
+//! worst damages more than needed, never less.
+
+use std::collections::HashMap;
+use std::hash::{BuildHasherDefault, Hasher};
+
+use tiny_skia::{
+    Color, FillRule, LineJoin, Paint, Path, PixmapPaint, PixmapRef, Rect, Shader, Stroke, Transform,
+};
+
+use crate::Canvas;
+
+/// Drawing calls recorded for one tick, to be compared with the previous tick's and played
+/// into the regions the compositor plans ([`Compositor::tick_recording`]).
+///
+/// The calls are those of [`Canvas`], with the same arguments, in display coordinates: code
+/// that draws into a `Canvas` records by drawing into a `Recording` instead. Each call keeps
+/// its device bounds and a 64-bit fingerprint of everything that decides its pixels (the
+/// geometry, the paint, the fill rule, the transform, the stroke). Paths are copied; a pixmap
+/// drawn with [`draw_pixmap`](Recording::draw_pixmap) is borrowed for `'p` and its pixels go
+/// into the fingerprint.
+///
+/// What a recording cannot see is damaged every tick: a fill whose shader is a
+/// `Pattern` (its pixmap is private to tiny-skia), within its bounds; a
+/// [`draw_with`](Recording::draw_with) call without a key, within the bounds it names or
+/// everywhere. Drawing straight into [`PhaseTarget::pixmap`](crate::PhaseTarget::pixmap) or
+/// [`Canvas::pixmap`] bypasses recordings altogether: report that damage with
+/// [`Compositor::damage`].
+///
+/// [`Compositor::tick_recording`]: crate::Compositor::tick_recording
+/// [`Compositor::damage`]: crate::Compositor::damage
+///
+/// ```
+/// use frameless::{Compositor, Grid, Recording, Settings, Size};
+/// use frameless::tiny_skia::{FillRule, Paint, PathBuilder, Transform};
+///
+/// let settings = Settings::new(Grid::new(2).unwrap()).with_damage_tracking(true);
+/// let mut compositor = Compositor::new(Size::new(256, 256).unwrap(), settings);
+/// let mut paint = Paint::default();
+/// paint.set_color_rgba8(30, 144, 255, 255);
+/// for x in [40.0, 40.0, 40.0, 40.0, 40.0, 40.0, 90.0] {
+///     let mut recording = Recording::new();
+///     let circle = PathBuilder::from_circle(x, 60.0, 20.0).unwrap();
+///     recording.fill_path(&circle, &paint, FillRule::Winding, Transform::identity());
+///     compositor.tick_recording(&recording);
+/// }
+/// // The circle moved: only the tiles around where it was and is are painted.
+/// let painted = compositor.last_plan().regions().iter().map(|r| r.rect.area()).sum::<u64>();
+/// assert!(painted < 256 * 256 / 2);
+/// ```
+#[derive(Default)]
+pub struct Recording<'p> {
+    calls: Vec<Call<'p>>,
+}
+
+impl std::fmt::Debug for Recording<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Recording")
+            .field("calls", &self.calls.len())
+            .finish_non_exhaustive()
+    }
+}
+
+struct Call<'p> {
+    op: Op<'p>,
+    signature: Signature,
+}
+
+enum Op<'p> {
+    Fill(Color),
+    FillPath {
+        path: Path,
+        paint: Paint<'p>,
+        fill_rule: FillRule,
+        transform: Transform,
+    },
+    FillRect {
+        rect: Rect,
+        paint: Paint<'p>,
+        transform: Transform,
+    },
+    StrokePath {
+        path: Path,
+        paint: Paint<'p>,
+        stroke: Stroke,
+        transform: Transform,
+    },
+    DrawPixmap {
+        x: i32,
+        y: i32,
+        pixmap: PixmapRef<'p>,
+        paint: PixmapPaint,
+        transform: Transform,
+    },
+    With(Box<dyn Fn(&mut Canvas<'_>) + 'p>),
+}
+
+/// What the comparison keeps of one call: its fingerprint, whether the fingerprint covers
+/// everything the call draws, and where it draws.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Signature {
+    key: u64,
+    /// False when the fingerprint cannot see all of the call's pixels: it never matches.
+    seen: bool,
+    pub(crate) bounds: Bounds,
+}
+
+impl Signature {
+    fn matches(&self, other: &Signature) -> bool {
+        self.seen && other.seen && self.key == other.key && self.bounds == other.bounds
+    }
+}
+
+/// Where a call draws, in display coordinates.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) enum Bounds {
+    /// Nothing (a degenerate or non-finite call, which the canvas skips).
+    Nothing,
+    /// Within `[left, top, right, bottom]`, before anti-aliasing and phase footprints.
+    Rect([f32; 4]),
+    /// Anywhere.
+    Everywhere,
+}
+
+impl<'p> Recording<'p> {
+    /// An empty recording.
+    pub fn new() -> Recording<'p> {
+        Recording { calls: Vec::new() }
+    }
+
+    /// The number of calls recorded.
+    pub fn len(&self) -> usize {
+        self.calls.len()
+    }
+
+    /// True when nothing was recorded.
+    pub fn is_empty(&self) -> bool {
+        self.calls.is_empty()
+    }
+
+    /// Forgets the calls, keeping the allocation.
+    pub fn clear(&mut self) {
+        self.calls.clear();
+    }
+
+    /// Records [`Canvas::fill`]: the whole display changes when the colour does.
+    pub fn fill(&mut self, color: Color) {
+        let mut f = Fingerprint::new(1);
+        f.color(color);
+        self.push(Op::Fill(color), f.finish(), true, Bounds::Everywhere);
+    }
+
+    /// Records [`Canvas::fill_path`].
+    pub fn fill_path(
+        &mut self,
+        path: &Path,
+        paint: &Paint<'p>,
+        fill_rule: FillRule,
+        transform: Transform,
+    ) {
+        let mut f = Fingerprint::new(2);
+        f.path(path);
+        let seen = f.paint(paint);
+        f.word(fill_rule as u64);
+        f.transform(transform);
+        let bounds = device_bounds(path_box(path), 0.0, transform);
+        let op = Op::FillPath {
+            path: path.clone(),
+            paint: paint.clone(),
+            fill_rule,
+            transform,
+        };
+        self.push(op, f.finish(), seen, bounds);
+    }
+
+    /// Records [`Canvas::fill_rect`].
+    pub fn fill_rect(&mut self, rect: Rect, paint: &Paint<'p>, transform: Transform) {
+        let mut f = Fingerprint::new(3);
+        f.floats(&[rect.left(), rect.top(), rect.right(), rect.bottom()]);
+        let seen = f.paint(paint);
+        f.transform(transform);
+        let r = [rect.left(), rect.top(), rect.right(), rect.bottom()];
+        let bounds = device_bounds(r, 0.0, transform);
+        let op = Op::FillRect {
+            rect,
+            paint: paint.clone(),
+            transform,
+        };
+        self.push(op, f.finish(), seen, bounds);
+    }
+
+    /// Records [`Canvas::stroke_path`].
+    pub fn stroke_path(
+        &mut self,
+        path: &Path,
+        paint: &Paint<'p>,
+        stroke: &Stroke,
+        transform: Transform,
+    ) {
+        let mut f = Fingerprint::new(4);
+        f.path(path);
+        let seen = f.paint(paint);
+        f.floats(&[stroke.width, stroke.miter_limit]);
+        f.word(stroke.line_cap as u64);
+        f.word(stroke.line_join as u64);
+        if let Some(dash) = &stroke.dash {
+            f.debug(dash);
+        }
+        f.transform(transform);
+        // How far a stroke's outline reaches beyond its centre line: half the width, times the
+        // miter limit for mitered joins, times the square cap's diagonal otherwise.
+        let width = if stroke.width.is_finite() {
+            stroke.width.max(0.0)
+        } else {
+            f32::INFINITY
+        };
+        let reach = match stroke.line_join {
+            LineJoin::Miter | LineJoin::MiterClip => stroke.miter_limit.max(1.5),
+            LineJoin::Round | LineJoin::Bevel => 1.5,
+        };
+        let bounds = device_bounds(path_box(path), width * 0.5 * reach, transform);
+        let op = Op::StrokePath {
+            path: path.clone(),
+            paint: paint.clone(),
+            stroke: stroke.clone(),
+            transform,
+        };
+        self.push(op, f.finish(), seen, bounds);
+    }
+
+    /// Records [`Canvas::draw_pixmap`]; the pixmap's pixels are part of the fingerprint.
+    pub fn draw_pixmap(
+        &mut self,
+        x: i32,
+        y: i32,
+        pixmap: PixmapRef<'p>,
+        paint: &PixmapPaint,
+        transform: Transform,
+    ) {
+        let mut f = Fingerprint::new(5);
+        f.word(u64::from(x as u32) << 32 | u64::from(y as u32));
+        f.word(u64::from(pixmap.width()) << 32 | u64::from(pixmap.height()));
+        f.bytes(pixmap.data());
+        f.floats(&[paint.opacity]);
+        f.word(paint.blend_mode as u64);
+        f.word(paint.quality as u64);
+        f.transform(transform);
+        let (x0, y0) = (x as f32, y as f32);
+        let r = [
+            x0,
+            y0,
+            x0 + pixmap.width() as f32,
+            y0 + pixmap.height() as f32,
+        ];
+        let bounds = device_bounds(r, 0.0, transform);
+        let op = Op::DrawPixmap {
+            x,
+            y,
+            pixmap,
+            paint: *paint,
+            transform,
+        };
+        self.push(op, f.finish(), true, bounds);
+    }
+
+    /// Records drawing that the recording cannot look into (an SVG renderer, a text engine
+    /// drawing into [`Canvas::pixmap`]): `draw` is called with the canvas of every region.
+    ///
+    /// `key` stands for everything that decides its pixels (a hash of the document and its
+    /// transform, a version number): the call counts as unchanged while the key and the
+    /// bounds stay the same. `bounds` are the display-space rectangle it draws within. Without
+    /// a key, the call is taken as changed every tick; without bounds, it may draw anywhere.
+    pub fn draw_with(
+        &mut self,
+        key: Option<u64>,
+        bounds: Option<Rect>,
+        draw: impl Fn(&mut Canvas<'_>) + 'p,
+    ) {
+        let mut f = Fingerprint::new(6);
+        f.word(key.unwrap_or(0));
+        let bounds = match bounds {
+            Some(r) => Bounds::Rect([r.left(), r.top(), r.right(), r.bottom()]),
+            None => Bounds::Everywhere,
+        };
+        self.push(Op::With(Box::new(draw)), f.finish(), key.is_some(), bounds);
+    }
+
+    fn push(&mut self, op: Op<'p>, key: u64, seen: bool, bounds: Bounds) {
+        self.calls.push(Call {
+            op,
+            signature: Signature { key, seen, bounds },
+        });
+    }
+
+    /// Draws every call into `canvas`, in order.
+    pub fn play(&self, canvas: &mut Canvas<'_>) {
+        for call in &self.calls {
+            match &call.op {
+                Op::Fill(color) => canvas.fill(*color),
+                Op::FillPath {
+                    path,
+                    paint,
+                    fill_rule,
+                    transform,
+                } => canvas.fill_path(path, paint, *fill_rule, *transform),
+                Op::FillRect {
+                    rect,
+                    paint,
+                    transform,
+                } => canvas.fill_rect(*rect, paint, *transform),
+                Op::StrokePath {
+                    path,
+                    paint,
+                    stroke,
+                    transform,
+                } => canvas.stroke_path(path, paint, stroke, *transform),
+                Op::DrawPixmap {
+                    x,
+                    y,
+                    pixmap,
+                    paint,
+                    transform,
+                } => canvas.draw_pixmap(*x, *y, *pixmap, paint, *transform),
+                Op::With(draw) => draw(canvas),
+            }
+        }
+    }
+
+    /// The signatures, in order, for [`diff`].
+    pub(crate) fn signatures(&self) -> impl Iterator<Item = Signature> + '_ {
+        self.calls.iter().map(|c| c.signature)
+    }
+}
+
+/// The path's own bounding box, `[left, top, right, bottom]`.
+fn path_box(path: &Path) -> [f32; 4] {
+    let b = path.bounds();
+    [b.left(), b.top(), b.right(), b.bottom()]
+}
+
+/// `[l, t, r, b]` grown by `outset` on every side, mapped by `transform`: the bounding box of
+/// its four corners, computed in `f64`.
+fn device_bounds(r: [f32; 4], outset: f32, transform: Transform) -> Bounds {
+    if !transform.is_finite() {
+        // The canvas skips the call.
+        return Bounds::Nothing;
+    }
+    let [l, t, rr, b] = r.map(f64::from);
+    let o = f64::from(outset);
+    let (l, t, rr, b) = (l - o, t - o, rr + o, b + o);
+    let ts = [
+        transform.sx,
+        transform.ky,
+        transform.kx,
+        transform.sy,
+        transform.tx,
+        transform.ty,
+    ]
+    .map(f64::from);
+    let (mut x0, mut y0, mut x1, mut y1) = (f64::MAX, f64::MAX, f64::MIN, f64::MIN);
+    for (x, y) in [(l, t), (rr, t), (l, b), (rr, b)] {
+        let dx = ts[0] * x + ts[2] * y + ts[4];
+        let dy = ts[1] * x + ts[3] * y + ts[5];
+        x0 = x0.min(dx);
+        y0 = y0.min(dy);
+        x1 = x1.max(dx);
+        y1 = y1.max(dy);
+    }
+    if !(x0.is_finite() && y0.is_finite() && x1.is_finite() && y1.is_finite()) {
+        // Overflowed: an outline so large it may reach anywhere.
+        return Bounds::Everywhere;
+    }
+    let clamp = |v: f64| v.clamp(-1e30, 1e30) as f32;
+    Bounds::Rect([clamp(x0), clamp(y0), clamp(x1), clamp(y1)])
+}
+
+/// A 64-bit fingerprint of a call's arguments: a multiply-rotate hash over 64-bit words with
+/// a final avalanche. Each step is a bijection of the running state for a fixed word, so two
+/// inputs of the same length that differ in a single word never collide.
+struct Fingerprint(u64);
+
+impl Fingerprint {
+    const K: u64 = 0x9e37_79b9_7f4a_7c15;
+
+    fn new(kind: u64) -> Fingerprint {
+        Fingerprint(kind.wrapping_mul(Fingerprint::K))
+    }
+
+    fn word(&mut self, w: u64) {
+        self.0 = (self.0.rotate_left(23) ^ w).wrapping_mul(Fingerprint::K);
+    }
+
+    fn floats(&mut self, values: &[f32]) {
+        self.word(values.len() as u64);
+        for pair in values.chunks(2) {
+            let hi = u64::from(pair[0].to_bits()) << 32;
+            self.word(hi | pair.get(1).map_or(0, |v| u64::from(v.to_bits())));
+        }
+    }
+
+    fn bytes(&mut self, bytes: &[u8]) {
+        self.word(bytes.len() as u64);
+        let mut chunks = bytes.chunks_exact(8);
+        for c in &mut chunks {
+            self.word(u64::from_le_bytes(c.try_into().expect("8 bytes")));
+        }
+        let mut last = [0u8; 8];
+        last[..chunks.remainder().len()].copy_from_slice(chunks.remainder());
+        self.word(u64::from_le_bytes(last));
+    }
+
+    fn path(&mut self, path: &Path) {
+        self.word(path.len() as u64);
+        for p in path.points() {
+            self.word(u64::from(p.x.to_bits()) << 32 | u64::from(p.y.to_bits()));
+        }
+        let verbs = path.verbs();
+        self.word(verbs.len() as u64);
+        for chunk in verbs.chunks(16) {
+            let packed = chunk
+                .iter()
+                .fold(0u64, |acc, v| (acc << 4) | *v as u64 & 0xf);
+            self.word(packed);
+        }
+    }
+
+    fn color(&mut self, c: Color) {
+        self.floats(&[c.red(), c.green(), c.blue(), c.alpha()]);
+    }
+
+    fn transform(&mut self, ts: Transform) {
+        self.floats(&[ts.sx, ts.ky, ts.kx, ts.sy, ts.tx, ts.ty]);
+    }
+
+    /// Mixes in the paint; false when its pixels cannot be seen (a pattern's pixmap).
+    fn paint(&mut self, paint: &Paint) -> bool {
+        self.word(paint.blend_mode as u64);
+        self.word(u64::from(paint.anti_alias) | u64::from(paint.force_hq_pipeline) << 1);
+        self.debug(&paint.colorspace);
+        match &paint.shader {
+            Shader::SolidColor(c) => {
+                self.color(*c);
+                true
+            }
+            // Gradients keep their stops private; their `Debug` prints every field, and
+            // Rust prints floats so that they read back exactly.
+            Shader::Pattern(_) => false,
+            other => {
+                self.debug(other);
+                true
+            }
+        }
+    }
+
+    /// Mixes in a value's `Debug` text, for tiny-skia types whose fields are private.
+    fn debug(&mut self, value: &dyn std::fmt::Debug) {
+        use std::fmt::Write;
+        struct Words<'a>(&'a mut Fingerprint);
+        impl Write for Words<'_> {
+            fn write_str(&mut self, s: &str) -> std::fmt::Result {
+                self.0.bytes(s.as_bytes());
+                Ok(())
+            }
+        }
+        let _ = write!(Words(self), "{value:?}");
+    }
+
+    fn finish(&self) -> u64 {
+        // A final avalanche (SplitMix64's), so that nearby states spread over all bits.
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+        z ^ (z >> 31)
+    }
+}
+
+/// Keys are fingerprints already: the map uses them as they are.
+#[derive(Default)]
+struct KeyHasher(u64);
+
+impl Hasher for KeyHasher {
+    fn finish(&self) -> u64 {
+        self.0
+    }
+    fn write(&mut self, bytes: &[u8]) {
+        for b in bytes {
+            self.0 = (self.0 << 8) | u64::from(*b);
+        }
+    }
+    fn write_u64(&mut self, v: u64) {
+        self.0 = v;
+    }
+}
+
+type Positions = HashMap<u64, Vec<usize>, BuildHasherDefault<KeyHasher>>;
+
+/// Calls `damage` with the bounds of every call of `previous` and `current` that is not
+/// matched by an identical call of the other, in an order-preserving matching (see the
+/// module's documentation). Returns early with [`Bounds::Everywhere`] when one is.
+pub(crate) fn diff(previous: &[Signature], current: &[Signature], mut damage: impl FnMut(Bounds)) {
+    let mut start = 0;
+    while start < previous.len().min(current.len()) && previous[start].matches(&current[start]) {
+        start += 1;
+    }
+    let (mut end_p, mut end_c) = (previous.len(), current.len());
+    while end_p > start && end_c > start && previous[end_p - 1].matches(&current[end_c - 1]) {
+        end_p -= 1;
+        end_c -= 1;
+    }
+    let (prev, cur) = (&previous[start..end_p], &current[start..end_c]);
+    if prev.is_empty() || cur.is_empty() {
+        prev.iter().chain(cur).for_each(|s| damage(s.bounds));
+        return;
+    }
+    let positions = |list: &[Signature]| {
+        let mut map = Positions::default();
+        for (i, s) in list.iter().enumerate().filter(|(_, s)| s.seen) {
+            map.entry(s.key).or_default().push(i);
+        }
+        map
+    };
+    let (in_prev, in_cur) = (positions(prev), positions(cur));
+    // The distance from `from` to the next identical call in `list`, if any.
+    let next = |map: &Positions, list: &[Signature], s: &Signature, from: usize| {
+        let at = map.get(&s.key)?;
+        at[at.partition_point(|&i| i < from)..]
+            .iter()
+            .find(|&&i| list[i].matches(s))
+            .map(|&i| i - from)
+    };
+    let (mut i, mut j) = (0, 0);
+    while i < prev.len() && j < cur.len() {
+        if prev[i].matches(&cur[j]) {
+            i += 1;
+            j += 1;
+            continue;
+        }
+        // Skip whichever side reaches a match sooner: the calls skipped are unmatched.
+        match (
+            next(&in_prev, prev, &cur[j], i),
+            next(&in_cur, cur, &prev[i], j),
+        ) {
+            (None, None) => {
+                damage(prev[i].bounds);
+                damage(cur[j].bounds);
+                i += 1;
+                j += 1;
+            }
+            (Some(dp), dc) if dc.is_none_or(|dc| dp <= dc) => {
+                prev[i..i + dp].iter().for_each(|s| damage(s.bounds));
+                i += dp;
+            }
+            (_, Some(dc)) => {
+                cur[j..j + dc].iter().for_each(|s| damage(s.bounds));
+                j += dc;
+            }
+            (Some(_), None) => unreachable!("the guard above takes it"),
+        }
+    }
+    prev[i..]
+        .iter()
+        .chain(&cur[j..])
+        .for_each(|s| damage(s.bounds));
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn sig(key: u64) -> Signature {
+        Signature {
+            key,
+            seen: true,
+            bounds: Bounds::Rect([key as f32, 0.0, key as f32 + 1.0, 1.0]),
+        }
+    }
+
+    fn damaged(prev: &[u64], cur: &[u64]) -> Vec<u64> {
+        let (p, c): (Vec<_>, Vec<_>) = (
+            prev.iter().map(|&k| sig(k)).collect(),
+            cur.iter().map(|&k| sig(k)).collect(),
+        );
+        let mut out = Vec::new();
+        diff(&p, &c, |b| match b {
+            Bounds::Rect(r) => out.push(r[0] as u64),
+            other => panic!("{other:?}"),
+        });
+        out.sort();
+        out
+    }
+
+    #[test]
+    fn unmatched_calls_are_all_the_damage() {
+        assert_eq!(damaged(&[1, 2, 3], &[1, 2, 3]), Vec::<u64>::new());
+        // Changed in place: old and new.
+        assert_eq!(damaged(&[1, 2, 3], &[1, 9, 3]), vec![2, 9]);
+        // Added and removed in the middle: just that call.
+        assert_eq!(damaged(&[1, 2, 3], &[1, 2, 7, 3]), vec![7]);
+        assert_eq!(damaged(&[1, 2, 3, 4], &[1, 3, 4]), vec![2]);
+        // Raised to the top, or sent to the bottom: only the one that moved in the order.
+        assert_eq!(damaged(&[1, 2, 3, 4, 5], &[1, 3, 4, 5, 2]), vec![2, 2]);
+        assert_eq!(damaged(&[1, 2, 3, 4, 5], &[5, 1, 2, 3, 4]), vec![5, 5]);
+        // Everything replaced.
+        assert_eq!(damaged(&[1, 2], &[3, 4, 5]), vec![1, 2, 3, 4, 5]);
+        assert_eq!(damaged(&[], &[3]), vec![3]);
+        // Duplicates keep their order.
+        assert_eq!(damaged(&[1, 1, 2], &[1, 2, 1]), vec![1, 1]);
+    }
+
+    #[test]
+    fn a_call_it_cannot_see_never_matches() {
+        let mut unseen = sig(4);
+        unseen.seen = false;
+        let mut out = Vec::new();
+        diff(&[sig(1), unseen, sig(3)], &[sig(1), unseen, sig(3)], |b| {
+            out.push(b)
+        });
+        assert_eq!(out, vec![unseen.bounds, unseen.bounds]);
+    }
+
+    #[test]
+    fn fingerprints_tell_one_word_apart() {
+        let key = |words: &[u64]| {
+            let mut f = Fingerprint::new(7);
+            words.iter().for_each(|&w| f.word(w));
+            f.finish()
+        };
+        let base = [1u64, 2, 3, 4];
+        for at in 0..4 {
+            for delta in [1u64, 1 << 31, 1 << 63] {
+                let mut other = base;
+                other[at] ^= delta;
+                assert_ne!(key(&base), key(&other), "word {at}, delta {delta:#x}");
+            }
+        }
+    }
+
+    #[test]
+    fn bounds_cover_strokes_and_transforms() {
+        let path =
+            tiny_skia::PathBuilder::from_rect(Rect::from_xywh(10.0, 10.0, 20.0, 0.5).unwrap());
+        let mut rec = Recording::new();
+        let paint = Paint::default();
+        let stroke = Stroke {
+            width: 4.0,
+            ..Stroke::default()
+        };
+        rec.stroke_path(&path, &paint, &stroke, Transform::from_scale(2.0, 2.0));
+        let Bounds::Rect([l, t, r, b]) = rec.calls[0].signature.bounds else {
+            panic!("bounded");
+        };
+        // Half the width times the miter limit (4), scaled by 2: 16 beyond the box.
+        assert!(l <= 20.0 - 16.0 && t <= 20.0 - 16.0, "{l} {t}");
+        assert!(r >= 60.0 + 16.0 && b >= 21.0 + 16.0, "{r} {b}");
+        rec.fill_path(
+            &path,
+            &paint,
+            FillRule::Winding,
+            Transform::from_row(f32::NAN, 0.0, 0.0, 1.0, 0.0, 0.0),
+        );
+        assert_eq!(rec.calls[1].signature.bounds, Bounds::Nothing);
+    }
+}
