@@ -167,8 +167,20 @@ pub trait WindowApp {
         false
     }
 
+    /// The content below as a [`Recording`](crate::Recording), for damage found by itself:
+    /// when this gives one, it is compared with the last tick's and played below the UI,
+    /// and [`paint_below`](WindowApp::paint_below) is not called. Asked before every tick
+    /// that may paint. Default: `None` (the content below is painted by `paint_below`, its
+    /// damage reported by [`damage_below`](WindowApp::damage_below)).
+    #[cfg(feature = "tiny-skia")]
+    fn record_below(&mut self, size: Size) -> Option<crate::Recording<'_>> {
+        let _ = size;
+        None
+    }
+
     /// The display rectangles of the content below that changed since the last tick, or
-    /// `None` for all of it. Asked before every tick. Default: nothing changed.
+    /// `None` for all of it, beside what a recording finds. Asked before every tick.
+    /// Default: nothing changed.
     fn damage_below(&mut self, size: Size) -> Option<Vec<crate::PixelRect>> {
         let _ = size;
         Some(Vec::new())
@@ -269,6 +281,10 @@ impl<A: WindowApp + ?Sized> WindowApp for &mut A {
     }
     fn paint_below(&mut self, target: &mut crate::PhaseTarget) {
         (**self).paint_below(target)
+    }
+    #[cfg(feature = "tiny-skia")]
+    fn record_below(&mut self, size: Size) -> Option<crate::Recording<'_>> {
+        (**self).record_below(size)
     }
     fn paints_below(&self) -> bool {
         (**self).paints_below()
@@ -580,12 +596,36 @@ impl Stage {
         if every_tick {
             c.damage_all();
         }
+        let rasterizer = &mut self.rasterizer;
+        let started = Instant::now();
+        #[cfg(feature = "tiny-skia")]
+        if app.paints_below()
+            && let Some(recording) = app.record_below(c.size())
+        {
+            c.damage_recording(&recording);
+            if c.is_settled() {
+                return None;
+            }
+            let started = Instant::now();
+            let mut both = Timed {
+                painter: &mut |target: &mut crate::PhaseTarget| {
+                    recording.play(&mut target.canvas());
+                    rasterizer.paint_frame(target);
+                },
+                spent: Duration::ZERO,
+            };
+            let report = c.tick_with(&mut both);
+            let times = TickTimes {
+                paint: both.spent,
+                resolve: started.elapsed().saturating_sub(both.spent),
+                ..TickTimes::default()
+            };
+            return Some((report, times));
+        }
         // Converged and idle: nothing to draw.
         if c.is_settled() {
             return None;
         }
-        let rasterizer = &mut self.rasterizer;
-        let started = Instant::now();
         let (report, paint) = if app.paints_below() {
             // Both in one tick: the app's content, then the UI over it.
             let mut both = Timed {

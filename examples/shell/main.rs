@@ -1,5 +1,7 @@
 //! The demo desktop: windows to drag, widgets that move by themselves, and a control panel
 //! that switches every trade-off of frameless while you watch, with live tick statistics.
+//! The desktop (`desktop.rs`, text in `text.rs`) is recorded each tick; frameless finds what
+//! changed by itself.
 //!
 //! cargo run --release --all-features --example shell
 //! (without a display: xvfb-run -a cargo run --release --all-features --example shell -- --ticks 200 --screenshot shell.png,
@@ -10,20 +12,20 @@ use std::process::ExitCode;
 use std::time::{Duration, Instant};
 
 use clap::Parser;
-use frameless::tiny_skia::{
-    Color, FillRule, GradientStop, LinearGradient, Paint, PathBuilder, Point, Rect, SpreadMode,
-    Transform,
-};
 use frameless::window::{TickTimes, WindowApp, WindowOptions, run, run_offscreen};
 use frameless::{
-    Grid, Hole, HoleMode, PhaseTarget, PixelRect, Settings, Size, TemporalFilter, TickReport,
-    Variant,
+    Grid, Hole, HoleMode, PixelRect, Recording, Settings, Size, TemporalFilter, TickReport, Variant,
 };
 
-#[path = "common/window_exit.rs"]
+mod desktop;
+mod text;
+
+use desktop::Desktop;
+
+#[path = "../common/window_exit.rs"]
 mod window_exit;
 
-#[path = "common/cli.rs"]
+#[path = "../common/cli.rs"]
 #[allow(dead_code, reason = "shared by the examples, each uses a part")]
 mod cli;
 
@@ -120,40 +122,6 @@ fn parse_script(text: &str) -> Result<Vec<(u64, Action)>, String> {
     Ok(out)
 }
 
-/// A desktop window: drawn with tiny-skia, dragged by its title bar.
-struct DeskWindow {
-    title: &'static str,
-    rect: (f32, f32, f32, f32),
-    colour: [u8; 3],
-}
-
-const TITLE: f32 = 26.0;
-const SHADOW: f32 = 10.0;
-
-impl DeskWindow {
-    /// What it covers on the display, shadow and anti-aliasing included.
-    fn bounds(&self, size: Size) -> PixelRect {
-        let (x, y, w, h) = self.rect;
-        PixelRect::covering(
-            x - 2.0,
-            y - 2.0,
-            x + w + SHADOW + 2.0,
-            y + h + SHADOW + 2.0,
-            size,
-        )
-    }
-
-    fn on_title(&self, p: egui::Pos2) -> bool {
-        let (x, y, w, _) = self.rect;
-        p.x >= x && p.x < x + w && p.y >= y && p.y < y + TITLE
-    }
-
-    fn contains(&self, p: egui::Pos2) -> bool {
-        let (x, y, w, h) = self.rect;
-        p.x >= x && p.x < x + w && p.y >= y && p.y < y + h
-    }
-}
-
 /// Everything the control panel switches.
 #[derive(Clone, Copy, Debug, PartialEq)]
 struct Controls {
@@ -184,7 +152,7 @@ const FILTERS: [TemporalFilter; 3] = [
 ];
 
 struct Shell {
-    windows: Vec<DeskWindow>,
+    desktop: Desktop,
     drag: Option<(usize, egui::Vec2)>,
     controls: Controls,
     pointer: egui::Pos2,
@@ -221,32 +189,10 @@ struct Shell {
     text: String,
 }
 
-/// The animated widgets' rectangles (the dock at the bottom), for their damage.
-fn dock(size: Size) -> (f32, f32, f32, f32) {
-    let (w, h) = (size.width() as f32, size.height() as f32);
-    (w * 0.04, h - 120.0, w * 0.56, 100.0)
-}
-
 impl Shell {
     fn new(controls: Controls, fixed_step: bool) -> Shell {
         Shell {
-            windows: vec![
-                DeskWindow {
-                    title: "Notes",
-                    rect: (70.0, 70.0, 360.0, 260.0),
-                    colour: [60, 110, 200],
-                },
-                DeskWindow {
-                    title: "Photos",
-                    rect: (300.0, 200.0, 320.0, 220.0),
-                    colour: [200, 90, 60],
-                },
-                DeskWindow {
-                    title: "Terminal",
-                    rect: (520.0, 90.0, 300.0, 200.0),
-                    colour: [60, 160, 100],
-                },
-            ],
+            desktop: Desktop::new(),
             drag: None,
             controls,
             pointer: egui::pos2(400.0, 300.0),
@@ -411,33 +357,26 @@ impl Shell {
         self.pointer = pos;
         if pressed && !over_ui {
             // The topmost window under the pointer comes to the front.
-            if let Some(k) = (0..self.windows.len())
+            if let Some(k) = (0..self.desktop.windows.len())
                 .rev()
-                .find(|&k| self.windows[k].contains(pos))
+                .find(|&k| self.desktop.windows[k].contains(pos))
             {
-                let w = self.windows.remove(k);
-                self.damage.push(w.bounds(self.size));
+                let w = self.desktop.windows.remove(k);
                 let grab = w
                     .on_title(pos)
                     .then(|| pos - egui::pos2(w.rect.0, w.rect.1));
-                self.windows.push(w);
-                self.drag = grab.map(|g| (self.windows.len() - 1, g));
+                self.desktop.windows.push(w);
+                self.drag = grab.map(|g| (self.desktop.windows.len() - 1, g));
             }
         }
         if !down {
             self.drag = None;
         }
         if let Some((k, grab)) = self.drag {
-            let size = self.size;
-            let w = &mut self.windows[k];
-            let old = w.bounds(size);
+            // What moved is found by comparing the desktop's recordings.
             let to = pos - grab;
-            if (to.x, to.y) != (w.rect.0, w.rect.1) {
-                w.rect.0 = to.x;
-                w.rect.1 = to.y;
-                self.damage.push(old);
-                self.damage.push(w.bounds(size));
-            }
+            self.desktop.windows[k].rect.0 = to.x;
+            self.desktop.windows[k].rect.1 = to.y;
         }
     }
 
@@ -625,8 +564,10 @@ impl Shell {
             Some(c) if c.size() == size => c,
             _ => frameless::Compositor::new(size, Settings::new(Grid::FULL)),
         };
+        // Recording included: full redraw records and plays the desktop once.
         let start = Instant::now();
-        reference.tick(|target| self.paint_below(target));
+        let recording = self.desktop.record(size, self.clock as f32);
+        reference.tick(|target| recording.play(&mut target.canvas()));
         self.full_redraw
             .push_back(start.elapsed().as_secs_f32() * 1e3);
         if self.full_redraw.len() > 15 {
@@ -701,16 +642,6 @@ impl Meter {
     }
 }
 
-fn solid(rgb: [u8; 3], a: u8) -> Paint<'static> {
-    let mut p = Paint::default();
-    p.set_color_rgba8(rgb[0], rgb[1], rgb[2], a);
-    p
-}
-
-fn rect(x: f32, y: f32, w: f32, h: f32) -> Option<Rect> {
-    Rect::from_xywh(x, y, w.max(0.5), h.max(0.5))
-}
-
 impl WindowApp for Shell {
     fn ui(&mut self, ui: &mut egui::Ui) {
         self.replay();
@@ -733,6 +664,7 @@ impl WindowApp for Shell {
 
     fn crisp(&self) -> Vec<PixelRect> {
         let mut crisp: Vec<PixelRect> = self
+            .desktop
             .windows
             .iter()
             .filter(|w| {
@@ -772,12 +704,9 @@ impl WindowApp for Shell {
             self.size = size;
             return None;
         }
-        let mut damage = std::mem::take(&mut self.damage);
-        if !self.controls.paused {
-            let (x, y, w, h) = dock(size);
-            damage.push(PixelRect::covering(x, y, x + w, y + h, size));
-        }
-        Some(damage)
+        // The desktop's own changes are found by comparing its recordings; what is left is
+        // the display's, not the content's: the hole moving, the panel's switches.
+        Some(std::mem::take(&mut self.damage))
     }
 
     fn exact_random_grid(&self) -> bool {
@@ -815,116 +744,8 @@ impl WindowApp for Shell {
         }
     }
 
-    fn paint_below(&mut self, target: &mut PhaseTarget) {
-        let s = target.display_size();
-        let (w, h) = (s.width() as f32, s.height() as f32);
-        let id = Transform::identity();
-        let mut canvas = target.canvas();
-        // Wallpaper.
-        let mut sky = solid([30, 50, 80], 255);
-        if let Some(shader) = LinearGradient::new(
-            Point::from_xy(0.0, 0.0),
-            Point::from_xy(0.0, h),
-            vec![
-                GradientStop::new(0.0, Color::from_rgba8(40, 72, 118, 255)),
-                GradientStop::new(1.0, Color::from_rgba8(16, 28, 48, 255)),
-            ],
-            SpreadMode::Pad,
-            Transform::identity(),
-        ) {
-            sky.shader = shader;
-        }
-        if let Some(r) = rect(0.0, 0.0, w, h) {
-            canvas.fill_rect(r, &sky, id);
-        }
-        // Windows, back to front.
-        for win in &self.windows {
-            let (x, y, ww, wh) = win.rect;
-            if let Some(r) = rect(x + SHADOW, y + SHADOW, ww, wh) {
-                canvas.fill_rect(r, &solid([0, 0, 0], 70), id);
-            }
-            if let Some(r) = rect(x, y, ww, wh) {
-                canvas.fill_rect(r, &solid([244, 244, 240], 255), id);
-            }
-            if let Some(r) = rect(x, y, ww, TITLE) {
-                canvas.fill_rect(r, &solid(win.colour, 255), id);
-            }
-            for line in 0..((wh - TITLE - 16.0) / 18.0).max(0.0) as usize {
-                let len = ww * (0.4 + 0.5 * (((line * 37) % 11) as f32 / 11.0));
-                if let Some(r) = rect(
-                    x + 14.0,
-                    y + TITLE + 14.0 + 18.0 * line as f32,
-                    len - 28.0,
-                    6.0,
-                ) {
-                    canvas.fill_rect(r, &solid([90, 90, 100], 255), id);
-                }
-            }
-        }
-        // The dock: things that move by themselves.
-        let t = self.clock as f32;
-        let (dx, dy, dw, dh) = dock(s);
-        if let Some(r) = rect(dx, dy, dw, dh) {
-            canvas.fill_rect(r, &solid([20, 24, 34], 230), id);
-        }
-        // A spinner.
-        let (cx, cy) = (dx + 50.0, dy + 50.0);
-        for k in 0..12 {
-            let a = t * 4.0 + k as f32 * std::f32::consts::TAU / 12.0;
-            let alpha = 40 + (k * 18) as u8;
-            if let Some(p) = PathBuilder::from_circle(cx + 28.0 * a.cos(), cy + 28.0 * a.sin(), 5.0)
-            {
-                canvas.fill_path(&p, &solid([240, 240, 250], alpha), FillRule::Winding, id);
-            }
-        }
-        // A progress bar.
-        let progress = (t * 0.15).fract();
-        if let Some(r) = rect(dx + 100.0, dy + 20.0, 200.0, 14.0) {
-            canvas.fill_rect(r, &solid([60, 60, 70], 255), id);
-        }
-        if let Some(r) = rect(dx + 100.0, dy + 20.0, 200.0 * progress, 14.0) {
-            canvas.fill_rect(r, &solid([80, 200, 120], 255), id);
-        }
-        // A ticker scrolling by.
-        for k in 0..12 {
-            let x = dx + 100.0 + ((k as f32 * 40.0 - t * 60.0).rem_euclid(480.0)) - 40.0;
-            if x > dx + 90.0
-                && x < dx + 330.0
-                && let Some(r) = rect(x, dy + 50.0, 30.0, 8.0)
-            {
-                canvas.fill_rect(r, &solid([200, 200, 90], 255), id);
-            }
-        }
-        // A blinking caret.
-        if (t * 2.0) as i64 % 2 == 0
-            && let Some(r) = rect(dx + 100.0, dy + 68.0, 2.0, 20.0)
-        {
-            canvas.fill_rect(r, &solid([250, 250, 250], 255), id);
-        }
-        // A notification that fades in and out.
-        let phase = (t * 0.25).fract();
-        let alpha = (255.0 * (1.0 - (phase * 2.0 - 1.0).abs())) as u8;
-        if let Some(r) = rect(dx + 350.0, dy + 12.0, dw - 370.0, 36.0) {
-            canvas.fill_rect(r, &solid([250, 180, 60], alpha), id);
-        }
-        // An object that changes level of detail every two seconds: a pop that frameless
-        // turns into a fade.
-        let sides = if (t * 0.5) as i64 % 2 == 0 { 5 } else { 24 };
-        let (ox, oy, or) = (dx + 400.0, dy + 72.0, 20.0);
-        let mut pb = PathBuilder::new();
-        for k in 0..sides {
-            let a = k as f32 * std::f32::consts::TAU / sides as f32;
-            let (px, py) = (ox + or * a.cos(), oy + or * a.sin());
-            if k == 0 {
-                pb.move_to(px, py);
-            } else {
-                pb.line_to(px, py);
-            }
-        }
-        pb.close();
-        if let Some(p) = pb.finish() {
-            canvas.fill_path(&p, &solid([120, 180, 250], 255), FillRule::Winding, id);
-        }
+    fn record_below(&mut self, size: Size) -> Option<Recording<'_>> {
+        Some(self.desktop.record(size, self.clock as f32))
     }
 }
 

@@ -1,0 +1,134 @@
+//! Text on the shell's desktop: glyph outlines of a bundled font, laid out along a line and
+//! drawn as one tiny-skia path per line, so that the thin anti-aliased strokes of real glyphs
+//! go through the phases like any other shape.
+
+use std::collections::HashMap;
+
+use frameless::tiny_skia::{Path, PathBuilder};
+
+/// A font face and the lines already turned into paths.
+pub struct Font {
+    face: ttf_parser::Face<'static>,
+    lines: HashMap<(String, u32), Option<Path>>,
+}
+
+/// Builds a tiny-skia path from glyph outlines: font units scaled to pixels, y pointing
+/// down, the pen at `x`.
+struct Outline<'a> {
+    pb: &'a mut PathBuilder,
+    scale: f32,
+    x: f32,
+}
+
+impl ttf_parser::OutlineBuilder for Outline<'_> {
+    fn move_to(&mut self, x: f32, y: f32) {
+        self.pb.move_to(self.x + x * self.scale, -y * self.scale);
+    }
+    fn line_to(&mut self, x: f32, y: f32) {
+        self.pb.line_to(self.x + x * self.scale, -y * self.scale);
+    }
+    fn quad_to(&mut self, x1: f32, y1: f32, x: f32, y: f32) {
+        let s = self.scale;
+        self.pb
+            .quad_to(self.x + x1 * s, -y1 * s, self.x + x * s, -y * s);
+    }
+    fn curve_to(&mut self, x1: f32, y1: f32, x2: f32, y2: f32, x: f32, y: f32) {
+        let s = self.scale;
+        self.pb.cubic_to(
+            self.x + x1 * s,
+            -y1 * s,
+            self.x + x2 * s,
+            -y2 * s,
+            self.x + x * s,
+            -y * s,
+        );
+    }
+    fn close(&mut self) {
+        self.pb.close();
+    }
+}
+
+impl Font {
+    /// egui's bundled proportional font (Ubuntu Light).
+    pub fn sans() -> Font {
+        Font::from(epaint_default_fonts::UBUNTU_LIGHT)
+    }
+
+    /// egui's bundled monospace font (Hack).
+    pub fn mono() -> Font {
+        Font::from(epaint_default_fonts::HACK_REGULAR)
+    }
+
+    fn from(data: &'static [u8]) -> Font {
+        Font {
+            face: ttf_parser::Face::parse(data, 0).expect("egui's bundled fonts parse"),
+            lines: HashMap::new(),
+        }
+    }
+
+    fn scale(&self, px: f32) -> f32 {
+        px / f32::from(self.face.units_per_em())
+    }
+
+    /// How wide `text` is at `px` pixels to the em.
+    pub fn width(&self, text: &str, px: f32) -> f32 {
+        let scale = self.scale(px);
+        text.chars()
+            .filter_map(|c| self.face.glyph_index(c))
+            .filter_map(|g| self.face.glyph_hor_advance(g))
+            .map(|a| f32::from(a) * scale)
+            .sum()
+    }
+
+    /// `text` at `px` pixels to the em as one path, the baseline's start at the origin;
+    /// `None` when it draws nothing (spaces alone). Made once per line and size.
+    pub fn line(&mut self, text: &str, px: f32) -> Option<&Path> {
+        let key = (text.to_string(), px.to_bits());
+        if !self.lines.contains_key(&key) {
+            let path = self.outline(text, px);
+            self.lines.insert(key.clone(), path);
+        }
+        self.lines[&key].as_ref()
+    }
+
+    fn outline(&self, text: &str, px: f32) -> Option<Path> {
+        let scale = self.scale(px);
+        let mut pb = PathBuilder::new();
+        let mut x = 0.0;
+        for c in text.chars() {
+            let Some(glyph) = self.face.glyph_index(c) else {
+                continue;
+            };
+            let mut outline = Outline {
+                pb: &mut pb,
+                scale,
+                x,
+            };
+            self.face.outline_glyph(glyph, &mut outline);
+            x += f32::from(self.face.glyph_hor_advance(glyph).unwrap_or(0)) * scale;
+        }
+        pb.finish()
+    }
+
+    /// `text` broken into lines no wider than `width` at `px`, at spaces.
+    pub fn wrap(&self, text: &str, px: f32, width: f32) -> Vec<String> {
+        let mut lines = Vec::new();
+        let mut line = String::new();
+        for word in text.split_whitespace() {
+            let candidate = if line.is_empty() {
+                word.to_string()
+            } else {
+                format!("{line} {word}")
+            };
+            if self.width(&candidate, px) > width && !line.is_empty() {
+                lines.push(std::mem::replace(&mut line, word.to_string()));
+            } else {
+                line = candidate;
+            }
+        }
+        if !line.is_empty() {
+            lines.push(line);
+        }
+        lines
+    }
+}
