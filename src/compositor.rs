@@ -252,9 +252,9 @@ impl Compositor {
 
     /// Finds the damage of `recording` by itself: compares it with the recording given here
     /// last and damages the bounds of every call that moved, changed, appeared or went (see
-    /// [`Recording`]). The first recording damages everything. Explicit [`damage`]
-    /// (Compositor::damage) can be reported beside it, for drawing the recording does not
-    /// hold.
+    /// [`Recording`]). The first recording damages everything. Explicit
+    /// [`damage`](Compositor::damage) can be reported beside it, for drawing the recording
+    /// does not hold.
     #[cfg(feature = "tiny-skia")]
     pub fn damage_recording(&mut self, recording: &Recording) {
         let current: Vec<Signature> = recording.signatures().collect();
