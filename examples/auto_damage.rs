@@ -139,6 +139,48 @@ fn run(cli: &Cli) -> Result<(), String> {
     }
     let drag: Vec<f64> = drag_ms.into_iter().map(median).collect();
 
+    // Refinement on every core: the dashboard damaged everywhere, then ticked until settled,
+    // in pools of 1 and 2 threads. Phase ticks paint one region (the whole phase, one
+    // thread); refining ticks paint bands of rows at once.
+    let mut scene = scenes::builtin("dashboard", SceneOptions::default()).ok_or("no dashboard")?;
+    let recording = scene.record(size, 0.0).ok_or("the dashboard records")?;
+    let pools: Vec<rayon::ThreadPool> = [1, 2]
+        .iter()
+        .map(|&k| rayon::ThreadPoolBuilder::new().num_threads(k).build())
+        .collect::<Result<_, _>>()
+        .map_err(|e| e.to_string())?;
+    let mut refine_ms = [Vec::new(), Vec::new()];
+    let mut phase_ms = [Vec::new(), Vec::new()];
+    let mut displays = Vec::new();
+    for _ in 0..cli.rounds {
+        for (k, pool) in pools.iter().enumerate() {
+            let mut c = compositor(size, grid, Damage::Auto);
+            c.tick_recording(&recording);
+            let (mut refining, mut phases) = (0.0, 0.0);
+            pool.install(|| {
+                c.damage_all();
+                while !c.is_settled() {
+                    let start = Instant::now();
+                    let report = c.tick_recording(&recording);
+                    let ms = start.elapsed().as_secs_f64() * 1e3;
+                    if report.refined {
+                        refining += ms;
+                    } else {
+                        phases += ms;
+                    }
+                }
+            });
+            refine_ms[k].push(refining);
+            phase_ms[k].push(phases);
+            displays.push(c.display().clone());
+        }
+    }
+    if displays.iter().any(|d| d != &displays[0]) {
+        return Err("the refined display changed with the thread count".into());
+    }
+    let [refine1, refine2] = refine_ms.map(median);
+    let [phase1, phase2] = phase_ms.map(median);
+
     println!(
         "Automatic damage at {}x{}, n = {}, median of {} rounds:\n",
         size.width(),
@@ -176,6 +218,18 @@ fn run(cli: &Cli) -> Result<(), String> {
             drag[k]
         );
     }
+    println!();
+    println!("| dashboard damaged everywhere, until settled | 1 thread | 2 threads | speed-up |");
+    println!("|---|---|---|---|");
+    println!(
+        "| the n^2 phase ticks (one region each) | {phase1:.2} ms | {phase2:.2} ms | {:.2}x |",
+        phase1 / phase2
+    );
+    println!(
+        "| the refining ticks (bands of rows at once) | {refine1:.2} ms | {refine2:.2} ms | {:.2}x |",
+        refine1 / refine2
+    );
+    println!("identical displays at 1 and 2 threads: true");
     Ok(())
 }
 

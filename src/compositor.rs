@@ -198,7 +198,14 @@ pub struct Compositor {
     /// to be compared with.
     #[cfg(feature = "tiny-skia")]
     recorded: Option<Vec<Signature>>,
+    /// Phase images and full-resolution images that a shared painter paints into at once,
+    /// one a thread.
+    #[cfg(feature = "parallel")]
+    scratch: (Vec<PhaseTarget>, Vec<PhaseTarget>),
 }
+
+/// A painter that can be called from several threads at once.
+type Shared<'a> = &'a (dyn Fn(&mut PhaseTarget) + Sync);
 
 impl Compositor {
     /// A compositor for a display of `size`. The display starts as the background colour.
@@ -225,6 +232,8 @@ impl Compositor {
             crisp: Vec::new(),
             #[cfg(feature = "tiny-skia")]
             recorded: None,
+            #[cfg(feature = "parallel")]
+            scratch: (Vec::new(), Vec::new()),
         };
         c.prepare_full_target();
         c.apply_variant();
@@ -284,13 +293,14 @@ impl Compositor {
     }
 
     /// One tick of the content `recording` holds, with its damage found automatically:
-    /// [`Compositor::damage_recording`], then a [`tick`](Compositor::tick) that plays the
-    /// recording into every region planned. An unchanged recording, once its tiles are
+    /// [`Compositor::damage_recording`], then a [`tick_shared`](Compositor::tick_shared) that
+    /// plays the recording into every region planned (on every thread, with the `parallel`
+    /// feature). An unchanged recording, once its tiles are
     /// refined, costs the comparison alone.
     #[cfg(feature = "tiny-skia")]
     pub fn tick_recording(&mut self, recording: &Recording) -> TickReport {
         self.damage_recording(recording);
-        self.tick(|target| recording.play(&mut target.canvas()))
+        self.tick_shared(|target| recording.play(&mut target.canvas()))
     }
 
     /// Makes the tiles that `rects` touch crisp: when damaged they are rendered at full
@@ -365,6 +375,29 @@ impl Compositor {
     /// [`Compositor::tick`] with a [`Painter`], which can say that it converges exactly (the
     /// [`EguiRasterizer`](crate::EguiRasterizer) does), so that refining it is skipped.
     pub fn tick_with<P: Painter + ?Sized>(&mut self, painter: &mut P) -> TickReport {
+        self.tick_core(painter, None)
+    }
+
+    /// [`Compositor::tick`] with a painter that can be called from several threads at once
+    /// (`Fn + Sync`: it draws the same scene from shared data). With the `parallel` feature
+    /// and more than one thread in rayon's pool, the regions of a tick (damaged tiles) are
+    /// painted at once, each thread into a phase image of its own, and a full-resolution
+    /// render (refinement, crisp tiles) in bands of rows the same way; the regions' pixels
+    /// are then copied in. Painting a region into a phase image of the same geometry gives
+    /// the same pixels, so the display is byte for byte what [`tick`](Compositor::tick)
+    /// shows. A tick that paints one region is painted by one thread.
+    pub fn tick_shared(&mut self, paint: impl Fn(&mut PhaseTarget) + Sync) -> TickReport {
+        let mut serial = |target: &mut PhaseTarget| paint(target);
+        self.tick_core(&mut serial, Some(&paint))
+    }
+
+    fn tick_core<P: Painter + ?Sized>(
+        &mut self,
+        painter: &mut P,
+        shared: Option<Shared<'_>>,
+    ) -> TickReport {
+        #[cfg(not(feature = "parallel"))]
+        let _ = shared;
         let tick = self.schedule.ticks();
         let phase = self.schedule.advance();
         if !self.settings.damage_tracking {
@@ -436,11 +469,53 @@ impl Compositor {
             full.set_phase(tick, Grid::FULL.phase(0));
             full.clear_region(full_bounds, background);
             full.set_clip(full_bounds);
-            painter.paint(full);
+            #[cfg(feature = "parallel")]
+            let painted = match shared {
+                Some(f) if crate::bands::threads() > 1 => {
+                    // Bands of the bounding box's rows, a thread each.
+                    let rows = full_bounds.height() as usize;
+                    let per = rows.div_ceil(crate::bands::threads()).max(1) as u32;
+                    let bands: Vec<PixelRect> = (full_bounds.y0..full_bounds.y1)
+                        .step_by(per as usize)
+                        .map(|y| PixelRect {
+                            y0: y,
+                            y1: (y + per).min(full_bounds.y1),
+                            ..full_bounds
+                        })
+                        .collect();
+                    let bytes = paint_apart(f, full, &mut self.scratch.1, &bands, background);
+                    for (band, bytes) in bands.iter().zip(&bytes) {
+                        full.set_region_bytes(*band, bytes);
+                    }
+                    true
+                }
+                _ => false,
+            };
+            #[cfg(not(feature = "parallel"))]
+            let painted = false;
+            if !painted {
+                painter.paint(full);
+            }
             report.paint_calls += 1;
             report.painted_pixels += full_bounds.area();
             report.refined = true;
         }
+        // A shared painter paints the phase regions at once, before they are resolved.
+        #[cfg(feature = "parallel")]
+        let mut painted_apart = {
+            let phased: Vec<PixelRect> = regions
+                .iter()
+                .filter(|r| r.treatment != Treatment::Full)
+                .map(|r| r.rect)
+                .collect();
+            match shared {
+                Some(f) if crate::bands::threads() > 1 && phased.len() > 1 => {
+                    paint_apart(f, &self.target, &mut self.scratch.0, &phased, background)
+                }
+                _ => Vec::new(),
+            }
+        }
+        .into_iter();
         for region in &regions {
             let rect = region.rect;
             match region.treatment {
@@ -450,9 +525,18 @@ impl Compositor {
                     } else {
                         ResolveMode::Scatter
                     };
-                    self.target.clear_region(rect, background);
-                    self.target.set_clip(rect);
-                    painter.paint(&mut self.target);
+                    #[cfg(feature = "parallel")]
+                    let painted = painted_apart
+                        .next()
+                        .map(|bytes| self.target.set_region_bytes(rect, &bytes))
+                        .is_some();
+                    #[cfg(not(feature = "parallel"))]
+                    let painted = false;
+                    if !painted {
+                        self.target.clear_region(rect, background);
+                        self.target.set_clip(rect);
+                        painter.paint(&mut self.target);
+                    }
                     report.paint_calls += 1;
                     report.painted_pixels += u64::from(rect.width().div_ceil(n as u32))
                         * u64::from(rect.height().div_ceil(n as u32));
@@ -596,6 +680,40 @@ impl Compositor {
     pub fn next_tick(&self) -> u64 {
         self.schedule.ticks()
     }
+}
+
+/// Paints `rects` with `paint`, at once on rayon's pool, each thread into a scratch target
+/// that follows `like` (its geometry, phase and permutations); returns the bytes of each
+/// rectangle's blocks, as [`PhaseTarget::region_bytes`] gives them, in order.
+#[cfg(feature = "parallel")]
+fn paint_apart(
+    paint: Shared<'_>,
+    like: &PhaseTarget,
+    scratch: &mut Vec<PhaseTarget>,
+    rects: &[PixelRect],
+    background: [u8; 4],
+) -> Vec<Vec<u8>> {
+    use rayon::prelude::*;
+    let threads = crate::bands::threads().min(rects.len()).max(1);
+    if scratch.len() < threads {
+        scratch.resize_with(threads, || like.clone());
+    }
+    let per = rects.len().div_ceil(threads);
+    let mut out = vec![Vec::new(); rects.len()];
+    scratch[..threads]
+        .par_iter_mut()
+        .zip(rects.par_chunks(per))
+        .zip(out.par_chunks_mut(per))
+        .for_each(|((target, rects), out)| {
+            target.follow(like);
+            for (rect, bytes) in rects.iter().zip(out) {
+                target.clear_region(*rect, background);
+                target.set_clip(*rect);
+                paint(target);
+                *bytes = target.region_bytes(*rect);
+            }
+        });
+    out
 }
 
 /// The display-sized image refined and crisp regions are painted into, with every page

@@ -37,12 +37,16 @@
 //!
 //! # Features
 //! - `tiny-skia` (default): [`PhaseTarget::pixmap`] and [`PhaseTarget::canvas`].
+//! - `parallel` (default): bands of rows painted by the egui rasterizer on every thread of
+//!   rayon's pool (the global one, or yours inside `ThreadPool::install`); the same bytes at
+//!   every thread count.
 //! - `scenes`: the built-in demo scenes (`scenes`) of the renderer, benchmarks and tests.
 //! - `png` (default): PNG files for [`RgbaImage`].
 //! - `egui`: the strided egui mesh rasterizer, `EguiRasterizer`.
 //! - `window`: `window::run_egui`, a winit + softbuffer window for unmodified egui apps.
 //! - `kittest`: `kittest::Renderer`, CPU snapshots for egui_kittest test suites.
 
+mod bands;
 mod compositor;
 pub mod diff;
 mod display;

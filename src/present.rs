@@ -81,7 +81,7 @@ impl PresentTracker {
         let whole = PixelRect::of_size(size);
         let mut damage = Vec::new();
         let pixels_written = if full_copy {
-            buffer.copy_from_slice(display.pixels());
+            copy_rect(display, whole, buffer);
             damage.push(whole);
             size.area()
         } else {
@@ -112,14 +112,47 @@ impl PresentTracker {
     }
 }
 
+/// Runs `work(band, first_row)` over bands of the buffer's rows `y0..y1`, `band` holding
+/// the rows from `first_row` on; returns the sum of what the calls return.
+fn in_bands(
+    buffer: &mut [u32],
+    width: usize,
+    (y0, y1): (usize, usize),
+    work: impl Fn(&mut [u32], usize) -> usize + Sync,
+) -> usize {
+    use std::sync::atomic::{AtomicUsize, Ordering};
+    if y0 >= y1 {
+        return 0;
+    }
+    let written = AtomicUsize::new(0);
+    let per_band = crate::bands::rows_per_band(y1 - y0);
+    crate::bands::for_each_band(
+        &mut buffer[y0 * width..y1 * width],
+        width,
+        per_band,
+        |row, band| {
+            written.fetch_add(work(band, y0 + row), Ordering::Relaxed);
+        },
+    );
+    written.into_inner()
+}
+
 fn copy_rect(display: &Display, rect: PixelRect, buffer: &mut [u32]) -> usize {
     let width = display.size().width() as usize;
     let rect = rect.intersect(&PixelRect::of_size(display.size()));
-    for row in rect.y0 as usize..rect.y1 as usize {
-        let range = row * width + rect.x0 as usize..row * width + rect.x1 as usize;
-        buffer[range.clone()].copy_from_slice(&display.pixels()[range]);
-    }
-    rect.area() as usize
+    let (x0, x1) = (rect.x0 as usize, rect.x1 as usize);
+    in_bands(
+        buffer,
+        width,
+        (rect.y0 as usize, rect.y1 as usize),
+        |band, first| {
+            for (k, dst) in band.chunks_exact_mut(width).enumerate() {
+                let src = &display.pixels()[(first + k) * width..][..width];
+                dst[x0..x1].copy_from_slice(&src[x0..x1]);
+            }
+            band.len() / width * (x1 - x0)
+        },
+    )
 }
 
 fn copy_phase(
@@ -134,23 +167,26 @@ fn copy_phase(
     let (n, dx, dy) = (n as usize, phase.dx() as usize, phase.dy() as usize);
     let first_col = rect.x0 as usize + (dx + n - rect.x0 as usize % n) % n;
     let first_row = rect.y0 as usize + (dy + n - rect.y0 as usize % n) % n;
-    let mut written = 0;
-    for row in (first_row..rect.y1 as usize).step_by(n) {
-        if first_col >= rect.x1 as usize {
-            break;
-        }
-        let range = row * width + first_col..row * width + rect.x1 as usize;
-        let src = &display.pixels()[range.clone()];
-        for (d, s) in buffer[range]
-            .iter_mut()
-            .step_by(n)
-            .zip(src.iter().step_by(n))
-        {
-            *d = *s;
-            written += 1;
-        }
+    if first_col >= rect.x1 as usize {
+        return 0;
     }
-    written
+    let rows = (first_row.min(rect.y1 as usize), rect.y1 as usize);
+    in_bands(buffer, width, rows, |band, first| {
+        let mut written = 0;
+        // The phase's rows in this band: `first_row` plus whole steps of `n`.
+        let start = first + (n - (first - first_row) % n) % n;
+        let end = first + band.len() / width;
+        for row in (start..end).step_by(n) {
+            let at = (row - first) * width;
+            let src = &display.pixels()[row * width + first_col..row * width + rect.x1 as usize];
+            let dst = &mut band[at + first_col..at + rect.x1 as usize];
+            for (d, s) in dst.iter_mut().step_by(n).zip(src.iter().step_by(n)) {
+                *d = *s;
+                written += 1;
+            }
+        }
+        written
+    })
 }
 
 #[cfg(test)]

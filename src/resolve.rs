@@ -47,29 +47,73 @@ pub(crate) fn resolve_region(
     if rect.is_empty() {
         return 0;
     }
-    match (mode, target.grid().n()) {
-        (_, 1) => scatter::<1>(target, display, rect),
-        (ResolveMode::Scatter, 2) => scatter::<2>(target, display, rect),
-        (ResolveMode::Scatter, 3) => scatter::<3>(target, display, rect),
-        (ResolveMode::Scatter, _) => scatter::<4>(target, display, rect),
-        (ResolveMode::Fill, 2) => fill::<2>(target, display, rect),
-        (ResolveMode::Fill, 3) => fill::<3>(target, display, rect),
-        (ResolveMode::Fill, _) => fill::<4>(target, display, rect),
-    }
+    let n = target.grid().n() as usize;
+    in_bands(display, rect, n, |band, first_row, width, rect| {
+        match (mode, n) {
+            (_, 1) => scatter::<1>(target, band, first_row, width, rect),
+            (ResolveMode::Scatter, 2) => scatter::<2>(target, band, first_row, width, rect),
+            (ResolveMode::Scatter, 3) => scatter::<3>(target, band, first_row, width, rect),
+            (ResolveMode::Scatter, _) => scatter::<4>(target, band, first_row, width, rect),
+            (ResolveMode::Fill, 2) => fill::<2>(target, band, first_row, width, rect),
+            (ResolveMode::Fill, 3) => fill::<3>(target, band, first_row, width, rect),
+            (ResolveMode::Fill, _) => fill::<4>(target, band, first_row, width, rect),
+        }
+    })
+}
+
+/// Runs `work(band, first_row, width, rect)` over bands of the display rows of `rect`, each
+/// band whole blocks of `n` rows (so a block is never split), `band` holding the display's
+/// rows from `first_row` on and `rect` cut down to them. Returns the pixels written.
+fn in_bands(
+    display: &mut Display,
+    rect: PixelRect,
+    n: usize,
+    work: impl Fn(&mut [u32], usize, usize, PixelRect) -> u64 + Sync,
+) -> u64 {
+    use std::sync::atomic::{AtomicU64, Ordering};
+    let width = display.size().width() as usize;
+    let (y0, y1) = (rect.y0 as usize, rect.y1 as usize);
+    let start = y0 / n * n;
+    let per_band = crate::bands::rows_per_band(y1 - start).next_multiple_of(n);
+    let written = AtomicU64::new(0);
+    let rows = &mut display.pixels_mut()[start * width..y1 * width];
+    crate::bands::for_each_band(rows, width, per_band, |row, band| {
+        let first = start + row;
+        let last = first + band.len() / width;
+        let cut = PixelRect {
+            y0: rect.y0.max(first as u32),
+            y1: rect.y1.min(last as u32),
+            ..rect
+        };
+        written.fetch_add(work(band, first, width, cut), Ordering::Relaxed);
+    });
+    written.into_inner()
 }
 
 /// Copies the pixels of `rect` from a full-resolution (1 x 1 grid) target into the display.
 /// Returns the pixels written.
 pub(crate) fn copy_full(target: &PhaseTarget, display: &mut Display, rect: PixelRect) -> u64 {
     debug_assert_eq!(target.grid().n(), 1);
-    scatter::<1>(target, display, rect)
+    let rect = rect.intersect(&PixelRect::of_size(display.size()));
+    if rect.is_empty() {
+        return 0;
+    }
+    in_bands(display, rect, 1, |band, first_row, width, rect| {
+        scatter::<1>(target, band, first_row, width, rect)
+    })
 }
 
 // `N` is a const so that the strided loops compile to fixed-step code for each grid size.
-fn scatter<const N: usize>(target: &PhaseTarget, display: &mut Display, rect: PixelRect) -> u64 {
+// `pixels` holds the display's rows from `first_row` on, and `rect` lies within them.
+fn scatter<const N: usize>(
+    target: &PhaseTarget,
+    pixels: &mut [u32],
+    first_row: usize,
+    width: usize,
+    rect: PixelRect,
+) -> u64 {
     let phase = target.phase();
     let (dx, dy) = (phase.dx() as usize, phase.dy() as usize);
-    let width = display.size().width() as usize;
     let src_stride = target.size().width() as usize * 4;
     let (x0, x1) = (rect.x0 as usize, rect.x1 as usize);
     // The phase columns whose display column N*px + dx lies in x0..x1.
@@ -78,7 +122,6 @@ fn scatter<const N: usize>(target: &PhaseTarget, display: &mut Display, rect: Pi
     if px1 <= px0 {
         return 0;
     }
-    let pixels = display.pixels_mut();
     let mut written = 0;
     let py0 = (rect.y0 as usize).saturating_sub(dy).div_ceil(N);
     for py in py0.. {
@@ -88,8 +131,8 @@ fn scatter<const N: usize>(target: &PhaseTarget, display: &mut Display, rect: Pi
         }
         let src_row = &target.data()[py * src_stride..(py + 1) * src_stride];
         let src = &src_row[px0 * 4..px1 * 4];
-        let dst_start = row * width + N * px0 + dx;
-        let dst_row = &mut pixels[dst_start..row * width + x1];
+        let at = (row - first_row) * width;
+        let dst_row = &mut pixels[at + N * px0 + dx..at + x1];
         if N == 1 {
             for (dst, src) in dst_row.iter_mut().zip(src.chunks_exact(4)) {
                 *dst = convert(load(src));
@@ -104,18 +147,22 @@ fn scatter<const N: usize>(target: &PhaseTarget, display: &mut Display, rect: Pi
     written
 }
 
-fn fill<const N: usize>(target: &PhaseTarget, display: &mut Display, rect: PixelRect) -> u64 {
-    let width = display.size().width() as usize;
+fn fill<const N: usize>(
+    target: &PhaseTarget,
+    pixels: &mut [u32],
+    first_row: usize,
+    width: usize,
+    rect: PixelRect,
+) -> u64 {
     let src_stride = target.size().width() as usize * 4;
     let (x0, x1) = (rect.x0 as usize, rect.x1 as usize);
-    let pixels = display.pixels_mut();
     let py0 = rect.y0 as usize / N;
     let py1 = (rect.y1 as usize).div_ceil(N);
     for py in py0..py1 {
         let first = (N * py).max(rect.y0 as usize);
         let last = (N * py + N).min(rect.y1 as usize);
         let src_row = &target.data()[py * src_stride..(py + 1) * src_stride];
-        let (head, rest) = pixels[first * width..].split_at_mut(width);
+        let (head, rest) = pixels[(first - first_row) * width..].split_at_mut(width);
         for (x, dst) in head[x0..x1].iter_mut().enumerate() {
             let px = (x0 + x) / N;
             *dst = convert(load(&src_row[px * 4..px * 4 + 4]));

@@ -126,21 +126,70 @@ impl PhaseTarget {
 
     /// Clears the phase pixels of the blocks that `rect` touches to one premultiplied RGBA8
     /// colour.
-    pub(crate) fn clear_region(&mut self, rect: PixelRect, premultiplied_rgba: [u8; 4]) {
-        // Every block the region touches, whichever of its pixels this phase samples: under
-        // the randomized grid that differs from block to block.
+    /// The phase pixels of every block `rect` touches, whichever of its pixels this phase
+    /// samples (under the randomized grid that differs from block to block): columns
+    /// `px0..px1` and rows `py0..py1`.
+    fn blocks_of(&self, rect: PixelRect) -> (usize, usize, u32, u32) {
         let n = self.grid.n();
         let px0 = (rect.x0 / n) as usize;
         let px1 = (rect.x1.div_ceil(n) as usize).min(self.size.width() as usize);
         let py0 = rect.y0 / n;
         let py1 = rect.y1.div_ceil(n).min(self.size.height());
-        let stride = self.size.width() as usize * 4;
-        for py in py0..py1 {
-            let row = &mut self.data[py as usize * stride..][px0 * 4..px1 * 4];
-            for px in row.chunks_exact_mut(4) {
-                px.copy_from_slice(&premultiplied_rgba);
-            }
+        (px0, px1, py0, py1)
+    }
+
+    /// Takes `other`'s geometry (made anew if it differs), phase, tick and permutations: a
+    /// scratch target that paints what `other` would.
+    #[cfg(feature = "parallel")]
+    pub(crate) fn follow(&mut self, other: &PhaseTarget) {
+        if self.display != other.display || self.grid != other.grid {
+            *self = PhaseTarget::new(other.display, other.grid);
         }
+        self.phase = other.phase;
+        self.tick = other.tick;
+        self.permutations.clone_from(&other.permutations);
+    }
+
+    /// The bytes of the phase pixels of `rect`'s blocks, row after row.
+    #[cfg(feature = "parallel")]
+    pub(crate) fn region_bytes(&self, rect: PixelRect) -> Vec<u8> {
+        let (px0, px1, py0, py1) = self.blocks_of(rect);
+        let stride = self.size.width() as usize * 4;
+        let mut out =
+            Vec::with_capacity((px1.saturating_sub(px0)) * 4 * (py1.saturating_sub(py0)) as usize);
+        for py in py0..py1 {
+            out.extend_from_slice(&self.data[py as usize * stride..][px0 * 4..px1 * 4]);
+        }
+        out
+    }
+
+    /// Writes back what [`region_bytes`](PhaseTarget::region_bytes) took from a target of the
+    /// same geometry.
+    #[cfg(feature = "parallel")]
+    pub(crate) fn set_region_bytes(&mut self, rect: PixelRect, bytes: &[u8]) {
+        let (px0, px1, py0, py1) = self.blocks_of(rect);
+        let stride = self.size.width() as usize * 4;
+        let row = (px1.saturating_sub(px0)) * 4;
+        for (py, src) in (py0..py1).zip(bytes.chunks_exact(row.max(1))) {
+            self.data[py as usize * stride..][px0 * 4..px1 * 4].copy_from_slice(src);
+        }
+    }
+
+    pub(crate) fn clear_region(&mut self, rect: PixelRect, premultiplied_rgba: [u8; 4]) {
+        let (px0, px1, py0, py1) = self.blocks_of(rect);
+        let stride = self.size.width() as usize * 4;
+        if py0 >= py1 || px0 >= px1 {
+            return;
+        }
+        let rows = &mut self.data[py0 as usize * stride..py1 as usize * stride];
+        let per_band = crate::bands::rows_per_band((py1 - py0) as usize);
+        crate::bands::for_each_band(rows, stride, per_band, |_, band| {
+            for row in band.chunks_exact_mut(stride) {
+                for px in row[px0 * 4..px1 * 4].chunks_exact_mut(4) {
+                    px.copy_from_slice(&premultiplied_rgba);
+                }
+            }
+        });
     }
 
     #[cfg(test)]

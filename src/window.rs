@@ -224,7 +224,9 @@ pub trait WindowApp {
 /// How long the parts of one tick took, as [`WindowApp::ticked`] is told.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct TickTimes {
-    /// Painting: the app's content and the egui UI, every region.
+    /// Painting: the app's content and the egui UI, every region. Where regions are painted
+    /// on several threads at once, the threads' painting times added up, at most the tick's
+    /// time.
     pub paint: Duration,
     /// The rest of the tick: planning, clearing and resolving into the display.
     pub resolve: Duration,
@@ -607,17 +609,21 @@ impl Stage {
                 return None;
             }
             let started = Instant::now();
-            let mut both = Timed {
-                painter: &mut |target: &mut crate::PhaseTarget| {
-                    recording.play(&mut target.canvas());
-                    rasterizer.paint_frame(target);
-                },
-                spent: Duration::ZERO,
-            };
-            let report = c.tick_with(&mut both);
+            // Shared between threads: the tick's regions are painted at once. The paint
+            // time is the wall time of the tick's painter calls, which may overlap.
+            let nanos = std::sync::atomic::AtomicU64::new(0);
+            let rasterizer = &*rasterizer;
+            let report = c.tick_shared(|target: &mut crate::PhaseTarget| {
+                let start = Instant::now();
+                recording.play(&mut target.canvas());
+                rasterizer.paint_frame(target);
+                let spent = start.elapsed().as_nanos() as u64;
+                nanos.fetch_add(spent, std::sync::atomic::Ordering::Relaxed);
+            });
+            let paint = Duration::from_nanos(nanos.into_inner()).min(started.elapsed());
             let times = TickTimes {
-                paint: both.spent,
-                resolve: started.elapsed().saturating_sub(both.spent),
+                paint,
+                resolve: started.elapsed().saturating_sub(paint),
                 ..TickTimes::default()
             };
             return Some((report, times));

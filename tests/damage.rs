@@ -455,6 +455,35 @@ fn a_still_svg_finds_no_damage_and_refines_to_full_redraw() {
 }
 
 #[test]
+fn a_still_svg_found_damaged_automatically_refines_to_full_redraw() {
+    // `render --svg F --damage auto`: the document is one keyed call of its recording, the
+    // page under it another; still, neither changes, so only the first tick damages.
+    let mut scene = svg::SvgScene::from_data(PLOT_SVG, (0.0, 0.0), true).unwrap();
+    let size = scene.size().unwrap();
+    let full = scenes::reference(&mut scene, size, Settings::default(), 0.0);
+    for n in 2..=4 {
+        let mut c = Compositor::new(
+            size,
+            Settings::new(Grid::new(n).unwrap()).with_damage_tracking(true),
+        );
+        let mut ticks = 0;
+        while !c.is_settled() {
+            scenes::tick_auto(&mut c, &mut scene);
+            ticks += 1;
+            assert!(ticks < 100, "n = {n}: never settled");
+        }
+        assert!(
+            c.display() == &full,
+            "n = {n}: settled, but not to full redraw"
+        );
+        for _ in 0..20 {
+            let report = scenes::tick_auto(&mut c, &mut scene);
+            assert!(report.is_idle(), "n = {n}: a still SVG painted");
+        }
+    }
+}
+
+#[test]
 fn a_moving_svg_damages_what_it_covered_and_covers() {
     // Without refinement, painting only the SVG's own damage shows, tick for tick, what
     // painting everything shows. It moves further than a 64-pixel tile each tick, so what it

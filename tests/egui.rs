@@ -251,7 +251,7 @@ fn egui_and_tiny_skia_draw_into_one_phase_in_one_tick() {
     green.set_color_rgba8(0, 255, 0, 255);
     blue.anti_alias = false;
     green.anti_alias = false;
-    let mut converged = |n: u32| {
+    let converged = |n: u32| {
         let grid = Grid::new(n).unwrap();
         let settings = Settings::new(grid).with_background([0, 0, 0, 255]);
         let mut c = Compositor::new(size, settings);

@@ -638,7 +638,13 @@ impl Meter {
             .map_or("input latency -".to_string(), |m| {
                 format!("input latency {m:.1} ms")
             });
-        format!("{:.0} ticks/s · {cpu} · {latency}", self.rate)
+        // Painting and resolving use rayon's pool (frameless's `parallel` feature).
+        let threads = rayon::current_num_threads();
+        format!(
+            "{:.0} ticks/s · {cpu} · {latency} · {threads} thread{}",
+            self.rate,
+            if threads == 1 { "" } else { "s" }
+        )
     }
 }
 

@@ -100,7 +100,7 @@ enum Op<'p> {
         paint: PixmapPaint,
         transform: Transform,
     },
-    With(Box<dyn Fn(&mut Canvas<'_>) + 'p>),
+    With(Box<dyn Fn(&mut Canvas<'_>) + Sync + 'p>),
 }
 
 /// What the comparison keeps of one call: its fingerprint, whether the fingerprint covers
@@ -272,7 +272,10 @@ impl<'p> Recording<'p> {
     }
 
     /// Records drawing that the recording cannot look into (an SVG renderer, a text engine
-    /// drawing into [`Canvas::pixmap`]): `draw` is called with the canvas of every region.
+    /// drawing into [`Canvas::pixmap`]): `draw` is called with the canvas of every region,
+    /// possibly from several threads at once (see [`Compositor::tick_shared`]).
+    ///
+    /// [`Compositor::tick_shared`]: crate::Compositor::tick_shared
     ///
     /// `key` stands for everything that decides its pixels (a hash of the document and its
     /// transform, a version number): the call counts as unchanged while the key and the
@@ -282,7 +285,7 @@ impl<'p> Recording<'p> {
         &mut self,
         key: Option<u64>,
         bounds: Option<Rect>,
-        draw: impl Fn(&mut Canvas<'_>) + 'p,
+        draw: impl Fn(&mut Canvas<'_>) + Sync + 'p,
     ) {
         let mut f = Fingerprint::new(6);
         f.word(key.unwrap_or(0));

@@ -11,6 +11,8 @@ pub(crate) struct Strided<'a, P: ?Sized> {
     pub n: i64,
     pub dx: i64,
     pub dy: i64,
+    /// The first phase row `data` holds: a band of the phase's rows starts there.
+    row0: i64,
     /// `2^32 / n` rounded up, for [`div_small`].
     recip: u64,
 }
@@ -40,8 +42,16 @@ impl<'a, P: Pixels + ?Sized> Strided<'a, P> {
             n,
             dx,
             dy,
+            row0: 0,
             recip: reciprocal(n),
         }
+    }
+
+    /// The same phase when `data` holds only the rows from phase row `row0` on: a band of
+    /// rows, drawn through a clip that stays within it.
+    pub(crate) fn starting_at_row(mut self, row0: i64) -> Self {
+        self.row0 = row0;
+        self
     }
 
     /// The phase columns (or rows) whose display pixel lies in `lo..hi`, for
@@ -74,13 +84,13 @@ impl<'a, P: Pixels + ?Sized> Strided<'a, P> {
     /// The index of phase pixel `(x, y)`.
     #[inline]
     pub(super) fn index(&self, x: i64, y: i64) -> usize {
-        y as usize * self.stride + x as usize
+        (y - self.row0) as usize * self.stride + x as usize
     }
 
     /// The indices of phase pixels `x0..x1` of row `y`.
     #[inline]
     pub(super) fn run(&self, y: i64, x0: i64, x1: i64) -> std::ops::Range<usize> {
-        let row = y as usize * self.stride;
+        let row = (y - self.row0) as usize * self.stride;
         row + x0 as usize..row + x1 as usize
     }
 }

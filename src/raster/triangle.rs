@@ -33,6 +33,11 @@ pub(crate) struct Triangle {
 }
 
 impl Triangle {
+    /// The display pixels whose centres may be inside, end exclusive (not clipped).
+    pub(crate) fn bounds(&self) -> PixelBox {
+        self.bounds
+    }
+
     /// Sets up a triangle, or `None` for a degenerate (zero-area) one. Either winding works.
     pub(crate) fn new(v: [Fixed; 3]) -> Option<Triangle> {
         let [a, mut b, mut c] = v;

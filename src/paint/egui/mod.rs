@@ -71,7 +71,9 @@ pub struct EguiRasterizer {
     textures: HashMap<TextureId, Texture>,
     pending_free: Vec<TextureId>,
     warned: HashSet<String>,
-    /// Each vertex of the mesh being prepared, snapped once; reused across meshes.
+    /// Each vertex of the mesh being prepared, snapped once; reused across meshes (with the
+    /// `parallel` feature each thread has its own).
+    #[cfg(not(feature = "parallel"))]
     corners: Vec<Option<Corner>>,
     /// The prepared frame, a batch a mesh.
     batches: Vec<Batch>,
@@ -287,28 +289,55 @@ impl EguiRasterizer {
                 }
             }
         }
+        // Every mesh not reused gets a batch to be prepared into (a spare one, for its
+        // allocation), and then all of them are prepared at once: each on its own.
         let mut spares = previous.into_spares();
-        for (m, clip, version, reused) in plans {
-            let batch = match reused {
-                Some(batch) => {
-                    self.reused += 1;
-                    batch
-                }
+        let mut jobs: Vec<(&epaint::Mesh, PixelBox, u64, Batch, bool)> = plans
+            .into_iter()
+            .map(|(m, clip, version, reused)| match reused {
+                Some(batch) => (m, clip, version, batch, false),
                 None => {
-                    let mut batch = spares.pop().unwrap_or_else(|| Batch::new(m.texture_id));
-                    let texture = &self.textures[&m.texture_id];
-                    let keep = !self.always_prepare;
-                    let source = Source::of(m, version, pixels_per_point, keep);
-                    batch.prepare(texture, m, source, &mut self.corners);
-                    batch
+                    let spare = spares.pop().unwrap_or_else(|| Batch::new(m.texture_id));
+                    (m, clip, version, spare, true)
                 }
-            };
+            })
+            .collect();
+        let (textures, keep) = (&self.textures, !self.always_prepare);
+        let prepare = |corners: &mut Vec<Option<prepare::Corner>>,
+                       (m, _, version, batch, fresh): &mut (
+            &epaint::Mesh,
+            PixelBox,
+            u64,
+            Batch,
+            bool,
+        )| {
+            if *fresh {
+                let source = Source::of(m, *version, pixels_per_point, keep);
+                batch.prepare(&textures[&m.texture_id], m, source, corners);
+            }
+        };
+        #[cfg(feature = "parallel")]
+        {
+            use rayon::prelude::*;
+            jobs.par_iter_mut().for_each_init(Vec::new, prepare);
+        }
+        #[cfg(not(feature = "parallel"))]
+        {
+            let mut corners = std::mem::take(&mut self.corners);
+            jobs.iter_mut().for_each(|job| prepare(&mut corners, job));
+            self.corners = corners;
+        }
+        for (_, clip, _, batch, fresh) in jobs {
+            self.reused += usize::from(!fresh);
             if let Some(problem) = &batch.source.problem {
                 self.warn(problem.clone());
             }
             self.batches.push(Batch { clip, ..batch });
         }
         self.hide_occluded();
+        for batch in &mut self.batches {
+            batch.find_rows();
+        }
     }
 
     /// How the frame given to [`set_frame`](EguiRasterizer::set_frame) is drawn: how many
@@ -355,7 +384,7 @@ impl EguiRasterizer {
 
     /// Rasterizes the frame given to [`set_frame`](EguiRasterizer::set_frame) into the
     /// target's phase, at the phase's sample positions only.
-    pub fn paint_frame(&mut self, target: &mut PhaseTarget) {
+    pub fn paint_frame(&self, target: &mut PhaseTarget) {
         let display = target.display_size();
         let region = target.clip();
         let grid = target.grid();
@@ -371,14 +400,30 @@ impl EguiRasterizer {
             self.rasterize(dst, display, region);
             return;
         }
-        let dst = Strided::new(
-            target.data_mut(),
-            stride,
-            n,
-            i64::from(phase.dx()),
-            i64::from(phase.dy()),
-        );
-        self.rasterize(dst, display, region);
+        let (dx, dy) = (i64::from(phase.dx()), i64::from(phase.dy()));
+        // The phase rows whose samples lie in the region's display rows, in bands.
+        let rows = |y: u32| ((i64::from(y) - dy + n - 1) / n).max(0) as usize;
+        let (first, end) = (rows(region.y0), rows(region.y1.min(display.height())));
+        if first >= end {
+            return;
+        }
+        let data = &mut target.data_mut()[4 * stride * first..4 * stride * end];
+        let per_band = crate::bands::rows_per_band(end - first);
+        crate::bands::for_each_band(data, 4 * stride, per_band, |row, band| {
+            let (b0, b1) = (
+                (first + row) as i64,
+                (first + row + band.len() / (4 * stride)) as i64,
+            );
+            // The display rows of phase rows b0..b1, within the region.
+            let display_row = |p: i64| (p * n + dy).clamp(0, i64::from(u32::MAX)) as u32;
+            let band_region = crate::PixelRect {
+                y0: region.y0.max(display_row(b0)),
+                y1: region.y1.min(display_row(b1)),
+                ..region
+            };
+            let dst = Strided::new(band, stride, n, dx, dy).starting_at_row(b0);
+            self.rasterize(dst, display, band_region);
+        });
     }
 
     /// Rasterizes the frame given to [`set_frame`](EguiRasterizer::set_frame) at full
@@ -424,8 +469,14 @@ impl EguiRasterizer {
                 actual: pixels.len(),
             });
         }
-        let dst = Strided::new(pixels, size.width() as usize, 1, 0, 0);
-        self.rasterize(dst, size, crate::PixelRect::of_size(size));
+        let width = size.width() as usize;
+        let per_band = crate::bands::rows_per_band(size.height() as usize);
+        crate::bands::for_each_band(pixels, width, per_band, |row, band| {
+            let rows = (band.len() / width) as u32;
+            let region = crate::PixelRect::from_xywh(0, row as u32, size.width(), rows);
+            let dst = Strided::new(band, width, 1, 0, 0).starting_at_row(row as i64);
+            self.rasterize(dst, size, region);
+        });
         Ok(())
     }
 
@@ -441,14 +492,19 @@ impl EguiRasterizer {
                 x1: batch.clip.x1.clamp(rx0, rx1.max(rx0)),
                 y1: batch.clip.y1.clamp(ry0, ry1.max(ry0)),
             };
-            if clip.x0 >= clip.x1 || clip.y0 >= clip.y1 {
+            let misses = |[y0, y1]: [i32; 2]| i64::from(y1) <= clip.y0 || i64::from(y0) >= clip.y1;
+            if clip.x0 >= clip.x1 || clip.y0 >= clip.y1 || misses(batch.all_rows) {
                 continue;
             }
+            debug_assert_eq!(batch.rows.len(), batch.items.len());
             // None for a texture freed since set_frame (update_textures without set_frame):
             // its flat fills are still drawn, since fills before them may count on them to
             // cover what they skipped (see hide_occluded).
             let texture = self.textures.get(&batch.texture);
-            for item in &batch.items {
+            for (item, &rows) in batch.items.iter().zip(&batch.rows) {
+                if misses(rows) {
+                    continue;
+                }
                 match (item, texture) {
                     (Item::Polygon(p, colour), _) => dst.polygon(p, clip, *colour),
                     (Item::Triangle(t, s), Some(texture)) => {

@@ -103,6 +103,10 @@ pub(super) struct Batch {
     /// Display pixels, not yet clamped to the display.
     pub(super) clip: PixelBox,
     pub(super) items: Vec<Item>,
+    /// Each item's display rows `[y0, y1)`, and all of them together, for painting bands of
+    /// rows: an item that misses a band is skipped at the cost of one comparison.
+    pub(super) rows: Vec<[i32; 2]>,
+    pub(super) all_rows: [i32; 2],
     /// What the items were prepared from, for reuse by the same mesh in the next frame.
     pub(super) source: Source,
 }
@@ -114,8 +118,27 @@ impl Batch {
             texture,
             clip: PixelBox::default(),
             items: Vec::new(),
+            rows: Vec::new(),
+            all_rows: [0, 0],
             source: Source::default(),
         }
+    }
+
+    /// Works out [`rows`](Batch::rows) for the items as they are now.
+    pub(super) fn find_rows(&mut self) {
+        let clamp = |v: i64| v.clamp(i64::from(i32::MIN), i64::from(i32::MAX)) as i32;
+        self.rows.clear();
+        self.rows.extend(self.items.iter().map(|item| {
+            let b = match item {
+                Item::Triangle(t, _) => t.bounds(),
+                Item::Polygon(p, _) => p.bounds(),
+                Item::Quad(lo, hi, _) => crate::raster::quad_bounds(*lo, *hi),
+            };
+            [clamp(b.y0), clamp(b.y1)]
+        }));
+        self.all_rows = self.rows.iter().fold([i32::MAX, i32::MIN], |[lo, hi], r| {
+            [lo.min(r[0]), hi.max(r[1])]
+        });
     }
 
     /// Prepares `mesh`, drawn with `texture`, into this batch's items (in place of what it

@@ -1,0 +1,81 @@
+//! Bands of rows: the rows of an image cut into consecutive bands that are worked on at once,
+//! on every thread of rayon's pool with the `parallel` feature, one after another without.
+//!
+//! Work that writes each row from inputs that do not depend on the other rows (a phase's
+//! samples, a resolve, a copy) gives the same bytes however the rows are cut, so the result
+//! does not depend on the number of threads.
+
+/// Bands are at least this many rows: below it a band costs more to hand out than to do.
+const MIN_ROWS: usize = 16;
+
+/// The rows per band for `rows` rows: two bands a thread of the current pool (rayon's global
+/// one, or the one a caller's `ThreadPool::install` runs in), at least [`MIN_ROWS`] each;
+/// all of them in one band without the `parallel` feature or with one thread.
+pub(crate) fn rows_per_band(rows: usize) -> usize {
+    let threads = threads();
+    if threads <= 1 {
+        return rows.max(1);
+    }
+    rows.div_ceil(2 * threads).clamp(MIN_ROWS, 32)
+}
+
+/// The threads work is spread over.
+pub(crate) fn threads() -> usize {
+    #[cfg(feature = "parallel")]
+    {
+        rayon::current_num_threads()
+    }
+    #[cfg(not(feature = "parallel"))]
+    {
+        1
+    }
+}
+
+/// Calls `work(first_row, band)` for consecutive bands of `rows_per_band` rows of `data`, a
+/// row being `row_len` elements: at once on the pool's threads with the `parallel` feature.
+pub(crate) fn for_each_band<T: Send>(
+    data: &mut [T],
+    row_len: usize,
+    rows_per_band: usize,
+    work: impl Fn(usize, &mut [T]) + Sync,
+) {
+    let chunk = (row_len * rows_per_band).max(1);
+    if data.len() <= chunk {
+        work(0, data);
+        return;
+    }
+    #[cfg(feature = "parallel")]
+    {
+        use rayon::prelude::*;
+        data.par_chunks_mut(chunk)
+            .enumerate()
+            .for_each(|(k, band)| work(k * rows_per_band, band));
+    }
+    #[cfg(not(feature = "parallel"))]
+    {
+        for (k, band) in data.chunks_mut(chunk).enumerate() {
+            work(k * rows_per_band, band);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_row_is_in_one_band_with_its_own_number() {
+        for rows in [1usize, 15, 16, 17, 100, 1081] {
+            for per_band in [1usize, 16, 40, rows] {
+                let mut data = vec![0usize; rows * 3];
+                for_each_band(&mut data, 3, per_band, |first, band| {
+                    for (k, v) in band.iter_mut().enumerate() {
+                        *v += first * 3 + k + 1;
+                    }
+                });
+                let want: Vec<usize> = (1..=rows * 3).collect();
+                assert_eq!(data, want, "{rows} rows, {per_band} a band");
+            }
+        }
+    }
+}
