@@ -424,61 +424,39 @@ fn regression_a_window_moving_across_a_tiny_display_damages_it() {
 /// full-window background, anti-aliased lines and text).
 const PLOT_SVG: &[u8] = include_bytes!("../docs/accuracy/pareto-svg.svg");
 
-#[test]
-fn a_still_svg_finds_no_damage_and_refines_to_full_redraw() {
-    // The renderer's route (`render --svg F --damage`): the scene's own damage through
-    // `scenes::tick`. Before the SVG scene reported damage, every tick damaged everything and
-    // a still SVG never refined (33 dB after 16 ticks).
-    let mut scene = svg::SvgScene::from_data(PLOT_SVG, (0.0, 0.0), true).unwrap();
-    let size = scene.size().unwrap();
-    let full = scenes::reference(&mut scene, size, Settings::default(), 0.0);
-    for n in 2..=4 {
-        let mut c = Compositor::new(
-            size,
-            Settings::new(Grid::new(n).unwrap()).with_damage_tracking(true),
-        );
-        let mut ticks = 0;
-        while !c.is_settled() {
-            scenes::tick(&mut c, &mut scene);
-            ticks += 1;
-            assert!(ticks < 100, "n = {n}: never settled");
-        }
-        assert!(
-            c.display() == &full,
-            "n = {n}: settled after {ticks} ticks, but not to full redraw"
-        );
-        for _ in 0..20 {
-            let report = scenes::tick(&mut c, &mut scene);
-            assert_eq!(report.painted_pixels, 0, "n = {n}: a still SVG painted");
-        }
-    }
-}
+/// One tick of a scene, its damage found one way or another.
+type SceneTick = fn(&mut Compositor, &mut dyn Scene) -> frameless::TickReport;
 
 #[test]
-fn a_still_svg_found_damaged_automatically_refines_to_full_redraw() {
-    // `render --svg F --damage auto`: the document is one keyed call of its recording, the
-    // page under it another; still, neither changes, so only the first tick damages.
+fn a_still_svg_finds_no_damage_and_refines_to_full_redraw() {
+    // The renderer's routes: `render --svg F --damage` (the scene's own damage through
+    // `scenes::tick`) and `--damage auto` (the document one keyed call of its recording, the
+    // page under it another). Before the SVG scene reported damage, every tick damaged
+    // everything and a still SVG never refined (33 dB after 16 ticks).
     let mut scene = svg::SvgScene::from_data(PLOT_SVG, (0.0, 0.0), true).unwrap();
     let size = scene.size().unwrap();
     let full = scenes::reference(&mut scene, size, Settings::default(), 0.0);
-    for n in 2..=4 {
-        let mut c = Compositor::new(
-            size,
-            Settings::new(Grid::new(n).unwrap()).with_damage_tracking(true),
-        );
-        let mut ticks = 0;
-        while !c.is_settled() {
-            scenes::tick_auto(&mut c, &mut scene);
-            ticks += 1;
-            assert!(ticks < 100, "n = {n}: never settled");
-        }
-        assert!(
-            c.display() == &full,
-            "n = {n}: settled, but not to full redraw"
-        );
-        for _ in 0..20 {
-            let report = scenes::tick_auto(&mut c, &mut scene);
-            assert!(report.is_idle(), "n = {n}: a still SVG painted");
+    let routes: [(&str, SceneTick); 2] = [("reported", scenes::tick), ("auto", scenes::tick_auto)];
+    for (route, tick) in routes {
+        for n in 2..=4 {
+            let mut c = Compositor::new(
+                size,
+                Settings::new(Grid::new(n).unwrap()).with_damage_tracking(true),
+            );
+            let mut ticks = 0;
+            while !c.is_settled() {
+                tick(&mut c, &mut scene);
+                ticks += 1;
+                assert!(ticks < 100, "{route}, n = {n}: never settled");
+            }
+            assert!(
+                c.display() == &full,
+                "{route}, n = {n}: settled after {ticks} ticks, but not to full redraw"
+            );
+            for _ in 0..20 {
+                let report = tick(&mut c, &mut scene);
+                assert!(report.is_idle(), "{route}, n = {n}: a still SVG painted");
+            }
         }
     }
 }
