@@ -1,150 +1,27 @@
 //! The compositor: owns the schedule, the phase target and the display, and runs one tick.
 
+#[cfg(feature = "tiny-skia")]
+mod recorded;
+
 use crate::display::Display;
 use crate::error::Error;
 use crate::geometry::{PixelRect, Size};
-use crate::grid::{Grid, Phase};
+use crate::grid::Grid;
 use crate::paint::Painter;
 #[cfg(feature = "tiny-skia")]
-use crate::paint::recording::{Bounds, Recording, Signature, diff};
+use crate::paint::recording::Signature;
 use crate::pixel::{Rgba, rgba_to_xrgb};
 use crate::plan::{HoleMode, TickPlan, Treatment, Variant};
 use crate::present::{PresentStats, PresentTracker};
 use crate::resolve::{ResolveMode, copy_full, resolve_region};
 use crate::schedule::Schedule;
+pub use crate::settings::{Settings, TickReport};
 use crate::target::PhaseTarget;
+use crate::target::Shared;
+#[cfg(feature = "parallel")]
+use crate::target::paint_apart;
 use crate::tiles::Tiles;
 use crate::variants::{Permutations, hole_bounds, resolve_variant};
-
-/// How a [`Compositor`] renders.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Settings {
-    grid: Grid,
-    background: [u8; 4],
-    damage_tracking: bool,
-    refinement: bool,
-    variant: Variant,
-}
-
-impl Settings {
-    /// The settings for `grid`, with the defaults for everything else.
-    pub fn new(grid: Grid) -> Settings {
-        Settings {
-            grid,
-            ..Settings::default()
-        }
-    }
-
-    /// The grid, i.e. which fraction of the pixels each tick renders.
-    /// Default: 2x2, the paper's grid.
-    pub fn grid(&self) -> Grid {
-        self.grid
-    }
-
-    /// The premultiplied RGBA8 colour the phase image is cleared to before painters draw.
-    /// Default: opaque black, `[0, 0, 0, 255]`.
-    pub fn background(&self) -> [u8; 4] {
-        self.background
-    }
-
-    /// Whether only reported damage is repainted ([`Compositor::damage`]). Off, every tick
-    /// treats the whole display as changed: a phase of everything, every tick, the paper's
-    /// plain method. Default: `false`.
-    pub fn damage_tracking(&self) -> bool {
-        self.damage_tracking
-    }
-
-    /// Whether, with damage tracking, a still region that has had all its phases is rendered
-    /// once more at full resolution, so that the display becomes exactly what full redraw
-    /// shows, for every painter. Default: `true`.
-    pub fn refinement(&self) -> bool {
-        self.refinement
-    }
-
-    /// The paper's mapping from phase image to display. Default: [`Variant::Regular`].
-    pub fn variant(&self) -> Variant {
-        self.variant
-    }
-
-    /// Sets the variant; see [`Settings::variant`].
-    pub fn with_variant(mut self, variant: Variant) -> Settings {
-        self.variant = variant;
-        self
-    }
-
-    /// Sets the grid.
-    pub fn with_grid(mut self, grid: Grid) -> Settings {
-        self.grid = grid;
-        self
-    }
-
-    /// Sets the background, premultiplied RGBA8. A colour channel above the alpha is clamped
-    /// to it, so the value is always valid premultiplied.
-    pub fn with_background(mut self, premultiplied_rgba: [u8; 4]) -> Settings {
-        let [r, g, b, a] = premultiplied_rgba;
-        self.background = [r.min(a), g.min(a), b.min(a), a];
-        self
-    }
-
-    /// Sets the background from a straight-alpha colour (what a toolkit user holds); it is
-    /// premultiplied here. Equivalent to [`Settings::with_background`] with
-    /// [`Rgba::premultiplied`].
-    pub fn with_background_color(self, color: Rgba) -> Settings {
-        self.with_background(color.premultiplied())
-    }
-
-    /// Turns damage tracking on or off; see [`Settings::damage_tracking`].
-    pub fn with_damage_tracking(mut self, on: bool) -> Settings {
-        self.damage_tracking = on;
-        self
-    }
-
-    /// Turns refinement on or off; see [`Settings::refinement`].
-    pub fn with_refinement(mut self, on: bool) -> Settings {
-        self.refinement = on;
-        self
-    }
-}
-
-impl Default for Settings {
-    fn default() -> Settings {
-        Settings {
-            grid: Grid::default(),
-            background: [0, 0, 0, 255],
-            damage_tracking: false,
-            refinement: true,
-            variant: Variant::Regular,
-        }
-    }
-}
-
-/// What one tick did.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct TickReport {
-    /// The tick's number, counting from 0 (saturating at `u64::MAX`).
-    pub tick: u64,
-    /// The phase it sampled.
-    pub phase: Phase,
-    /// How the phase image was written into the display: [`ResolveMode::Fill`] on the first
-    /// tick after a reset, else [`ResolveMode::Scatter`].
-    pub mode: ResolveMode,
-    /// Painter calls (one per region painted); 0 for an idle tick.
-    pub paint_calls: u32,
-    /// Pixels of the images painted into that the regions cover: phase pixels for phase
-    /// regions, display pixels for full-resolution ones.
-    pub painted_pixels: u64,
-    /// Display pixels written by the resolve step.
-    pub resolved_pixels: u64,
-    /// True when some region was rendered at full resolution (refinement or a crisp region).
-    pub refined: bool,
-}
-
-impl TickReport {
-    /// True when the tick did nothing at all.
-    pub fn is_idle(&self) -> bool {
-        self.paint_calls == 0
-    }
-}
 
 /// Practically frameless rendering of one display.
 ///
@@ -204,9 +81,6 @@ pub struct Compositor {
     scratch: (Vec<PhaseTarget>, Vec<PhaseTarget>),
 }
 
-/// A painter that can be called from several threads at once.
-type Shared<'a> = &'a (dyn Fn(&mut PhaseTarget) + Sync);
-
 impl Compositor {
     /// A compositor for a display of `size`. The display starts as the background colour.
     pub fn new(size: Size, settings: Settings) -> Compositor {
@@ -257,50 +131,6 @@ impl Compositor {
     /// Reports that anything may have changed (for example, the scene was replaced).
     pub fn damage_all(&mut self) {
         self.tiles.damage_all(self.settings.refinement);
-    }
-
-    /// Finds the damage of `recording` by itself: compares it with the recording given here
-    /// last and damages the bounds of every call that moved, changed, appeared or went (see
-    /// [`Recording`]). The first recording damages everything. Explicit
-    /// [`damage`](Compositor::damage) can be reported beside it, for drawing the recording
-    /// does not hold.
-    #[cfg(feature = "tiny-skia")]
-    pub fn damage_recording(&mut self, recording: &Recording) {
-        let current: Vec<Signature> = recording.signatures().collect();
-        let Some(previous) = self.recorded.replace(current) else {
-            self.damage_all();
-            return;
-        };
-        let current = self.recorded.as_deref().expect("just stored");
-        // A phase pixel's footprint reaches `n` display pixels, anti-aliasing one more.
-        let margin = self.settings.grid.n() as f32 + 2.0;
-        let size = self.display.size();
-        let refine = self.settings.refinement;
-        let mut all = false;
-        diff(&previous, current, |bounds| match bounds {
-            Bounds::Nothing => {}
-            Bounds::Everywhere => all = true,
-            Bounds::Rect([l, t, r, b]) if !all => {
-                let rect =
-                    PixelRect::covering(l - margin, t - margin, r + margin, b + margin, size);
-                self.tiles.damage(&rect, refine);
-            }
-            Bounds::Rect(_) => {}
-        });
-        if all {
-            self.damage_all();
-        }
-    }
-
-    /// One tick of the content `recording` holds, with its damage found automatically:
-    /// [`Compositor::damage_recording`], then a [`tick_shared`](Compositor::tick_shared) that
-    /// plays the recording into every region planned (on every thread, with the `parallel`
-    /// feature). An unchanged recording, once its tiles are
-    /// refined, costs the comparison alone.
-    #[cfg(feature = "tiny-skia")]
-    pub fn tick_recording(&mut self, recording: &Recording) -> TickReport {
-        self.damage_recording(recording);
-        self.tick_shared(|target| recording.play(&mut target.canvas()))
     }
 
     /// Makes the tiles that `rects` touch crisp: when damaged they are rendered at full
@@ -680,40 +510,6 @@ impl Compositor {
     pub fn next_tick(&self) -> u64 {
         self.schedule.ticks()
     }
-}
-
-/// Paints `rects` with `paint`, at once on rayon's pool, each thread into a scratch target
-/// that follows `like` (its geometry, phase and permutations); returns the bytes of each
-/// rectangle's blocks, as [`PhaseTarget::region_bytes`] gives them, in order.
-#[cfg(feature = "parallel")]
-fn paint_apart(
-    paint: Shared<'_>,
-    like: &PhaseTarget,
-    scratch: &mut Vec<PhaseTarget>,
-    rects: &[PixelRect],
-    background: [u8; 4],
-) -> Vec<Vec<u8>> {
-    use rayon::prelude::*;
-    let threads = crate::bands::threads().min(rects.len()).max(1);
-    if scratch.len() < threads {
-        scratch.resize_with(threads, || like.clone());
-    }
-    let per = rects.len().div_ceil(threads);
-    let mut out = vec![Vec::new(); rects.len()];
-    scratch[..threads]
-        .par_iter_mut()
-        .zip(rects.par_chunks(per))
-        .zip(out.par_chunks_mut(per))
-        .for_each(|((target, rects), out)| {
-            target.follow(like);
-            for (rect, bytes) in rects.iter().zip(out) {
-                target.clear_region(*rect, background);
-                target.set_clip(*rect);
-                paint(target);
-                *bytes = target.region_bytes(*rect);
-            }
-        });
-    out
 }
 
 /// The display-sized image refined and crisp regions are painted into, with every page

@@ -67,6 +67,7 @@ mod resolve;
 #[cfg(feature = "scenes")]
 pub mod scenes;
 mod schedule;
+mod settings;
 mod target;
 mod tiles;
 mod variants;

@@ -309,6 +309,43 @@ impl PhaseTarget {
     }
 }
 
+/// A painter that can be called from several threads at once.
+pub(crate) type Shared<'a> = &'a (dyn Fn(&mut PhaseTarget) + Sync);
+
+/// Paints `rects` with `paint`, at once on rayon's pool, each thread into a scratch target
+/// that follows `like` (its geometry, phase and permutations); returns the bytes of each
+/// rectangle's blocks, as [`PhaseTarget::region_bytes`] gives them, in order.
+#[cfg(feature = "parallel")]
+pub(crate) fn paint_apart(
+    paint: Shared<'_>,
+    like: &PhaseTarget,
+    scratch: &mut Vec<PhaseTarget>,
+    rects: &[PixelRect],
+    background: [u8; 4],
+) -> Vec<Vec<u8>> {
+    use rayon::prelude::*;
+    let threads = crate::bands::threads().min(rects.len()).max(1);
+    if scratch.len() < threads {
+        scratch.resize_with(threads, || like.clone());
+    }
+    let per = rects.len().div_ceil(threads);
+    let mut out = vec![Vec::new(); rects.len()];
+    scratch[..threads]
+        .par_iter_mut()
+        .zip(rects.par_chunks(per))
+        .zip(out.par_chunks_mut(per))
+        .for_each(|((target, rects), out)| {
+            target.follow(like);
+            for (rect, bytes) in rects.iter().zip(out) {
+                target.clear_region(*rect, background);
+                target.set_clip(*rect);
+                paint(target);
+                *bytes = target.region_bytes(*rect);
+            }
+        });
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -13,10 +13,14 @@ use std::collections::HashMap;
 use std::hash::{BuildHasherDefault, Hasher};
 
 use tiny_skia::{
-    Color, FillRule, LineJoin, Paint, Path, PixmapPaint, PixmapRef, Rect, Shader, Stroke, Transform,
+    Color, FillRule, LineJoin, Paint, Path, PixmapPaint, PixmapRef, Rect, Stroke, Transform,
 };
 
 use crate::Canvas;
+
+mod fingerprint;
+
+use fingerprint::Fingerprint;
 
 /// Drawing calls recorded for one tick, to be compared with the previous tick's and played
 /// into the regions the compositor plans ([`Compositor::tick_recording`]).
@@ -383,106 +387,6 @@ fn device_bounds(r: [f32; 4], outset: f32, transform: Transform) -> Bounds {
     }
     let clamp = |v: f64| v.clamp(-1e30, 1e30) as f32;
     Bounds::Rect([clamp(x0), clamp(y0), clamp(x1), clamp(y1)])
-}
-
-/// A 64-bit fingerprint of a call's arguments: a multiply-rotate hash over 64-bit words with
-/// a final avalanche. Each step is a bijection of the running state for a fixed word, so two
-/// inputs of the same length that differ in a single word never collide.
-struct Fingerprint(u64);
-
-impl Fingerprint {
-    const K: u64 = 0x9e37_79b9_7f4a_7c15;
-
-    fn new(kind: u64) -> Fingerprint {
-        Fingerprint(kind.wrapping_mul(Fingerprint::K))
-    }
-
-    fn word(&mut self, w: u64) {
-        self.0 = (self.0.rotate_left(23) ^ w).wrapping_mul(Fingerprint::K);
-    }
-
-    fn floats(&mut self, values: &[f32]) {
-        self.word(values.len() as u64);
-        for pair in values.chunks(2) {
-            let hi = u64::from(pair[0].to_bits()) << 32;
-            self.word(hi | pair.get(1).map_or(0, |v| u64::from(v.to_bits())));
-        }
-    }
-
-    fn bytes(&mut self, bytes: &[u8]) {
-        self.word(bytes.len() as u64);
-        let mut chunks = bytes.chunks_exact(8);
-        for c in &mut chunks {
-            self.word(u64::from_le_bytes(c.try_into().expect("8 bytes")));
-        }
-        let mut last = [0u8; 8];
-        last[..chunks.remainder().len()].copy_from_slice(chunks.remainder());
-        self.word(u64::from_le_bytes(last));
-    }
-
-    fn path(&mut self, path: &Path) {
-        self.word(path.len() as u64);
-        for p in path.points() {
-            self.word(u64::from(p.x.to_bits()) << 32 | u64::from(p.y.to_bits()));
-        }
-        let verbs = path.verbs();
-        self.word(verbs.len() as u64);
-        for chunk in verbs.chunks(16) {
-            let packed = chunk
-                .iter()
-                .fold(0u64, |acc, v| (acc << 4) | *v as u64 & 0xf);
-            self.word(packed);
-        }
-    }
-
-    fn color(&mut self, c: Color) {
-        self.floats(&[c.red(), c.green(), c.blue(), c.alpha()]);
-    }
-
-    fn transform(&mut self, ts: Transform) {
-        self.floats(&[ts.sx, ts.ky, ts.kx, ts.sy, ts.tx, ts.ty]);
-    }
-
-    /// Mixes in the paint; false when its pixels cannot be seen (a pattern's pixmap).
-    fn paint(&mut self, paint: &Paint) -> bool {
-        self.word(paint.blend_mode as u64);
-        self.word(u64::from(paint.anti_alias) | u64::from(paint.force_hq_pipeline) << 1);
-        self.debug(&paint.colorspace);
-        match &paint.shader {
-            Shader::SolidColor(c) => {
-                self.color(*c);
-                true
-            }
-            // Gradients keep their stops private; their `Debug` prints every field, and
-            // Rust prints floats so that they read back exactly.
-            Shader::Pattern(_) => false,
-            other => {
-                self.debug(other);
-                true
-            }
-        }
-    }
-
-    /// Mixes in a value's `Debug` text, for tiny-skia types whose fields are private.
-    fn debug(&mut self, value: &dyn std::fmt::Debug) {
-        use std::fmt::Write;
-        struct Words<'a>(&'a mut Fingerprint);
-        impl Write for Words<'_> {
-            fn write_str(&mut self, s: &str) -> std::fmt::Result {
-                self.0.bytes(s.as_bytes());
-                Ok(())
-            }
-        }
-        let _ = write!(Words(self), "{value:?}");
-    }
-
-    fn finish(&self) -> u64 {
-        // A final avalanche (SplitMix64's), so that nearby states spread over all bits.
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        z ^ (z >> 31)
-    }
 }
 
 /// Keys are fingerprints already: the map uses them as they are.

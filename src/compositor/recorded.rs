@@ -1,0 +1,51 @@
+//! Ticks of recorded tiny-skia content: the compositor compares each recording with the last
+//! and damages what changed.
+
+use super::Compositor;
+use crate::geometry::PixelRect;
+use crate::paint::recording::{Bounds, Recording, Signature, diff};
+use crate::settings::TickReport;
+
+impl Compositor {
+    /// Finds the damage of `recording` by itself: compares it with the recording given here
+    /// last and damages the bounds of every call that moved, changed, appeared or went (see
+    /// [`Recording`]). The first recording damages everything. Explicit
+    /// [`damage`](Compositor::damage) can be reported beside it, for drawing the recording
+    /// does not hold.
+    pub fn damage_recording(&mut self, recording: &Recording) {
+        let current: Vec<Signature> = recording.signatures().collect();
+        let Some(previous) = self.recorded.replace(current) else {
+            self.damage_all();
+            return;
+        };
+        let current = self.recorded.as_deref().expect("just stored");
+        // A phase pixel's footprint reaches `n` display pixels, anti-aliasing one more.
+        let margin = self.settings.grid.n() as f32 + 2.0;
+        let size = self.display.size();
+        let refine = self.settings.refinement;
+        let mut all = false;
+        diff(&previous, current, |bounds| match bounds {
+            Bounds::Nothing => {}
+            Bounds::Everywhere => all = true,
+            Bounds::Rect([l, t, r, b]) if !all => {
+                let rect =
+                    PixelRect::covering(l - margin, t - margin, r + margin, b + margin, size);
+                self.tiles.damage(&rect, refine);
+            }
+            Bounds::Rect(_) => {}
+        });
+        if all {
+            self.damage_all();
+        }
+    }
+
+    /// One tick of the content `recording` holds, with its damage found automatically:
+    /// [`Compositor::damage_recording`], then a [`tick_shared`](Compositor::tick_shared) that
+    /// plays the recording into every region planned (on every thread, with the `parallel`
+    /// feature). An unchanged recording, once its tiles are
+    /// refined, costs the comparison alone.
+    pub fn tick_recording(&mut self, recording: &Recording) -> TickReport {
+        self.damage_recording(recording);
+        self.tick_shared(|target| recording.play(&mut target.canvas()))
+    }
+}

@@ -1,0 +1,189 @@
+//! Drawing a prepared frame: into a phase, in bands of rows, or at full resolution into
+//! `0x00RRGGBB` words; and where the samples go (a regular phase or permuted positions).
+
+use super::*;
+
+impl EguiRasterizer {
+    /// Rasterizes the frame given to [`set_frame`](EguiRasterizer::set_frame) into the
+    /// target's phase, at the phase's sample positions only.
+    pub fn paint_frame(&self, target: &mut PhaseTarget) {
+        let display = target.display_size();
+        let region = target.clip();
+        let grid = target.grid();
+        let phase = target.phase();
+        let stride = target.size().width() as usize;
+        let n = i64::from(grid.n());
+        if n > 1
+            && !self.scattered_random_grid
+            && let Some(perms) = target.permutations().cloned()
+        {
+            // The randomized grid: each block's own pixel for this phase, exact.
+            let dst = Permuted::new(target.data_mut(), stride, n, &perms, phase.index());
+            self.rasterize(dst, display, region);
+            return;
+        }
+        let (dx, dy) = (i64::from(phase.dx()), i64::from(phase.dy()));
+        // The phase rows whose samples lie in the region's display rows, in bands.
+        let rows = |y: u32| ((i64::from(y) - dy + n - 1) / n).max(0) as usize;
+        let (first, end) = (rows(region.y0), rows(region.y1.min(display.height())));
+        if first >= end {
+            return;
+        }
+        let data = &mut target.data_mut()[4 * stride * first..4 * stride * end];
+        let per_band = crate::bands::rows_per_band(end - first);
+        crate::bands::for_each_band(data, 4 * stride, per_band, |row, band| {
+            let (b0, b1) = (
+                (first + row) as i64,
+                (first + row + band.len() / (4 * stride)) as i64,
+            );
+            // The display rows of phase rows b0..b1, within the region.
+            let display_row = |p: i64| (p * n + dy).clamp(0, i64::from(u32::MAX)) as u32;
+            let band_region = crate::PixelRect {
+                y0: region.y0.max(display_row(b0)),
+                y1: region.y1.min(display_row(b1)),
+                ..region
+            };
+            let dst = Strided::new(band, stride, n, dx, dy).starting_at_row(b0);
+            self.rasterize(dst, display, band_region);
+        });
+    }
+
+    /// Rasterizes the frame given to [`set_frame`](EguiRasterizer::set_frame) at full
+    /// resolution straight into `pixels`, `0x00RRGGBB` words in rows of `size.width()`, such
+    /// as a softbuffer buffer: the full-resolution renderer on its own, without a phase image
+    /// or a resolve. The frame is blended over what `pixels` holds, as over an opaque
+    /// surface, so clear it first. The result is exactly what a [`Compositor`] with a
+    /// 1 x 1 grid shows for the same frame over the same background.
+    ///
+    /// # Errors
+    /// [`Error::BufferSize`] if `pixels` does not hold `size.area()` words; nothing is drawn.
+    ///
+    /// ```
+    /// # #[cfg(feature = "egui")] {
+    /// use frameless::{EguiRasterizer, Size};
+    ///
+    /// let ctx = egui::Context::default();
+    /// let input = egui::RawInput {
+    ///     screen_rect: Some(egui::Rect::from_min_size(egui::Pos2::ZERO, egui::vec2(320.0, 200.0))),
+    ///     ..Default::default()
+    /// };
+    /// let output = ctx.run_ui(input, |ui| {
+    ///     egui::Frame::new().fill(egui::Color32::RED).show(ui, |ui| ui.label("Hello"));
+    /// });
+    /// let primitives = ctx.tessellate(output.shapes, output.pixels_per_point);
+    ///
+    /// let mut rasterizer = EguiRasterizer::new();
+    /// rasterizer.update_textures(output.textures_delta);
+    /// rasterizer.set_frame(&primitives, output.pixels_per_point);
+    /// let size = Size::new(320, 200).unwrap();
+    /// let mut buffer = vec![0u32; size.area()]; // black, as 0x00RRGGBB
+    /// rasterizer.paint_frame_xrgb(&mut buffer, size).unwrap();
+    /// assert_eq!(buffer[size.width() as usize + 1], 0x00ff_0000); // inside the red frame
+    /// assert!(rasterizer.paint_frame_xrgb(&mut buffer[1..], size).is_err());
+    /// # }
+    /// ```
+    ///
+    /// [`Compositor`]: crate::Compositor
+    pub fn paint_frame_xrgb(&mut self, pixels: &mut [u32], size: Size) -> Result<(), Error> {
+        if pixels.len() != size.area() {
+            return Err(Error::BufferSize {
+                expected: size.area(),
+                actual: pixels.len(),
+            });
+        }
+        let width = size.width() as usize;
+        let per_band = crate::bands::rows_per_band(size.height() as usize);
+        crate::bands::for_each_band(pixels, width, per_band, |row, band| {
+            let rows = (band.len() / width) as u32;
+            let region = crate::PixelRect::from_xywh(0, row as u32, size.width(), rows);
+            let dst = Strided::new(band, width, 1, 0, 0).starting_at_row(row as i64);
+            self.rasterize(dst, size, region);
+        });
+        Ok(())
+    }
+
+    /// Only the pixels of `region` are drawn: the same samples as a whole frame, fewer of them.
+    pub(super) fn rasterize(&self, mut dst: impl Samples, display: Size, region: crate::PixelRect) {
+        let (dw, dh) = (i64::from(display.width()), i64::from(display.height()));
+        let (rx0, ry0) = (i64::from(region.x0), i64::from(region.y0));
+        let (rx1, ry1) = (i64::from(region.x1).min(dw), i64::from(region.y1).min(dh));
+        for batch in &self.batches {
+            let clip = PixelBox {
+                x0: batch.clip.x0.clamp(rx0, rx1.max(rx0)),
+                y0: batch.clip.y0.clamp(ry0, ry1.max(ry0)),
+                x1: batch.clip.x1.clamp(rx0, rx1.max(rx0)),
+                y1: batch.clip.y1.clamp(ry0, ry1.max(ry0)),
+            };
+            let misses = |[y0, y1]: [i32; 2]| i64::from(y1) <= clip.y0 || i64::from(y0) >= clip.y1;
+            if clip.x0 >= clip.x1 || clip.y0 >= clip.y1 || misses(batch.all_rows) {
+                continue;
+            }
+            debug_assert_eq!(batch.rows.len(), batch.items.len());
+            // None for a texture freed since set_frame (update_textures without set_frame):
+            // its flat fills are still drawn, since fills before them may count on them to
+            // cover what they skipped (see hide_occluded).
+            let texture = self.textures.get(&batch.texture);
+            for (item, &rows) in batch.items.iter().zip(&batch.rows) {
+                if misses(rows) {
+                    continue;
+                }
+                match (item, texture) {
+                    (Item::Polygon(p, colour), _) => dst.polygon(p, clip, *colour),
+                    (Item::Triangle(t, s), Some(texture)) => {
+                        if s.additive {
+                            dst.triangle(t, clip, &Fragment::<true> { texture, s })
+                        } else {
+                            dst.triangle(t, clip, &Fragment::<false> { texture, s })
+                        }
+                    }
+                    (Item::Quad(lo, hi, s), Some(texture)) => {
+                        if s.additive {
+                            let shade = QuadFragment::<true> { texture, s };
+                            dst.quad(*lo, *hi, clip, &shade)
+                        } else {
+                            let shade = QuadFragment::<false> { texture, s };
+                            dst.quad(*lo, *hi, clip, &shade)
+                        }
+                    }
+                    (_, None) => {}
+                }
+            }
+        }
+    }
+}
+
+/// Where the rasterizer's samples go: a regular phase (or the whole display), or the
+/// randomized grid's permuted positions.
+pub(super) trait Samples {
+    fn polygon(&mut self, p: &mesh::ConvexPolygon, clip: PixelBox, colour: [u8; 4]);
+    fn triangle<S: Shade>(&mut self, t: &mesh::Triangle, clip: PixelBox, shade: &S);
+    fn quad<S: Shade>(&mut self, lo: Fixed, hi: Fixed, clip: PixelBox, shade: &S);
+}
+
+impl<P: Pixels + ?Sized> Samples for Strided<'_, P> {
+    fn polygon(&mut self, p: &mesh::ConvexPolygon, clip: PixelBox, colour: [u8; 4]) {
+        p.fill(self, clip, colour);
+    }
+
+    fn triangle<S: Shade>(&mut self, t: &mesh::Triangle, clip: PixelBox, shade: &S) {
+        t.draw(self, clip, shade);
+    }
+
+    fn quad<S: Shade>(&mut self, lo: Fixed, hi: Fixed, clip: PixelBox, shade: &S) {
+        mesh::quad(self, lo, hi, clip, shade);
+    }
+}
+
+impl<P: Pixels + ?Sized> Samples for Permuted<'_, P> {
+    fn polygon(&mut self, p: &mesh::ConvexPolygon, clip: PixelBox, colour: [u8; 4]) {
+        p.fill_permuted(self, clip, colour);
+    }
+
+    fn triangle<S: Shade>(&mut self, t: &mesh::Triangle, clip: PixelBox, shade: &S) {
+        t.draw_permuted(self, clip, shade);
+    }
+
+    fn quad<S: Shade>(&mut self, lo: Fixed, hi: Fixed, clip: PixelBox, shade: &S) {
+        mesh::quad_permuted(self, lo, hi, clip, shade);
+    }
+}

@@ -1,0 +1,141 @@
+//! Settings: how a compositor renders (grid, background, damage tracking, refinement,
+//! variant), and what one tick did.
+
+use crate::grid::Grid;
+use crate::grid::Phase;
+use crate::pixel::Rgba;
+use crate::plan::Variant;
+use crate::resolve::ResolveMode;
+
+#[cfg(doc)]
+use crate::compositor::Compositor;
+
+/// How a [`Compositor`] renders.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Settings {
+    pub(crate) grid: Grid,
+    pub(crate) background: [u8; 4],
+    pub(crate) damage_tracking: bool,
+    pub(crate) refinement: bool,
+    pub(crate) variant: Variant,
+}
+
+impl Settings {
+    /// The settings for `grid`, with the defaults for everything else.
+    pub fn new(grid: Grid) -> Settings {
+        Settings {
+            grid,
+            ..Settings::default()
+        }
+    }
+
+    /// The grid, i.e. which fraction of the pixels each tick renders.
+    /// Default: 2x2, the paper's grid.
+    pub fn grid(&self) -> Grid {
+        self.grid
+    }
+
+    /// The premultiplied RGBA8 colour the phase image is cleared to before painters draw.
+    /// Default: opaque black, `[0, 0, 0, 255]`.
+    pub fn background(&self) -> [u8; 4] {
+        self.background
+    }
+
+    /// Whether only reported damage is repainted ([`Compositor::damage`]). Off, every tick
+    /// treats the whole display as changed: a phase of everything, every tick, the paper's
+    /// plain method. Default: `false`.
+    pub fn damage_tracking(&self) -> bool {
+        self.damage_tracking
+    }
+
+    /// Whether, with damage tracking, a still region that has had all its phases is rendered
+    /// once more at full resolution, so that the display becomes exactly what full redraw
+    /// shows, for every painter. Default: `true`.
+    pub fn refinement(&self) -> bool {
+        self.refinement
+    }
+
+    /// The paper's mapping from phase image to display. Default: [`Variant::Regular`].
+    pub fn variant(&self) -> Variant {
+        self.variant
+    }
+
+    /// Sets the variant; see [`Settings::variant`].
+    pub fn with_variant(mut self, variant: Variant) -> Settings {
+        self.variant = variant;
+        self
+    }
+
+    /// Sets the grid.
+    pub fn with_grid(mut self, grid: Grid) -> Settings {
+        self.grid = grid;
+        self
+    }
+
+    /// Sets the background, premultiplied RGBA8. A colour channel above the alpha is clamped
+    /// to it, so the value is always valid premultiplied.
+    pub fn with_background(mut self, premultiplied_rgba: [u8; 4]) -> Settings {
+        let [r, g, b, a] = premultiplied_rgba;
+        self.background = [r.min(a), g.min(a), b.min(a), a];
+        self
+    }
+
+    /// Sets the background from a straight-alpha colour (what a toolkit user holds); it is
+    /// premultiplied here. Equivalent to [`Settings::with_background`] with
+    /// [`Rgba::premultiplied`].
+    pub fn with_background_color(self, color: Rgba) -> Settings {
+        self.with_background(color.premultiplied())
+    }
+
+    /// Turns damage tracking on or off; see [`Settings::damage_tracking`].
+    pub fn with_damage_tracking(mut self, on: bool) -> Settings {
+        self.damage_tracking = on;
+        self
+    }
+
+    /// Turns refinement on or off; see [`Settings::refinement`].
+    pub fn with_refinement(mut self, on: bool) -> Settings {
+        self.refinement = on;
+        self
+    }
+}
+
+impl Default for Settings {
+    fn default() -> Settings {
+        Settings {
+            grid: Grid::default(),
+            background: [0, 0, 0, 255],
+            damage_tracking: false,
+            refinement: true,
+            variant: Variant::Regular,
+        }
+    }
+}
+
+/// What one tick did.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct TickReport {
+    /// The tick's number, counting from 0 (saturating at `u64::MAX`).
+    pub tick: u64,
+    /// The phase it sampled.
+    pub phase: Phase,
+    /// How the phase image was written into the display: [`ResolveMode::Fill`] on the first
+    /// tick after a reset, else [`ResolveMode::Scatter`].
+    pub mode: ResolveMode,
+    /// Painter calls (one per region painted); 0 for an idle tick.
+    pub paint_calls: u32,
+    /// Pixels of the images painted into that the regions cover: phase pixels for phase
+    /// regions, display pixels for full-resolution ones.
+    pub painted_pixels: u64,
+    /// Display pixels written by the resolve step.
+    pub resolved_pixels: u64,
+    /// True when some region was rendered at full resolution (refinement or a crisp region).
+    pub refined: bool,
+}
+
+impl TickReport {
+    /// True when the tick did nothing at all.
+    pub fn is_idle(&self) -> bool {
+        self.paint_calls == 0
+    }
+}

@@ -1,0 +1,149 @@
+//! The app a window runs: its egui UI, content of its own below it, and what it is told
+//! after each tick.
+
+use std::time::Duration;
+
+use crate::compositor::Settings;
+use crate::geometry::Size;
+
+/// An app that runs in a frameless window through [`run`](super::run): an egui UI on top, and
+/// optionally content of its own painted below it (with the tiny-skia
+/// [`Canvas`](crate::Canvas) or any painter), both in the same tick.
+pub trait WindowApp {
+    /// The egui part, run each egui frame (when egui asks for one: input, animation, a repaint
+    /// request).
+    fn ui(&mut self, ui: &mut egui::Ui);
+
+    /// Paints the content below the UI into `target` for the tick at `target.tick()`.
+    /// Default: nothing (an egui-only app).
+    fn paint_below(&mut self, target: &mut crate::PhaseTarget) {
+        let _ = target;
+    }
+
+    /// True when [`paint_below`](WindowApp::paint_below) draws something; then refinement
+    /// covers it and the full-redraw fast path (which draws egui alone) is not used.
+    /// Default: `false`.
+    fn paints_below(&self) -> bool {
+        false
+    }
+
+    /// The content below as a [`Recording`](crate::Recording), for damage found by itself:
+    /// when this gives one, it is compared with the last tick's and played below the UI,
+    /// and [`paint_below`](WindowApp::paint_below) is not called. Asked before every tick
+    /// that may paint. Default: `None` (the content below is painted by `paint_below`, its
+    /// damage reported by [`damage_below`](WindowApp::damage_below)).
+    #[cfg(feature = "tiny-skia")]
+    fn record_below(&mut self, size: Size) -> Option<crate::Recording<'_>> {
+        let _ = size;
+        None
+    }
+
+    /// The display rectangles of the content below that changed since the last tick, or
+    /// `None` for all of it, beside what a recording finds. Asked before every tick.
+    /// Default: nothing changed.
+    fn damage_below(&mut self, size: Size) -> Option<Vec<crate::PixelRect>> {
+        let _ = size;
+        Some(Vec::new())
+    }
+
+    /// True while the content below keeps changing by itself (an animation): the runner keeps
+    /// ticking. Default: `false`, so a still window costs nothing.
+    fn animating(&self) -> bool {
+        false
+    }
+
+    /// The settings to render with from the next tick, given the current ones (to switch
+    /// grid, variant or refinement at run time). Default: unchanged.
+    fn settings(&mut self, current: Settings) -> Settings {
+        current
+    }
+
+    /// Under the randomized grid, whether the egui UI is sampled exactly, at each block's own
+    /// pixel (the default), or painted as the regular phase for the resolve to scatter, the
+    /// paper's way: cheaper, exact once refined (see
+    /// [`EguiRasterizer::set_exact_random_grid`](crate::EguiRasterizer::set_exact_random_grid)).
+    /// Asked before every tick; a change repaints the display. Default: `true`.
+    fn exact_random_grid(&self) -> bool {
+        true
+    }
+
+    /// The display rectangles that are crisp: rendered at full resolution whenever damaged,
+    /// with no blur (see [`Compositor::set_crisp`](crate::Compositor::set_crisp)). Asked
+    /// before every tick. Default: none.
+    fn crisp(&self) -> Vec<crate::PixelRect> {
+        Vec::new()
+    }
+
+    /// Told after every tick (once it is presented) what it did and how long each part took,
+    /// for live statistics. Default: nothing.
+    fn ticked(&mut self, report: &crate::TickReport, times: &TickTimes) {
+        let _ = (report, times);
+    }
+}
+
+/// How long the parts of one tick took, as [`WindowApp::ticked`] is told.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct TickTimes {
+    /// Painting: the app's content and the egui UI, every region. Where regions are painted
+    /// on several threads at once, the threads' painting times added up, at most the tick's
+    /// time.
+    pub paint: Duration,
+    /// The rest of the tick: planning, clearing and resolving into the display.
+    pub resolve: Duration,
+    /// Copying into the window's buffer and presenting it (zero offscreen).
+    pub present: Duration,
+    /// The longest any input event shown for the first time by this tick's present waited,
+    /// from its arrival to the end of the present; `None` when it showed no new input.
+    pub latency: Option<Duration>,
+}
+
+impl TickTimes {
+    /// Paint, resolve and present together.
+    pub fn total(&self) -> Duration {
+        self.paint + self.resolve + self.present
+    }
+}
+
+/// A borrowed app runs as the app does.
+impl<A: WindowApp + ?Sized> WindowApp for &mut A {
+    fn ui(&mut self, ui: &mut egui::Ui) {
+        (**self).ui(ui)
+    }
+    fn paint_below(&mut self, target: &mut crate::PhaseTarget) {
+        (**self).paint_below(target)
+    }
+    #[cfg(feature = "tiny-skia")]
+    fn record_below(&mut self, size: Size) -> Option<crate::Recording<'_>> {
+        (**self).record_below(size)
+    }
+    fn paints_below(&self) -> bool {
+        (**self).paints_below()
+    }
+    fn damage_below(&mut self, size: Size) -> Option<Vec<crate::PixelRect>> {
+        (**self).damage_below(size)
+    }
+    fn animating(&self) -> bool {
+        (**self).animating()
+    }
+    fn settings(&mut self, current: Settings) -> Settings {
+        (**self).settings(current)
+    }
+    fn ticked(&mut self, report: &crate::TickReport, times: &TickTimes) {
+        (**self).ticked(report, times)
+    }
+    fn crisp(&self) -> Vec<crate::PixelRect> {
+        (**self).crisp()
+    }
+    fn exact_random_grid(&self) -> bool {
+        (**self).exact_random_grid()
+    }
+}
+
+/// An egui UI alone, as [`run_egui`](super::run_egui) runs it.
+pub(super) struct EguiOnly<F>(pub(super) F);
+
+impl<F: FnMut(&mut egui::Ui)> WindowApp for EguiOnly<F> {
+    fn ui(&mut self, ui: &mut egui::Ui) {
+        (self.0)(ui)
+    }
+}

@@ -1,0 +1,370 @@
+//! The winit + softbuffer runner: the window, its events, its surface, and when it ticks.
+
+use std::num::NonZeroU32;
+use std::rc::Rc;
+use std::time::{Duration, Instant};
+
+use winit::application::ApplicationHandler;
+use winit::event::WindowEvent;
+use winit::event_loop::{ActiveEventLoop, ControlFlow};
+use winit::window::{Window, WindowId};
+
+use super::app::WindowApp;
+use super::pace::{InputClock, Pacer};
+use super::stage::Stage;
+use super::{RunReport, WindowOptions};
+use crate::error::Error;
+use crate::geometry::Size;
+
+thread_local! {
+    /// Set while a window query runs under [`window_query`]: its panic is expected.
+    static QUIET: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+}
+
+/// Runs a query of the window system (egui-winit reading the window's size and state), or
+/// `None` if it panicked. winit panics on X11 when the window was destroyed from outside
+/// between two events (`GetGeometry` fails with `BadWindow`); there is no fallible call to use
+/// instead, so the panic is caught here, kept off stderr, and the run ends cleanly. The app's
+/// own code never runs inside, so its panics are not hidden.
+fn window_query<T>(query: impl FnOnce() -> T) -> Option<T> {
+    static HOOK: std::sync::Once = std::sync::Once::new();
+    HOOK.call_once(|| {
+        let previous = std::panic::take_hook();
+        std::panic::set_hook(Box::new(move |info| {
+            if !QUIET.with(std::cell::Cell::get) {
+                previous(info);
+            }
+        }));
+    });
+    QUIET.with(|q| q.set(true));
+    let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(query));
+    QUIET.with(|q| q.set(false));
+    result.ok()
+}
+
+/// A windowing error, with its cause kept as the source.
+pub(super) fn window_error(e: impl std::error::Error + Send + Sync + 'static) -> Error {
+    Error::Window(Box::new(e))
+}
+
+/// softbuffer's errors hold raw window handles, which are not `Send`: their text is kept.
+fn softbuffer_error(e: softbuffer::SoftBufferError) -> Error {
+    Error::Window(format!("softbuffer: {e}").into())
+}
+
+pub(super) struct Running {
+    pub(super) window: Rc<Window>,
+    pub(super) surface: softbuffer::Surface<winit::event_loop::OwnedDisplayHandle, Rc<Window>>,
+    pub(super) _context: softbuffer::Context<winit::event_loop::OwnedDisplayHandle>,
+    pub(super) egui: egui_winit::State,
+    pub(super) stage: Stage,
+    /// egui wants a new frame (input arrived, or its repaint time came).
+    pub(super) wants_frame: bool,
+    pub(super) repaint_at: Option<Instant>,
+    /// The window has a zero side (minimized): nothing is drawn, the last frame stays.
+    pub(super) hidden: bool,
+}
+
+pub(super) struct Runner<A> {
+    pub(super) options: WindowOptions,
+    /// The window was destroyed from outside while we queried it.
+    pub(super) gone: bool,
+    /// When to close, from `exit_after`.
+    pub(super) deadline: Option<Instant>,
+    pub(super) app: A,
+    pub(super) running: Option<Running>,
+    pub(super) error: Option<Error>,
+    pub(super) report: RunReport,
+    /// When the next tick may start.
+    pub(super) pacer: Pacer,
+    /// Input from its arrival to its present.
+    pub(super) inputs: InputClock,
+    /// When the window opened.
+    pub(super) opened: Option<Instant>,
+}
+
+impl<A: WindowApp> Runner<A> {
+    /// The window was destroyed under us: keep the last display for the report and stop.
+    fn close_gone(&mut self, event_loop: &ActiveEventLoop) {
+        if let Some(running) = self.running.take() {
+            self.report.display = Some(running.stage.compositor.display().clone());
+        }
+        event_loop.exit();
+    }
+
+    fn open(&mut self, event_loop: &ActiveEventLoop) -> Result<Running, Error> {
+        let attributes = Window::default_attributes()
+            .with_title(self.options.title.clone())
+            .with_inner_size(winit::dpi::LogicalSize::new(
+                self.options.size.0,
+                self.options.size.1,
+            ));
+        let window = Rc::new(event_loop.create_window(attributes).map_err(window_error)?);
+        let context = softbuffer::Context::new(event_loop.owned_display_handle())
+            .map_err(softbuffer_error)?;
+        let surface =
+            softbuffer::Surface::new(&context, window.clone()).map_err(softbuffer_error)?;
+        let ctx = egui::Context::default();
+        let egui = egui_winit::State::new(
+            ctx,
+            egui::ViewportId::ROOT,
+            &window,
+            Some(window.scale_factor() as f32),
+            None,
+            None,
+        );
+        let inner = window.inner_size();
+        let size = Size::new(inner.width.max(1), inner.height.max(1))?;
+        let stage = Stage::new(egui.egui_ctx(), size, self.options.grid);
+        let mut running = Running {
+            window,
+            surface,
+            _context: context,
+            egui,
+            stage,
+            wants_frame: true,
+            repaint_at: None,
+            hidden: inner.width == 0 || inner.height == 0,
+        };
+        resize_surface(&mut running, inner.width, inner.height)?;
+        Ok(running)
+    }
+
+    fn redraw(&mut self) -> Result<(), Error> {
+        let Some(r) = self.running.as_mut() else {
+            return Ok(());
+        };
+        let now = Instant::now();
+        // A redraw the window system asks for between two ticks waits for the next one.
+        if r.hidden || !self.pacer.due(now) {
+            return Ok(());
+        }
+        if r.repaint_at.is_some_and(|at| now >= at) {
+            r.wants_frame = true;
+            r.repaint_at = None;
+        }
+        let mut framed = false;
+        if r.wants_frame {
+            r.wants_frame = false;
+            let Some(input) = window_query(|| r.egui.take_egui_input(&r.window)) else {
+                self.gone = true;
+                return Ok(());
+            };
+            let ctx = r.egui.egui_ctx().clone();
+            let (platform, delay) = r.stage.egui_frame(&ctx, input, &mut self.app);
+            self.inputs.frame_ran();
+            framed = true;
+            self.report.egui_frames += 1;
+            if window_query(|| r.egui.handle_platform_output(&r.window, platform)).is_none() {
+                self.gone = true;
+                return Ok(());
+            }
+            r.repaint_at = (delay < Duration::from_secs(3600)).then(|| Instant::now() + delay);
+        }
+        let every_tick = self.options.exit_after_ticks.is_some();
+        let Some((report, mut times)) = r.stage.tick(&mut self.app, every_tick) else {
+            if framed {
+                // The frame changed nothing: what it saw is on screen already, and the next
+                // frame waits for the next tick all the same.
+                self.pacer.started(now);
+                self.inputs.shown(Instant::now());
+            }
+            return Ok(());
+        };
+        self.pacer.started(now);
+        self.report.ticks += 1;
+        self.report.last_tick = self.opened.map(|at| now - at);
+        let presenting = Instant::now();
+        let mut buffer = r.surface.buffer_mut().map_err(softbuffer_error)?;
+        let age = buffer.age();
+        let stats = r.stage.compositor.present_into(&mut buffer, age)?;
+        self.report.pixels_presented += stats.pixels_written as u64;
+        let damage: Vec<softbuffer::Rect> = stats
+            .damage
+            .iter()
+            .filter_map(|d| {
+                Some(softbuffer::Rect {
+                    x: d.x0,
+                    y: d.y0,
+                    width: NonZeroU32::new(d.width())?,
+                    height: NonZeroU32::new(d.height())?,
+                })
+            })
+            .collect();
+        buffer
+            .present_with_damage(&damage)
+            .map_err(softbuffer_error)?;
+        times.present = presenting.elapsed();
+        times.latency = self.inputs.shown(Instant::now());
+        self.app.ticked(&report, &times);
+        Ok(())
+    }
+}
+
+fn resize_surface(r: &mut Running, width: u32, height: u32) -> Result<(), Error> {
+    let (Some(w), Some(h)) = (NonZeroU32::new(width), NonZeroU32::new(height)) else {
+        // Minimized or zero-sized: keep the last good frame and draw nothing.
+        r.hidden = true;
+        return Ok(());
+    };
+    r.hidden = false;
+    let size = Size::new(width, height)?;
+    r.surface.resize(w, h).map_err(softbuffer_error)?;
+    r.stage.compositor.resize(size);
+    r.wants_frame = true;
+    Ok(())
+}
+
+impl<A: WindowApp> ApplicationHandler for Runner<A> {
+    fn resumed(&mut self, event_loop: &ActiveEventLoop) {
+        if self.running.is_some() {
+            return;
+        }
+        match self.open(event_loop) {
+            Ok(running) => {
+                self.pacer.set_monitor(monitor_rate(&running.window));
+                self.opened = Some(Instant::now());
+                running.window.request_redraw();
+                self.running = Some(running);
+            }
+            Err(e) => {
+                self.error = Some(e);
+                event_loop.exit();
+            }
+        }
+    }
+
+    fn window_event(&mut self, event_loop: &ActiveEventLoop, _id: WindowId, event: WindowEvent) {
+        if self.gone {
+            return;
+        }
+        if matches!(event, WindowEvent::Destroyed) {
+            // Destroyed from outside (`xdotool windowclose`, a killed client): the X window
+            // is gone, and any query on it would panic inside winit. Keep the last display
+            // for the report and stop touching the window.
+            if let Some(running) = self.running.take() {
+                self.report.display = Some(running.stage.compositor.display().clone());
+            }
+            event_loop.exit();
+            return;
+        }
+        let Some(r) = self.running.as_mut() else {
+            return;
+        };
+        let arrived = Instant::now();
+        let Some(response) = window_query(|| r.egui.on_window_event(&r.window, &event)) else {
+            self.gone = true;
+            self.close_gone(event_loop);
+            return;
+        };
+        // egui-winit asks for a repaint on every RedrawRequested; those are ours (a tick),
+        // and answering them with a new egui frame would never let the display settle.
+        if response.repaint && !matches!(event, WindowEvent::RedrawRequested) {
+            r.wants_frame = true;
+            if is_input(&event) {
+                self.inputs.arrived(arrived);
+            }
+        }
+        let result = match event {
+            WindowEvent::CloseRequested => {
+                event_loop.exit();
+                Ok(())
+            }
+            WindowEvent::Moved(_) | WindowEvent::ScaleFactorChanged { .. } => {
+                // Perhaps on another monitor now, refreshing at another rate.
+                self.pacer.set_monitor(monitor_rate(&r.window));
+                Ok(())
+            }
+            WindowEvent::Resized(size) => resize_surface(r, size.width, size.height),
+            WindowEvent::RedrawRequested => self.redraw(),
+            _ => Ok(()),
+        };
+        if let Err(e) = result {
+            self.error = Some(e);
+            event_loop.exit();
+            return;
+        }
+        if self.gone {
+            self.close_gone(event_loop);
+            return;
+        }
+        if self
+            .options
+            .exit_after_ticks
+            .is_some_and(|n| self.report.ticks >= n)
+        {
+            event_loop.exit();
+        }
+    }
+
+    fn exiting(&mut self, _event_loop: &ActiveEventLoop) {
+        // The order matters: on Wayland, egui-winit's clipboard runs a thread with its own
+        // queue on the event loop's display connection, and the softbuffer surface and the
+        // window hold objects of it too. `EventLoop::run_app` drops the connection when it
+        // returns; anything of it destroyed later destroys its proxies on a closed display
+        // (smithay-clipboard's thread segfaulted in `wl_proxy_destroy` at every exit). So
+        // everything of the window goes here, while the connection is still open.
+        if let Some(running) = self.running.take() {
+            self.report.display = Some(running.stage.compositor.display().clone());
+        }
+    }
+
+    fn about_to_wait(&mut self, event_loop: &ActiveEventLoop) {
+        let Some(r) = self.running.as_ref() else {
+            return;
+        };
+        let now = Instant::now();
+        if self.deadline.is_some_and(|at| now >= at) {
+            event_loop.exit();
+            return;
+        }
+        let frame_due = r.wants_frame || r.repaint_at.is_some_and(|at| now >= at);
+        let busy = frame_due
+            || !r.stage.compositor.is_settled()
+            || self.app.animating()
+            || self.options.exit_after_ticks.is_some();
+        // Only times still to come: a repaint time that has passed is work for the next tick,
+        // and waiting until a past time would spin the loop until then.
+        let mut wake = [r.repaint_at, self.deadline]
+            .into_iter()
+            .flatten()
+            .filter(|&at| at > now)
+            .min();
+        if busy && !r.hidden {
+            if self.pacer.due(now) {
+                r.window.request_redraw();
+            } else {
+                // Sleep until the interval since the last tick has passed.
+                wake = wake.into_iter().chain(self.pacer.next_tick()).min();
+            }
+        }
+        event_loop.set_control_flow(match wake {
+            Some(at) => ControlFlow::WaitUntil(at),
+            None => ControlFlow::Wait,
+        });
+    }
+}
+
+/// The refresh rate of the monitor `window` is on, in millihertz, if it says.
+fn monitor_rate(window: &Window) -> Option<u32> {
+    window_query(|| window.current_monitor())
+        .flatten()
+        .and_then(|m| m.refresh_rate_millihertz())
+}
+
+/// True for the events a person causes (pointer, keys, touch): the ones whose latency counts.
+fn is_input(event: &WindowEvent) -> bool {
+    matches!(
+        event,
+        WindowEvent::KeyboardInput { .. }
+            | WindowEvent::Ime(_)
+            | WindowEvent::CursorMoved { .. }
+            | WindowEvent::MouseWheel { .. }
+            | WindowEvent::MouseInput { .. }
+            | WindowEvent::Touch(_)
+            | WindowEvent::PinchGesture { .. }
+            | WindowEvent::PanGesture { .. }
+            | WindowEvent::RotationGesture { .. }
+            | WindowEvent::DoubleTapGesture { .. }
+    )
+}

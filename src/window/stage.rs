@@ -1,0 +1,206 @@
+//! One redraw apart from the window, the same in a window and offscreen: an egui frame when
+//! one is due, then a tick of the app's content and the UI over it.
+
+use std::time::{Duration, Instant};
+
+use super::app::{TickTimes, WindowApp};
+use crate::compositor::{Compositor, Settings};
+use crate::geometry::Size;
+use crate::grid::Grid;
+use crate::paint::egui::EguiRasterizer;
+
+/// A painter that counts the time spent in it.
+struct Timed<'a, P: ?Sized> {
+    painter: &'a mut P,
+    spent: Duration,
+}
+
+impl<P: crate::Painter + ?Sized> crate::Painter for Timed<'_, P> {
+    fn paint(&mut self, target: &mut crate::PhaseTarget) {
+        let start = Instant::now();
+        self.painter.paint(target);
+        self.spent += start.elapsed();
+    }
+
+    fn converges_exactly(&self) -> bool {
+        self.painter.converges_exactly()
+    }
+
+    fn samples_where_resolved(&self) -> bool {
+        self.painter.samples_where_resolved()
+    }
+
+    fn paints_xrgb(&self) -> bool {
+        self.painter.paints_xrgb()
+    }
+
+    fn paint_xrgb(&mut self, pixels: &mut [u32], size: Size) {
+        let start = Instant::now();
+        self.painter.paint_xrgb(pixels, size);
+        self.spent += start.elapsed();
+    }
+}
+
+/// Switches the compositor to `settings` where they differ (each switch keeps the display).
+fn apply_settings(c: &mut Compositor, settings: Settings) {
+    let current = c.settings();
+    if settings.grid() != current.grid() {
+        c.set_grid(settings.grid());
+    }
+    if settings.variant() != current.variant() {
+        c.set_variant(settings.variant());
+    }
+    // Damage tracking is on unless the app turns it off (the paper's plain method: every
+    // tick paints everything, and the runner never idles).
+    if settings.damage_tracking() != current.damage_tracking() {
+        c.set_damage_tracking(settings.damage_tracking());
+    }
+    if settings.refinement() != current.refinement() {
+        c.set_refinement(settings.refinement());
+        c.damage_all();
+    }
+}
+
+/// What a redraw does apart from the window, shared by [`run`](super::run) and [`run_offscreen`](super::run_offscreen): an
+/// egui frame when one is due, then a tick of the app's content and the UI over it.
+pub(super) struct Stage {
+    pub(super) rasterizer: EguiRasterizer,
+    pub(super) compositor: Compositor,
+    /// The crisp rectangles in force.
+    crisp: Vec<crate::PixelRect>,
+}
+
+impl Stage {
+    pub(super) fn new(ctx: &egui::Context, size: Size, grid: Grid) -> Stage {
+        let background = ctx.global_style().visuals.panel_fill.to_array();
+        // Only what changed between egui frames is repainted; the rasterizer converges
+        // exactly, so nothing needs refining, and a still UI costs nothing.
+        let settings = Settings::new(grid)
+            .with_background(background)
+            .with_damage_tracking(true);
+        Stage {
+            rasterizer: EguiRasterizer::new(),
+            compositor: Compositor::new(size, settings),
+            crisp: Vec::new(),
+        }
+    }
+
+    /// Runs one egui frame of `app` on `input` and takes its triangles and the cells they
+    /// change; returns egui's platform output and how soon egui wants its next frame.
+    pub(super) fn egui_frame(
+        &mut self,
+        ctx: &egui::Context,
+        input: egui::RawInput,
+        app: &mut impl WindowApp,
+    ) -> (egui::PlatformOutput, Duration) {
+        let output = ctx.run_ui(input, |ui| app.ui(ui));
+        let delay = output
+            .viewport_output
+            .get(&egui::ViewportId::ROOT)
+            .map_or(Duration::MAX, |v| v.repaint_delay);
+        self.rasterizer.update_textures(output.textures_delta);
+        let primitives = ctx.tessellate(output.shapes, output.pixels_per_point);
+        self.rasterizer
+            .set_frame(&primitives, output.pixels_per_point);
+        // The theme's panel colour is what eframe clears to; it follows a theme switch.
+        let panel = ctx.global_style().visuals.panel_fill;
+        self.compositor.set_background(panel.to_array());
+        for rect in self.rasterizer.frame_damage(self.compositor.size()) {
+            self.compositor.damage(rect);
+        }
+        (output.platform_output, delay)
+    }
+
+    /// Takes the app's settings, crisp rectangles and damage, and ticks unless everything is
+    /// settled (then `None`): what the tick did, and its paint and resolve times.
+    /// `every_tick`: a fixed number of ticks was asked for, and each paints everything.
+    pub(super) fn tick(
+        &mut self,
+        app: &mut impl WindowApp,
+        every_tick: bool,
+    ) -> Option<(crate::TickReport, TickTimes)> {
+        let c = &mut self.compositor;
+        let settings = app.settings(c.settings());
+        apply_settings(c, settings);
+        let crisp = app.crisp();
+        if crisp != self.crisp {
+            c.set_crisp(&crisp);
+            for rect in self.crisp.iter().chain(&crisp) {
+                c.damage(*rect);
+            }
+            self.crisp = crisp;
+        }
+        match app.damage_below(c.size()) {
+            Some(rects) => rects.iter().for_each(|d| c.damage(*d)),
+            None => c.damage_all(),
+        }
+        let exact = app.exact_random_grid();
+        if exact != crate::Painter::samples_where_resolved(&self.rasterizer) {
+            // What was painted the other way is painted again.
+            self.rasterizer.set_exact_random_grid(exact);
+            c.damage_all();
+        }
+        if every_tick {
+            c.damage_all();
+        }
+        let rasterizer = &mut self.rasterizer;
+        let started = Instant::now();
+        #[cfg(feature = "tiny-skia")]
+        if app.paints_below()
+            && let Some(recording) = app.record_below(c.size())
+        {
+            c.damage_recording(&recording);
+            if c.is_settled() {
+                return None;
+            }
+            let started = Instant::now();
+            // Shared between threads: the tick's regions are painted at once. The paint
+            // time is the wall time of the tick's painter calls, which may overlap.
+            let nanos = std::sync::atomic::AtomicU64::new(0);
+            let rasterizer = &*rasterizer;
+            let report = c.tick_shared(|target: &mut crate::PhaseTarget| {
+                let start = Instant::now();
+                recording.play(&mut target.canvas());
+                rasterizer.paint_frame(target);
+                let spent = start.elapsed().as_nanos() as u64;
+                nanos.fetch_add(spent, std::sync::atomic::Ordering::Relaxed);
+            });
+            let paint = Duration::from_nanos(nanos.into_inner()).min(started.elapsed());
+            let times = TickTimes {
+                paint,
+                resolve: started.elapsed().saturating_sub(paint),
+                ..TickTimes::default()
+            };
+            return Some((report, times));
+        }
+        // Converged and idle: nothing to draw.
+        if c.is_settled() {
+            return None;
+        }
+        let (report, paint) = if app.paints_below() {
+            // Both in one tick: the app's content, then the UI over it.
+            let mut both = Timed {
+                painter: &mut |target: &mut crate::PhaseTarget| {
+                    app.paint_below(target);
+                    rasterizer.paint_frame(target);
+                },
+                spent: Duration::ZERO,
+            };
+            (c.tick_with(&mut both), both.spent)
+        } else {
+            // At a 1 x 1 grid the compositor paints whole-display ticks straight into the
+            // display (the rasterizer writes its format).
+            let mut ui = Timed {
+                painter: rasterizer,
+                spent: Duration::ZERO,
+            };
+            (c.tick_with(&mut ui), ui.spent)
+        };
+        let times = TickTimes {
+            paint,
+            resolve: started.elapsed().saturating_sub(paint),
+            ..TickTimes::default()
+        };
+        Some((report, times))
+    }
+}
