@@ -70,6 +70,14 @@ pub fn tick(compositor: &mut Compositor, scene: &mut dyn Scene) -> TickReport {
             None => compositor.damage_all(),
         }
     }
+    // A scene that records is recorded once for the tick and played into every region
+    // (painting it region by region would record it again each time); an idle tick records
+    // nothing.
+    if !compositor.is_settled()
+        && let Some(recording) = scene.record(compositor.size(), now as f64)
+    {
+        return compositor.tick_shared(|target| recording.play(&mut target.canvas()));
+    }
     compositor.tick_with(&mut ScenePainter(scene))
 }
 
