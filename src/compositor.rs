@@ -483,6 +483,9 @@ impl Compositor {
     /// lacks. `age` is the buffer's age as softbuffer reports it: 0 for unknown contents
     /// (everything is copied), `k` when it holds the frame presented `k` presents ago.
     ///
+    /// Each word is the display's `0x00RRGGBB` with its top byte set to `0xFF` (opaque): some
+    /// compositors read that byte, though softbuffer's format leaves it unused.
+    ///
     /// # Errors
     /// [`Error::BufferSize`] if `buffer` does not hold exactly `width * height` pixels; the
     /// buffer is then left untouched.
@@ -577,7 +580,7 @@ mod tests {
             let mut buffer = vec![0; size.area()];
             let stats = direct.present_into(&mut buffer, 1).unwrap();
             assert_eq!(stats.pixels_written, size.area(), "round {round}");
-            assert_eq!(buffer, direct.display().pixels());
+            assert_eq!(buffer, direct.display().window_words());
         }
     }
 }

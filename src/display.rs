@@ -32,6 +32,15 @@ impl Display {
         &self.pixels
     }
 
+    /// All pixels as [`Compositor::present_into`](crate::Compositor::present_into) writes them
+    /// into a window buffer: `0xFFRRGGBB`, the top byte opaque.
+    pub fn window_words(&self) -> Vec<u32> {
+        self.pixels
+            .iter()
+            .map(|p| p | crate::present::OPAQUE)
+            .collect()
+    }
+
     pub(crate) fn pixels_mut(&mut self) -> &mut [u32] {
         &mut self.pixels
     }

@@ -5,6 +5,15 @@ use crate::error::Error;
 use crate::geometry::PixelRect;
 use crate::grid::{Grid, Phase};
 
+/// The byte above red in every word written into a window buffer: opaque.
+///
+/// softbuffer's format is `XRGB8888`, whose top byte means nothing by definition, and its docs
+/// ask for zero. But some compositors copy the byte as it is: Weston's pixman renderer puts it
+/// into its framebuffer, and `weston-screenshooter` then saves it as alpha, so a zero there
+/// made every window screenshot fully transparent (it looked white). softbuffer's newer alpha
+/// modes read the byte as alpha. 0xFF is right under every reading of it.
+pub(crate) const OPAQUE: u32 = 0xff00_0000;
+
 /// What one [`Compositor::present_into`](crate::Compositor::present_into) call wrote.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct PresentStats {
@@ -148,7 +157,9 @@ fn copy_rect(display: &Display, rect: PixelRect, buffer: &mut [u32]) -> usize {
         |band, first| {
             for (k, dst) in band.chunks_exact_mut(width).enumerate() {
                 let src = &display.pixels()[(first + k) * width..][..width];
-                dst[x0..x1].copy_from_slice(&src[x0..x1]);
+                for (d, s) in dst[x0..x1].iter_mut().zip(&src[x0..x1]) {
+                    *d = *s | OPAQUE;
+                }
             }
             band.len() / width * (x1 - x0)
         },
@@ -181,7 +192,7 @@ fn copy_phase(
             let src = &display.pixels()[row * width + first_col..row * width + rect.x1 as usize];
             let dst = &mut band[at + first_col..at + rect.x1 as usize];
             for (d, s) in dst.iter_mut().step_by(n).zip(src.iter().step_by(n)) {
-                *d = *s;
+                *d = *s | OPAQUE;
                 written += 1;
             }
         }
@@ -220,7 +231,7 @@ mod tests {
                     c.present_into(&mut buffers[k], age).unwrap();
                     last_presented[k] = Some(tick);
                     assert!(
-                        buffers[k] == c.display().pixels(),
+                        buffers[k] == c.display().window_words(),
                         "{count} buffers, n = {n}, tick {tick}, age {age}"
                     );
                 }

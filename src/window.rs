@@ -128,7 +128,9 @@ fn per_second(count: u64, over: Duration) -> f64 {
 /// nothing is drawn at all. Ticks are paced by [`WindowOptions::tick_rate`] (by default once
 /// per refresh of the monitor): input that arrives between two ticks is batched into the
 /// next tick's egui frame, so there is at most one egui frame per tick. Presentation uses
-/// softbuffer's buffer age, so only the phases a buffer lacks are copied.
+/// softbuffer's buffer age, so only the phases a buffer lacks are copied. The app's viewport
+/// commands (`ctx.send_viewport_cmd`: close, inner size, title, ...) are carried out as
+/// eframe carries them out, except screenshot, cut, copy and paste requests.
 ///
 /// # Errors
 /// [`Error::NoDisplay`] when there is no display (set `DISPLAY`, run under `xvfb-run`, or
@@ -177,6 +179,7 @@ pub fn run(options: WindowOptions, app: impl WindowApp) -> Result<RunReport, Err
         pacer: Pacer::new(rate),
         inputs: InputClock::default(),
         opened: None,
+        close_requested: false,
     };
     // The window and what holds its objects are released in `exiting`, while the event loop
     // (which `run_app` consumes) still holds the connection to the display.
@@ -197,7 +200,7 @@ pub fn run(options: WindowOptions, app: impl WindowApp) -> Result<RunReport, Err
 /// `options.size` in points, times `options.pixels_per_point` (default 1) in pixels, as a
 /// window of that logical size on a monitor of that scale factor; with egui's clock at 60
 /// ticks a second and no input. It stops once idle (the display settled, nothing animating, no egui frame
-/// asked for), or after `options.exit_after_ticks` ticks (each painting everything, as
+/// asked for), after the tick of a frame that sent `ViewportCommand::Close`, or after `options.exit_after_ticks` ticks (each painting everything, as
 /// [`run`] does then), or after `max_ticks` ticks of that clock. `report.display` is what a
 /// window would show: for screenshot tests of an app and for checking what a window showed.
 ///
@@ -240,6 +243,8 @@ pub fn run_offscreen(
         egui::vec2(size.width() as f32, size.height() as f32) / ppp,
     );
     let mut clock = 0u64;
+    // The app sent `ViewportCommand::Close`: its frame's tick is the last.
+    let mut closing = false;
     while clock < max_ticks && report.ticks < last {
         if frame_due.is_some_and(|due| due <= clock) {
             let mut input = egui::RawInput {
@@ -253,7 +258,9 @@ pub fn run_offscreen(
                 .entry(egui::ViewportId::ROOT)
                 .or_default()
                 .native_pixels_per_point = Some(ppp);
-            let (_, delay) = stage.egui_frame(&ctx, input, &mut app);
+            let (_, requests) = stage.egui_frame(&ctx, input, &mut app);
+            let delay = requests.repaint_delay;
+            closing |= requests.commands.contains(&egui::ViewportCommand::Close);
             report.egui_frames += 1;
             frame_due = (delay < Duration::from_secs(3600))
                 .then(|| clock + ((delay.as_secs_f64() * 60.0).ceil() as u64).max(1));
@@ -266,6 +273,9 @@ pub fn run_offscreen(
             break;
         }
         clock += 1;
+        if closing {
+            break;
+        }
     }
     report.display = Some(stage.compositor.display().clone());
     report.elapsed = Duration::from_secs_f64(clock as f64 / 60.0);

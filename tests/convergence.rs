@@ -252,7 +252,7 @@ fn presenting_with_buffer_age_writes_only_what_the_buffer_lacks() {
     c.tick(|t| t.clear([9, 9, 9, 255]));
     let second = c.present_into(&mut front, 1).unwrap();
     assert_eq!((second.full_copy, second.pixels_written), (false, 15));
-    assert_eq!(front, c.display().pixels());
+    assert_eq!(front, c.display().window_words());
     // A double-buffered back buffer (age 2) misses the last two ticks.
     let mut back = front.clone();
     c.tick(|t| t.clear([7, 7, 7, 255]));
@@ -260,6 +260,6 @@ fn presenting_with_buffer_age_writes_only_what_the_buffer_lacks() {
     c.tick(|t| t.clear([5, 5, 5, 255]));
     let stats = c.present_into(&mut back, 2).unwrap();
     assert_eq!(stats.pixels_written, 30);
-    assert_eq!(back, c.display().pixels());
+    assert_eq!(back, c.display().window_words());
     assert!(c.present_into(&mut vec![0; 59], 1).is_err());
 }

@@ -176,7 +176,7 @@ fn a_still_scene_costs_nothing_once_refined() {
         assert_eq!(c.display(), &settled);
         assert_eq!(
             buffer,
-            settled.pixels(),
+            settled.window_words(),
             "the window buffer holds the display"
         );
     }

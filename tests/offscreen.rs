@@ -132,3 +132,62 @@ fn the_randomized_grid_scattered_settles_later_to_the_same_pixels() {
         );
     }
 }
+
+/// A button clicked by events the app injects through `raw_input`, then a close command.
+struct Clicker {
+    clicks: u32,
+    frames: u32,
+    button: Option<egui::Rect>,
+}
+
+impl WindowApp for Clicker {
+    fn raw_input(&mut self, input: &mut egui::RawInput) {
+        self.frames += 1;
+        let Some(at) = self.button.map(|r| r.center()) else {
+            return;
+        };
+        // Frame 3 presses on the button and frame 4 releases: a click, as egui-winit
+        // would report one.
+        let press = |pressed| egui::Event::PointerButton {
+            pos: at,
+            button: egui::PointerButton::Primary,
+            pressed,
+            modifiers: egui::Modifiers::NONE,
+        };
+        match self.frames {
+            3 => input
+                .events
+                .extend([egui::Event::PointerMoved(at), press(true)]),
+            4 => input.events.push(press(false)),
+            _ => {}
+        }
+    }
+
+    fn ui(&mut self, ui: &mut egui::Ui) {
+        let response = ui.button(format!("clicked {}", self.clicks));
+        self.button = Some(response.rect);
+        if response.clicked() {
+            self.clicks += 1;
+        }
+        if self.frames >= 6 {
+            ui.ctx().send_viewport_cmd(egui::ViewportCommand::Close);
+        } else {
+            ui.ctx().request_repaint();
+        }
+    }
+}
+
+#[test]
+fn injected_input_clicks_a_button_and_a_close_command_ends_the_run() {
+    let mut app = Clicker {
+        clicks: 0,
+        frames: 0,
+        button: None,
+    };
+    let report = run_offscreen(&options(2), &mut app, 10_000).unwrap();
+    assert_eq!(
+        app.clicks, 1,
+        "the injected press and release are one click"
+    );
+    assert_eq!(report.egui_frames, 6, "the close command ended the run");
+}

@@ -355,3 +355,50 @@ fn the_screen_shows_what_the_headless_render_of_the_same_input_shows() {
         "({r},{g},{b}) is not Photos' title bar"
     );
 }
+
+#[test]
+fn scripted_clicks_reach_eguis_widgets_as_real_ones_do() {
+    // Headless: no display needed. A click on the panel's grid "4" button (an egui widget,
+    // at (995, 36) of the 1100x720 shell) against the key that does the same, and against the
+    // same pointer path with no click.
+    let dir = std::env::temp_dir().join(format!("frameless-shell-click-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let render = |name: &str, script: &str| {
+        let path = dir.join(format!("{name}.script"));
+        std::fs::write(&path, script).unwrap();
+        let png = dir.join(format!("{name}.png"));
+        let run = Command::new(support::example("shell"))
+            .args(["--headless", "--paused", "--ticks", "60", "--script"])
+            .arg(&path)
+            .arg("--screenshot")
+            .arg(&png)
+            .output()
+            .unwrap();
+        assert!(
+            run.status.success(),
+            "{name}: {}",
+            String::from_utf8_lossy(&run.stderr)
+        );
+        frameless::RgbaImage::load_png(&png).unwrap()
+    };
+    let path = "5 move 995 36\n";
+    let away = "9 move 600 700\n";
+    let clicked = render("clicked", &format!("{path}6 down\n7 up\n{away}"));
+    let keyed = render("keyed", &format!("{path}7 key 4\n{away}"));
+    let neither = render("neither", &format!("{path}{away}"));
+    // The panel's grid row, whose highlighted button is the grid in force.
+    let row = |image: &frameless::RgbaImage| -> Vec<[u8; 4]> {
+        (24..48)
+            .flat_map(|y| (880..1060).map(move |x| (x, y)))
+            .map(|(x, y)| image.pixel(x, y).unwrap())
+            .collect()
+    };
+    assert!(
+        row(&clicked) == row(&keyed),
+        "the click did not switch the grid to 4"
+    );
+    assert!(
+        row(&clicked) != row(&neither),
+        "the grid row does not show the grid"
+    );
+}

@@ -42,7 +42,7 @@ fn run(
         .map(|k| {
             scenes::tick(&mut c, scene);
             c.present_into(&mut buffer, u8::from(k > 0)).unwrap();
-            assert_eq!(buffer, c.display().pixels(), "tick {k}: presented");
+            assert_eq!(buffer, c.display().window_words(), "tick {k}: presented");
             (c.display().clone(), buffer.clone())
         })
         .collect()

@@ -1,10 +1,18 @@
-//! The window examples under Wayland: each test starts Weston's headless backend (pixman
-//! renderer) on a socket of its own, runs an example there with no X display, and stops it.
-//! Without Weston installed the tests are skipped, except in CI, which installs it.
+//! The window layer under Wayland: each test starts Weston's headless backend (pixman
+//! renderer, `--debug` so that `weston-screenshooter` may grab its screen) on a socket of its
+//! own, runs a window there with no X display, and stops it. The screen must show exactly
+//! what the runner presented, at scale 1 and 2; the window resizes and closes when its app
+//! asks, idles, and exits with status 0. Without Weston installed the tests are skipped,
+//! except in CI, which installs it.
 #![cfg(all(feature = "window", feature = "tiny-skia"))]
 
+use std::io::BufRead;
+use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
+
+use frameless::window::{RunReport, TickTimes, WindowApp, WindowOptions, run_offscreen};
+use frameless::{Grid, RgbaImage, TickReport};
 
 #[path = "common/support.rs"]
 #[allow(dead_code, reason = "shared by the tests, each uses a part")]
@@ -13,13 +21,14 @@ mod support;
 /// A headless Weston, stopped when dropped.
 struct Weston {
     child: Child,
-    runtime: std::path::PathBuf,
+    runtime: PathBuf,
     socket: String,
 }
 
 impl Weston {
-    /// Starts Weston for test `name`; `None` (skipped) where it is not installed outside CI.
-    fn start(name: &str) -> Option<Weston> {
+    /// Starts Weston for test `name` at output scale `scale`; `None` (skipped) where it is
+    /// not installed outside CI.
+    fn start(name: &str, scale: u32) -> Option<Weston> {
         let runtime = std::env::temp_dir().join(format!("frameless-wayland-{name}"));
         std::fs::create_dir_all(&runtime).unwrap();
         std::fs::set_permissions(
@@ -33,11 +42,14 @@ impl Weston {
             .args([
                 "--backend=headless-backend.so",
                 "--use-pixman",
+                "--debug",
                 "--width=1280",
                 "--height=900",
+                &format!("--scale={scale}"),
                 &format!("--socket={socket}"),
             ])
             .env("XDG_RUNTIME_DIR", &runtime)
+            .arg(format!("--log={}", runtime.join("weston.log").display()))
             .stdout(Stdio::null())
             .stderr(Stdio::null())
             .spawn();
@@ -65,13 +77,21 @@ impl Weston {
         Some(weston)
     }
 
-    /// Runs example `name` on this compositor (no X display); its exit status and stdout.
-    fn run(&self, name: &str, args: &[&str]) -> (std::process::ExitStatus, String, String) {
-        let out = Command::new(support::example(name))
-            .args(args)
+    /// `program` set up to run on this compositor, with no X display.
+    fn command(&self, program: impl AsRef<std::ffi::OsStr>) -> Command {
+        let mut command = Command::new(program);
+        command
             .env("XDG_RUNTIME_DIR", &self.runtime)
             .env("WAYLAND_DISPLAY", &self.socket)
-            .env_remove("DISPLAY")
+            .env_remove("DISPLAY");
+        command
+    }
+
+    /// Runs example `name` to its end; its exit status, stdout and stderr.
+    fn run(&self, name: &str, args: &[&str]) -> (std::process::ExitStatus, String, String) {
+        let out = self
+            .command(support::example(name))
+            .args(args)
             .output()
             .unwrap();
         (
@@ -79,6 +99,56 @@ impl Weston {
             String::from_utf8_lossy(&out.stdout).into_owned(),
             String::from_utf8_lossy(&out.stderr).into_owned(),
         )
+    }
+
+    /// Runs window example `name` with `args`, which must close it after 3 s; grabs the
+    /// screen at 2 s, once it is idle and faded in. The screen, what the example presented
+    /// last (its `--screenshot`, into `dir`) and its report, once it exited with status 0.
+    fn show(&self, name: &str, args: &[&str], dir: &Path) -> (RgbaImage, RgbaImage, String) {
+        let presented = dir.join("presented.png");
+        let app = self
+            .command(support::example(name))
+            .args(args)
+            .arg("--screenshot")
+            .arg(&presented)
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
+        std::thread::sleep(Duration::from_millis(2000));
+        let screen = self.screenshot();
+        screen.save_png(dir.join("screen.png")).unwrap();
+        let out = app.wait_with_output().unwrap();
+        assert!(
+            out.status.success(),
+            "{name}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let presented = RgbaImage::load_png(&presented).unwrap();
+        (
+            screen,
+            presented,
+            String::from_utf8_lossy(&out.stdout).into_owned(),
+        )
+    }
+
+    /// The compositor's whole screen, as `weston-screenshooter` grabs it.
+    fn screenshot(&self) -> RgbaImage {
+        let dir = self.runtime.join("shots");
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        let status = self
+            .command("weston-screenshooter")
+            .current_dir(&dir)
+            .status()
+            .expect("weston-screenshooter (Debian's weston package has it)");
+        assert!(status.success(), "weston-screenshooter: {status}");
+        let shot = std::fs::read_dir(&dir)
+            .unwrap()
+            .map(|e| e.unwrap().path())
+            .find(|p| p.extension().is_some_and(|e| e == "png"))
+            .expect("weston-screenshooter wrote no PNG");
+        RgbaImage::load_png(shot).unwrap()
     }
 }
 
@@ -89,9 +159,132 @@ impl Drop for Weston {
     }
 }
 
+/// Where `part` lies in `screen`, and how many of its pixels differ there (colour channels
+/// and alpha, which must be opaque): the place where its middle row shows exactly and the
+/// fewest pixels differ, if any. Weston places a new window where it likes.
+fn find(screen: &RgbaImage, part: &RgbaImage) -> Option<((u32, u32), usize)> {
+    fn row(image: &RgbaImage, x: u32, y: u32, len: u32) -> &[u8] {
+        let width = image.size().width() as usize;
+        let at = (y as usize * width + x as usize) * 4;
+        &image.data()[at..at + len as usize * 4]
+    }
+    let (sw, sh) = (screen.size().width(), screen.size().height());
+    let (w, h) = (part.size().width(), part.size().height());
+    let mut best: Option<((u32, u32), usize)> = None;
+    for y in 0..=sh.checked_sub(h)? {
+        for x in 0..=sw.checked_sub(w)? {
+            if row(screen, x, y + h / 2, w) != row(part, 0, h / 2, w) {
+                continue;
+            }
+            let differing = (0..h)
+                .flat_map(|k| {
+                    row(screen, x, y + k, w)
+                        .chunks(4)
+                        .zip(row(part, 0, k, w).chunks(4))
+                })
+                .filter(|(a, b)| a != b)
+                .count();
+            if best.is_none_or(|(_, d)| differing < d) {
+                best = Some(((x, y), differing));
+            }
+        }
+    }
+    best
+}
+
+/// A directory of this test's own for the images it writes.
+fn out_dir(name: &str) -> PathBuf {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("target/wayland")
+        .join(name);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// The "last tick at S s" of a window example's report.
+fn last_tick(stdout: &str) -> f64 {
+    stdout
+        .split("last tick at ")
+        .nth(1)
+        .and_then(|rest| rest.split_whitespace().next())
+        .and_then(|s| s.parse().ok())
+        .unwrap_or_else(|| panic!("no last tick in {stdout}"))
+}
+
+/// An egui UI alone, as `run_offscreen` takes it.
+struct Ui<F>(F);
+
+impl<F: FnMut(&mut egui::Ui)> WindowApp for Ui<F> {
+    fn ui(&mut self, ui: &mut egui::Ui) {
+        (self.0)(ui)
+    }
+}
+
+#[test]
+fn the_egui_demo_shows_what_it_presents_under_wayland_at_scale_1_and_2() {
+    const POINTS: (u32, u32) = (500, 350);
+    for scale in [1u32, 2] {
+        let Some(weston) = Weston::start(&format!("demo-{scale}"), scale) else {
+            return;
+        };
+        let size = format!("{}x{}", POINTS.0, POINTS.1);
+        let (screen, presented, stdout) = weston.show(
+            "egui_demo",
+            &["--size", &size, "--grid", "2", "--seconds", "3"],
+            &out_dir(&format!("demo-{scale}")),
+        );
+        // Converged and idle long before the screen was grabbed (the last tick comes at
+        // about 0.1 s).
+        assert!(
+            last_tick(&stdout) < 1.5,
+            "scale {scale}: not idle: {stdout}"
+        );
+        assert_eq!(
+            (presented.size().width(), presented.size().height()),
+            (POINTS.0 * scale, POINTS.1 * scale),
+            "scale {scale}: the display is not the window's physical size"
+        );
+        let found = find(&screen, &presented);
+        assert!(
+            found.is_some_and(|(_, differing)| differing == 0),
+            "scale {scale}: the screen does not show what was presented: {found:?}"
+        );
+        let mut demo = egui_demo_lib::DemoWindows::default();
+        let options = WindowOptions {
+            size: (f64::from(POINTS.0), f64::from(POINTS.1)),
+            grid: Grid::new(2).unwrap(),
+            pixels_per_point: Some(scale as f32),
+            ..WindowOptions::default()
+        };
+        let report = run_offscreen(&options, Ui(|ui: &mut egui::Ui| demo.ui(ui)), 10_000);
+        let offscreen = RgbaImage::from_display(&report.unwrap().display.unwrap());
+        assert!(
+            offscreen == presented,
+            "scale {scale}: the window is not what run_offscreen renders"
+        );
+    }
+}
+
+#[test]
+fn the_shell_shows_what_it_presents_and_idles_under_wayland() {
+    let Some(weston) = Weston::start("shell", 1) else {
+        return;
+    };
+    let (screen, presented, stdout) =
+        weston.show("shell", &["--paused", "--seconds", "3"], &out_dir("shell"));
+    // It converged, then nothing ran.
+    let last = last_tick(&stdout);
+    assert!(last < 1.5, "the paused shell still ticked at {last} s");
+    let found = find(&screen, &presented);
+    assert!(
+        found.is_some_and(|(_, differing)| differing == 0),
+        "the screen does not show what the shell presented: {found:?}"
+    );
+}
+
 #[test]
 fn the_egui_demo_exits_cleanly_under_wayland() {
-    let Some(weston) = Weston::start("demo") else {
+    let Some(weston) = Weston::start("exit", 1) else {
         return;
     };
     // Three times: the crash at exit (smithay-clipboard's thread destroying its Wayland
@@ -104,22 +297,136 @@ fn the_egui_demo_exits_cleanly_under_wayland() {
     }
 }
 
+/// The size the app of [`resizing_app_under_wayland`] asks for, in points.
+const RESIZED: (f32, f32) = (420.0, 300.0);
+
+/// The UI of the resizing app: the same at any size, so that `run_offscreen` can repeat it.
+fn resizing_ui(ui: &mut egui::Ui) {
+    ui.heading("frameless under Wayland");
+    ui.label("This window asked for its own size, and will close itself.");
+}
+
 #[test]
-fn the_shell_exits_cleanly_and_idles_under_wayland() {
-    let Some(weston) = Weston::start("shell") else {
+fn a_window_resizes_and_closes_when_its_app_asks_under_wayland() {
+    let Some(weston) = Weston::start("resize", 1) else {
         return;
     };
-    let (status, stdout, stderr) = weston.run("shell", &["--paused", "--seconds", "2"]);
-    assert!(status.success(), "{status}: {stderr}");
-    // "last tick at S s": it converged, then nothing ran.
-    let last: f64 = stdout
-        .split("last tick at ")
-        .nth(1)
-        .and_then(|rest| rest.split_whitespace().next())
-        .and_then(|s| s.parse().ok())
-        .unwrap_or_else(|| panic!("no last tick in {stdout}"));
+    let dir = out_dir("resize");
+    let mut app = weston
+        .command(std::env::current_exe().unwrap())
+        .args([
+            "--exact",
+            "resizing_app_under_wayland",
+            "--ignored",
+            "--nocapture",
+        ])
+        .env("FRAMELESS_RESIZE_OUT", dir.join("presented.png"))
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    // The app says when it has its new size; the screen is grabbed once that has settled and
+    // Weston's desktop shell has faded the new window in (grabbed at 0.7 s after the resize,
+    // its text was still one level darker than presented).
+    let mut lines = std::io::BufReader::new(app.stdout.take().unwrap()).lines();
+    let said = lines
+        .by_ref()
+        .map_while(Result::ok)
+        .find(|l| l.starts_with("resized"));
+    assert!(said.is_some(), "the app never got its new size");
+    std::thread::sleep(Duration::from_millis(1500));
+    let screen = weston.screenshot();
+    screen.save_png(dir.join("screen.png")).unwrap();
+    let rest: Vec<String> = lines.map_while(Result::ok).collect();
+    let out = app.wait_with_output().unwrap();
     assert!(
-        last < 1.5,
-        "the paused shell still ticked at {last} s: {stdout}"
+        out.status.success(),
+        "{}\n{}",
+        rest.join("\n"),
+        String::from_utf8_lossy(&out.stderr)
     );
+    let presented = RgbaImage::load_png(dir.join("presented.png")).unwrap();
+    assert_eq!(
+        (presented.size().width(), presented.size().height()),
+        (RESIZED.0 as u32, RESIZED.1 as u32)
+    );
+    let found = find(&screen, &presented);
+    assert!(
+        found.is_some_and(|(_, differing)| differing == 0),
+        "the screen does not show the resized window: {found:?}"
+    );
+    let options = WindowOptions {
+        size: (f64::from(RESIZED.0), f64::from(RESIZED.1)),
+        grid: Grid::new(2).unwrap(),
+        ..WindowOptions::default()
+    };
+    let offscreen = run_offscreen(&options, Ui(resizing_ui), 10_000).unwrap();
+    assert!(
+        RgbaImage::from_display(&offscreen.display.unwrap()) == presented,
+        "the resized window is not what run_offscreen renders at that size"
+    );
+}
+
+/// The app that [`a_window_resizes_and_closes_when_its_app_asks_under_wayland`] runs in a
+/// process of its own on its Weston (the window system is chosen per process): it asks for
+/// [`RESIZED`] in its first frame, says so once egui's screen has that size, keeps still 2.5 s
+/// (no tick may run after the first half second), and sends `ViewportCommand::Close`.
+#[test]
+#[ignore = "run by a_window_resizes_and_closes_when_its_app_asks_under_wayland on its Weston"]
+fn resizing_app_under_wayland() {
+    let out = std::env::var_os("FRAMELESS_RESIZE_OUT")
+        .expect("run by a_window_resizes_and_closes_when_its_app_asks_under_wayland");
+    struct Resizing {
+        resized_at: Option<Instant>,
+        /// Ticks that ran more than half a second after the new size came.
+        late_ticks: u32,
+    }
+    impl WindowApp for Resizing {
+        fn ui(&mut self, ui: &mut egui::Ui) {
+            let ctx = ui.ctx().clone();
+            let size = ctx.content_rect().size();
+            match self.resized_at {
+                None if size == egui::vec2(RESIZED.0, RESIZED.1) => {
+                    println!("resized to {size:?}");
+                    self.resized_at = Some(Instant::now());
+                    ctx.request_repaint_after(Duration::from_millis(2500));
+                }
+                None => ctx.send_viewport_cmd(egui::ViewportCommand::InnerSize(egui::vec2(
+                    RESIZED.0, RESIZED.1,
+                ))),
+                Some(at) => match Duration::from_millis(2500).checked_sub(at.elapsed()) {
+                    Some(left) if !left.is_zero() => ctx.request_repaint_after(left),
+                    _ => ctx.send_viewport_cmd(egui::ViewportCommand::Close),
+                },
+            }
+            resizing_ui(ui);
+        }
+        fn ticked(&mut self, _: &TickReport, _: &TickTimes) {
+            if self
+                .resized_at
+                .is_some_and(|at| at.elapsed() > Duration::from_millis(500))
+            {
+                self.late_ticks += 1;
+            }
+        }
+    }
+    let options = WindowOptions {
+        size: (640.0, 480.0),
+        grid: Grid::new(2).unwrap(),
+        exit_after: Some(Duration::from_secs(20)),
+        ..WindowOptions::default()
+    };
+    let mut app = Resizing {
+        resized_at: None,
+        late_ticks: 0,
+    };
+    let report: RunReport = frameless::window::run(options, &mut app).unwrap();
+    assert!(app.resized_at.is_some(), "never resized");
+    assert!(
+        app.resized_at.unwrap().elapsed() < Duration::from_secs(10),
+        "closed by the time limit, not by the app"
+    );
+    assert_eq!(app.late_ticks, 0, "ticks ran while the window was still");
+    let display = report.display.unwrap();
+    RgbaImage::from_display(&display).save_png(out).unwrap();
 }

@@ -221,18 +221,34 @@ impl Shell {
         }
     }
 
-    /// Applies what the script says for the ticks up to now.
-    fn replay(&mut self) {
+    /// Applies what the script says for the ticks up to now. Its pointer reaches egui's
+    /// widgets too, as `events`, the way real input does.
+    fn replay(&mut self, events: &mut Vec<egui::Event>) {
         while let Some(&(tick, action)) = self.script.front() {
             if tick > self.ticks {
                 break;
             }
             self.script.pop_front();
             let (at, down) = self.scripted.get_or_insert((self.pointer, false));
+            let button = |pos, pressed| egui::Event::PointerButton {
+                pos,
+                button: egui::PointerButton::Primary,
+                pressed,
+                modifiers: egui::Modifiers::NONE,
+            };
             match action {
-                Action::Move(x, y) => *at = egui::pos2(x, y),
-                Action::Down => *down = true,
-                Action::Up => *down = false,
+                Action::Move(x, y) => {
+                    *at = egui::pos2(x, y);
+                    events.push(egui::Event::PointerMoved(*at));
+                }
+                Action::Down => {
+                    *down = true;
+                    events.push(button(*at, true));
+                }
+                Action::Up => {
+                    *down = false;
+                    events.push(button(*at, false));
+                }
                 Action::Key(c) => self.key(c),
             }
         }
@@ -412,8 +428,11 @@ impl Shell {
 }
 
 impl WindowApp for Shell {
+    fn raw_input(&mut self, input: &mut egui::RawInput) {
+        self.replay(&mut input.events);
+    }
+
     fn ui(&mut self, ui: &mut egui::Ui) {
-        self.replay();
         if !self.script.is_empty() {
             // An egui frame every tick until the script is done.
             ui.ctx().request_repaint();

@@ -14,6 +14,16 @@ pub trait WindowApp {
     /// request).
     fn ui(&mut self, ui: &mut egui::Ui);
 
+    /// Sees, and may add to, the raw input of the next egui frame before it runs: the window's
+    /// input as egui-winit gathered it (none offscreen). Push events here to drive egui's
+    /// widgets from a script or a test (`egui::Event::PointerMoved`, `PointerButton`,
+    /// `Key`, `Text`); they are taken exactly as real input is. Called only for frames that
+    /// run, so an app that still has events to inject asks for the next frame with
+    /// `ctx.request_repaint()`. Default: nothing.
+    fn raw_input(&mut self, input: &mut egui::RawInput) {
+        let _ = input;
+    }
+
     /// Paints the content below the UI into `target` for the tick at `target.tick()`.
     /// Default: nothing (an egui-only app).
     fn paint_below(&mut self, target: &mut crate::PhaseTarget) {
@@ -108,6 +118,9 @@ impl TickTimes {
 impl<A: WindowApp + ?Sized> WindowApp for &mut A {
     fn ui(&mut self, ui: &mut egui::Ui) {
         (**self).ui(ui)
+    }
+    fn raw_input(&mut self, input: &mut egui::RawInput) {
+        (**self).raw_input(input)
     }
     fn paint_below(&mut self, target: &mut crate::PhaseTarget) {
         (**self).paint_below(target)

@@ -63,6 +63,10 @@ pub(super) struct Running {
     pub(super) repaint_at: Option<Instant>,
     /// The window has a zero side (minimized): nothing is drawn, the last frame stays.
     pub(super) hidden: bool,
+    /// What egui knows of the window, and the events its viewport commands raised.
+    pub(super) viewport: egui::ViewportInfo,
+    /// The theme the window's decorations were last given (a new window follows the system).
+    pub(super) theme: egui::SystemTheme,
 }
 
 pub(super) struct Runner<A> {
@@ -81,6 +85,8 @@ pub(super) struct Runner<A> {
     pub(super) inputs: InputClock,
     /// When the window opened.
     pub(super) opened: Option<Instant>,
+    /// The app sent `ViewportCommand::Close`.
+    pub(super) close_requested: bool,
 }
 
 impl<A: WindowApp> Runner<A> {
@@ -125,6 +131,8 @@ impl<A: WindowApp> Runner<A> {
             wants_frame: true,
             repaint_at: None,
             hidden: inner.width == 0 || inner.height == 0,
+            viewport: egui::ViewportInfo::default(),
+            theme: egui::SystemTheme::SystemDefault,
         };
         resize_surface(&mut running, inner.width, inner.height)?;
         Ok(running)
@@ -146,20 +154,68 @@ impl<A: WindowApp> Runner<A> {
         let mut framed = false;
         if r.wants_frame {
             r.wants_frame = false;
-            let Some(input) = window_query(|| r.egui.take_egui_input(&r.window)) else {
+            let ctx = r.egui.egui_ctx().clone();
+            let Some(input) = window_query(|| {
+                egui_winit::update_viewport_info(&mut r.viewport, &ctx, &r.window, false);
+                let mut input = r.egui.take_egui_input(&r.window);
+                input
+                    .viewports
+                    .insert(egui::ViewportId::ROOT, r.viewport.clone());
+                input
+            }) else {
                 self.gone = true;
                 return Ok(());
             };
-            let ctx = r.egui.egui_ctx().clone();
-            let (platform, delay) = r.stage.egui_frame(&ctx, input, &mut self.app);
+            let (platform, requests) = r.stage.egui_frame(&ctx, input, &mut self.app);
             self.inputs.frame_ran();
             framed = true;
             self.report.egui_frames += 1;
-            if window_query(|| r.egui.handle_platform_output(&r.window, platform)).is_none() {
+            // egui sends `SetTheme` in its first frame, though the window follows the system
+            // already. Passed on, it redraws winit's Wayland decorations, and Weston 10's
+            // pixman renderer then crashed (a segfault in `pixman_image_composite32`) for most
+            // window sizes and placements, taking every client with it. A theme that is the
+            // window's already is not passed on.
+            let commands: Vec<_> = requests
+                .commands
+                .into_iter()
+                .filter(|command| match command {
+                    egui::ViewportCommand::SetTheme(theme) => {
+                        std::mem::replace(&mut r.theme, *theme) != *theme
+                    }
+                    _ => true,
+                })
+                .collect();
+            let answered = window_query(|| {
+                r.egui.handle_platform_output(&r.window, platform);
+                // Close, resize, title and the rest, as eframe answers them. Screenshot,
+                // cut, copy and paste requests are not answered.
+                let mut actions = Vec::new();
+                egui_winit::process_viewport_commands(
+                    &ctx,
+                    &mut r.viewport,
+                    commands,
+                    &r.window,
+                    &mut actions,
+                );
+                r.window.inner_size()
+            });
+            let Some(inner) = answered else {
                 self.gone = true;
                 return Ok(());
+            };
+            if r.viewport.events.contains(&egui::ViewportEvent::Close) {
+                self.close_requested = true;
             }
+            r.viewport.events.clear();
+            let delay = requests.repaint_delay;
             r.repaint_at = (delay < Duration::from_secs(3600)).then(|| Instant::now() + delay);
+            // A size the app asked for may apply at once, with no `Resized` event (winit on
+            // Wayland and X11 returns it from `request_inner_size`).
+            let size = r.stage.compositor.size();
+            if (inner.width, inner.height) != (size.width(), size.height()) {
+                resize_surface(r, inner.width, inner.height)?;
+                return Ok(());
+            }
         }
         let every_tick = self.options.exit_after_ticks.is_some();
         let Some((report, mut times)) = r.stage.tick(&mut self.app, every_tick) else {
@@ -286,6 +342,10 @@ impl<A: WindowApp> ApplicationHandler for Runner<A> {
         }
         if self.gone {
             self.close_gone(event_loop);
+            return;
+        }
+        if self.close_requested {
+            event_loop.exit();
             return;
         }
         if self

@@ -85,19 +85,29 @@ impl Stage {
         }
     }
 
-    /// Runs one egui frame of `app` on `input` and takes its triangles and the cells they
-    /// change; returns egui's platform output and how soon egui wants its next frame.
+    /// Runs one egui frame of `app` on `input` (and what the app adds to it) and takes its triangles and the cells they
+    /// change; returns egui's platform output and what the frame asked of its window.
     pub(super) fn egui_frame(
         &mut self,
         ctx: &egui::Context,
-        input: egui::RawInput,
+        mut input: egui::RawInput,
         app: &mut impl WindowApp,
-    ) -> (egui::PlatformOutput, Duration) {
-        let output = ctx.run_ui(input, |ui| app.ui(ui));
-        let delay = output
+    ) -> (egui::PlatformOutput, FrameRequests) {
+        app.raw_input(&mut input);
+        let mut output = ctx.run_ui(input, |ui| app.ui(ui));
+        let requests = output
             .viewport_output
-            .get(&egui::ViewportId::ROOT)
-            .map_or(Duration::MAX, |v| v.repaint_delay);
+            .remove(&egui::ViewportId::ROOT)
+            .map_or(
+                FrameRequests {
+                    repaint_delay: Duration::MAX,
+                    commands: Vec::new(),
+                },
+                |v| FrameRequests {
+                    repaint_delay: v.repaint_delay,
+                    commands: v.commands,
+                },
+            );
         self.rasterizer.update_textures(output.textures_delta);
         let primitives = ctx.tessellate(output.shapes, output.pixels_per_point);
         self.rasterizer
@@ -108,7 +118,7 @@ impl Stage {
         for rect in self.rasterizer.frame_damage(self.compositor.size()) {
             self.compositor.damage(rect);
         }
-        (output.platform_output, delay)
+        (output.platform_output, requests)
     }
 
     /// Takes the app's settings, crisp rectangles and damage, and ticks unless everything is
@@ -203,4 +213,12 @@ impl Stage {
         };
         Some((report, times))
     }
+}
+
+/// What an egui frame asked of the window it runs in.
+pub(super) struct FrameRequests {
+    /// How soon egui wants its next frame (`Duration::MAX`: not until input comes).
+    pub(super) repaint_delay: Duration,
+    /// `ctx.send_viewport_cmd` commands for the root viewport (close, resize, title, ...).
+    pub(super) commands: Vec<egui::ViewportCommand>,
 }
