@@ -302,7 +302,9 @@ impl Compositor {
             #[cfg(feature = "parallel")]
             let painted = match shared {
                 Some(f) if crate::bands::threads() > 1 => {
-                    // Bands of the bounding box's rows, a thread each.
+                    // Bands of the bounding box's rows, a thread each: each band pays for
+                    // every shape that reaches it, whole (a shape is culled, not cut), so
+                    // bands are few.
                     let rows = full_bounds.height() as usize;
                     let per = rows.div_ceil(crate::bands::threads()).max(1) as u32;
                     let bands: Vec<PixelRect> = (full_bounds.y0..full_bounds.y1)

@@ -312,9 +312,15 @@ impl PhaseTarget {
 /// A painter that can be called from several threads at once.
 pub(crate) type Shared<'a> = &'a (dyn Fn(&mut PhaseTarget) + Sync);
 
-/// Paints `rects` with `paint`, at once on rayon's pool, each thread into a scratch target
-/// that follows `like` (its geometry, phase and permutations); returns the bytes of each
+/// Paints `rects` with `paint`, at once on rayon's pool, each into a scratch target that
+/// follows `like` (its geometry, phase and permutations); returns the bytes of each
 /// rectangle's blocks, as [`PhaseTarget::region_bytes`] gives them, in order.
+///
+/// Each rectangle is a task of its own, taken by whichever thread is free: what a region
+/// costs depends on the content that reaches it, and handing each thread an equal share of
+/// the rectangles left one thread painting the costly ones alone (the last rows of a
+/// display are often a narrow remainder). Scratch targets are kept in `scratch` between
+/// calls, as many as were ever painting at once.
 #[cfg(feature = "parallel")]
 pub(crate) fn paint_apart(
     paint: Shared<'_>,
@@ -324,25 +330,33 @@ pub(crate) fn paint_apart(
     background: [u8; 4],
 ) -> Vec<Vec<u8>> {
     use rayon::prelude::*;
-    let threads = crate::bands::threads().min(rects.len()).max(1);
-    if scratch.len() < threads {
-        scratch.resize_with(threads, || like.clone());
-    }
-    let per = rects.len().div_ceil(threads);
-    let mut out = vec![Vec::new(); rects.len()];
-    scratch[..threads]
-        .par_iter_mut()
-        .zip(rects.par_chunks(per))
-        .zip(out.par_chunks_mut(per))
-        .for_each(|((target, rects), out)| {
+    use std::sync::{Mutex, PoisonError};
+    let spare = Mutex::new(std::mem::take(scratch));
+    let take = || {
+        spare
+            .lock()
+            .unwrap_or_else(PoisonError::into_inner)
+            .pop()
+            .unwrap_or_else(|| like.clone())
+    };
+    let out = rects
+        .par_iter()
+        .with_max_len(1)
+        .map(|rect| {
+            let mut target = take();
             target.follow(like);
-            for (rect, bytes) in rects.iter().zip(out) {
-                target.clear_region(*rect, background);
-                target.set_clip(*rect);
-                paint(target);
-                *bytes = target.region_bytes(*rect);
-            }
-        });
+            target.clear_region(*rect, background);
+            target.set_clip(*rect);
+            paint(&mut target);
+            let bytes = target.region_bytes(*rect);
+            spare
+                .lock()
+                .unwrap_or_else(PoisonError::into_inner)
+                .push(target);
+            bytes
+        })
+        .collect();
+    *scratch = spare.into_inner().unwrap_or_else(PoisonError::into_inner);
     out
 }
 

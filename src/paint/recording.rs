@@ -307,9 +307,17 @@ impl<'p> Recording<'p> {
         });
     }
 
-    /// Draws every call into `canvas`, in order.
+    /// Draws every call into `canvas`, in order. A call whose recorded bounds miss the
+    /// canvas's clip is skipped before its path is mapped: the canvas would skip it all the
+    /// same, by the same rule, after mapping it (the recorded bounds hold the mapped ones).
+    /// A region or band of a tick pays for the calls that reach it, not for every call.
     pub fn play(&self, canvas: &mut Canvas<'_>) {
         for call in &self.calls {
+            if let Bounds::Rect(bounds) = call.signature.bounds
+                && canvas.misses_clip_ltrb(bounds)
+            {
+                continue;
+            }
             match &call.op {
                 Op::Fill(color) => canvas.fill(*color),
                 Op::FillPath {
@@ -574,5 +582,70 @@ mod tests {
             Transform::from_row(f32::NAN, 0.0, 0.0, 1.0, 0.0, 0.0),
         );
         assert_eq!(rec.calls[1].signature.bounds, Bounds::Nothing);
+    }
+}
+
+#[cfg(all(test, feature = "parallel"))]
+mod cull_tests {
+    use super::*;
+    use crate::geometry::{PixelRect, Size};
+    use crate::grid::Grid;
+    use crate::target::PhaseTarget;
+    use tiny_skia::{Paint, PathBuilder, Rect, Stroke};
+
+    /// Shapes on and around the clip's edges: anti-aliased fills, a thin and a wide stroke,
+    /// a hairline, and shapes just outside every side.
+    fn recording() -> Recording<'static> {
+        let mut rec = Recording::new();
+        let mut paint = Paint {
+            anti_alias: true,
+            ..Paint::default()
+        };
+        for (k, (x, y)) in [(37.3, 20.6), (61.9, 44.2), (80.5, 70.1), (18.2, 83.7)]
+            .into_iter()
+            .enumerate()
+        {
+            paint.set_color_rgba8(40 * k as u8, 200, 90, 180);
+            if let Some(circle) = PathBuilder::from_circle(x, y, 6.7) {
+                rec.fill_path(&circle, &paint, FillRule::Winding, Transform::identity());
+                let stroke = Stroke {
+                    width: [0.0, 0.6, 3.5, 9.0][k],
+                    ..Stroke::default()
+                };
+                rec.stroke_path(&circle, &paint, &stroke, Transform::from_scale(1.1, 0.9));
+            }
+        }
+        if let Some(r) = Rect::from_xywh(29.5, 29.5, 41.0, 0.5) {
+            rec.fill_rect(r, &paint, Transform::identity());
+        }
+        rec
+    }
+
+    #[test]
+    fn a_played_recording_skips_only_calls_that_cannot_reach_a_clip_of_whole_blocks() {
+        let size = Size::new(100, 100).unwrap();
+        let rec = recording();
+        for n in 1..=4 {
+            let grid = Grid::new(n).unwrap();
+            for phase in grid.phases() {
+                // Whole blocks, as the compositor's tiles are: one in the middle, one beside
+                // it, and a strip along the bottom edge.
+                for (x, y, w, h) in [(8, 8, 10, 10), (9, 7, 7, 12), (0, 23, 25, 2)] {
+                    let clip = PixelRect::from_xywh(x * n, y * n, w * n, h * n)
+                        .intersect(&PixelRect::of_size(size));
+                    let mut whole = PhaseTarget::new(size, grid);
+                    whole.set_phase(0, phase);
+                    rec.play(&mut whole.canvas());
+                    let mut clipped = PhaseTarget::new(size, grid);
+                    clipped.set_phase(0, phase);
+                    clipped.set_clip(clip);
+                    rec.play(&mut clipped.canvas());
+                    assert!(
+                        clipped.region_bytes(clip) == whole.region_bytes(clip),
+                        "n = {n}, {phase:?}, clip {clip:?}"
+                    );
+                }
+            }
+        }
     }
 }

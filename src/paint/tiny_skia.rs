@@ -156,13 +156,20 @@ impl<'a> Canvas<'a> {
 
     /// True when device-space `bounds` cannot reach the clip's pixels: the shape is skipped.
     fn misses_clip(&self, bounds: Rect) -> bool {
+        self.misses_clip_ltrb([bounds.left(), bounds.top(), bounds.right(), bounds.bottom()])
+    }
+
+    /// [`misses_clip`](Canvas::misses_clip) for device-space bounds `[left, top, right,
+    /// bottom]`, which may be empty; a [`Recording`](crate::Recording) skips its calls by it
+    /// before the canvas maps their paths.
+    pub(crate) fn misses_clip_ltrb(&self, [l, t, r, b]: [f32; 4]) -> bool {
         // A phase pixel covers up to n display pixels; anti-aliasing reaches one more.
         let margin = self.phase.scale().recip() as f32 + 1.0;
         let c = self.clip;
-        bounds.right() < c.x0 as f32 - margin
-            || bounds.bottom() < c.y0 as f32 - margin
-            || bounds.left() > c.x1 as f32 + margin
-            || bounds.top() > c.y1 as f32 + margin
+        r < c.x0 as f32 - margin
+            || b < c.y0 as f32 - margin
+            || l > c.x1 as f32 + margin
+            || t > c.y1 as f32 + margin
     }
 
     /// `rect` grown (in its own space) past the display border, for scale-and-translate
