@@ -64,7 +64,7 @@ pub(crate) fn resolve_region(
 /// Runs `work(band, first_row, width, rect)` over bands of the display rows of `rect`, each
 /// band whole blocks of `n` rows (so a block is never split), `band` holding the display's
 /// rows from `first_row` on and `rect` cut down to them. Returns the pixels written.
-fn in_bands(
+pub(crate) fn in_bands(
     display: &mut Display,
     rect: PixelRect,
     n: usize,

@@ -6,6 +6,7 @@ use crate::geometry::{PixelRect, Size};
 use crate::grid::{Grid, Phase};
 use crate::pixel::{lerp_xrgb as blend, rgba_word_to_xrgb as convert};
 use crate::plan::{Hole, Variant};
+use crate::resolve::in_bands;
 use crate::target::PhaseTarget;
 
 /// SplitMix64's finaliser: a well-mixed hash of one word.
@@ -101,14 +102,35 @@ pub(crate) fn resolve_variant(
     phase: Phase,
     tick: u64,
 ) -> u64 {
-    let grid = target.grid();
-    let n = grid.n();
-    let size = display.size();
-    let rect = rect.intersect(&PixelRect::of_size(size));
+    let n = target.grid().n();
+    let rect = rect.intersect(&PixelRect::of_size(display.size()));
     if rect.is_empty() {
         return 0;
     }
-    let width = size.width() as usize;
+    // Bands of whole block rows, on every thread: each band's rows of the display.
+    in_bands(display, rect, n as usize, |band, first, width, rect| {
+        resolve_rows(target, band, first, width, rect, variant, phase, tick)
+    })
+}
+
+/// [`resolve_variant`] for the rows of `rect`, which are `band`'s from display row `first`
+/// on, `width` pixels each; `rect`'s rows are whole block rows but at the display's edge.
+#[allow(
+    clippy::too_many_arguments,
+    reason = "one band of resolve_variant's work"
+)]
+fn resolve_rows(
+    target: &PhaseTarget,
+    band: &mut [u32],
+    first: usize,
+    width: usize,
+    rect: PixelRect,
+    variant: &Variant,
+    phase: Phase,
+    tick: u64,
+) -> u64 {
+    let grid = target.grid();
+    let n = grid.n();
     let (bx0, by0) = (rect.x0 / n, rect.y0 / n);
     let (bx1, by1) = (rect.x1.div_ceil(n), rect.y1.div_ceil(n));
     let stride = target.size().width() as usize;
@@ -118,7 +140,9 @@ pub(crate) fn resolve_variant(
         row.chunks_exact(4)
             .map(|p| convert(u32::from_le_bytes([p[0], p[1], p[2], p[3]])))
     };
-    let pixels = display.pixels_mut();
+    // The band's pixel at display (x, y).
+    let at = |x: u32, y: u32| (y as usize - first) * width + x as usize;
+    let pixels = band;
     let (xs, xe) = (rect.x0, rect.x1);
     let mut written = 0u64;
     match variant {
@@ -142,7 +166,7 @@ pub(crate) fn resolve_variant(
                     (bx1, bx1)
                 };
                 let (inner0, inner1) = (inner0.max(bx0), inner1.max(inner0.max(bx0)));
-                let base = by as usize * nu * w;
+                let base = (by as usize * nu - first) * w;
                 for bx in inner0 as usize..inner1 as usize {
                     let (dx, dy) = split(offsets[bx]);
                     pixels[base + dy as usize * w + bx * nu + dx as usize] = sample(bx);
@@ -152,7 +176,7 @@ pub(crate) fn resolve_variant(
                     let (dx, dy) = split(offsets[bx as usize]);
                     let (x, y) = (bx * n + dx, by * n + dy);
                     if x >= xs && x < xe && y >= rect.y0 && y < rect.y1 {
-                        pixels[y as usize * w + x as usize] = sample(bx as usize);
+                        pixels[at(x, y)] = sample(bx as usize);
                         written += 1;
                     }
                 }
@@ -172,7 +196,7 @@ pub(crate) fn resolve_variant(
                 3 => semi_rows::<3>,
                 _ => semi_rows::<4>,
             };
-            written += semi(target, pixels, width, rect, &weights);
+            written += semi(target, pixels, first, width, rect, &weights);
         }
         Variant::Hole(hole) => {
             for by in by0..by1 {
@@ -189,14 +213,14 @@ pub(crate) fn resolve_variant(
                     if whole {
                         for y in y0.max(rect.y0)..(y0 + n).min(rect.y1) {
                             for x in x0.max(xs)..(x0 + n).min(xe) {
-                                pixels[y as usize * width + x as usize] = s;
+                                pixels[at(x, y)] = s;
                                 written += 1;
                             }
                         }
                     } else {
                         let (x, y) = (x0 + phase.dx(), y0 + phase.dy());
                         if x >= xs && x < xe && y >= rect.y0 && y < rect.y1 {
-                            pixels[y as usize * width + x as usize] = s;
+                            pixels[at(x, y)] = s;
                             written += 1;
                         }
                     }
@@ -209,11 +233,12 @@ pub(crate) fn resolve_variant(
 }
 
 /// The semi-transparent grid over `rect` (whose left edge is on a block boundary, as every
-/// planned region's is): each display row's pixels blend toward their block's sample by
+/// planned region's is), into `pixels`, the display's rows from `first` on: each display row's pixels blend toward their block's sample by
 /// their offset's weight. `N` is a const so the per-block loop unrolls.
 fn semi_rows<const N: usize>(
     target: &PhaseTarget,
     pixels: &mut [u32],
+    first: usize,
     width: usize,
     rect: PixelRect,
     weights: &[u32; 16],
@@ -227,7 +252,7 @@ fn semi_rows<const N: usize>(
         let mut w = [0u32; N];
         w.copy_from_slice(&weights[oy * N..oy * N + N]);
         let src = &target.data()[by * stride + x0 / N * 4..(by + 1) * stride];
-        let row = &mut pixels[y * width + x0..y * width + x1];
+        let row = &mut pixels[(y - first) * width + x0..(y - first) * width + x1];
         for (block, p) in row.chunks_mut(N).zip(src.chunks_exact(4)) {
             let s = convert(u32::from_le_bytes([p[0], p[1], p[2], p[3]]));
             for (px, &w) in block.iter_mut().zip(&w) {
