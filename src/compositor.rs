@@ -10,10 +10,11 @@ use crate::grid::Grid;
 use crate::paint::Painter;
 #[cfg(feature = "tiny-skia")]
 use crate::paint::recording::Signature;
+use crate::permutations::Permutations;
 use crate::pixel::{Rgba, rgba_to_xrgb};
-use crate::plan::{HoleMode, TickPlan, Treatment, Variant};
+use crate::plan::{TickPlan, Treatment};
 use crate::present::{PresentStats, PresentTracker};
-use crate::resolve::{ResolveMode, copy_full, resolve_region};
+use crate::resolve::{ResolveMode, copy_full, hole_bounds, resolve_region, resolve_variant};
 use crate::schedule::Schedule;
 pub use crate::settings::{Settings, TickReport};
 use crate::target::PhaseTarget;
@@ -21,7 +22,7 @@ use crate::target::Shared;
 #[cfg(feature = "parallel")]
 use crate::target::paint_apart;
 use crate::tiles::Tiles;
-use crate::variants::{Permutations, hole_bounds, resolve_variant};
+use crate::variant::{HoleMode, Variant};
 
 /// Practically frameless rendering of one display.
 ///

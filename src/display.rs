@@ -37,7 +37,7 @@ impl Display {
     pub fn window_words(&self) -> Vec<u32> {
         self.pixels
             .iter()
-            .map(|p| p | crate::present::OPAQUE)
+            .map(|p| p | crate::pixel::OPAQUE)
             .collect()
     }
 

@@ -23,6 +23,8 @@ pub enum Error {
         width: u32,
         /// The height that was asked for.
         height: u32,
+        /// The largest side allowed.
+        max: u32,
     },
     /// A grid size outside `1..=4`.
     GridSize(u32),
@@ -57,7 +59,14 @@ pub enum Error {
     /// A tick rate that is not a positive, finite number of hertz (see
     /// [`TickRate::Hz`](crate::window::TickRate::Hz)).
     #[cfg(feature = "window")]
-    TickRate(f32),
+    TickRate {
+        /// The rate that was asked for.
+        hz: f32,
+        /// The slowest rate allowed.
+        min: f32,
+        /// The fastest rate allowed.
+        max: f32,
+    },
     /// A scale factor for [`run_offscreen`](crate::window::run_offscreen) outside 0.25 to 8
     /// (or not finite), or one given to a window, whose monitor decides its own.
     #[cfg(feature = "window")]
@@ -73,10 +82,9 @@ impl fmt::Display for Error {
                     "size {width}x{height} has a zero side; both sides must be at least 1"
                 )
             }
-            Error::TooLarge { width, height } => write!(
+            Error::TooLarge { width, height, max } => write!(
                 f,
-                "size {width}x{height} is too large; each side must be at most {}",
-                crate::Size::MAX_DIMENSION
+                "size {width}x{height} is too large; each side must be at most {max}"
             ),
             Error::GridSize(n) => write!(f, "grid size {n} is not supported; use 1, 2, 3 or 4"),
             Error::BufferSize { expected, actual } => {
@@ -102,12 +110,10 @@ impl fmt::Display for Error {
             #[cfg(feature = "window")]
             Error::Window(e) => write!(f, "window: {e}"),
             #[cfg(feature = "window")]
-            Error::TickRate(hz) => write!(
+            Error::TickRate { hz, min, max } => write!(
                 f,
-                "tick rate {hz} Hz is not a positive, finite rate; use a rate from {} to {} Hz, \
-                 TickRate::Display or TickRate::Unlimited",
-                crate::window::TickRate::MIN_HZ,
-                crate::window::TickRate::MAX_HZ
+                "tick rate {hz} Hz is not a positive, finite rate; use a rate from {min} to {max} \
+                 Hz, TickRate::Display or TickRate::Unlimited"
             ),
             #[cfg(feature = "window")]
             Error::PixelsPerPoint(ppp) => write!(

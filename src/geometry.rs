@@ -24,7 +24,11 @@ impl Size {
             return Err(Error::ZeroSize { width, height });
         }
         if width > Self::MAX_DIMENSION || height > Self::MAX_DIMENSION {
-            return Err(Error::TooLarge { width, height });
+            return Err(Error::TooLarge {
+                width,
+                height,
+                max: Self::MAX_DIMENSION,
+            });
         }
         Ok(Size { width, height })
     }

@@ -12,6 +12,21 @@
 //! through [`Canvas`]), the resolve step scatters it into the [`Display`], and
 //! [`Compositor::present_into`] copies what a window buffer lacks.
 //!
+//! # How the modules layer
+//! Each module imports only from the lines above its own, never from beside or below it, so
+//! there is no circle (modules on one line do not import each other; a unit test in
+//! `src/layers.rs` checks every import against this list):
+//! 1. `error`, `pixel` (formats), `bands` (rows cut for the threads)
+//! 2. `geometry` (sizes, rectangles), then `grid` (blocks and phases)
+//! 3. `display`, `permutations` (the randomized grid's sample in each block)
+//! 4. `schedule` (which phase), `plan` (what a tick does where), `variant` (which of the
+//!    paper's mappings), then `tiles` (which tiles owe what)
+//! 5. `target` (the phase image), then `present`, then `resolve` (with `regular`, `permuted`,
+//!    `blended`, `hole`), then `raster` (the strided scan converter)
+//! 6. `settings`, then `paint` (the tiny-skia canvas and recording, the egui rasterizer)
+//! 7. `compositor`, which runs a tick through all of the above
+//! 8. tools and runners: `image`, then `diff`; `scenes`, `kittest`, `window`
+//!
 //! ```
 //! # #[cfg(feature = "tiny-skia")] {
 //! use frameless::{Compositor, Grid, Settings, Size};
@@ -56,11 +71,14 @@ mod grid;
 mod image;
 #[cfg(feature = "kittest")]
 pub mod kittest;
+#[cfg(test)]
+mod layers;
 mod paint;
+mod permutations;
 mod pixel;
 mod plan;
-// The strided scan converter is general; without the egui rasterizer nothing uses it yet.
 mod present;
+// The strided scan converter is general; without the egui rasterizer nothing uses it yet.
 #[cfg_attr(not(feature = "egui"), allow(dead_code, unused_imports))]
 mod raster;
 mod resolve;
@@ -70,7 +88,7 @@ mod schedule;
 mod settings;
 mod target;
 mod tiles;
-mod variants;
+mod variant;
 #[cfg(feature = "window")]
 pub mod window;
 
@@ -88,9 +106,10 @@ pub use paint::recording::Recording;
 #[cfg(feature = "tiny-skia")]
 pub use paint::tiny_skia::Canvas;
 pub use pixel::Rgba;
-pub use plan::{Hole, HoleMode, Region, TemporalFilter, TickPlan, Treatment, Variant};
+pub use plan::{Region, TickPlan, Treatment};
 pub use present::PresentStats;
 pub use target::PhaseTarget;
+pub use variant::{Hole, HoleMode, TemporalFilter, Variant};
 
 /// The stages of a tick, for driving them by hand or measuring them one by one: the
 /// [`Compositor`] runs them for you.

@@ -72,6 +72,15 @@ pub(crate) fn lerp_xrgb(old: u32, new: u32, weight: u32) -> u32 {
     (rb & 0xff_00ff) | (g & 0xff00)
 }
 
+/// The byte above red in every word written into a window buffer: opaque.
+///
+/// softbuffer's format is `XRGB8888`, whose top byte means nothing by definition, and its docs
+/// ask for zero. But some compositors copy the byte as it is: Weston's pixman renderer puts it
+/// into its framebuffer, and `weston-screenshooter` then saves it as alpha, so a zero there
+/// made every window screenshot fully transparent (it looked white). softbuffer's newer alpha
+/// modes read the byte as alpha. 0xFF is right under every reading of it.
+pub(crate) const OPAQUE: u32 = 0xff00_0000;
+
 #[cfg(test)]
 mod tests {
     use super::*;

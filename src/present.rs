@@ -4,15 +4,7 @@ use crate::display::Display;
 use crate::error::Error;
 use crate::geometry::PixelRect;
 use crate::grid::{Grid, Phase};
-
-/// The byte above red in every word written into a window buffer: opaque.
-///
-/// softbuffer's format is `XRGB8888`, whose top byte means nothing by definition, and its docs
-/// ask for zero. But some compositors copy the byte as it is: Weston's pixman renderer puts it
-/// into its framebuffer, and `weston-screenshooter` then saves it as alpha, so a zero there
-/// made every window screenshot fully transparent (it looked white). softbuffer's newer alpha
-/// modes read the byte as alpha. 0xFF is right under every reading of it.
-pub(crate) const OPAQUE: u32 = 0xff00_0000;
+use crate::pixel::OPAQUE;
 
 /// What one [`Compositor::present_into`](crate::Compositor::present_into) call wrote.
 #[derive(Clone, Debug, PartialEq, Eq)]

@@ -1,9 +1,20 @@
-//! Resolve: maps the phase image into the display, fused with the conversion to `0x00RRGGBB`.
+//! Resolve: maps the phase image into the display, fused with the conversion to `0x00RRGGBB`,
+//! by the variant's sample mapping: regular, permuted (the randomized grid), blended (the
+//! semi-transparent grid) or the bleeding hole, each in a file of its own.
+
+mod blended;
+mod hole;
+mod permuted;
+mod regular;
+
+pub(crate) use hole::hole_bounds;
+use regular::{fill, scatter};
 
 use crate::display::Display;
 use crate::geometry::PixelRect;
-use crate::pixel::{load_rgba as load, rgba_word_to_xrgb as convert};
+use crate::grid::Phase;
 use crate::target::PhaseTarget;
+use crate::variant::Variant;
 
 /// How a tick's phase image is written into the display.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -61,10 +72,51 @@ pub(crate) fn resolve_region(
     })
 }
 
+/// Resolves `target` (phase `phase`, at tick `tick`) into the blocks of `rect` by a variant
+/// other than the regular grid, in bands of whole block rows on every thread. Returns the
+/// display pixels written. For [`Variant::Random`] the target holds the permutations.
+pub(crate) fn resolve_variant(
+    target: &PhaseTarget,
+    display: &mut Display,
+    variant: &Variant,
+    rect: PixelRect,
+    phase: Phase,
+    tick: u64,
+) -> u64 {
+    let rect = rect.intersect(&PixelRect::of_size(display.size()));
+    if rect.is_empty() {
+        return 0;
+    }
+    let n = target.grid().n() as usize;
+    in_bands(display, rect, n, |pixels, first, width, rect| {
+        let rows = Rows {
+            pixels,
+            first,
+            width,
+            rect,
+        };
+        match variant {
+            Variant::Random { .. } => permuted::resolve(target, rows, phase),
+            Variant::Semi { filter } => blended::resolve(target, rows, *filter, phase),
+            Variant::Hole(hole) => hole::resolve(target, rows, hole, phase, tick),
+            Variant::Regular => unreachable!("the regular grid resolves by resolve_region"),
+        }
+    })
+}
+
+/// One band of display rows to resolve into: `pixels` holds the display's rows from `first`
+/// on, `width` pixels each, and `rect` (within them) is what to write.
+struct Rows<'a> {
+    pixels: &'a mut [u32],
+    first: usize,
+    width: usize,
+    rect: PixelRect,
+}
+
 /// Runs `work(band, first_row, width, rect)` over bands of the display rows of `rect`, each
 /// band whole blocks of `n` rows (so a block is never split), `band` holding the display's
 /// rows from `first_row` on and `rect` cut down to them. Returns the pixels written.
-pub(crate) fn in_bands(
+fn in_bands(
     display: &mut Display,
     rect: PixelRect,
     n: usize,
@@ -101,77 +153,6 @@ pub(crate) fn copy_full(target: &PhaseTarget, display: &mut Display, rect: Pixel
     in_bands(display, rect, 1, |band, first_row, width, rect| {
         scatter::<1>(target, band, first_row, width, rect)
     })
-}
-
-// `N` is a const so that the strided loops compile to fixed-step code for each grid size.
-// `pixels` holds the display's rows from `first_row` on, and `rect` lies within them.
-fn scatter<const N: usize>(
-    target: &PhaseTarget,
-    pixels: &mut [u32],
-    first_row: usize,
-    width: usize,
-    rect: PixelRect,
-) -> u64 {
-    let phase = target.phase();
-    let (dx, dy) = (phase.dx() as usize, phase.dy() as usize);
-    let src_stride = target.size().width() as usize * 4;
-    let (x0, x1) = (rect.x0 as usize, rect.x1 as usize);
-    // The phase columns whose display column N*px + dx lies in x0..x1.
-    let px0 = x0.saturating_sub(dx).div_ceil(N);
-    let px1 = x1.saturating_sub(dx).div_ceil(N);
-    if px1 <= px0 {
-        return 0;
-    }
-    let mut written = 0;
-    let py0 = (rect.y0 as usize).saturating_sub(dy).div_ceil(N);
-    for py in py0.. {
-        let row = N * py + dy;
-        if row >= rect.y1 as usize {
-            break;
-        }
-        let src_row = &target.data()[py * src_stride..(py + 1) * src_stride];
-        let src = &src_row[px0 * 4..px1 * 4];
-        let at = (row - first_row) * width;
-        let dst_row = &mut pixels[at + N * px0 + dx..at + x1];
-        if N == 1 {
-            for (dst, src) in dst_row.iter_mut().zip(src.chunks_exact(4)) {
-                *dst = convert(load(src));
-            }
-        } else {
-            for (dst, src) in dst_row.chunks_mut(N).zip(src.chunks_exact(4)) {
-                dst[0] = convert(load(src));
-            }
-        }
-        written += (px1 - px0) as u64;
-    }
-    written
-}
-
-fn fill<const N: usize>(
-    target: &PhaseTarget,
-    pixels: &mut [u32],
-    first_row: usize,
-    width: usize,
-    rect: PixelRect,
-) -> u64 {
-    let src_stride = target.size().width() as usize * 4;
-    let (x0, x1) = (rect.x0 as usize, rect.x1 as usize);
-    let py0 = rect.y0 as usize / N;
-    let py1 = (rect.y1 as usize).div_ceil(N);
-    for py in py0..py1 {
-        let first = (N * py).max(rect.y0 as usize);
-        let last = (N * py + N).min(rect.y1 as usize);
-        let src_row = &target.data()[py * src_stride..(py + 1) * src_stride];
-        let (head, rest) = pixels[(first - first_row) * width..].split_at_mut(width);
-        for (x, dst) in head[x0..x1].iter_mut().enumerate() {
-            let px = (x0 + x) / N;
-            *dst = convert(load(&src_row[px * 4..px * 4 + 4]));
-        }
-        for copy in rest.chunks_exact_mut(width).take(last - first - 1) {
-            copy[x0..x1].copy_from_slice(&head[x0..x1]);
-        }
-    }
-    rect.area()
 }
 
 #[cfg(test)]

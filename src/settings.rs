@@ -4,13 +4,10 @@
 use crate::grid::Grid;
 use crate::grid::Phase;
 use crate::pixel::Rgba;
-use crate::plan::Variant;
 use crate::resolve::ResolveMode;
+use crate::variant::Variant;
 
-#[cfg(doc)]
-use crate::compositor::Compositor;
-
-/// How a [`Compositor`] renders.
+/// How a [`Compositor`](crate::Compositor) renders.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Settings {
     pub(crate) grid: Grid,
@@ -41,7 +38,7 @@ impl Settings {
         self.background
     }
 
-    /// Whether only reported damage is repainted ([`Compositor::damage`]). Off, every tick
+    /// Whether only reported damage is repainted ([`Compositor::damage`](crate::Compositor::damage)). Off, every tick
     /// treats the whole display as changed: a phase of everything, every tick, the paper's
     /// plain method. Default: `false`.
     pub fn damage_tracking(&self) -> bool {

@@ -4,7 +4,7 @@ use std::sync::Arc;
 
 use crate::geometry::{PixelRect, Size};
 use crate::grid::{Grid, Phase};
-use crate::variants::Permutations;
+use crate::permutations::Permutations;
 
 /// Maps display coordinates to phase-image coordinates for one phase (the offset method,
 /// paper section 4.1).
@@ -270,7 +270,7 @@ impl PhaseTarget {
         match &self.permutations {
             Some(p) => {
                 let n = self.grid.n();
-                let (dx, dy) = crate::variants::split(p.row(self.phase.index(), y)[x as usize]);
+                let (dx, dy) = crate::permutations::split(p.row(self.phase.index(), y)[x as usize]);
                 (n * x + dx, n * y + dy)
             }
             None => self.sample_position(x, y),

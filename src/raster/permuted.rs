@@ -2,7 +2,7 @@
 //! at the pixel of the block that this phase writes, shaded exactly as at full resolution.
 
 use super::*;
-use crate::variants::{Permutations, split};
+use crate::permutations::{Permutations, split};
 
 /// Blends a run of phase pixels (whole blocks inside a flat shape).
 pub(super) type RunFill<'f, P> = dyn FnMut(&mut P, std::ops::Range<usize>) + 'f;

@@ -44,7 +44,11 @@ impl TickRate {
     pub fn validate(self) -> Result<TickRate, Error> {
         match self {
             TickRate::Hz(hz) if !(Self::MIN_HZ..=Self::MAX_HZ).contains(&hz) => {
-                Err(Error::TickRate(hz))
+                Err(Error::TickRate {
+                    hz,
+                    min: Self::MIN_HZ,
+                    max: Self::MAX_HZ,
+                })
             }
             rate => Ok(rate),
         }
@@ -244,7 +248,7 @@ mod tests {
     fn bad_rates_are_refused() {
         for bad in [0.0, -1.0, f32::NAN, f32::INFINITY, 1e6, 0.01] {
             let e = TickRate::Hz(bad).validate().unwrap_err();
-            assert!(matches!(e, Error::TickRate(_)), "{bad}: {e}");
+            assert!(matches!(e, Error::TickRate { .. }), "{bad}: {e}");
             assert!(e.to_string().contains("Hz"), "{e}");
         }
         for good in [TickRate::Hz(60.0), TickRate::Display, TickRate::Unlimited] {

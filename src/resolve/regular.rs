@@ -1,0 +1,77 @@
+//! The regular grid's resolve: each phase pixel to its one display pixel per block
+//! (scatter), or over its whole block (fill).
+
+use crate::geometry::PixelRect;
+use crate::pixel::{load_rgba as load, rgba_word_to_xrgb as convert};
+use crate::target::PhaseTarget;
+
+// `N` is a const so that the strided loops compile to fixed-step code for each grid size.
+// `pixels` holds the display's rows from `first_row` on, and `rect` lies within them.
+pub(super) fn scatter<const N: usize>(
+    target: &PhaseTarget,
+    pixels: &mut [u32],
+    first_row: usize,
+    width: usize,
+    rect: PixelRect,
+) -> u64 {
+    let phase = target.phase();
+    let (dx, dy) = (phase.dx() as usize, phase.dy() as usize);
+    let src_stride = target.size().width() as usize * 4;
+    let (x0, x1) = (rect.x0 as usize, rect.x1 as usize);
+    // The phase columns whose display column N*px + dx lies in x0..x1.
+    let px0 = x0.saturating_sub(dx).div_ceil(N);
+    let px1 = x1.saturating_sub(dx).div_ceil(N);
+    if px1 <= px0 {
+        return 0;
+    }
+    let mut written = 0;
+    let py0 = (rect.y0 as usize).saturating_sub(dy).div_ceil(N);
+    for py in py0.. {
+        let row = N * py + dy;
+        if row >= rect.y1 as usize {
+            break;
+        }
+        let src_row = &target.data()[py * src_stride..(py + 1) * src_stride];
+        let src = &src_row[px0 * 4..px1 * 4];
+        let at = (row - first_row) * width;
+        let dst_row = &mut pixels[at + N * px0 + dx..at + x1];
+        if N == 1 {
+            for (dst, src) in dst_row.iter_mut().zip(src.chunks_exact(4)) {
+                *dst = convert(load(src));
+            }
+        } else {
+            for (dst, src) in dst_row.chunks_mut(N).zip(src.chunks_exact(4)) {
+                dst[0] = convert(load(src));
+            }
+        }
+        written += (px1 - px0) as u64;
+    }
+    written
+}
+
+pub(super) fn fill<const N: usize>(
+    target: &PhaseTarget,
+    pixels: &mut [u32],
+    first_row: usize,
+    width: usize,
+    rect: PixelRect,
+) -> u64 {
+    let src_stride = target.size().width() as usize * 4;
+    let (x0, x1) = (rect.x0 as usize, rect.x1 as usize);
+    let py0 = rect.y0 as usize / N;
+    let py1 = (rect.y1 as usize).div_ceil(N);
+    for py in py0..py1 {
+        let first = (N * py).max(rect.y0 as usize);
+        let last = (N * py + N).min(rect.y1 as usize);
+        let src_row = &target.data()[py * src_stride..(py + 1) * src_stride];
+        let (head, rest) = pixels[(first - first_row) * width..].split_at_mut(width);
+        for (x, dst) in head[x0..x1].iter_mut().enumerate() {
+            let px = (x0 + x) / N;
+            *dst = convert(load(&src_row[px * 4..px * 4 + 4]));
+        }
+        for copy in rest.chunks_exact_mut(width).take(last - first - 1) {
+            copy[x0..x1].copy_from_slice(&head[x0..x1]);
+        }
+    }
+    rect.area()
+}
