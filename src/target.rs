@@ -130,12 +130,10 @@ impl PhaseTarget {
     /// samples (under the randomized grid that differs from block to block): columns
     /// `px0..px1` and rows `py0..py1`.
     fn blocks_of(&self, rect: PixelRect) -> (usize, usize, u32, u32) {
-        let n = self.grid.n();
-        let px0 = (rect.x0 / n) as usize;
-        let px1 = (rect.x1.div_ceil(n) as usize).min(self.size.width() as usize);
-        let py0 = rect.y0 / n;
-        let py1 = rect.y1.div_ceil(n).min(self.size.height());
-        (px0, px1, py0, py1)
+        let blocks = rect.blocks(self.grid.n());
+        let px1 = blocks.x1.min(self.size.width()) as usize;
+        let py1 = blocks.y1.min(self.size.height());
+        (blocks.x0 as usize, px1, blocks.y0, py1)
     }
 
     /// Takes `other`'s geometry (made anew if it differs), phase, tick and permutations: a

@@ -26,8 +26,8 @@ pub(super) fn resolve(
         rect,
     } = rows;
     let n = target.grid().n();
-    let (bx0, by0) = (rect.x0 / n, rect.y0 / n);
-    let (bx1, by1) = (rect.x1.div_ceil(n), rect.y1.div_ceil(n));
+    let blocks = rect.blocks(n);
+    let (bx0, by0, bx1, by1) = (blocks.x0, blocks.y0, blocks.x1, blocks.y1);
     let stride = target.size().width() as usize * 4;
     let (xs, xe) = (rect.x0, rect.x1);
     let at = |x: u32, y: u32| (y as usize - first) * width + x as usize;
