@@ -19,20 +19,11 @@ mod svg;
 )]
 mod egui_scene;
 
-/// SplitMix64, for reproducible damage.
-struct Rng(u64);
-impl Rng {
-    fn next(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        z ^ (z >> 31)
-    }
-    fn below(&mut self, n: u32) -> u32 {
-        (self.next() % u64::from(n.max(1))) as u32
-    }
-}
+#[path = "common/support.rs"]
+#[allow(dead_code, reason = "shared by the tests, each uses a part")]
+mod support;
+
+use support::SplitMix64 as Rng;
 
 fn tracked(size: Size, n: u32, background: [u8; 4]) -> Compositor {
     let settings = Settings::new(Grid::new(n).unwrap())

@@ -9,6 +9,10 @@ use frameless::scenes::{self, Scene, SceneOptions};
 use frameless::tiny_skia::{FillRule, Paint, PathBuilder, Rect, Stroke, Transform};
 use frameless::{Compositor, Grid, PhaseTarget, RgbaImage, Settings, Size, diff};
 
+#[path = "common/support.rs"]
+#[allow(dead_code, reason = "shared by the tests, each uses a part")]
+mod support;
+
 fn long() -> bool {
     std::env::var_os("FRAMELESS_LONG").is_some()
 }
@@ -363,15 +367,6 @@ fn a_million_ticks_do_not_drift_or_overflow() {
     }
 }
 
-/// SplitMix64, for reproducible storms.
-fn rng(seed: &mut u64) -> u64 {
-    *seed = seed.wrapping_add(0x9e37_79b9_7f4a_7c15);
-    let mut z = *seed;
-    z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-    z ^ (z >> 31)
-}
-
 #[test]
 fn resize_storms_never_show_stale_pixels_and_converge_again() {
     let resizes = if long() { 3000 } else { 300 };
@@ -381,20 +376,15 @@ fn resize_storms_never_show_stale_pixels_and_converge_again() {
     };
     let mut scene = scenes::builtin("still", options).unwrap();
     for n in 1..=4 {
-        let mut seed = u64::from(n);
+        // SplitMix64, for reproducible storms.
+        let mut seed = support::SplitMix64(u64::from(n));
         let mut c = Compositor::new(size(50, 40), settings(n));
         for k in 0..resizes {
             let (w, h) = match k % 10 {
                 0 => (1, 1),
-                1 => (0, (rng(&mut seed) % 50) as u32),
-                2 => (
-                    (rng(&mut seed) % 4 + 1) as u32,
-                    (rng(&mut seed) % 4 + 1) as u32,
-                ),
-                _ => (
-                    (rng(&mut seed) % 160) as u32,
-                    (rng(&mut seed) % 120 + 1) as u32,
-                ),
+                1 => (0, (seed.next() % 50) as u32),
+                2 => ((seed.next() % 4 + 1) as u32, (seed.next() % 4 + 1) as u32),
+                _ => ((seed.next() % 160) as u32, (seed.next() % 120 + 1) as u32),
             };
             let before = c.display().clone();
             match Size::new(w, h) {
@@ -416,7 +406,7 @@ fn resize_storms_never_show_stale_pixels_and_converge_again() {
             // same phase: every pixel is freshly written, nothing stale survives. The ticks
             // after it stay equal too.
             let mut fresh = Compositor::starting_at_tick(c.size(), settings(n), c.next_tick());
-            let ticks = 1 + rng(&mut seed) % u64::from(2 * n * n);
+            let ticks = 1 + seed.next() % u64::from(2 * n * n);
             for t in 0..ticks {
                 scenes::tick(&mut c, scene.as_mut());
                 scenes::tick(&mut fresh, scene.as_mut());

@@ -18,15 +18,15 @@ const CHILD: &str = "FRAMELESS_IDLE_GRID";
 /// `egui::Window` fading in, in a 320x200 viewport).
 const CHILD_UI: &str = "FRAMELESS_IDLE_UI";
 
-/// Runs in a child: the UI for 3 s with no input, then prints what happened.
+/// Runs in a child: the UI for 3 s with no input, then prints what happened. Ignored in a
+/// plain run: `a_converged_window_does_no_work` runs it, with the grid in `CHILD`.
 #[test]
+#[ignore = "run by a_converged_window_does_no_work in a process of its own"]
 fn idle_child() {
-    let Some(n) = std::env::var(CHILD)
+    let n: u32 = std::env::var(CHILD)
         .ok()
-        .and_then(|v| v.parse::<u32>().ok())
-    else {
-        return; // Only meaningful as the child of `a_converged_window_does_no_work`.
-    };
+        .and_then(|v| v.parse().ok())
+        .expect("run by a_converged_window_does_no_work, which sets the grid");
     let lone = std::env::var(CHILD_UI).is_ok_and(|v| v == "lone");
     let started = Instant::now();
     let mut frames_after_first_second = 0u64;
@@ -66,7 +66,7 @@ fn a_converged_window_does_no_work() {
     // was likely the runner taking egui-winit's repaint request on every redraw for egui's).
     for (n, ui) in [(1u32, "demo"), (2, "demo"), (4, "demo"), (2, "lone")] {
         let out = Command::new(std::env::current_exe().unwrap())
-            .args(["--exact", "idle_child", "--nocapture"])
+            .args(["--exact", "idle_child", "--ignored", "--nocapture"])
             .env(CHILD, n.to_string())
             .env(CHILD_UI, ui)
             .output()

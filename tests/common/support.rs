@@ -43,3 +43,22 @@ pub fn grab_screen(path: &std::path::Path, (x, y): (i16, i16), w: u32, h: u32) {
         .expect("ImageMagick's import (CI installs it)");
     assert!(grab.success());
 }
+
+/// SplitMix64: a small, well-mixed generator for reproducible random cases.
+pub struct SplitMix64(pub u64);
+
+impl SplitMix64 {
+    /// The next 64 random bits.
+    pub fn next(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+        z ^ (z >> 31)
+    }
+
+    /// A number below `n` (0 for `n = 0`).
+    pub fn below(&mut self, n: u32) -> u32 {
+        (self.next() % u64::from(n.max(1))) as u32
+    }
+}
