@@ -103,8 +103,8 @@ pub(super) fn blend_span(row: &mut [u8], src: [u8; 4]) {
 }
 
 /// [`over`] of the pixel `src` (four bytes, in the layout of `pixels`) over every pixel of
-/// `pixels`, four pixels a step in 16-bit lanes: the loop compiles to SSE2's 16-bit
-/// multiplies (measured 1.6x as fast as [`over`] a word at a time). `src` must be plain
+/// `pixels`, four pixels a step in 16-bit lanes, a loop that compiles to SSE2's 16-bit
+/// multiplies; the same bytes as [`over`] a pixel at a time. `src` must be plain
 /// premultiplied, `inv` its `255 - alpha`.
 #[inline(always)]
 fn over_bytes(pixels: &mut [u8], src: [u8; 4], inv: u32) {
