@@ -421,6 +421,21 @@ impl Compositor {
         self.reset_tiles();
     }
 
+    /// Switches to `settings` where they differ from the ones in force, each as its own
+    /// setter does: [`set_grid`](Compositor::set_grid),
+    /// [`set_variant`](Compositor::set_variant),
+    /// [`set_damage_tracking`](Compositor::set_damage_tracking),
+    /// [`set_refinement`](Compositor::set_refinement) and
+    /// [`set_background`](Compositor::set_background). Settings that are the same change
+    /// nothing.
+    pub fn set_settings(&mut self, settings: Settings) {
+        self.set_grid(settings.grid);
+        self.set_variant(settings.variant);
+        self.set_damage_tracking(settings.damage_tracking);
+        self.set_refinement(settings.refinement);
+        self.set_background(settings.background);
+    }
+
     /// Switches to another grid. The next tick fills every block of the new grid and starts
     /// its phase order; the display converges again after `n^2` ticks of the new grid.
     pub fn set_grid(&mut self, grid: Grid) {

@@ -41,22 +41,14 @@ impl<P: crate::Painter + ?Sized> crate::Painter for Timed<'_, P> {
     }
 }
 
-/// Switches the compositor to `settings` where they differ (each switch keeps the display).
+/// Switches the compositor to the app's `settings` (each switch keeps the display). Damage
+/// tracking is on unless the app turns it off (the paper's plain method: every tick paints
+/// everything, and the runner never idles). Refinement switched shows at once: everything
+/// is taken as changed.
 fn apply_settings(c: &mut Compositor, settings: Settings) {
-    let current = c.settings();
-    if settings.grid() != current.grid() {
-        c.set_grid(settings.grid());
-    }
-    if settings.variant() != current.variant() {
-        c.set_variant(settings.variant());
-    }
-    // Damage tracking is on unless the app turns it off (the paper's plain method: every
-    // tick paints everything, and the runner never idles).
-    if settings.damage_tracking() != current.damage_tracking() {
-        c.set_damage_tracking(settings.damage_tracking());
-    }
-    if settings.refinement() != current.refinement() {
-        c.set_refinement(settings.refinement());
+    let refinement_switched = settings.refinement() != c.settings().refinement();
+    c.set_settings(settings);
+    if refinement_switched {
         c.damage_all();
     }
 }
