@@ -244,6 +244,22 @@ fn the_egui_demo_shows_what_it_presents_under_wayland_at_scale_1_and_2() {
             (POINTS.0 * scale, POINTS.1 * scale),
             "scale {scale}: the display is not the window's physical size"
         );
+        // Presents follow the buffer's age: after the first two buffers (each copied whole,
+        // softbuffer's Wayland backend swaps two), a tick copies only the phases missed.
+        let count = |what: &str| -> u64 {
+            stdout
+                .split(what)
+                .next()
+                .and_then(|head| head.split_whitespace().last())
+                .and_then(|v| v.parse().ok())
+                .unwrap_or_else(|| panic!("no '{what}' in {stdout}"))
+        };
+        let (ticks, copied) = (count(" ticks,"), count(" pixels presented"));
+        let area = u64::from(POINTS.0 * scale * POINTS.1 * scale);
+        assert!(
+            ticks > 2 && copied < ticks * area,
+            "scale {scale}: {ticks} ticks copied {copied} pixels of {area}: every present was whole"
+        );
         let found = find(&screen, &presented);
         assert!(
             found.is_some_and(|(_, differing)| differing == 0),
