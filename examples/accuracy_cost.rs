@@ -233,12 +233,6 @@ struct Run {
     displays: Vec<RgbaImage>,
 }
 
-fn median(v: &[f64]) -> f64 {
-    let mut v = v.to_vec();
-    v.sort_by(f64::total_cmp);
-    v[v.len() / 2]
-}
-
 fn mean_of(v: impl Iterator<Item = f64>) -> f64 {
     let (mut sum, mut count) = (0.0f64, 0.0f64);
     for x in v {
@@ -354,7 +348,7 @@ fn run(cli: &Cli) -> Result<(), String> {
                 );
             }
         }
-        let full_ms = median(&runs[0].millis);
+        let full_ms = cli::median(&runs[0].millis);
         // Errors while moving, after the first ticks (whose displays still show the fill and
         // whose B(t) reaches before tick 0).
         let moving = match scene_name {
@@ -374,7 +368,7 @@ fn run(cli: &Cli) -> Result<(), String> {
         let _ = writeln!(table, "|---|---|---|---|---|---|---|---|---|---|---|");
         for (k, m) in chosen.iter().enumerate() {
             let run = &runs[k];
-            let ms = median(&run.millis);
+            let ms = cli::median(&run.millis);
             let errs = &run.errors[moving.clone()];
             let psnr_r = mean_of(errs.iter().map(|e| finite_psnr(e.psnr_r)));
             let flip_r = mean_of(errs.iter().map(|e| f64::from(e.flip_r)));

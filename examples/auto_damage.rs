@@ -66,11 +66,6 @@ fn compositor(size: Size, grid: Grid, damage: Damage) -> Compositor {
     )
 }
 
-fn median(mut v: Vec<f64>) -> f64 {
-    v.sort_by(f64::total_cmp);
-    v[v.len() / 2]
-}
-
 fn run(cli: &Cli) -> Result<(), String> {
     let grid = Grid::new(cli.grid).map_err(|e| e.to_string())?;
     let size = cli.size;
@@ -111,8 +106,8 @@ fn run(cli: &Cli) -> Result<(), String> {
             still_ms[k].push(start.elapsed().as_secs_f64() * 1e3 / f64::from(STILL_TICKS));
         }
     }
-    let full_ms = median(full_ms);
-    let still: Vec<f64> = still_ms.into_iter().map(median).collect();
+    let full_ms = cli::median(&full_ms);
+    let still: Vec<f64> = still_ms.iter().map(|v| cli::median(v)).collect();
 
     // The drag scene: painted pixels and time per tick, from the same start.
     let drag_methods = [Damage::None, Damage::Reported, Damage::Auto];
@@ -137,7 +132,7 @@ fn run(cli: &Cli) -> Result<(), String> {
             painted[k] = pixels;
         }
     }
-    let drag: Vec<f64> = drag_ms.into_iter().map(median).collect();
+    let drag: Vec<f64> = drag_ms.iter().map(|v| cli::median(v)).collect();
 
     // Refinement on every core: the dashboard damaged everywhere, then ticked until settled,
     // in pools of 1 and 2 threads. Phase ticks paint one region (the whole phase, one
@@ -178,8 +173,8 @@ fn run(cli: &Cli) -> Result<(), String> {
     if displays.iter().any(|d| d != &displays[0]) {
         return Err("the refined display changed with the thread count".into());
     }
-    let [refine1, refine2] = refine_ms.map(median);
-    let [phase1, phase2] = phase_ms.map(median);
+    let [refine1, refine2] = refine_ms.map(|v| cli::median(&v));
+    let [phase1, phase2] = phase_ms.map(|v| cli::median(&v));
 
     println!(
         "Automatic damage at {}x{}, n = {}, median of {} rounds:\n",

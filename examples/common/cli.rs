@@ -65,9 +65,16 @@ pub fn parse_size(s: &str) -> Result<frameless::Size, String> {
 
 /// The median of `times` in milliseconds (`times` not empty): the benchmarks' statistic.
 pub fn median_ms(times: &[std::time::Duration]) -> f64 {
-    let mut sorted = times.to_vec();
-    sorted.sort();
-    sorted[sorted.len() / 2].as_secs_f64() * 1e3
+    let ms: Vec<f64> = times.iter().map(|t| t.as_secs_f64() * 1e3).collect();
+    median(&ms)
+}
+
+/// The median of `values` (the upper one of an even count); the benchmarks quote medians, as
+/// timings here are noisy.
+pub fn median(values: &[f64]) -> f64 {
+    let mut sorted = values.to_vec();
+    sorted.sort_by(f64::total_cmp);
+    sorted[sorted.len() / 2]
 }
 
 /// `a / b` in words: "2.00x faster" when `b` took less time than `a`, "1.25x slower" when more.

@@ -4,8 +4,9 @@
 use super::*;
 
 /// What `threads` times, in the order of its table.
-const THREAD_ROWS: [&str; 7] = [
+const THREAD_ROWS: [&str; 8] = [
     "this machine: an arithmetic loop, the same work split over the threads",
+    "this machine: frameless's full-resolution paint, one whole copy per thread (the ceiling)",
     "egui_software_backend 0.0.3, tile cache + rayon (its default), a new frame",
     "egui_software_backend 0.0.3, direct, a new frame",
     "frameless full resolution, a new frame (`set_frame` + clear + paint)",
@@ -85,6 +86,21 @@ pub(super) fn threads(cli: &Cli) -> Result<(), String> {
             s
         })
         .collect();
+    // The ceiling for splitting a paint: whole copies of it at once, each on a thread of its
+    // own (a pool of one), with nothing shared. Their throughput against one copy alone is
+    // what the machine allows for this work.
+    let alone: Vec<rayon::ThreadPool> = (0..2)
+        .map(|_| rayon::ThreadPoolBuilder::new().num_threads(1).build())
+        .collect::<Result<_, _>>()
+        .map_err(|e| e.to_string())?;
+    let mut copies: Vec<(EguiRasterizer, Vec<u32>)> = (0..2)
+        .map(|_| {
+            let mut r = EguiRasterizer::new();
+            r.update_textures(still.textures37.clone());
+            r.set_frame(&still.primitives37, 1.0);
+            (r, vec![0u32; size.area()])
+        })
+        .collect();
     let none = egui034::TexturesDelta::default();
     // The drag's first frame carries the texture uploads: shown once, untimed.
     for (pool, s) in pools.iter().zip(&mut states) {
@@ -112,12 +128,25 @@ pub(super) fn threads(cli: &Cli) -> Result<(), String> {
                         }
                     });
                     times[0][k].push(t.elapsed());
+                    // One copy alone, or one per thread at once: the time per copy.
+                    let at_once = rayon::current_num_threads();
+                    let t = Instant::now();
+                    std::thread::scope(|scope| {
+                        for ((r, words), pool) in copies.iter_mut().zip(&alone).take(at_once) {
+                            scope.spawn(move || {
+                                pool.install(|| r.paint_frame_xrgb(words, size))
+                                    .expect("the buffer has the display's size");
+                                black_box(words[words.len() / 2]);
+                            });
+                        }
+                    });
+                    times[1][k].push(t.elapsed() / at_once as u32);
                     let t = Instant::now();
                     s.cached.render(&versions[i % 2], &none);
-                    times[1][k].push(t.elapsed());
+                    times[2][k].push(t.elapsed());
                     let t = Instant::now();
                     s.peer.render(&still.primitives, &none);
-                    times[2][k].push(t.elapsed());
+                    times[3][k].push(t.elapsed());
                     let t = Instant::now();
                     s.fresh.set_frame(&still.primitives37, 1.0);
                     s.words.fill(0);
@@ -125,20 +154,20 @@ pub(super) fn threads(cli: &Cli) -> Result<(), String> {
                         .paint_frame_xrgb(&mut s.words, size)
                         .map_err(|e| e.to_string())?;
                     black_box(s.words[s.words.len() / 2]);
-                    times[3][k].push(t.elapsed());
+                    times[4][k].push(t.elapsed());
                     s.words.fill(0);
                     let t = Instant::now();
                     s.fresh
                         .paint_frame_xrgb(&mut s.words, size)
                         .map_err(|e| e.to_string())?;
                     black_box(s.words[s.words.len() / 2]);
-                    times[4][k].push(t.elapsed());
+                    times[5][k].push(t.elapsed());
                     let t = Instant::now();
                     let (r, c) = &mut s.phased;
                     r.set_frame(&still.primitives37, 1.0);
                     c.tick_with(r);
                     black_box(c.display().pixels()[0]);
-                    times[5][k].push(t.elapsed());
+                    times[6][k].push(t.elapsed());
                 }
                 // The drag goes on where the last round left it, BLOCK frames a round.
                 let (r, c, shown) = &mut s.dragged;
@@ -153,7 +182,7 @@ pub(super) fn threads(cli: &Cli) -> Result<(), String> {
                     c.tick_with(r);
                     c.present_into(shown, 1).map_err(|e| e.to_string())?;
                     black_box(shown[shown.len() / 2]);
-                    times[6][k].push(t.elapsed());
+                    times[7][k].push(t.elapsed());
                 }
                 Ok(())
             })?;
@@ -191,8 +220,8 @@ pub(super) fn threads(cli: &Cli) -> Result<(), String> {
     }
     println!(
         "frameless's new frame against the peer's with rayon, at 2 threads: {:.2}x (against its direct renderer: {:.2}x); identical bytes at 1 and 2 threads: {same}",
-        medians[3].1 / medians[1].1,
-        medians[3].1 / medians[2].1
+        medians[4].1 / medians[2].1,
+        medians[4].1 / medians[3].1
     );
     if !same {
         return Err("frameless's output changed with the thread count".into());
