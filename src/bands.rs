@@ -8,15 +8,22 @@
 /// Bands are at least this many rows: below it a band costs more to hand out than to do.
 const MIN_ROWS: usize = 16;
 
+/// Bands are at most this many rows, so that a thread done early takes another band.
+/// Each band of the egui rasterizer walks the frame's batches once, so bands are not made
+/// smaller than they need to be: at 1920x1080 on two threads, bands of at most 32 rows made
+/// its paint 1.42x as fast as on one thread, at most 128 rows 1.58x (`peer --only threads`).
+const MAX_ROWS: usize = 128;
+
 /// The rows per band for `rows` rows: two bands a thread of the current pool (rayon's global
-/// one, or the one a caller's `ThreadPool::install` runs in), at least [`MIN_ROWS`] each;
-/// all of them in one band without the `parallel` feature or with one thread.
+/// one, or the one a caller's `ThreadPool::install` runs in), from [`MIN_ROWS`] to
+/// [`MAX_ROWS`] each; all of them in one band without the `parallel` feature or with one
+/// thread.
 pub(crate) fn rows_per_band(rows: usize) -> usize {
     let threads = threads();
     if threads <= 1 {
         return rows.max(1);
     }
-    rows.div_ceil(2 * threads).clamp(MIN_ROWS, 32)
+    rows.div_ceil(2 * threads).clamp(MIN_ROWS, MAX_ROWS)
 }
 
 /// The threads work is spread over.
