@@ -36,6 +36,24 @@ pub(crate) struct PixelBox {
     pub y1: i64,
 }
 
+impl PixelBox {
+    /// The pixels in both (empty if they do not meet), as
+    /// [`PixelRect::intersect`](crate::PixelRect::intersect) is for display rectangles.
+    pub(crate) fn intersect(self, other: PixelBox) -> PixelBox {
+        PixelBox {
+            x0: self.x0.max(other.x0),
+            y0: self.y0.max(other.y0),
+            x1: self.x1.min(other.x1),
+            y1: self.y1.min(other.y1),
+        }
+    }
+
+    /// Its number of pixels (0 when empty).
+    pub(crate) fn area(self) -> i64 {
+        (self.x1 - self.x0).max(0) * (self.y1 - self.y0).max(0)
+    }
+}
+
 /// `x` in `0.0..=255.0` rounded to the nearest level (ties to even), by the float adder: with
 /// 2^23 added, the units are the low mantissa bits. Unlike `x as u8` this needs no
 /// saturating conversion, so four channels compile to a few vector instructions. NaN gives 0.

@@ -10,7 +10,6 @@ impl EguiRasterizer {
     pub(super) fn hide_occluded(&mut self) {
         /// Occluders smaller than this (in display pixels) save less than they cost a row.
         const MIN_AREA: i64 = 1024;
-        let area = |r: PixelBox| (r.x1 - r.x0).max(0) * (r.y1 - r.y0).max(0);
         // Items in drawing order, each with its batch's clip. (A batch reused from the last
         // frame comes with last frame's hidden parts: they are worked out again.)
         let mut occluders = Vec::new();
@@ -23,9 +22,9 @@ impl EguiRasterizer {
                 p.unhide();
                 if colour[3] == 255
                     && let Some(r) = p.inscribed()
-                    && area(intersect(r, clip)) >= MIN_AREA
+                    && r.intersect(clip).area() >= MIN_AREA
                 {
-                    occluders.push((i, intersect(r, clip)));
+                    occluders.push((i, r.intersect(clip)));
                 }
             }
         }
@@ -41,7 +40,7 @@ impl EguiRasterizer {
             let mut overlaps: Vec<(i64, PixelBox)> = occluders
                 .iter()
                 .filter(|(j, _)| *j > i)
-                .map(|&(_, r)| (area(intersect(r, bounds)), r))
+                .map(|&(_, r)| (r.intersect(bounds).area(), r))
                 .filter(|&(a, _)| a >= MIN_AREA)
                 .collect();
             // The largest overlaps first.
@@ -52,15 +51,5 @@ impl EguiRasterizer {
                 }
             }
         }
-    }
-}
-
-/// The pixels in both `a` and `b` (empty if they do not meet).
-pub(super) fn intersect(a: PixelBox, b: PixelBox) -> PixelBox {
-    PixelBox {
-        x0: a.x0.max(b.x0),
-        y0: a.y0.max(b.y0),
-        x1: a.x1.min(b.x1),
-        y1: a.y1.min(b.y1),
     }
 }
