@@ -272,7 +272,15 @@ impl Compositor {
         if direct {
             let size = self.display.size();
             let pixels = self.display.pixels_mut();
-            pixels.fill(background_pixel(background));
+            // The clear in bands too: at 1920x1080 a one-thread fill is a quarter of a frame.
+            let (width, rows) = (size.width() as usize, size.height() as usize);
+            let fill = background_pixel(background);
+            crate::bands::for_each_band(
+                pixels,
+                width,
+                crate::bands::rows_per_band(rows),
+                |_, band| band.fill(fill),
+            );
             painter.paint_xrgb(pixels, size);
             self.presents.record(whole, None);
             report.paint_calls = 1;

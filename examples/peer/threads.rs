@@ -9,7 +9,7 @@ const THREAD_ROWS: [&str; 8] = [
     "this machine: frameless's full-resolution paint, one whole copy per thread (the ceiling)",
     "egui_software_backend 0.0.3, tile cache + rayon (its default), a new frame",
     "egui_software_backend 0.0.3, direct, a new frame",
-    "frameless full resolution, a new frame (`set_frame` + clear + paint)",
+    "frameless full resolution, a new frame (`set_frame` + a full-redraw tick: clear + paint)",
     "frameless full resolution, paint alone (the clear before it not timed)",
     "frameless n = 2, a new frame (`set_frame` + a tick of everything)",
     "frameless n = 2 + damage, the dragged demo (a frame)",
@@ -57,6 +57,7 @@ pub(super) fn threads(cli: &Cli) -> Result<(), String> {
         cached: Peer,
         peer: Peer,
         fresh: EguiRasterizer,
+        full: Compositor,
         phased: (EguiRasterizer, Compositor),
         dragged: (EguiRasterizer, Compositor, Vec<u32>),
         words: Vec<u32>,
@@ -69,6 +70,10 @@ pub(super) fn threads(cli: &Cli) -> Result<(), String> {
                 cached: Peer::new(size, true),
                 peer: Peer::new(size, false),
                 fresh: EguiRasterizer::new(),
+                full: Compositor::new(
+                    size,
+                    Settings::new(Grid::FULL).with_background([0, 0, 0, 255]),
+                ),
                 phased: (EguiRasterizer::new(), Compositor::new(size, settings)),
                 dragged: (
                     EguiRasterizer::new(),
@@ -149,11 +154,9 @@ pub(super) fn threads(cli: &Cli) -> Result<(), String> {
                     times[3][k].push(t.elapsed());
                     let t = Instant::now();
                     s.fresh.set_frame(&still.primitives37, 1.0);
-                    s.words.fill(0);
-                    s.fresh
-                        .paint_frame_xrgb(&mut s.words, size)
-                        .map_err(|e| e.to_string())?;
-                    black_box(s.words[s.words.len() / 2]);
+                    s.full.damage_all();
+                    s.full.tick_with(&mut s.fresh);
+                    black_box(s.full.display().pixels()[0]);
                     times[4][k].push(t.elapsed());
                     s.words.fill(0);
                     let t = Instant::now();
@@ -190,6 +193,7 @@ pub(super) fn threads(cli: &Cli) -> Result<(), String> {
     }
     // The same bytes at both thread counts.
     let same = states[0].words == states[1].words
+        && states[0].full.display() == states[1].full.display()
         && states[0].phased.1.display() == states[1].phased.1.display()
         && states[0].dragged.1.display() == states[1].dragged.1.display();
     println!(
