@@ -128,7 +128,7 @@ fn parse_script(text: &str) -> Result<Vec<(u64, Action)>, String> {
 #[derive(Clone, Copy, Debug, PartialEq)]
 struct Controls {
     grid: u32,
-    variant: usize,
+    variant: VariantChoice,
     filter: usize,
     hole_crisp: bool,
     /// Under the randomized grid, egui sampled at each block's own pixel (off: scattered).
@@ -146,7 +146,43 @@ struct Controls {
 /// The desktop windows, in the order of `Controls::crisp_windows`.
 const WINDOW_TITLES: [&str; 3] = ["Notes", "Photos", "Terminal"];
 
-const VARIANTS: [&str; 4] = ["regular", "random", "semi", "hole"];
+/// The paper's variants, as the panel and the V and H keys choose them.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum VariantChoice {
+    Regular,
+    Random,
+    Semi,
+    Hole,
+}
+
+impl VariantChoice {
+    /// In the panel's order, which V steps through.
+    const ALL: [VariantChoice; 4] = [
+        VariantChoice::Regular,
+        VariantChoice::Random,
+        VariantChoice::Semi,
+        VariantChoice::Hole,
+    ];
+
+    /// The panel's name for it.
+    fn name(self) -> &'static str {
+        match self {
+            VariantChoice::Regular => "regular",
+            VariantChoice::Random => "random",
+            VariantChoice::Semi => "semi",
+            VariantChoice::Hole => "hole",
+        }
+    }
+
+    /// The next in [`VariantChoice::ALL`], round to the first.
+    fn next(self) -> VariantChoice {
+        let at = VariantChoice::ALL
+            .iter()
+            .position(|&v| v == self)
+            .unwrap_or(0);
+        VariantChoice::ALL[(at + 1) % VariantChoice::ALL.len()]
+    }
+}
 const FILTERS: [TemporalFilter; 3] = [
     TemporalFilter::Box,
     TemporalFilter::Ramp,
@@ -260,10 +296,16 @@ impl Shell {
         let k = &mut self.controls;
         match c {
             '1'..='4' => k.grid = c as u32 - '0' as u32,
-            'v' => k.variant = (k.variant + 1) % VARIANTS.len(),
+            'v' => k.variant = k.variant.next(),
             'f' => k.filter = (k.filter + 1) % FILTERS.len(),
             'x' => k.random_exact = !k.random_exact,
-            'h' => k.variant = if k.variant == 3 { 0 } else { 3 },
+            'h' => {
+                k.variant = if k.variant == VariantChoice::Hole {
+                    VariantChoice::Regular
+                } else {
+                    VariantChoice::Hole
+                }
+            }
             'r' => k.refinement = !k.refinement,
             'c' => k.crisp_windows[0] = !k.crisp_windows[0],
             'd' => k.damage_tracking = !k.damage_tracking,
@@ -278,11 +320,11 @@ impl Shell {
 
     fn variant(&self) -> Variant {
         match self.controls.variant {
-            1 => Variant::Random { seed: 7 },
-            2 => Variant::Semi {
+            VariantChoice::Random => Variant::Random { seed: 7 },
+            VariantChoice::Semi => Variant::Semi {
                 filter: FILTERS[self.controls.filter],
             },
-            3 => Variant::Hole(Hole {
+            VariantChoice::Hole => Variant::Hole(Hole {
                 centre: (self.pointer.x, self.pointer.y),
                 radius: 90.0,
                 mode: if self.controls.hole_crisp {
@@ -292,7 +334,7 @@ impl Shell {
                 },
                 seed: 7,
             }),
-            _ => Variant::Regular,
+            VariantChoice::Regular => Variant::Regular,
         }
     }
 
@@ -355,7 +397,7 @@ impl Shell {
             None => over_ui,
         };
         let Some(pos) = pos else { return };
-        if pos != self.pointer && self.controls.variant == 3 {
+        if pos != self.pointer && self.controls.variant == VariantChoice::Hole {
             // The hole follows the pointer: its old and new places change.
             self.damage.push(PixelRect::covering(
                 self.pointer.x - 130.0,
@@ -544,7 +586,7 @@ fn main() -> ExitCode {
     };
     let controls = Controls {
         grid: cli.grid,
-        variant: 0,
+        variant: VariantChoice::Regular,
         filter: 1,
         hole_crisp: false,
         random_exact: true,

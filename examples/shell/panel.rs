@@ -72,11 +72,11 @@ impl Shell {
                 });
                 ui.horizontal_wrapped(|ui| {
                     ui.label("variant");
-                    for (k, name) in VARIANTS.iter().enumerate() {
-                        ui.selectable_value(&mut c.variant, k, *name);
+                    for v in VariantChoice::ALL {
+                        ui.selectable_value(&mut c.variant, v, v.name());
                     }
                 });
-                ui.add_enabled_ui(c.variant == 2, |ui| {
+                ui.add_enabled_ui(c.variant == VariantChoice::Semi, |ui| {
                     ui.horizontal(|ui| {
                         ui.label("filter");
                         for (k, name) in ["box", "ramp", "gentle"].iter().enumerate() {
@@ -84,13 +84,13 @@ impl Shell {
                         }
                     });
                 });
-                ui.add_enabled_ui(c.variant == 1, |ui| {
+                ui.add_enabled_ui(c.variant == VariantChoice::Random, |ui| {
                     ui.checkbox(
                         &mut c.random_exact,
                         "egui exact at each block's pixel (off: scattered, as the paper) (X)",
                     );
                 });
-                ui.add_enabled_ui(c.variant == 3, |ui| {
+                ui.add_enabled_ui(c.variant == VariantChoice::Hole, |ui| {
                     ui.checkbox(&mut c.hole_crisp, "hole at full resolution (crisp)");
                 });
                 ui.checkbox(
