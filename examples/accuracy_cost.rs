@@ -15,8 +15,7 @@ use std::time::Instant;
 use clap::Parser;
 use frameless::scenes::{self, Scene, SceneOptions};
 use frameless::{
-    Compositor, Grid, Hole, HoleMode, PixelRect, RgbaImage, Settings, Size, TemporalFilter,
-    Variant, diff,
+    Compositor, Grid, Hole, HoleMode, RgbaImage, Settings, Size, TemporalFilter, Variant, diff,
 };
 
 #[path = "common/cli.rs"]
@@ -76,10 +75,10 @@ impl Scene for StopsAt {
     fn background(&self) -> [u8; 4] {
         self.inner.background()
     }
-    fn damage(&mut self, size: Size, from: f64, to: f64) -> Option<Vec<PixelRect>> {
+    fn damage(&mut self, size: Size, from: f64, to: f64) -> frameless::Damage {
         let (from, to) = (from.min(self.stop), to.min(self.stop));
         if from == to {
-            return Some(Vec::new());
+            return frameless::Damage::none();
         }
         self.inner.damage(size, from, to)
     }

@@ -3,6 +3,7 @@
 #[cfg(feature = "tiny-skia")]
 mod recorded;
 
+use crate::damage::Damage;
 use crate::display::Display;
 use crate::error::Error;
 use crate::geometry::{PixelRect, Size};
@@ -127,6 +128,15 @@ impl Compositor {
     /// changed every tick. Parts outside the display are ignored.
     pub fn damage(&mut self, rect: PixelRect) {
         self.tiles.damage(&rect, self.settings.refinement);
+    }
+
+    /// Reports `damage`: [`damage_all`](Compositor::damage_all) for [`Damage::All`],
+    /// [`damage`](Compositor::damage) for each rectangle of [`Damage::Rects`].
+    pub fn add_damage(&mut self, damage: &Damage) {
+        match damage {
+            Damage::All => self.damage_all(),
+            Damage::Rects(rects) => rects.iter().for_each(|r| self.damage(*r)),
+        }
     }
 
     /// Reports that anything may have changed (for example, the scene was replaced).

@@ -6,7 +6,7 @@ const LAYERS: &[&[&str]] = &[
     &["error", "pixel", "bands"],
     &["geometry"],
     &["grid"],
-    &["display", "permutations"],
+    &["display", "damage", "permutations"],
     &["schedule", "plan", "variant"],
     &["tiles"],
     &["target"],

@@ -18,7 +18,8 @@
 //! `src/layers.rs` checks every import against this list):
 //! 1. `error`, `pixel` (formats), `bands` (rows cut for the threads)
 //! 2. `geometry` (sizes, rectangles), then `grid` (blocks and phases)
-//! 3. `display`, `permutations` (the randomized grid's sample in each block)
+//! 3. `display`, `damage` (what changed), `permutations` (the randomized grid's sample in
+//!    each block)
 //! 4. `schedule` (which phase), `plan` (what a tick does where), `variant` (which of the
 //!    paper's mappings), then `tiles` (which tiles owe what)
 //! 5. `target` (the phase image), then `present`, then `resolve` (with `regular`, `permuted`,
@@ -63,6 +64,7 @@
 
 mod bands;
 mod compositor;
+mod damage;
 pub mod diff;
 mod display;
 mod error;
@@ -93,6 +95,7 @@ mod variant;
 pub mod window;
 
 pub use compositor::{Compositor, Settings, TickReport};
+pub use damage::Damage;
 pub use display::Display;
 pub use error::Error;
 pub use geometry::{PixelRect, Size};

@@ -2,8 +2,9 @@
 //! benchmark and the tests draw.
 
 use crate::compositor::{Compositor, Settings, TickReport};
+use crate::damage::Damage;
 use crate::display::Display;
-use crate::geometry::{PixelRect, Size};
+use crate::geometry::Size;
 use crate::grid::Grid;
 use crate::paint::recording::Recording;
 use crate::target::PhaseTarget;
@@ -50,12 +51,12 @@ pub trait Scene {
         false
     }
 
-    /// The display rectangles of a `size` display whose pixels may differ between the scene
-    /// at time `from` and at time `to`, for [`Compositor::damage`]; `None` when unknown (the
-    /// whole display). Default: `None`.
-    fn damage(&mut self, size: Size, from: f64, to: f64) -> Option<Vec<PixelRect>> {
+    /// What of a `size` display may differ between the scene at time `from` and at time `to`,
+    /// for [`Compositor::add_damage`]: the rectangles, or [`Damage::All`] when unknown.
+    /// Default: [`Damage::All`].
+    fn damage(&mut self, size: Size, from: f64, to: f64) -> Damage {
         let _ = (size, from, to);
-        None
+        Damage::All
     }
 }
 
@@ -65,10 +66,8 @@ pub fn tick(compositor: &mut Compositor, scene: &mut dyn Scene) -> TickReport {
     let now = compositor.next_tick();
     if compositor.settings().damage_tracking() && now > 0 {
         let (from, to) = ((now - 1) as f64, now as f64);
-        match scene.damage(compositor.size(), from, to) {
-            Some(rects) => rects.iter().for_each(|r| compositor.damage(*r)),
-            None => compositor.damage_all(),
-        }
+        let damage = scene.damage(compositor.size(), from, to);
+        compositor.add_damage(&damage);
     }
     // A scene that records is recorded once for the tick and played into every region
     // (painting it region by region would record it again each time); an idle tick records

@@ -353,9 +353,9 @@ mod properties {
             }
             for time in 1..=moving {
                 let time = time as f64;
-                for rect in scene.damage(size, time - 1.0, time).unwrap() {
-                    c.damage(rect);
-                }
+                let damage = scene.damage(size, time - 1.0, time);
+                prop_assert!(damage != frameless::Damage::All, "the SVG knows its damage");
+                c.add_damage(&damage);
                 c.tick(|t| scene.paint(t, time));
             }
             let stop = moving as f64;
@@ -393,7 +393,9 @@ fn regression_a_window_moving_across_a_tiny_display_damages_it() {
     while !c.is_settled() {
         c.tick(|t| scene.paint(t, 0.0));
     }
-    let damage = scene.damage(size, 0.0, 1.0).unwrap();
+    let frameless::Damage::Rects(damage) = scene.damage(size, 0.0, 1.0) else {
+        panic!("the drag scene knows its damage");
+    };
     assert!(!damage.is_empty(), "the window moved: {damage:?}");
     for rect in damage {
         c.damage(rect);

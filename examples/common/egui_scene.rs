@@ -244,23 +244,8 @@ impl EguiScene {
         self.run(time, (size.width(), size.height()));
         self.rasterizer.paint_frame_xrgb(pixels, size)
     }
-}
-
-impl Scene for EguiScene {
-    /// The egui rasterizer samples exact pixel centres: nothing needs refining.
-    fn converges_exactly(&self) -> bool {
-        true
-    }
-
-    /// It samples where the randomized grid resolves each phase pixel, exact there too (unless
-    /// made to scatter: [`EguiScene::scattering_random_grid`]).
-    fn samples_where_resolved(&self) -> bool {
-        frameless::Painter::samples_where_resolved(&self.rasterizer)
-    }
-
-    /// Exactly what changed between the egui frames at `from` and `to`
-    /// ([`EguiRasterizer::frame_damage`]); a still UI changes nothing once shown.
-    fn damage(
+    /// What changed between the egui frames at `from` and `to`: `None` when unknown.
+    fn changed(
         &mut self,
         size: frameless::Size,
         from: f64,
@@ -292,7 +277,25 @@ impl Scene for EguiScene {
         self.last_damage = Some((from, to, rects.clone()));
         Some(rects)
     }
+}
 
+impl Scene for EguiScene {
+    /// The egui rasterizer samples exact pixel centres: nothing needs refining.
+    fn converges_exactly(&self) -> bool {
+        true
+    }
+
+    /// It samples where the randomized grid resolves each phase pixel, exact there too (unless
+    /// made to scatter: [`EguiScene::scattering_random_grid`]).
+    fn samples_where_resolved(&self) -> bool {
+        frameless::Painter::samples_where_resolved(&self.rasterizer)
+    }
+
+    /// Exactly what changed between the egui frames at `from` and `to`
+    /// ([`EguiRasterizer::frame_damage`]); a still UI changes nothing once shown.
+    fn damage(&mut self, size: frameless::Size, from: f64, to: f64) -> frameless::Damage {
+        self.changed(size, from, to).into()
+    }
     /// The panel colour, which eframe clears to.
     fn background(&self) -> [u8; 4] {
         self.ctx.global_style().visuals.panel_fill.to_array()

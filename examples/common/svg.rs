@@ -185,7 +185,14 @@ impl Scene for SvgScene {
     /// A still document changes nothing. A moving one changes what it covered at `from` and
     /// covers at `to`: its painted bounds (strokes, filters and all) at both times; the white
     /// under it stays.
-    fn damage(&mut self, size: Size, from: f64, to: f64) -> Option<Vec<PixelRect>> {
+    fn damage(&mut self, size: Size, from: f64, to: f64) -> frameless::Damage {
+        self.moved(size, from, to).into()
+    }
+}
+
+impl SvgScene {
+    /// What [`Scene::damage`] reports, `None` when unknown.
+    fn moved(&self, size: Size, from: f64, to: f64) -> Option<Vec<PixelRect>> {
         if self.velocity == (0.0, 0.0) {
             return Some(Vec::new());
         }

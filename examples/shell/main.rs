@@ -14,7 +14,8 @@ use std::time::{Duration, Instant};
 use clap::Parser;
 use frameless::window::{TickTimes, WindowApp, WindowOptions, run, run_offscreen};
 use frameless::{
-    Grid, Hole, HoleMode, PixelRect, Recording, Settings, Size, TemporalFilter, TickReport, Variant,
+    Damage, Grid, Hole, HoleMode, PixelRect, Recording, Settings, Size, TemporalFilter, TickReport,
+    Variant,
 };
 
 mod desktop;
@@ -529,14 +530,14 @@ impl WindowApp for Shell {
         !self.controls.paused
     }
 
-    fn damage_below(&mut self, size: Size) -> Option<Vec<PixelRect>> {
+    fn damage_below(&mut self, size: Size) -> Damage {
         if size != self.size {
             self.size = size;
-            return None;
+            return Damage::All;
         }
         // The desktop's own changes are found by comparing its recordings; what is left is
         // the display's, not the content's: the hole moving, the panel's switches.
-        Some(std::mem::take(&mut self.damage))
+        Damage::Rects(std::mem::take(&mut self.damage))
     }
 
     fn exact_random_grid(&self) -> bool {

@@ -7,6 +7,7 @@ use tiny_skia::{
 
 use super::shapes::*;
 use super::{Scene, SceneOptions};
+use crate::damage::Damage;
 use crate::geometry::{PixelRect, Size};
 use crate::paint::recording::Recording;
 
@@ -37,8 +38,8 @@ struct Still {
 }
 
 impl Scene for Still {
-    fn damage(&mut self, _size: Size, _from: f64, _to: f64) -> Option<Vec<PixelRect>> {
-        Some(Vec::new())
+    fn damage(&mut self, _size: Size, _from: f64, _to: f64) -> Damage {
+        Damage::none()
     }
 
     fn record(&mut self, s: Size, _time: f64) -> Option<Recording<'_>> {
@@ -171,11 +172,11 @@ impl Scene for Drag {
         Some(rec)
     }
 
-    fn damage(&mut self, size: Size, from: f64, to: f64) -> Option<Vec<PixelRect>> {
+    fn damage(&mut self, size: Size, from: f64, to: f64) -> Damage {
         let u = size.width().min(size.height()) as f32 / 240.0;
         let [before, after] = [from, to].map(|t| self.window_at(size, t));
         if before == after {
-            return Some(Vec::new());
+            return Damage::none();
         }
         // The window and its shadow, with a pixel for anti-aliasing, where it was and is.
         // (Compared clipped, the two can be the same display rectangle while the window
@@ -189,7 +190,7 @@ impl Scene for Drag {
                 size,
             )
         });
-        Some(if a == b { vec![a] } else { vec![a, b] })
+        Damage::Rects(if a == b { vec![a] } else { vec![a, b] })
     }
 }
 
@@ -253,13 +254,13 @@ impl Scene for Spin {
         Some(rec)
     }
 
-    fn damage(&mut self, size: Size, from: f64, to: f64) -> Option<Vec<PixelRect>> {
+    fn damage(&mut self, size: Size, from: f64, to: f64) -> Damage {
         let (w, h) = (size.width() as f32, size.height() as f32);
         let (cx, cy, r) = (w / 2.0, h / 2.0, w.min(h) * 0.4);
         // The blades turn inside a circle of 0.9 r (their tips, rounded).
         let same = (from * 6.0).rem_euclid(360.0) == (to * 6.0).rem_euclid(360.0);
         let reach = r * 0.9 + 2.0;
-        Some(if same {
+        Damage::Rects(if same {
             Vec::new()
         } else {
             vec![PixelRect::covering(
@@ -310,7 +311,7 @@ impl Scene for Fade {
         Some(rec)
     }
 
-    fn damage(&mut self, size: Size, from: f64, to: f64) -> Option<Vec<PixelRect>> {
+    fn damage(&mut self, size: Size, from: f64, to: f64) -> Damage {
         let (w, h) = (size.width() as f32, size.height() as f32);
         let u = w.min(h) / 240.0;
         let (a, b) = (from.floor() as i64, to.floor() as i64);
@@ -335,7 +336,7 @@ impl Scene for Fade {
                 size,
             ));
         }
-        Some(rects)
+        Damage::Rects(rects)
     }
 }
 
@@ -396,8 +397,8 @@ impl Dashboard {
 }
 
 impl Scene for Dashboard {
-    fn damage(&mut self, _size: Size, _from: f64, _to: f64) -> Option<Vec<PixelRect>> {
-        Some(Vec::new())
+    fn damage(&mut self, _size: Size, _from: f64, _to: f64) -> Damage {
+        Damage::none()
     }
 
     fn record(&mut self, s: Size, _time: f64) -> Option<Recording<'_>> {

@@ -48,12 +48,11 @@ pub trait WindowApp {
         None
     }
 
-    /// The display rectangles of the content below that changed since the last tick, or
-    /// `None` for all of it, beside what a recording finds. Asked before every tick.
-    /// Default: nothing changed.
-    fn damage_below(&mut self, size: Size) -> Option<Vec<crate::PixelRect>> {
+    /// What of the content below changed since the last tick, beside what a recording finds.
+    /// Asked before every tick. Default: nothing ([`Damage::none`](crate::Damage::none)).
+    fn damage_below(&mut self, size: Size) -> crate::Damage {
         let _ = size;
-        Some(Vec::new())
+        crate::Damage::none()
     }
 
     /// True while the content below keeps changing by itself (an animation): the runner keeps
@@ -132,7 +131,7 @@ impl<A: WindowApp + ?Sized> WindowApp for &mut A {
     fn paints_below(&self) -> bool {
         (**self).paints_below()
     }
-    fn damage_below(&mut self, size: Size) -> Option<Vec<crate::PixelRect>> {
+    fn damage_below(&mut self, size: Size) -> crate::Damage {
         (**self).damage_below(size)
     }
     fn animating(&self) -> bool {

@@ -132,10 +132,8 @@ impl Stage {
             }
             self.crisp = crisp;
         }
-        match app.damage_below(c.size()) {
-            Some(rects) => rects.iter().for_each(|d| c.damage(*d)),
-            None => c.damage_all(),
-        }
+        let below = app.damage_below(c.size());
+        c.add_damage(&below);
         let exact = app.exact_random_grid();
         if exact != crate::Painter::samples_where_resolved(&self.rasterizer) {
             // What was painted the other way is painted again.
