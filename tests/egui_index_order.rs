@@ -133,13 +133,8 @@ fn untextured_rasterizer() -> EguiRasterizer {
 
 /// A random flat convex fan (a regular polygon, jittered) and quads, as one mesh.
 fn random_mesh(seed: u64, sides: usize) -> Vec<ClippedPrimitive> {
-    let mut rng = seed;
-    let mut next = || {
-        rng = rng
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        (rng >> 33) as f32 / (1u64 << 31) as f32
-    };
+    let mut rng = support::Lcg(seed);
+    let mut next = || rng.unit();
     let mut mesh = egui::Mesh::default();
     for _ in 0..3 {
         let (cx, cy, radius) = (

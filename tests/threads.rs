@@ -18,6 +18,10 @@ use proptest::prelude::*;
 )]
 mod egui_scene;
 
+#[path = "common/support.rs"]
+#[allow(dead_code, reason = "shared by the tests, each uses a part")]
+mod support;
+
 const THREADS: [usize; 4] = [1, 2, 3, 8];
 
 fn in_pool<T: Send>(threads: usize, work: impl FnOnce() -> T + Send) -> T {
@@ -110,13 +114,8 @@ fn a_dragged_demo_with_damage_is_the_same_at_every_thread_count() {
 
 /// A random mesh of flat and vertex-coloured triangles, some translucent.
 fn random_mesh(seed: u64, count: usize, w: f32, h: f32) -> Vec<ClippedPrimitive> {
-    let mut rng = seed;
-    let mut next = || {
-        rng = rng
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        (rng >> 33) as f32 / (1u64 << 31) as f32
-    };
+    let mut rng = support::Lcg(seed);
+    let mut next = || rng.unit();
     let mut mesh = egui::Mesh::default();
     for _ in 0..count {
         let base = mesh.vertices.len() as u32;

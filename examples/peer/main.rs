@@ -292,6 +292,26 @@ fn full_redraw(
     black_box(words[words.len() / 2]);
 }
 
+/// One frame of the dragged demo through frameless with damage: the frame's textures and
+/// triangles, the damage egui's rasterizer finds, a tick, and a present into `shown`.
+fn dragged_frame(
+    r: &mut EguiRasterizer,
+    c: &mut Compositor,
+    shown: &mut [u32],
+    f: &Frame,
+    size: Size,
+) -> Result<(), String> {
+    r.update_textures(f.textures37.clone());
+    r.set_frame(&f.primitives37, 1.0);
+    for rect in r.frame_damage(size) {
+        c.damage(rect);
+    }
+    c.tick_with(r);
+    c.present_into(shown, 1).map_err(|e| e.to_string())?;
+    black_box(shown[shown.len() / 2]);
+    Ok(())
+}
+
 fn index_orders(cli: &Cli) -> Result<(), String> {
     let size = cli.size;
     let (settle, what) = match cli.still {
@@ -465,14 +485,7 @@ fn drag(cli: &Cli) -> Result<(), String> {
                     }
                     _ => {
                         let (r, c, shown) = &mut phased[m - 4];
-                        r.update_textures(f.textures37.clone());
-                        r.set_frame(&f.primitives37, 1.0);
-                        for rect in r.frame_damage(size) {
-                            c.damage(rect);
-                        }
-                        c.tick_with(r);
-                        c.present_into(shown, 1).map_err(|e| e.to_string())?;
-                        black_box(shown[shown.len() / 2]);
+                        dragged_frame(r, c, shown, f, size)?;
                     }
                 }
                 if i >= SKIP {

@@ -177,14 +177,7 @@ pub(super) fn threads(cli: &Cli) -> Result<(), String> {
                 for i in 0..BLOCK {
                     let f = &drag[1 + (round * BLOCK + i) % (drag.len() - 1)];
                     let t = Instant::now();
-                    r.update_textures(f.textures37.clone());
-                    r.set_frame(&f.primitives37, 1.0);
-                    for rect in r.frame_damage(size) {
-                        c.damage(rect);
-                    }
-                    c.tick_with(r);
-                    c.present_into(shown, 1).map_err(|e| e.to_string())?;
-                    black_box(shown[shown.len() / 2]);
+                    dragged_frame(r, c, shown, f, size)?;
                     times[7][k].push(t.elapsed());
                 }
                 Ok(())

@@ -43,12 +43,11 @@ impl Scene for Still {
     }
 
     fn record(&mut self, s: Size, _time: f64) -> Option<Recording<'_>> {
-        let mut rec = Recording::new();
-        let target = &mut rec;
         let aa = self.options.anti_alias;
+        let mut rec = desktop(s, aa);
+        let target = &mut rec;
         let (w, h) = (s.width() as f32, s.height() as f32);
         let u = w.min(h) / 240.0;
-        desktop(target, s, aa);
         let id = Transform::identity();
         // Shapes with curved, diagonal and axis-aligned edges.
         fill(
@@ -145,12 +144,11 @@ struct Drag {
 
 impl Scene for Drag {
     fn record(&mut self, s: Size, time: f64) -> Option<Recording<'_>> {
-        let mut rec = Recording::new();
-        let target = &mut rec;
         let aa = self.options.anti_alias;
+        let mut rec = desktop(s, aa);
+        let target = &mut rec;
         let (w, h) = (s.width() as f32, s.height() as f32);
         let u = w.min(h) / 240.0;
-        desktop(target, s, aa);
         let id = Transform::identity();
         let icon = solid([200, 210, 230, 200], aa);
         for k in 0..((h / u - 20.0) / 40.0).max(0.0) as usize {
@@ -214,12 +212,11 @@ struct Spin {
 
 impl Scene for Spin {
     fn record(&mut self, s: Size, time: f64) -> Option<Recording<'_>> {
-        let mut rec = Recording::new();
-        let target = &mut rec;
         let aa = self.options.anti_alias;
+        let mut rec = desktop(s, aa);
+        let target = &mut rec;
         let (w, h) = (s.width() as f32, s.height() as f32);
         let (cx, cy, r) = (w / 2.0, h / 2.0, w.min(h) * 0.4);
-        desktop(target, s, aa);
         let id = Transform::identity();
         stroke(
             target,
@@ -280,12 +277,11 @@ struct Fade {
 
 impl Scene for Fade {
     fn record(&mut self, s: Size, time: f64) -> Option<Recording<'_>> {
-        let mut rec = Recording::new();
-        let target = &mut rec;
         let aa = self.options.anti_alias;
+        let mut rec = desktop(s, aa);
+        let target = &mut rec;
         let (w, h) = (s.width() as f32, s.height() as f32);
         let u = w.min(h) / 240.0;
-        desktop(target, s, aa);
         let id = Transform::identity();
         let tick = time.floor() as i64;
         // The card is shown for 12 ticks, hidden for 12: a pop, which frameless turns into
@@ -346,11 +342,10 @@ struct Layers {
 
 impl Scene for Layers {
     fn record(&mut self, s: Size, time: f64) -> Option<Recording<'_>> {
-        let mut rec = Recording::new();
-        let target = &mut rec;
         let aa = self.options.anti_alias;
+        let mut rec = desktop(s, aa);
+        let target = &mut rec;
         let (w, h) = (s.width() as f32, s.height() as f32);
-        desktop(target, s, aa);
         let mut rng = Rng(self.options.seed);
         for k in 0..10 {
             let (cx, cy) = (rng.unit() * w, rng.unit() * h);
@@ -402,11 +397,10 @@ impl Scene for Dashboard {
     }
 
     fn record(&mut self, s: Size, _time: f64) -> Option<Recording<'_>> {
-        let mut rec = Recording::new();
-        let target = &mut rec;
         let aa = self.options.anti_alias;
+        let mut rec = desktop(s, aa);
+        let target = &mut rec;
         let (w, h) = (s.width() as f32, s.height() as f32);
-        desktop(target, s, aa);
         let id = Transform::identity();
         let (cw, ch) = (w / Dashboard::COLUMNS as f32, h / Dashboard::ROWS as f32);
         let card = solid([236, 240, 246, 255], aa);

@@ -121,7 +121,10 @@ pub(super) fn line(x0: f32, y0: f32, x1: f32, y1: f32) -> Option<Path> {
     pb.finish()
 }
 
-pub(super) fn desktop(target: &mut Recording<'static>, s: Size, aa: bool) {
+/// A new recording that starts with the desktop backdrop over the whole `s` display: a
+/// vertical gradient (a flat colour if the gradient cannot be made).
+pub(super) fn desktop(s: Size, aa: bool) -> Recording<'static> {
+    let mut target = Recording::new();
     let (w, h) = (s.width() as f32, s.height() as f32);
     let bg = shaded(
         vertical_gradient(0.0, h, rgba(38, 70, 110, 255), rgba(18, 32, 52, 255)),
@@ -131,6 +134,7 @@ pub(super) fn desktop(target: &mut Recording<'static>, s: Size, aa: bool) {
     if let Some(rect) = Rect::from_xywh(0.0, 0.0, w, h) {
         target.fill_rect(rect, &bg, Transform::identity());
     }
+    target
 }
 
 /// A window of `ww x wh` at `(x, y)`: shadow, frame, title bar, buttons and text lines.

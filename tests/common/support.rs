@@ -62,3 +62,17 @@ impl SplitMix64 {
         (self.next() % u64::from(n.max(1))) as u32
     }
 }
+
+/// Knuth's 64-bit linear congruential generator, for reproducible random meshes.
+pub struct Lcg(pub u64);
+
+impl Lcg {
+    /// A number in `0.0..1.0` from the state's top 31 bits.
+    pub fn unit(&mut self) -> f32 {
+        self.0 = self
+            .0
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (self.0 >> 33) as f32 / (1u64 << 31) as f32
+    }
+}
