@@ -65,6 +65,10 @@ pub(super) struct Running {
     pub(super) hidden: bool,
     /// What egui knows of the window, and the events its viewport commands raised.
     pub(super) viewport: egui::ViewportInfo,
+    /// The window's state may have changed since `viewport` was read (it opened, moved,
+    /// resized, changed focus or scale). Reading it costs several X server round trips,
+    /// about 0.3 ms, so it is read again only then, not every egui frame.
+    pub(super) viewport_stale: bool,
     /// The theme the window's decorations were last given (a new window follows the system).
     pub(super) theme: egui::SystemTheme,
 }
@@ -132,6 +136,7 @@ impl<A: WindowApp> Runner<A> {
             repaint_at: None,
             hidden: inner.width == 0 || inner.height == 0,
             viewport: egui::ViewportInfo::default(),
+            viewport_stale: true,
             theme: egui::SystemTheme::SystemDefault,
         };
         resize_surface(&mut running, inner.width, inner.height)?;
@@ -156,7 +161,9 @@ impl<A: WindowApp> Runner<A> {
             r.wants_frame = false;
             let ctx = r.egui.egui_ctx().clone();
             let Some(input) = window_query(|| {
-                egui_winit::update_viewport_info(&mut r.viewport, &ctx, &r.window, false);
+                if std::mem::take(&mut r.viewport_stale) {
+                    egui_winit::update_viewport_info(&mut r.viewport, &ctx, &r.window, false);
+                }
                 let mut input = r.egui.take_egui_input(&r.window);
                 input
                     .viewports
@@ -264,6 +271,7 @@ fn resize_surface(r: &mut Running, width: u32, height: u32) -> Result<(), Error>
         return Ok(());
     };
     r.hidden = false;
+    r.viewport_stale = true;
     let size = Size::new(width, height)?;
     r.surface.resize(w, h).map_err(softbuffer_error)?;
     r.stage.compositor.resize(size);
@@ -320,6 +328,16 @@ impl<A: WindowApp> ApplicationHandler for Runner<A> {
             if is_input(&event) {
                 self.inputs.arrived(arrived);
             }
+        }
+        if matches!(
+            event,
+            WindowEvent::Moved(_)
+                | WindowEvent::Resized(_)
+                | WindowEvent::ScaleFactorChanged { .. }
+                | WindowEvent::Focused(_)
+                | WindowEvent::Occluded(_)
+        ) {
+            r.viewport_stale = true;
         }
         let result = match event {
             WindowEvent::CloseRequested => {
