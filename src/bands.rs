@@ -5,8 +5,10 @@
 //! samples, a resolve, a copy) gives the same bytes however the rows are cut, so the result
 //! does not depend on the number of threads.
 
-/// Bands are at least this many rows: below it a band costs more to hand out than to do.
-const MIN_ROWS: usize = 16;
+/// Bands hold at least this many pixels of work: below it a band costs more to hand out (a
+/// wake-up of the pool's threads) than to do, and a small display or region is done in one
+/// band on the calling thread.
+const MIN_PIXELS: usize = 16 * 1024;
 
 /// Bands are at most this many rows, so that a thread done early takes another band.
 /// Each band of the egui rasterizer walks the frame's batches once, so bands are not made
@@ -14,16 +16,17 @@ const MIN_ROWS: usize = 16;
 /// its paint 1.42x as fast as on one thread, at most 128 rows 1.58x (`peer --only threads`).
 const MAX_ROWS: usize = 128;
 
-/// The rows per band for `rows` rows: two bands a thread of the current pool (rayon's global
-/// one, or the one a caller's `ThreadPool::install` runs in), from [`MIN_ROWS`] to
-/// [`MAX_ROWS`] each; all of them in one band without the `parallel` feature or with one
-/// thread.
-pub(crate) fn rows_per_band(rows: usize) -> usize {
+/// The rows per band for `rows` rows of `row_pixels` pixels of work each: two bands a thread
+/// of the current pool (rayon's global one, or the one a caller's `ThreadPool::install` runs
+/// in), at most [`MAX_ROWS`] rows and at least [`MIN_PIXELS`] pixels each; all of them in one
+/// band without the `parallel` feature or with one thread.
+pub(crate) fn rows_per_band(rows: usize, row_pixels: usize) -> usize {
     let threads = threads();
     if threads <= 1 {
         return rows.max(1);
     }
-    rows.div_ceil(2 * threads).clamp(MIN_ROWS, MAX_ROWS)
+    let least = MIN_PIXELS.div_ceil(row_pixels.max(1));
+    rows.div_ceil(2 * threads).min(MAX_ROWS).max(least)
 }
 
 /// The threads work is spread over.

@@ -288,7 +288,7 @@ impl Compositor {
             crate::bands::for_each_band(
                 pixels,
                 width,
-                crate::bands::rows_per_band(rows),
+                crate::bands::rows_per_band(rows, width),
                 |_, band| band.fill(fill),
             );
             painter.paint_xrgb(pixels, size);

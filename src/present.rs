@@ -126,7 +126,7 @@ fn in_bands(
         return 0;
     }
     let written = AtomicUsize::new(0);
-    let per_band = crate::bands::rows_per_band(y1 - y0);
+    let per_band = crate::bands::rows_per_band(y1 - y0, width);
     crate::bands::for_each_band(
         &mut buffer[y0 * width..y1 * width],
         width,

@@ -126,7 +126,8 @@ fn in_bands(
     let width = display.size().width() as usize;
     let (y0, y1) = (rect.y0 as usize, rect.y1 as usize);
     let start = y0 / n * n;
-    let per_band = crate::bands::rows_per_band(y1 - start).next_multiple_of(n);
+    let per_band =
+        crate::bands::rows_per_band(y1 - start, rect.width() as usize).next_multiple_of(n);
     let written = AtomicU64::new(0);
     let rows = &mut display.pixels_mut()[start * width..y1 * width];
     crate::bands::for_each_band(rows, width, per_band, |row, band| {

@@ -180,7 +180,7 @@ impl PhaseTarget {
             return;
         }
         let rows = &mut self.data[py0 as usize * stride..py1 as usize * stride];
-        let per_band = crate::bands::rows_per_band((py1 - py0) as usize);
+        let per_band = crate::bands::rows_per_band((py1 - py0) as usize, px1 - px0);
         crate::bands::for_each_band(rows, stride, per_band, |_, band| {
             for row in band.chunks_exact_mut(stride) {
                 for px in row[px0 * 4..px1 * 4].chunks_exact_mut(4) {

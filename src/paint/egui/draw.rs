@@ -30,7 +30,7 @@ impl EguiRasterizer {
             return;
         }
         let data = &mut target.data_mut()[4 * stride * first..4 * stride * end];
-        let per_band = crate::bands::rows_per_band(end - first);
+        let per_band = crate::bands::rows_per_band(end - first, stride);
         crate::bands::for_each_band(data, 4 * stride, per_band, |row, band| {
             let (b0, b1) = (
                 (first + row) as i64,
@@ -92,7 +92,7 @@ impl EguiRasterizer {
             });
         }
         let width = size.width() as usize;
-        let per_band = crate::bands::rows_per_band(size.height() as usize);
+        let per_band = crate::bands::rows_per_band(size.height() as usize, width);
         crate::bands::for_each_band(pixels, width, per_band, |row, band| {
             let rows = (band.len() / width) as u32;
             let region = crate::PixelRect::from_xywh(0, row as u32, size.width(), rows);
