@@ -76,3 +76,8 @@ impl Lcg {
         (self.0 >> 33) as f32 / (1u64 << 31) as f32
     }
 }
+
+/// True under `FRAMELESS_LONG=1`: long cases then run ten times longer (or larger).
+pub fn long() -> bool {
+    std::env::var_os("FRAMELESS_LONG").is_some()
+}

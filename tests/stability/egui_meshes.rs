@@ -1,7 +1,7 @@
 //! Hard cases for the egui rasterizer: random meshes converge exactly for every grid, and
 //! huge or non-finite vertices never panic and leave the rest of the frame intact.
 //!
-//! `PROPTEST_CASES=2000 cargo test --release --all-features --test stability_egui` runs longer.
+//! `PROPTEST_CASES=2000 cargo test --release --all-features --test stability` runs longer.
 #![cfg(feature = "egui")]
 
 use egui::epaint::{self, ClippedPrimitive, Color32, Mesh, Primitive, Vertex};

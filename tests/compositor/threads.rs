@@ -11,16 +11,9 @@ use frameless::{
 };
 use proptest::prelude::*;
 
-#[path = "../examples/common/egui_scene.rs"]
-#[allow(
-    dead_code,
-    reason = "shared by the examples and tests, each uses a part"
-)]
-mod egui_scene;
+use crate::egui_scene;
 
-#[path = "common/support.rs"]
-#[allow(dead_code, reason = "shared by the tests, each uses a part")]
-mod support;
+use crate::support;
 
 const THREADS: [usize; 4] = [1, 2, 3, 8];
 

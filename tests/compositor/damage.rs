@@ -5,23 +5,11 @@
 use frameless::scenes::{self, Scene, SceneOptions};
 use frameless::{Compositor, Display, Grid, PixelRect, Settings, Size};
 
-#[path = "../examples/common/svg.rs"]
-#[allow(
-    dead_code,
-    reason = "shared by the examples and tests, each uses a part"
-)]
-mod svg;
+use crate::svg;
 
-#[path = "../examples/common/egui_scene.rs"]
-#[allow(
-    dead_code,
-    reason = "shared by the examples and tests, each uses a part"
-)]
-mod egui_scene;
+use crate::egui_scene;
 
-#[path = "common/support.rs"]
-#[allow(dead_code, reason = "shared by the tests, each uses a part")]
-mod support;
+use crate::support;
 
 use support::SplitMix64 as Rng;
 
@@ -415,7 +403,7 @@ fn regression_a_window_moving_across_a_tiny_display_damages_it() {
 
 /// A real SVG, not written for these tests: a plot plotters drew for the README (a white
 /// full-window background, anti-aliased lines and text).
-const PLOT_SVG: &[u8] = include_bytes!("../docs/accuracy/pareto-svg.svg");
+const PLOT_SVG: &[u8] = include_bytes!("../../docs/accuracy/pareto-svg.svg");
 
 /// One tick of a scene, its damage found one way or another.
 type SceneTick = fn(&mut Compositor, &mut dyn Scene) -> frameless::TickReport;

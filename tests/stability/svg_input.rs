@@ -6,12 +6,7 @@
 use frameless::scenes::Scene;
 use frameless::{Compositor, Grid, Settings, Size};
 
-#[path = "../examples/common/svg.rs"]
-#[allow(
-    dead_code,
-    reason = "shared by the examples and tests, each uses a part"
-)]
-mod svg;
+use crate::svg;
 
 /// A yellow marker circle at (32, 24) follows the hard element, to prove the rest renders.
 fn document(hard: &str) -> String {

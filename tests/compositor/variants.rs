@@ -7,12 +7,8 @@ use frameless::{
     Compositor, Display, Grid, Hole, HoleMode, PhaseTarget, Settings, Size, TemporalFilter, Variant,
 };
 
-#[path = "../examples/common/egui_scene.rs"]
-#[allow(
-    dead_code,
-    reason = "shared by the examples and tests, each uses a part"
-)]
-mod egui_scene;
+use crate::egui_scene;
+use crate::support::long;
 
 fn settings(n: u32, variant: Variant) -> Settings {
     Settings::new(Grid::new(n).unwrap()).with_variant(variant)
@@ -207,7 +203,10 @@ fn every_variant_refines_to_full_redraw_bit_for_bit_egui_and_tiny_skia() {
 
 #[test]
 fn the_semi_transparent_grid_settles_into_an_exact_cycle() {
-    // A still scene: displays repeat with period n^2, bit for bit, for 100,000 ticks.
+    // A still scene: displays repeat with period n^2, bit for bit, for 10,000 ticks at n = 2
+    // and 2,000 at n = 3 and 4 (ten times as many under FRAMELESS_LONG=1). The display and
+    // the phase are all the state a tick reads, so a period that repeats once repeats forever;
+    // the long run is there to catch state that is not supposed to exist.
     let size = Size::new(24, 18).unwrap();
     for n in 2..=4 {
         for filter in [TemporalFilter::Ramp, TemporalFilter::Gentle] {
@@ -226,7 +225,7 @@ fn the_semi_transparent_grid_settles_into_an_exact_cycle() {
                     c.display().clone()
                 })
                 .collect();
-            let ticks = if n == 2 { 100_000 } else { 20_000 };
+            let ticks = if n == 2 { 10_000 } else { 2_000 } * if long() { 10 } else { 1 };
             for k in 0..ticks {
                 c.tick(|t| scene.paint(t, 0.0));
                 assert!(

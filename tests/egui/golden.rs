@@ -8,12 +8,7 @@ use egui::epaint::{self, ClippedPrimitive, Color32, Mesh, Primitive, Vertex};
 use frameless::scenes::{self, Scene};
 use frameless::{Compositor, EguiRasterizer, Grid, RgbaImage, Settings, Size, diff};
 
-#[path = "../examples/common/egui_scene.rs"]
-#[allow(
-    dead_code,
-    reason = "shared by the examples and tests, each uses a part"
-)]
-mod egui_scene;
+use crate::egui_scene;
 use egui_scene::{EguiScene, EguiUi};
 
 fn settings(n: u32, scene: &dyn Scene) -> Settings {
@@ -234,7 +229,7 @@ fn egui_and_tiny_skia_draw_into_one_phase_in_one_tick() {
     // A tiny-skia rectangle, then a translucent egui rectangle over half of it, then a
     // tiny-skia square over the egui rectangle: each painter blends over what the other drew,
     // and every grid converges to full redraw. (Whole-pixel rectangles, so that tiny-skia's
-    // own rounding at the phase's resolution does not come in; see tests/convergence.rs.)
+    // own rounding at the phase's resolution does not come in; see tests/compositor/convergence.rs.)
     use tiny_skia::{FillRule, Paint, PathBuilder, Transform};
     let size = Size::new(64, 48).unwrap();
     let mut r = EguiRasterizer::new();

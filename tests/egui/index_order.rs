@@ -133,7 +133,7 @@ fn untextured_rasterizer() -> EguiRasterizer {
 
 /// A random flat convex fan (a regular polygon, jittered) and quads, as one mesh.
 fn random_mesh(seed: u64, sides: usize) -> Vec<ClippedPrimitive> {
-    let mut rng = support::Lcg(seed);
+    let mut rng = crate::support::Lcg(seed);
     let mut next = || rng.unit();
     let mut mesh = egui::Mesh::default();
     for _ in 0..3 {
@@ -210,45 +210,4 @@ proptest! {
             prop_assert!(c.display() == &full, "{:?}, n = {}", order, n);
         }
     }
-}
-
-#[path = "common/support.rs"]
-#[allow(dead_code, reason = "shared by the test binaries, each uses a part")]
-mod support;
-
-/// The benchmark against egui_software_backend (the `peer` example) runs, every order gives
-/// frameless the same image, and the two renderers agree within 8 levels almost everywhere.
-#[test]
-fn the_peer_benchmark_runs_and_every_order_draws_the_same_image() {
-    let run = std::process::Command::new(support::example("peer"))
-        .args(["--size", "480x300", "--rounds", "1", "--frames", "20"])
-        .output()
-        .expect("run the peer example (built by cargo test)");
-    let stdout = String::from_utf8_lossy(&run.stdout);
-    assert!(
-        run.status.success(),
-        "{stdout}\n{}",
-        String::from_utf8_lossy(&run.stderr)
-    );
-    assert!(
-        stdout.contains("frameless's images identical in every order: true"),
-        "{stdout}"
-    );
-    for row in [
-        "| natural (epaint 0.34) |",
-        "| epaint 0.37's fan order |",
-        "| frameless n = 4 + damage |",
-    ] {
-        assert!(stdout.contains(row), "{row} missing:\n{stdout}");
-    }
-    let far: usize = stdout
-        .split("more than 8 levels: ")
-        .nth(1)
-        .and_then(|rest| rest.split(' ').next())
-        .and_then(|n| n.parse().ok())
-        .expect("the count of pixels that differ");
-    assert!(
-        far < 480 * 300 / 100,
-        "{far} pixels differ by more than 8 levels"
-    );
 }

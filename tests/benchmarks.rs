@@ -1,6 +1,7 @@
-//! The accuracy/cost benchmark's `--quick` run: its table's structure and the invariants
-//! every method must show (full redraw has no error; refinement is exact; ratios are positive
-//! and finite; frameless is closer to the motion blur B(t) than full redraw is).
+//! The benchmarks run and show what they promise: the accuracy/cost benchmark's `--quick` run
+//! (its table's structure and the invariants every method must show: full redraw has no error;
+//! refinement is exact; ratios are positive and finite; frameless is closer to the motion blur
+//! B(t) than full redraw is), and the peer benchmark against egui_software_backend.
 #![cfg(all(feature = "scenes", feature = "egui", feature = "png"))]
 
 use std::collections::HashMap;
@@ -121,4 +122,41 @@ fn the_quick_run_shows_what_the_methods_promise() {
         let (f, r) = (part(get(scene, "n=2")), part(get(scene, "full redraw")));
         assert!(f < r, "{scene}: n=2 is {f} from B(t), full redraw {r}");
     }
+}
+
+/// The benchmark against egui_software_backend (the `peer` example) runs, every order gives
+/// frameless the same image, and the two renderers agree within 8 levels almost everywhere.
+#[test]
+fn the_peer_benchmark_runs_and_every_order_draws_the_same_image() {
+    let run = std::process::Command::new(support::example("peer"))
+        .args(["--size", "480x300", "--rounds", "1", "--frames", "20"])
+        .output()
+        .expect("run the peer example (built by cargo test)");
+    let stdout = String::from_utf8_lossy(&run.stdout);
+    assert!(
+        run.status.success(),
+        "{stdout}\n{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    assert!(
+        stdout.contains("frameless's images identical in every order: true"),
+        "{stdout}"
+    );
+    for row in [
+        "| natural (epaint 0.34) |",
+        "| epaint 0.37's fan order |",
+        "| frameless n = 4 + damage |",
+    ] {
+        assert!(stdout.contains(row), "{row} missing:\n{stdout}");
+    }
+    let far: usize = stdout
+        .split("more than 8 levels: ")
+        .nth(1)
+        .and_then(|rest| rest.split(' ').next())
+        .and_then(|n| n.parse().ok())
+        .expect("the count of pixels that differ");
+    assert!(
+        far < 480 * 300 / 100,
+        "{far} pixels differ by more than 8 levels"
+    );
 }

@@ -9,13 +9,7 @@ use frameless::scenes::{self, Scene, SceneOptions};
 use frameless::tiny_skia::{FillRule, Paint, PathBuilder, Rect, Stroke, Transform};
 use frameless::{Compositor, Grid, PhaseTarget, RgbaImage, Settings, Size, diff};
 
-#[path = "common/support.rs"]
-#[allow(dead_code, reason = "shared by the tests, each uses a part")]
-mod support;
-
-fn long() -> bool {
-    std::env::var_os("FRAMELESS_LONG").is_some()
-}
+use crate::support::{self, long};
 
 fn size(w: u32, h: u32) -> Size {
     Size::new(w, h).unwrap()

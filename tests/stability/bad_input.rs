@@ -7,9 +7,7 @@ use std::process::Command;
 use frameless::tiny_skia::{FillRule, Paint, Path, PathBuilder, Rect, Stroke, Transform};
 use frameless::{Canvas, Compositor, Error, Grid, Settings, Size};
 
-#[path = "common/support.rs"]
-#[allow(dead_code, reason = "shared by the tests, each uses a part")]
-mod support;
+use crate::support;
 
 fn paint(rgba: [u8; 4], anti_alias: bool) -> Paint<'static> {
     let mut p = Paint::default();

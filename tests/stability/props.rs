@@ -1,7 +1,7 @@
 //! Property tests over random shapes, sizes, transforms and grids. Each asserts an invariant
 //! of the convergence tests; failures found are frozen as named tests at the bottom.
 //!
-//! `PROPTEST_CASES=2000 cargo test --release --test stability_props` runs longer.
+//! `PROPTEST_CASES=2000 cargo test --release --test stability` runs longer.
 
 use frameless::tiny_skia::{FillRule, Paint, PathBuilder, Rect, Stroke, Transform};
 use frameless::{Compositor, Grid, PhaseTarget, RgbaImage, Settings, Size, diff};
