@@ -8,7 +8,7 @@ use crate::display::Display;
 use crate::error::Error;
 use crate::geometry::{PixelRect, Size};
 use crate::grid::Grid;
-use crate::paint::Painter;
+use crate::paint::PhasePainter;
 #[cfg(feature = "tiny-skia")]
 use crate::paint::recording::Signature;
 use crate::permutations::Permutations;
@@ -210,12 +210,16 @@ impl Compositor {
     /// it into the display. An idle tick (nothing owed) calls nothing. Without damage
     /// tracking, this is one call that paints a phase of the whole display.
     pub fn tick(&mut self, mut paint: impl FnMut(&mut PhaseTarget)) -> TickReport {
-        self.tick_with(&mut paint)
+        self.tick_core(&mut paint, None)
     }
 
-    /// [`Compositor::tick`] with a [`Painter`], which can say that it converges exactly (the
-    /// [`EguiRasterizer`](crate::EguiRasterizer) does), so that refining it is skipped.
-    pub fn tick_with<P: Painter + ?Sized>(&mut self, painter: &mut P) -> TickReport {
+    /// The same tick with any [`PhasePainter`]: the
+    /// [`EguiRasterizer`](crate::EguiRasterizer) (`&mut rasterizer`) or a type of yours, whose
+    /// [`Capabilities`](crate::Capabilities) decide what is refined and whether a 1 x 1 grid
+    /// paints straight into the display. `tick(f)` is `tick_with(&mut f)`; it exists because a
+    /// closure passed where only `PhasePainter` is asked for cannot have its argument's type
+    /// inferred.
+    pub fn tick_with<P: PhasePainter + ?Sized>(&mut self, painter: &mut P) -> TickReport {
         self.tick_core(painter, None)
     }
 
@@ -232,7 +236,7 @@ impl Compositor {
         self.tick_core(&mut serial, Some(&paint))
     }
 
-    fn tick_core<P: Painter + ?Sized>(
+    fn tick_core<P: PhasePainter + ?Sized>(
         &mut self,
         painter: &mut P,
         shared: Option<Shared<'_>>,
@@ -248,10 +252,11 @@ impl Compositor {
         let fill = self.needs_fill;
         // The regular grid shows a strided painter's samples as they are; the randomized one
         // too, for a painter that samples where each phase pixel is resolved.
-        let exact = painter.converges_exactly()
+        let caps = painter.capabilities();
+        let exact = caps.converges_exactly
             && match self.settings.variant {
                 Variant::Regular => true,
-                Variant::Random { .. } => painter.samples_where_resolved(),
+                Variant::Random { .. } => caps.samples_where_resolved,
                 _ => false,
             };
         self.tiles.plan(tick, phase, fill, exact, &mut regions);
@@ -276,7 +281,7 @@ impl Compositor {
         let whole = PixelRect::of_size(self.display.size());
         let direct = self.settings.grid.n() == 1
             && self.settings.variant == Variant::Regular
-            && painter.paints_xrgb()
+            && caps.paints_xrgb
             && regions.len() == 1
             && regions[0].rect == whole;
         if direct {
@@ -573,12 +578,14 @@ mod tests {
         lit: F,
     }
 
-    impl<F: Fn(usize, usize) -> bool> Painter for Words<F> {
+    impl<F: Fn(usize, usize) -> bool> PhasePainter for Words<F> {
         fn paint(&mut self, _: &mut PhaseTarget) {
             panic!("a 1 x 1 grid paints whole-display ticks straight into the display");
         }
-        fn paints_xrgb(&self) -> bool {
-            true
+        fn capabilities(&self) -> crate::Capabilities {
+            let mut caps = crate::Capabilities::NONE;
+            caps.paints_xrgb = true;
+            caps
         }
         fn paint_xrgb(&mut self, pixels: &mut [u32], size: Size) {
             assert_eq!(pixels.len(), size.area());

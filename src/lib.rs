@@ -101,13 +101,13 @@ pub use error::Error;
 pub use geometry::{PixelRect, Size};
 pub use grid::{Grid, Phase};
 pub use image::RgbaImage;
-pub use paint::Painter;
 #[cfg(feature = "egui")]
 pub use paint::egui::{EguiRasterizer, FrameStats};
 #[cfg(feature = "tiny-skia")]
 pub use paint::recording::Recording;
 #[cfg(feature = "tiny-skia")]
 pub use paint::tiny_skia::Canvas;
+pub use paint::{Capabilities, PhasePainter};
 pub use pixel::Rgba;
 pub use plan::{Region, TickPlan, Treatment};
 pub use present::PresentStats;

@@ -38,17 +38,12 @@ pub trait Scene {
         [0, 0, 0, 255]
     }
 
-    /// True when the scene's painter converges bit for bit without refinement (see
-    /// [`Painter::converges_exactly`](crate::Painter::converges_exactly)). Default: `false`.
-    fn converges_exactly(&self) -> bool {
-        false
-    }
-
-    /// True when the scene's painter samples where each phase pixel is resolved (see
-    /// [`Painter::samples_where_resolved`](crate::Painter::samples_where_resolved)).
-    /// Default: `false`.
-    fn samples_where_resolved(&self) -> bool {
-        false
+    /// What the scene's painter can do beyond painting phases
+    /// ([`PhasePainter::capabilities`](crate::PhasePainter::capabilities)); a scene paints
+    /// phases only, so [`paints_xrgb`](crate::Capabilities::paints_xrgb) is not used.
+    /// Default: [`Capabilities::NONE`](crate::Capabilities::NONE).
+    fn capabilities(&self) -> crate::Capabilities {
+        crate::Capabilities::NONE
     }
 
     /// What of a `size` display may differ between the scene at time `from` and at time `to`,
@@ -96,18 +91,17 @@ pub fn tick_auto(compositor: &mut Compositor, scene: &mut dyn Scene) -> TickRepo
 /// A scene painting at each tick's own time.
 struct ScenePainter<'a>(&'a mut dyn Scene);
 
-impl crate::Painter for ScenePainter<'_> {
+impl crate::PhasePainter for ScenePainter<'_> {
     fn paint(&mut self, target: &mut PhaseTarget) {
         let time = target.tick() as f64;
         self.0.paint(target, time);
     }
 
-    fn converges_exactly(&self) -> bool {
-        self.0.converges_exactly()
-    }
-
-    fn samples_where_resolved(&self) -> bool {
-        self.0.samples_where_resolved()
+    fn capabilities(&self) -> crate::Capabilities {
+        // A scene has no full-resolution path of its own.
+        let mut caps = self.0.capabilities();
+        caps.paints_xrgb = false;
+        caps
     }
 }
 

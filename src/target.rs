@@ -262,7 +262,7 @@ impl PhaseTarget {
     /// ([`Variant::Random`](crate::Variant)), where it is the pixel of its block that this
     /// phase writes. A painter that shades each phase pixel as the display pixel at this
     /// position (and says so with
-    /// [`Painter::samples_where_resolved`](crate::Painter::samples_where_resolved), as the
+    /// [`Capabilities::samples_where_resolved`](crate::Capabilities::samples_where_resolved), as the
     /// egui rasterizer does) converges exactly under that grid too.
     pub fn resolved_position(&self, x: u32, y: u32) -> (u32, u32) {
         match &self.permutations {

@@ -280,15 +280,11 @@ impl EguiScene {
 }
 
 impl Scene for EguiScene {
-    /// The egui rasterizer samples exact pixel centres: nothing needs refining.
-    fn converges_exactly(&self) -> bool {
-        true
-    }
-
-    /// It samples where the randomized grid resolves each phase pixel, exact there too (unless
-    /// made to scatter: [`EguiScene::scattering_random_grid`]).
-    fn samples_where_resolved(&self) -> bool {
-        frameless::Painter::samples_where_resolved(&self.rasterizer)
+    /// The egui rasterizer samples exact pixel centres, so nothing needs refining, and where
+    /// the randomized grid resolves each phase pixel (unless made to scatter:
+    /// [`EguiScene::scattering_random_grid`]).
+    fn capabilities(&self) -> frameless::Capabilities {
+        self.rasterizer.capabilities()
     }
 
     /// Exactly what changed between the egui frames at `from` and `to`

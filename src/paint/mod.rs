@@ -2,50 +2,79 @@
 
 use crate::target::PhaseTarget;
 
-/// Something that draws a tick into a [`PhaseTarget`]: any `FnMut(&mut PhaseTarget)`, the
-/// [`EguiRasterizer`](crate::EguiRasterizer) (`&mut rasterizer`), or a type of yours.
+/// What a painter can do beyond drawing the scene, as one value: the compositor reads it once
+/// a tick and leaves out the work it makes unnecessary. The default, [`Capabilities::NONE`],
+/// is the paper's offset method (tiny-skia's case): phases are painted and scattered, and a
+/// still display is refined to full resolution.
 ///
-/// A tick may call [`paint`](Painter::paint) several times, once per region that needs work,
-/// each time with [`PhaseTarget::clip`] set to that region, and with a full-resolution target
-/// (a 1 x 1 grid) for regions that are refined or crisp. It must draw the same scene each time
-/// within one tick.
-pub trait Painter {
+/// The struct may gain fields; start from a constant and set what applies:
+/// ```
+/// let mut caps = frameless::Capabilities::NONE;
+/// caps.converges_exactly = true;
+/// ```
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[non_exhaustive]
+pub struct Capabilities {
+    /// The painter's phases converge bit for bit to its full-resolution render, as a strided
+    /// rasterizer's do (it samples exactly the display pixel centres): what it painted is not
+    /// refined.
+    pub converges_exactly: bool,
+    /// The painter shades each phase pixel as the display pixel
+    /// [`PhaseTarget::resolved_position`] names, rather than at the regular phase's position:
+    /// under the randomized grid its samples are then exact, and with
+    /// [`converges_exactly`](Capabilities::converges_exactly) nothing needs refining there
+    /// either.
+    pub samples_where_resolved: bool,
+    /// The painter can draw a whole frame at full resolution straight into `0x00RRGGBB` words
+    /// ([`PhasePainter::paint_xrgb`]): a 1 x 1 grid then paints whole-display ticks that way,
+    /// with no phase image and no resolve.
+    pub paints_xrgb: bool,
+}
+
+impl Capabilities {
+    /// Nothing beyond painting phases: the paper's offset method.
+    pub const NONE: Capabilities = Capabilities {
+        converges_exactly: false,
+        samples_where_resolved: false,
+        paints_xrgb: false,
+    };
+
+    /// A strided rasterizer that samples the display pixel centres where they are resolved
+    /// and writes the display's format: the [`EguiRasterizer`](crate::EguiRasterizer)'s.
+    pub const STRIDED: Capabilities = Capabilities {
+        converges_exactly: true,
+        samples_where_resolved: true,
+        paints_xrgb: true,
+    };
+}
+
+/// Something that draws a tick into a [`PhaseTarget`]: any `FnMut(&mut PhaseTarget)`, the
+/// [`EguiRasterizer`](crate::EguiRasterizer), or a type of yours, ticked by
+/// [`Compositor::tick_with`](crate::Compositor::tick_with).
+///
+/// A tick may call [`paint`](PhasePainter::paint) several times, once per region that needs
+/// work, each time with [`PhaseTarget::clip`] set to that region, and with a full-resolution
+/// target (a 1 x 1 grid) for regions that are refined or crisp. It must draw the same scene
+/// each time within one tick.
+pub trait PhasePainter {
     /// Draws the scene, as it is at [`PhaseTarget::tick`], into `target`.
     fn paint(&mut self, target: &mut PhaseTarget);
 
-    /// True when this painter's phases converge bit for bit to its full-resolution render,
-    /// as a strided rasterizer's do (it samples exactly the display pixel centres): the
-    /// compositor then skips refining what it painted. Default: `false` (tiny-skia's offset
-    /// method converges to a softer image, and refinement makes it exact).
-    fn converges_exactly(&self) -> bool {
-        false
-    }
-
-    /// True when this painter shades each phase pixel as the display pixel
-    /// [`PhaseTarget::resolved_position`] names, rather than at the regular phase's
-    /// position: under the randomized grid its samples are then exact, and with
-    /// [`converges_exactly`](Painter::converges_exactly) nothing needs refining there either.
-    /// Default: `false` (the regular phase is painted and scattered, the paper's method).
-    fn samples_where_resolved(&self) -> bool {
-        false
-    }
-
-    /// True when this painter can also draw a whole frame at full resolution straight into
-    /// `0x00RRGGBB` words ([`paint_xrgb`](Painter::paint_xrgb)): a 1 x 1 grid then paints
-    /// whole-display ticks that way, with no phase image and no resolve. Default: `false`.
-    fn paints_xrgb(&self) -> bool {
-        false
+    /// What this painter can do beyond [`paint`](PhasePainter::paint). Default:
+    /// [`Capabilities::NONE`].
+    fn capabilities(&self) -> Capabilities {
+        Capabilities::NONE
     }
 
     /// Draws the scene at full resolution over `pixels` (`0x00RRGGBB`, rows of
     /// `size.width()`, already cleared to the background). Called only when
-    /// [`paints_xrgb`](Painter::paints_xrgb) is true.
+    /// [`Capabilities::paints_xrgb`] is set.
     fn paint_xrgb(&mut self, pixels: &mut [u32], size: crate::geometry::Size) {
         let _ = (pixels, size);
     }
 }
 
-impl<F: FnMut(&mut PhaseTarget)> Painter for F {
+impl<F: FnMut(&mut PhaseTarget)> PhasePainter for F {
     fn paint(&mut self, target: &mut PhaseTarget) {
         self(target)
     }

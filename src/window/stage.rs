@@ -15,23 +15,15 @@ struct Timed<'a, P: ?Sized> {
     spent: Duration,
 }
 
-impl<P: crate::Painter + ?Sized> crate::Painter for Timed<'_, P> {
+impl<P: crate::PhasePainter + ?Sized> crate::PhasePainter for Timed<'_, P> {
     fn paint(&mut self, target: &mut crate::PhaseTarget) {
         let start = Instant::now();
         self.painter.paint(target);
         self.spent += start.elapsed();
     }
 
-    fn converges_exactly(&self) -> bool {
-        self.painter.converges_exactly()
-    }
-
-    fn samples_where_resolved(&self) -> bool {
-        self.painter.samples_where_resolved()
-    }
-
-    fn paints_xrgb(&self) -> bool {
-        self.painter.paints_xrgb()
+    fn capabilities(&self) -> crate::Capabilities {
+        self.painter.capabilities()
     }
 
     fn paint_xrgb(&mut self, pixels: &mut [u32], size: Size) {
@@ -135,7 +127,7 @@ impl Stage {
         let below = app.damage_below(c.size());
         c.add_damage(&below);
         let exact = app.exact_random_grid();
-        if exact != crate::Painter::samples_where_resolved(&self.rasterizer) {
+        if exact != self.rasterizer.capabilities().samples_where_resolved {
             // What was painted the other way is painted again.
             self.rasterizer.set_exact_random_grid(exact);
             c.damage_all();

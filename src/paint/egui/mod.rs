@@ -341,6 +341,15 @@ impl EguiRasterizer {
         }
     }
 
+    /// What the rasterizer can do as a painter: [`Capabilities::STRIDED`](crate::Capabilities::STRIDED),
+    /// without sampling where resolved once made to scatter the randomized grid
+    /// ([`set_exact_random_grid(false)`](EguiRasterizer::set_exact_random_grid)).
+    pub fn capabilities(&self) -> crate::Capabilities {
+        let mut caps = crate::Capabilities::STRIDED;
+        caps.samples_where_resolved = !self.scattered_random_grid;
+        caps
+    }
+
     /// How the frame given to [`set_frame`](EguiRasterizer::set_frame) is drawn: how many
     /// triangles took each fast path. For checking that a mesh producer's output reaches
     /// them (a tessellator's index order does not matter; its geometry does).
@@ -398,21 +407,13 @@ pub struct FrameStats {
 /// The rasterizer paints the frame given to [`set_frame`](EguiRasterizer::set_frame), and
 /// converges exactly: it samples the display pixel centres of each phase, so nothing it
 /// paints needs refining. Tick with `compositor.tick_with(&mut rasterizer)`.
-impl crate::Painter for EguiRasterizer {
+impl crate::PhasePainter for EguiRasterizer {
     fn paint(&mut self, target: &mut PhaseTarget) {
         self.paint_frame(target);
     }
 
-    fn converges_exactly(&self) -> bool {
-        true
-    }
-
-    fn samples_where_resolved(&self) -> bool {
-        !self.scattered_random_grid
-    }
-
-    fn paints_xrgb(&self) -> bool {
-        true
+    fn capabilities(&self) -> crate::Capabilities {
+        EguiRasterizer::capabilities(self)
     }
 
     fn paint_xrgb(&mut self, pixels: &mut [u32], size: Size) {
