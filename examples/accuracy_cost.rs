@@ -13,10 +13,10 @@ use std::process::ExitCode;
 use std::time::Instant;
 
 use clap::Parser;
-use frameless::scenes::{self, Scene, SceneOptions};
-use frameless::{
-    Compositor, Grid, Hole, HoleMode, RgbaImage, Settings, Size, TemporalFilter, Variant, diff,
-};
+use frameless::testing::scenes::{self, Scene, SceneOptions};
+use frameless::testing::{RgbaImage, diff};
+use frameless::variant::{Hole, HoleMode, TemporalFilter};
+use frameless::{Compositor, Grid, Settings, Size, Variant};
 
 #[path = "common/cli.rs"]
 #[allow(dead_code, reason = "shared by the examples, each uses a part")]

@@ -15,7 +15,7 @@
 use std::time::Instant;
 
 use clap::Parser;
-use frameless::scenes::{self, Scene, SceneOptions};
+use frameless::testing::scenes::{self, Scene, SceneOptions};
 use frameless::{Compositor, Grid, Settings, Size, TickReport};
 
 #[path = "common/cli.rs"]

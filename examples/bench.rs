@@ -9,11 +9,11 @@ use std::process::ExitCode;
 use std::time::{Duration, Instant};
 
 use clap::Parser;
-use frameless::scenes::{self, SceneOptions};
 use frameless::stages::{ResolveMode, resolve};
-use frameless::{
-    Compositor, Grid, Hole, HoleMode, RgbaImage, Settings, Size, TemporalFilter, Variant, diff,
-};
+use frameless::testing::scenes::{self, SceneOptions};
+use frameless::testing::{RgbaImage, diff};
+use frameless::variant::{Hole, HoleMode, TemporalFilter};
+use frameless::{Compositor, Grid, Settings, Size, Variant};
 
 #[path = "common/cli.rs"]
 #[allow(dead_code, reason = "shared by the examples, each uses a part")]

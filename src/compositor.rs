@@ -4,7 +4,7 @@
 mod recorded;
 
 use crate::damage::Damage;
-use crate::display::Display;
+use crate::display::DisplayImage;
 use crate::error::Error;
 use crate::geometry::{PixelRect, Size};
 use crate::grid::Grid;
@@ -64,7 +64,7 @@ pub struct Compositor {
     /// The full-resolution image that refined and crisp regions are painted into, made when
     /// first needed.
     full: Option<PhaseTarget>,
-    display: Display,
+    display: DisplayImage,
     needs_fill: bool,
     presents: PresentTracker,
     tiles: Tiles,
@@ -93,7 +93,7 @@ impl Compositor {
             settings,
             target: PhaseTarget::new(size, settings.grid),
             full: None,
-            display: Display::new(size, background_pixel(settings.background)),
+            display: DisplayImage::new(size, background_pixel(settings.background)),
             needs_fill: true,
             presents: PresentTracker::default(),
             tiles,
@@ -536,7 +536,7 @@ impl Compositor {
     }
 
     /// The display as it stands after the last tick.
-    pub fn display(&self) -> &Display {
+    pub fn display(&self) -> &DisplayImage {
         &self.display
     }
 

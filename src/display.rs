@@ -8,15 +8,15 @@ use crate::geometry::Size;
 /// display is opaque: the resolve step composites premultiplied phase pixels over black, so a
 /// transparent phase pixel shows as black.
 #[derive(Clone, PartialEq, Eq)]
-pub struct Display {
+pub struct DisplayImage {
     size: Size,
     pixels: Vec<u32>,
 }
 
-impl Display {
+impl DisplayImage {
     /// A display of `size` filled with one `0x00RRGGBB` colour.
-    pub fn new(size: Size, fill: u32) -> Display {
-        Display {
+    pub fn new(size: Size, fill: u32) -> DisplayImage {
+        DisplayImage {
             size,
             pixels: vec![fill & 0x00ff_ffff; size.area()],
         }
@@ -68,13 +68,13 @@ impl Display {
 }
 
 /// A summary (size and a checksum of the pixels), not millions of numbers: an `assert_eq!`
-/// between displays stays readable. Compare with [`diff::compare`](crate::diff::compare) to
+/// between displays stays readable. Compare with [`diff::compare`](crate::testing::diff::compare) to
 /// see where they differ.
-impl std::fmt::Debug for Display {
+impl std::fmt::Debug for DisplayImage {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         write!(
             f,
-            "Display {{ {}x{}, checksum {:016x} }}",
+            "DisplayImage {{ {}x{}, checksum {:016x} }}",
             self.size.width(),
             self.size.height(),
             checksum(self.pixels.iter().flat_map(|p| p.to_le_bytes()))

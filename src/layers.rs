@@ -16,9 +16,7 @@ const LAYERS: &[&[&str]] = &[
     &["settings"],
     &["paint"],
     &["compositor"],
-    &["image"],
-    &["diff"],
-    &["scenes", "kittest", "window"],
+    &["testing", "kittest", "window"],
 ];
 
 /// The line of module `name` in [`LAYERS`].

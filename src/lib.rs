@@ -9,7 +9,7 @@
 //!
 //! A tick flows through one module per stage: [`schedule`](stages::Schedule) picks the phase, the
 //! [`PhaseTarget`] holds the phase image and its sample grid, painters draw into it (tiny-skia
-//! through [`Canvas`]), the resolve step scatters it into the [`Display`], and
+//! through [`Canvas`]), the resolve step scatters it into the [`DisplayImage`], and
 //! [`Compositor::present_into`] copies what a window buffer lacks.
 //!
 //! # How the modules layer
@@ -26,7 +26,7 @@
 //!    `blended`, `hole`), then `raster` (the strided scan converter)
 //! 6. `settings`, then `paint` (the tiny-skia canvas and recording, the egui rasterizer)
 //! 7. `compositor`, which runs a tick through all of the above
-//! 8. tools and runners: `image`, then `diff`; `scenes`, `kittest`, `window`
+//! 8. tools and runners: `testing` (images, `diff`, `scenes`), `kittest`, `window`
 //!
 //! ```
 //! # #[cfg(feature = "tiny-skia")] {
@@ -56,8 +56,8 @@
 //! - `parallel` (default): bands of rows painted by the egui rasterizer on every thread of
 //!   rayon's pool (the global one, or yours inside `ThreadPool::install`); the same bytes at
 //!   every thread count.
-//! - `scenes`: the built-in demo scenes (`scenes`) of the renderer, benchmarks and tests.
-//! - `png` (default): PNG files for [`RgbaImage`].
+//! - `scenes`: the built-in demo scenes (`testing::scenes`) of the renderer, benchmarks and tests.
+//! - `png` (default): PNG files for [`testing::RgbaImage`].
 //! - `egui`: the strided egui mesh rasterizer, `EguiRasterizer`.
 //! - `window`: `window::run_egui`, a winit + softbuffer window for unmodified egui apps.
 //! - `kittest`: `kittest::Renderer`, CPU snapshots for egui_kittest test suites.
@@ -65,12 +65,10 @@
 mod bands;
 mod compositor;
 mod damage;
-pub mod diff;
 mod display;
 mod error;
 mod geometry;
 mod grid;
-mod image;
 #[cfg(feature = "kittest")]
 pub mod kittest;
 #[cfg(test)]
@@ -84,39 +82,39 @@ mod present;
 #[cfg_attr(not(feature = "egui"), allow(dead_code, unused_imports))]
 mod raster;
 mod resolve;
-#[cfg(feature = "scenes")]
-pub mod scenes;
 mod schedule;
 mod settings;
 mod target;
+pub mod testing;
 mod tiles;
-mod variant;
+pub mod variant;
 #[cfg(feature = "window")]
 pub mod window;
 
 pub use compositor::{Compositor, Settings, TickReport};
 pub use damage::Damage;
-pub use display::Display;
+pub use display::DisplayImage;
 pub use error::Error;
 pub use geometry::{PixelRect, Size};
 pub use grid::{Grid, Phase};
-pub use image::RgbaImage;
 #[cfg(feature = "egui")]
-pub use paint::egui::{EguiRasterizer, FrameStats};
+pub use paint::egui::EguiRasterizer;
 #[cfg(feature = "tiny-skia")]
 pub use paint::recording::Recording;
 #[cfg(feature = "tiny-skia")]
 pub use paint::tiny_skia::Canvas;
 pub use paint::{Capabilities, PhasePainter};
 pub use pixel::Rgba;
-pub use plan::{Region, TickPlan, Treatment};
 pub use present::PresentStats;
 pub use target::PhaseTarget;
-pub use variant::{Hole, HoleMode, TemporalFilter, Variant};
+pub use variant::Variant;
 
-/// The stages of a tick, for driving them by hand or measuring them one by one: the
-/// [`Compositor`] runs them for you.
+/// The stages of a tick and what they produce, for driving them by hand, measuring them one by
+/// one or inspecting a tick: the [`Compositor`] runs them for you.
 pub mod stages {
+    #[cfg(feature = "egui")]
+    pub use crate::paint::egui::FrameStats;
+    pub use crate::plan::{Region, TickPlan, Treatment};
     pub use crate::resolve::{ResolveMode, resolve};
     pub use crate::schedule::Schedule;
     pub use crate::target::PhaseTransform;

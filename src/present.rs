@@ -1,6 +1,6 @@
 //! Present: copies the display into a window buffer, only the pixels the buffer lacks.
 
-use crate::display::Display;
+use crate::display::DisplayImage;
 use crate::error::Error;
 use crate::geometry::PixelRect;
 use crate::grid::{Grid, Phase};
@@ -58,7 +58,7 @@ impl PresentTracker {
 
     pub(crate) fn present(
         &mut self,
-        display: &Display,
+        display: &DisplayImage,
         grid: Grid,
         buffer: &mut [u32],
         age: u8,
@@ -138,7 +138,7 @@ fn in_bands(
     written.into_inner()
 }
 
-fn copy_rect(display: &Display, rect: PixelRect, buffer: &mut [u32]) -> usize {
+fn copy_rect(display: &DisplayImage, rect: PixelRect, buffer: &mut [u32]) -> usize {
     let width = display.size().width() as usize;
     let rect = rect.intersect(&PixelRect::of_size(display.size()));
     let (x0, x1) = (rect.x0 as usize, rect.x1 as usize);
@@ -159,7 +159,7 @@ fn copy_rect(display: &Display, rect: PixelRect, buffer: &mut [u32]) -> usize {
 }
 
 fn copy_phase(
-    display: &Display,
+    display: &DisplayImage,
     n: u32,
     phase: Phase,
     rect: PixelRect,

@@ -10,7 +10,7 @@ mod regular;
 pub(crate) use hole::hole_bounds;
 use regular::{fill, scatter};
 
-use crate::display::Display;
+use crate::display::DisplayImage;
 use crate::geometry::PixelRect;
 use crate::grid::Phase;
 use crate::target::PhaseTarget;
@@ -35,7 +35,7 @@ pub enum ResolveMode {
 ///
 /// # Panics
 /// If `target` was made for a display of another size.
-pub fn resolve(target: &PhaseTarget, display: &mut Display, mode: ResolveMode) {
+pub fn resolve(target: &PhaseTarget, display: &mut DisplayImage, mode: ResolveMode) {
     let whole = PixelRect::of_size(display.size());
     resolve_region(target, display, mode, whole);
 }
@@ -45,7 +45,7 @@ pub fn resolve(target: &PhaseTarget, display: &mut Display, mode: ResolveMode) {
 /// Returns the display pixels written.
 pub(crate) fn resolve_region(
     target: &PhaseTarget,
-    display: &mut Display,
+    display: &mut DisplayImage,
     mode: ResolveMode,
     rect: PixelRect,
 ) -> u64 {
@@ -77,7 +77,7 @@ pub(crate) fn resolve_region(
 /// display pixels written. For [`Variant::Random`] the target holds the permutations.
 pub(crate) fn resolve_variant(
     target: &PhaseTarget,
-    display: &mut Display,
+    display: &mut DisplayImage,
     variant: &Variant,
     rect: PixelRect,
     phase: Phase,
@@ -117,7 +117,7 @@ struct Rows<'a> {
 /// band whole blocks of `n` rows (so a block is never split), `band` holding the display's
 /// rows from `first_row` on and `rect` cut down to them. Returns the pixels written.
 fn in_bands(
-    display: &mut Display,
+    display: &mut DisplayImage,
     rect: PixelRect,
     n: usize,
     work: impl Fn(&mut [u32], usize, usize, PixelRect) -> u64 + Sync,
@@ -145,7 +145,7 @@ fn in_bands(
 
 /// Copies the pixels of `rect` from a full-resolution (1 x 1 grid) target into the display.
 /// Returns the pixels written.
-pub(crate) fn copy_full(target: &PhaseTarget, display: &mut Display, rect: PixelRect) -> u64 {
+pub(crate) fn copy_full(target: &PhaseTarget, display: &mut DisplayImage, rect: PixelRect) -> u64 {
     debug_assert_eq!(target.grid().n(), 1);
     let rect = rect.intersect(&PixelRect::of_size(display.size()));
     if rect.is_empty() {
@@ -178,7 +178,7 @@ mod tests {
                 let grid = Grid::new(n).unwrap();
                 for k in 0..grid.phase_count() {
                     let t = target_with_ramp(size, grid, k);
-                    let mut d = Display::new(size, 0xdead);
+                    let mut d = DisplayImage::new(size, 0xdead);
                     resolve(&t, &mut d, ResolveMode::Scatter);
                     let phase = grid.phase(k);
                     for y in 0..h {
@@ -204,7 +204,7 @@ mod tests {
         for n in 2..=4 {
             let grid = Grid::new(n).unwrap();
             let t = target_with_ramp(size, grid, 1);
-            let mut d = Display::new(size, 0xdead);
+            let mut d = DisplayImage::new(size, 0xdead);
             resolve(&t, &mut d, ResolveMode::Fill);
             for y in 0..5 {
                 for x in 0..7 {

@@ -5,7 +5,7 @@ use std::time::{Duration, Instant};
 
 use winit::event_loop::EventLoop;
 
-use crate::display::Display;
+use crate::display::DisplayImage;
 use crate::error::Error;
 use crate::geometry::Size;
 use crate::grid::Grid;
@@ -74,7 +74,7 @@ pub struct RunReport {
     /// this is about `1/n^2` of the window per tick.
     pub pixels_presented: u64,
     /// The display as last presented, if anything was.
-    pub display: Option<Display>,
+    pub display: Option<DisplayImage>,
     /// How long the run lasted: from the window's opening to its closing ([`run_offscreen`]:
     /// the time of its simulated 60 Hz clock).
     pub elapsed: Duration,

@@ -165,10 +165,10 @@ fn the_shell_drags_a_window_shows_on_screen_what_it_presented_and_closes_cleanly
     std::thread::sleep(Duration::from_millis(1500));
     support::grab_screen(&screen, (0, 0), 1100, 720);
     close_and_wait(shell, &window);
-    let presented = frameless::RgbaImage::load_png(&presented).unwrap();
-    let screen = frameless::RgbaImage::load_png(&screen).unwrap();
+    let presented = frameless::testing::RgbaImage::load_png(&presented).unwrap();
+    let screen = frameless::testing::RgbaImage::load_png(&screen).unwrap();
     // The X server shows exactly what the shell presented (buffer-age presents included).
-    let c = frameless::diff::compare(&presented, &screen).unwrap();
+    let c = frameless::testing::diff::compare(&presented, &screen).unwrap();
     assert_eq!(
         c.differing_pixels, 0,
         "screen and presented display differ: {c}"
@@ -248,11 +248,11 @@ fn the_shell_survives_resizing_unmapping_and_rapid_switching_while_dragging() {
     std::thread::sleep(Duration::from_secs(7));
     support::grab_screen(&screen, (0, 0), 1000, 640);
     close_and_wait(shell, &window);
-    let presented = frameless::RgbaImage::load_png(&presented).unwrap();
+    let presented = frameless::testing::RgbaImage::load_png(&presented).unwrap();
     let s = presented.size();
     assert_eq!((s.width(), s.height()), (1000, 640));
-    let screen = frameless::RgbaImage::load_png(&screen).unwrap();
-    let c = frameless::diff::compare(&presented, &screen).unwrap();
+    let screen = frameless::testing::RgbaImage::load_png(&screen).unwrap();
+    let c = frameless::testing::diff::compare(&presented, &screen).unwrap();
     assert_eq!(
         c.differing_pixels, 0,
         "screen and presented display differ: {c}"
@@ -338,8 +338,8 @@ fn the_screen_shows_what_the_headless_render_of_the_same_input_shows() {
         "{}",
         String::from_utf8_lossy(&run.stderr)
     );
-    let screen = frameless::RgbaImage::load_png(&screen).unwrap();
-    let headless = frameless::RgbaImage::load_png(&headless).unwrap();
+    let screen = frameless::testing::RgbaImage::load_png(&screen).unwrap();
+    let headless = frameless::testing::RgbaImage::load_png(&headless).unwrap();
     // The desktop, left of the control panel (whose live timings differ run to run).
     let mut differing = 0;
     for y in 0..720 {
@@ -379,7 +379,7 @@ fn scripted_clicks_reach_eguis_widgets_as_real_ones_do() {
             "{name}: {}",
             String::from_utf8_lossy(&run.stderr)
         );
-        frameless::RgbaImage::load_png(&png).unwrap()
+        frameless::testing::RgbaImage::load_png(&png).unwrap()
     };
     let path = "5 move 995 36\n";
     let away = "9 move 600 700\n";
@@ -387,7 +387,7 @@ fn scripted_clicks_reach_eguis_widgets_as_real_ones_do() {
     let keyed = render("keyed", &format!("{path}7 key 4\n{away}"));
     let neither = render("neither", &format!("{path}{away}"));
     // The panel's grid row, whose highlighted button is the grid in force.
-    let row = |image: &frameless::RgbaImage| -> Vec<[u8; 4]> {
+    let row = |image: &frameless::testing::RgbaImage| -> Vec<[u8; 4]> {
         (24..48)
             .flat_map(|y| (880..1060).map(move |x| (x, y)))
             .map(|(x, y)| image.pixel(x, y).unwrap())

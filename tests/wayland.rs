@@ -11,8 +11,9 @@ use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
 
+use frameless::testing::RgbaImage;
 use frameless::window::{RunReport, TickTimes, WindowApp, WindowOptions, run_offscreen};
-use frameless::{Grid, RgbaImage, TickReport};
+use frameless::{Grid, TickReport};
 
 #[path = "common/support.rs"]
 #[allow(dead_code, reason = "shared by the tests, each uses a part")]

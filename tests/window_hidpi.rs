@@ -6,8 +6,9 @@
 
 use std::time::Duration;
 
+use frameless::Grid;
+use frameless::testing::RgbaImage;
 use frameless::window::{WindowApp, WindowOptions, run_egui, run_offscreen};
-use frameless::{Grid, RgbaImage};
 
 #[path = "common/support.rs"]
 #[allow(dead_code, reason = "shared by the tests, each uses a part")]

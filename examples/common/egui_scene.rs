@@ -3,7 +3,7 @@
 //! (`#[path]`-included).
 
 use egui_demo_lib::Demo as _;
-use frameless::scenes::{self, Scene, SceneOptions};
+use frameless::testing::scenes::{self, Scene, SceneOptions};
 use frameless::{EguiRasterizer, PhaseTarget};
 
 /// A scene by name: a built-in one, or `egui-demo`, `egui-gallery`, `egui-drag`.

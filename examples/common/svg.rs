@@ -4,7 +4,7 @@
 
 use std::sync::{Arc, OnceLock};
 
-use frameless::scenes::Scene;
+use frameless::testing::scenes::Scene;
 use frameless::tiny_skia::{self, Transform};
 use frameless::{Canvas, PhaseTarget, PixelRect, Recording, Size};
 use resvg::usvg;

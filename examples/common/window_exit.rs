@@ -67,7 +67,7 @@ pub fn finish(
             );
             println!("{}", rates(&report));
             if let (Some(path), Some(display)) = (screenshot, &report.display)
-                && let Err(e) = frameless::RgbaImage::from_display(display).save_png(path)
+                && let Err(e) = frameless::testing::RgbaImage::from_display(display).save_png(path)
             {
                 eprintln!("error: cannot write {}: {e}", path.display());
                 return ExitCode::FAILURE;

@@ -12,11 +12,9 @@ use std::process::ExitCode;
 use std::time::{Duration, Instant};
 
 use clap::Parser;
+use frameless::variant::{Hole, HoleMode, TemporalFilter};
 use frameless::window::{TickTimes, WindowApp, WindowOptions, run, run_offscreen};
-use frameless::{
-    Damage, Grid, Hole, HoleMode, PixelRect, Recording, Settings, Size, TemporalFilter, TickReport,
-    Variant,
-};
+use frameless::{Damage, Grid, PixelRect, Recording, Settings, Size, TickReport, Variant};
 
 mod desktop;
 mod panel;

@@ -1,8 +1,9 @@
 //! The window tests' shared part (`#[path]`-included; a process can open one winit event
 //! loop, so each window test is a binary of its own): egui's demo app run in a real window.
 
+use frameless::testing::RgbaImage;
 use frameless::window::{RunReport, WindowOptions, run_egui};
-use frameless::{Display, Grid, RgbaImage};
+use frameless::{DisplayImage, Grid};
 
 /// Runs egui_demo_lib's demo windows in a `size` window at `grid` for `ticks` ticks, saves the
 /// last presented display as `target/<png>` (to look at), checks that the UI rendered and
@@ -13,7 +14,7 @@ pub fn run_demo(
     grid: u32,
     ticks: u64,
     png: &str,
-) -> Option<(RunReport, Display)> {
+) -> Option<(RunReport, DisplayImage)> {
     let mut demo = egui_demo_lib::DemoWindows::default();
     let mut calls = 0u64;
     let options = WindowOptions {

@@ -7,7 +7,7 @@ use frameless::tiny_skia::{
     Color, FillRule, GradientStop, LinearGradient, Paint, PathBuilder, Point, Rect, SpreadMode,
     Stroke, Transform,
 };
-use frameless::{Compositor, Display, Grid, Recording, Settings, Size};
+use frameless::{Compositor, DisplayImage, Grid, Recording, Settings, Size};
 use proptest::prelude::*;
 
 /// A shape of the random scenes: what it is, where, and in which colour.
@@ -101,7 +101,7 @@ fn record(shapes: &[Shape], size: Size) -> Recording<'static> {
     rec
 }
 
-fn full_redraw(rec: &Recording, size: Size) -> Display {
+fn full_redraw(rec: &Recording, size: Size) -> DisplayImage {
     let mut c = Compositor::new(size, Settings::new(Grid::FULL));
     c.tick(|t| rec.play(&mut t.canvas()));
     c.display().clone()

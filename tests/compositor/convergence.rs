@@ -1,8 +1,9 @@
 //! Convergence of still scenes and the write-once-per-cycle invariant, through the public API.
 #![cfg(feature = "scenes")]
 
-use frameless::scenes::{self, SceneOptions};
-use frameless::{Compositor, Grid, RgbaImage, Settings, Size, diff};
+use frameless::testing::scenes::{self, SceneOptions};
+use frameless::testing::{RgbaImage, diff};
+use frameless::{Compositor, Grid, Settings, Size};
 
 fn size(w: u32, h: u32) -> Size {
     Size::new(w, h).unwrap()

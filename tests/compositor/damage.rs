@@ -2,8 +2,8 @@
 //! exactly full redraw for every painter, and then costs nothing at all.
 #![cfg(all(feature = "scenes", feature = "egui"))]
 
-use frameless::scenes::{self, Scene, SceneOptions};
-use frameless::{Compositor, Display, Grid, PixelRect, Settings, Size};
+use frameless::testing::scenes::{self, Scene, SceneOptions};
+use frameless::{Compositor, DisplayImage, Grid, PixelRect, Settings, Size};
 
 use crate::svg;
 
@@ -20,7 +20,7 @@ fn tracked(size: Size, n: u32, background: [u8; 4]) -> Compositor {
     Compositor::new(size, settings)
 }
 
-fn reference(scene: &mut dyn Scene, size: Size, background: [u8; 4]) -> Display {
+fn reference(scene: &mut dyn Scene, size: Size, background: [u8; 4]) -> DisplayImage {
     scenes::reference(
         scene,
         size,

@@ -4,11 +4,9 @@
 #![cfg(all(feature = "parallel", feature = "egui", feature = "scenes"))]
 
 use egui::epaint::{ClippedPrimitive, Primitive};
-use frameless::scenes::{self, Scene};
-use frameless::{
-    Compositor, Display, EguiRasterizer, Grid, Hole, HoleMode, Settings, Size, TemporalFilter,
-    Variant,
-};
+use frameless::testing::scenes::{self, Scene};
+use frameless::variant::{Hole, HoleMode, TemporalFilter};
+use frameless::{Compositor, DisplayImage, EguiRasterizer, Grid, Settings, Size, Variant};
 use proptest::prelude::*;
 
 use crate::egui_scene;
@@ -32,7 +30,7 @@ fn run(
     size: Size,
     settings: Settings,
     ticks: u32,
-) -> Vec<(Display, Vec<u32>)> {
+) -> Vec<(DisplayImage, Vec<u32>)> {
     let mut c = Compositor::new(size, settings.with_background(scene.background()));
     let mut buffer = vec![0u32; size.area()];
     (0..ticks)
@@ -158,7 +156,7 @@ proptest! {
             let mut r = rasterizer();
             r.set_frame(&primitives, 1.0);
             let mut c = Compositor::new(size, Settings::new(Grid::new(n).unwrap()));
-            let displays: Vec<Display> = (0..n * n)
+            let displays: Vec<DisplayImage> = (0..n * n)
                 .map(|_| {
                     c.tick_with(&mut r);
                     c.display().clone()
@@ -177,7 +175,7 @@ proptest! {
 
 /// The drag scene's recordings, with their damage found automatically: a shared painter
 /// paints the damaged tiles (and refinement's bands) at once, one phase image a thread.
-fn recorded_drag(size: Size, settings: Settings, ticks: u32, shared: bool) -> Vec<Display> {
+fn recorded_drag(size: Size, settings: Settings, ticks: u32, shared: bool) -> Vec<DisplayImage> {
     let mut scene = scenes::builtin("drag", scenes::SceneOptions::default()).unwrap();
     let mut c = Compositor::new(size, settings.with_background(scene.background()));
     (0..ticks)

@@ -2,10 +2,9 @@
 //! and the centroid bleeding hole, with their guarantees checked without goldens.
 #![cfg(all(feature = "scenes", feature = "egui"))]
 
-use frameless::scenes::{self, Scene, SceneOptions};
-use frameless::{
-    Compositor, Display, Grid, Hole, HoleMode, PhaseTarget, Settings, Size, TemporalFilter, Variant,
-};
+use frameless::testing::scenes::{self, Scene, SceneOptions};
+use frameless::variant::{Hole, HoleMode, TemporalFilter};
+use frameless::{Compositor, DisplayImage, Grid, PhaseTarget, Settings, Size, Variant};
 
 use crate::egui_scene;
 use crate::support::long;
@@ -76,7 +75,7 @@ fn the_same_seed_gives_the_same_display_and_another_seed_another() {
 }
 
 /// Settles a tracked compositor on a still `scene` and returns its display.
-fn settled(scene: &mut dyn Scene, size: Size, s: Settings) -> Display {
+fn settled(scene: &mut dyn Scene, size: Size, s: Settings) -> DisplayImage {
     let mut c = Compositor::new(size, s.with_damage_tracking(true));
     let mut ticks = 0;
     while !c.is_settled() {
@@ -219,7 +218,7 @@ fn the_semi_transparent_grid_settles_into_an_exact_cycle() {
             for _ in 0..2 * period {
                 c.tick(|t| scene.paint(t, 0.0));
             }
-            let cycle: Vec<Display> = (0..period)
+            let cycle: Vec<DisplayImage> = (0..period)
                 .map(|_| {
                     c.tick(|t| scene.paint(t, 0.0));
                     c.display().clone()

@@ -5,8 +5,9 @@
 use std::path::{Path, PathBuf};
 
 use egui::epaint::{self, ClippedPrimitive, Color32, Mesh, Primitive, Vertex};
-use frameless::scenes::{self, Scene};
-use frameless::{Compositor, EguiRasterizer, Grid, RgbaImage, Settings, Size, diff};
+use frameless::testing::scenes::{self, Scene};
+use frameless::testing::{RgbaImage, diff};
+use frameless::{Compositor, EguiRasterizer, Grid, Settings, Size};
 
 use crate::egui_scene;
 use egui_scene::{EguiScene, EguiUi};

@@ -80,7 +80,7 @@ fn displays(
     ppp: f32,
     size: Size,
     n: u32,
-) -> Vec<frameless::Display> {
+) -> Vec<frameless::DisplayImage> {
     r.set_frame(p, ppp);
     let mut c = Compositor::new(
         size,

@@ -359,9 +359,11 @@ fn diff_names_missing_arguments_and_an_exceeded_limit() {
     let dir = std::env::temp_dir().join(format!("frameless-diff-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let (a, b) = (dir.join("a.png"), dir.join("b.png"));
-    let red = frameless::RgbaImage::from_rgba8(2, 1, vec![255, 0, 0, 255, 255, 0, 0, 255]).unwrap();
+    let red = frameless::testing::RgbaImage::from_rgba8(2, 1, vec![255, 0, 0, 255, 255, 0, 0, 255])
+        .unwrap();
     let mixed =
-        frameless::RgbaImage::from_rgba8(2, 1, vec![255, 0, 0, 255, 0, 0, 255, 255]).unwrap();
+        frameless::testing::RgbaImage::from_rgba8(2, 1, vec![255, 0, 0, 255, 0, 0, 255, 255])
+            .unwrap();
     red.save_png(&a).unwrap();
     mixed.save_png(&b).unwrap();
     let (a, b) = (a.to_str().unwrap(), b.to_str().unwrap());
@@ -394,7 +396,7 @@ fn renderer_writes_ticks_references_and_a_gif() {
     ]);
     assert!(ok, "{stderr}");
     for name in ["tick-0000.png", "tick-0002.png", "reference-0002.png"] {
-        let img = frameless::RgbaImage::load_png(dir.join(name)).unwrap();
+        let img = frameless::testing::RgbaImage::load_png(dir.join(name)).unwrap();
         assert_eq!((img.size().width(), img.size().height()), (64, 40));
     }
     assert!(std::fs::read(&gif).unwrap().starts_with(b"GIF89a"));
@@ -404,7 +406,9 @@ fn renderer_writes_ticks_references_and_a_gif() {
 type StrokeCall<'a> = dyn FnMut(&Path, &Paint, &Stroke, Transform) + 'a;
 
 /// Draws with `draw` through frameless at n = 1 and through tiny-skia directly, and compares.
-fn canvas_against_tiny_skia(draw: &dyn Fn(&mut StrokeCall<'_>)) -> frameless::diff::Comparison {
+fn canvas_against_tiny_skia(
+    draw: &dyn Fn(&mut StrokeCall<'_>),
+) -> frameless::testing::diff::Comparison {
     use frameless::tiny_skia::Pixmap;
     let (w, h) = (80, 60);
     let mut direct = Pixmap::new(w, h).unwrap();
@@ -415,8 +419,12 @@ fn canvas_against_tiny_skia(draw: &dyn Fn(&mut StrokeCall<'_>)) -> frameless::di
         let mut canvas = t.canvas();
         draw(&mut |path, paint, stroke, ts| canvas.stroke_path(path, paint, stroke, ts));
     });
-    let direct = frameless::RgbaImage::from_rgba8(w, h, direct.data().to_vec()).unwrap();
-    frameless::diff::compare(&direct, &frameless::RgbaImage::from_display(c.display())).unwrap()
+    let direct = frameless::testing::RgbaImage::from_rgba8(w, h, direct.data().to_vec()).unwrap();
+    frameless::testing::diff::compare(
+        &direct,
+        &frameless::testing::RgbaImage::from_display(c.display()),
+    )
+    .unwrap()
 }
 
 /// Regression: strokes under a pure translation are stroked in display space; their gradient
@@ -496,11 +504,11 @@ fn egui_scenes_default_to_a_desktop_size_where_windows_are_dragged() {
         dir.to_str().unwrap(),
     ]);
     assert!(ok, "{stderr}");
-    let first = frameless::RgbaImage::load_png(dir.join("tick-0000.png")).unwrap();
-    let last = frameless::RgbaImage::load_png(dir.join("tick-0023.png")).unwrap();
+    let first = frameless::testing::RgbaImage::load_png(dir.join("tick-0000.png")).unwrap();
+    let last = frameless::testing::RgbaImage::load_png(dir.join("tick-0023.png")).unwrap();
     assert_eq!((first.size().width(), first.size().height()), (1280, 720));
     // In egui's desktop layout the scripted drag moves a window: the frames differ.
-    let c = frameless::diff::compare(&first, &last).unwrap();
+    let c = frameless::testing::diff::compare(&first, &last).unwrap();
     assert!(c.differing_pixels > 1000, "nothing was dragged: {c}");
 }
 

@@ -5,7 +5,8 @@
 #![cfg(feature = "egui")]
 
 use egui::epaint::{self, ClippedPrimitive, Color32, Mesh, Primitive, Vertex};
-use frameless::{Compositor, EguiRasterizer, Grid, RgbaImage, Settings, Size, diff};
+use frameless::testing::{RgbaImage, diff};
+use frameless::{Compositor, EguiRasterizer, Grid, Settings, Size};
 use proptest::prelude::*;
 
 fn cases() -> u32 {

@@ -3,8 +3,9 @@
 //!
 //! `PROPTEST_CASES=2000 cargo test --release --test stability` runs longer.
 
+use frameless::testing::{RgbaImage, diff};
 use frameless::tiny_skia::{FillRule, Paint, PathBuilder, Rect, Stroke, Transform};
-use frameless::{Compositor, Grid, PhaseTarget, RgbaImage, Settings, Size, diff};
+use frameless::{Compositor, Grid, PhaseTarget, Settings, Size};
 use proptest::prelude::*;
 
 /// 64 cases each by default, or `PROPTEST_CASES`.

@@ -5,9 +5,10 @@
 //! runs them ten times longer (or larger, where that is what stresses them).
 #![cfg(feature = "scenes")]
 
-use frameless::scenes::{self, Scene, SceneOptions};
+use frameless::testing::scenes::{self, Scene, SceneOptions};
+use frameless::testing::{RgbaImage, diff};
 use frameless::tiny_skia::{FillRule, Paint, PathBuilder, Rect, Stroke, Transform};
-use frameless::{Compositor, Grid, PhaseTarget, RgbaImage, Settings, Size, diff};
+use frameless::{Compositor, Grid, PhaseTarget, Settings, Size};
 
 use crate::support::{self, long};
 

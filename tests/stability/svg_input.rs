@@ -3,7 +3,7 @@
 //! always there, and broken files.
 #![cfg(feature = "scenes")]
 
-use frameless::scenes::Scene;
+use frameless::testing::scenes::Scene;
 use frameless::{Compositor, Grid, Settings, Size};
 
 use crate::svg;
@@ -94,11 +94,11 @@ fn clipped_path(polygon: &[(f64, f64)], w: f64, h: f64, m: f64) -> String {
 }
 
 /// Renders `svg` at `n` until converged and returns its display.
-fn converged(svg_text: &str, n: u32) -> frameless::Display {
+fn converged(svg_text: &str, n: u32) -> frameless::DisplayImage {
     render(svg_text, n).expect("parses").display().clone()
 }
 
-fn differing(a: &frameless::Display, b: &frameless::Display) -> usize {
+fn differing(a: &frameless::DisplayImage, b: &frameless::DisplayImage) -> usize {
     a.pixels()
         .iter()
         .zip(b.pixels())

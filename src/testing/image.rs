@@ -1,6 +1,6 @@
 //! Straight-alpha RGBA8 images: what renders are saved as, loaded from and compared.
 
-use crate::display::Display;
+use crate::display::DisplayImage;
 use crate::error::Error;
 use crate::geometry::Size;
 
@@ -29,7 +29,7 @@ impl RgbaImage {
     }
 
     /// A copy of a display (alpha 255).
-    pub fn from_display(display: &Display) -> RgbaImage {
+    pub fn from_display(display: &DisplayImage) -> RgbaImage {
         RgbaImage {
             size: display.size(),
             data: display.to_rgba8(),
@@ -163,7 +163,7 @@ impl RgbaImage {
     }
 }
 
-/// A summary (size and checksum), like [`Display`]'s.
+/// A summary (size and checksum), like [`DisplayImage`]'s.
 impl std::fmt::Debug for RgbaImage {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         write!(

@@ -3,7 +3,7 @@
 
 use crate::compositor::{Compositor, Settings, TickReport};
 use crate::damage::Damage;
-use crate::display::Display;
+use crate::display::DisplayImage;
 use crate::geometry::Size;
 use crate::grid::Grid;
 use crate::paint::recording::Recording;
@@ -106,7 +106,7 @@ impl crate::PhasePainter for ScenePainter<'_> {
 }
 
 /// The full-resolution render of `scene` at `time`: what full redraw shows then.
-pub fn reference(scene: &mut dyn Scene, size: Size, settings: Settings, time: f64) -> Display {
+pub fn reference(scene: &mut dyn Scene, size: Size, settings: Settings, time: f64) -> DisplayImage {
     let mut full = Compositor::new(size, settings.with_grid(Grid::FULL));
     full.tick(|target| scene.paint(target, time));
     full.display().clone()

@@ -2,7 +2,7 @@
 //! difference, differing-pixel counts and diff images.
 
 use crate::error::Error;
-use crate::image::RgbaImage;
+use crate::testing::RgbaImage;
 
 /// How two images of the same size differ, over the R, G and B channels.
 #[derive(Clone, Copy, Debug, PartialEq)]
