@@ -17,11 +17,14 @@ use frameless::window::{TickTimes, WindowApp, WindowOptions, run, run_offscreen}
 use frameless::{Damage, Grid, PixelRect, Recording, Settings, Size, TickReport, Variant};
 
 mod desktop;
+mod input;
 mod panel;
+mod script;
 mod text;
 
 use desktop::Desktop;
 use panel::Meter;
+use script::{Action, parse_script};
 
 #[path = "../common/window_exit.rs"]
 mod window_exit;
@@ -70,57 +73,6 @@ struct Cli {
     /// idle (or --ticks), with no input but the script's; save them with --screenshot.
     #[arg(long)]
     headless: bool,
-}
-
-/// One scripted input.
-#[derive(Clone, Copy, Debug, PartialEq)]
-enum Action {
-    Move(f32, f32),
-    Down,
-    Up,
-    Key(char),
-}
-
-/// The keys the shell answers to, as the script names them.
-const KEYS: &str = "1234vfxhrdcps?";
-
-/// Parses a script: `(tick, action)` in tick order, or a message naming the bad line.
-fn parse_script(text: &str) -> Result<Vec<(u64, Action)>, String> {
-    let mut out = Vec::new();
-    for (k, line) in text.lines().enumerate() {
-        let line = line.trim();
-        if line.is_empty() || line.starts_with('#') {
-            continue;
-        }
-        let bad = |why: &str| format!("script line {}: {why}: '{line}'", k + 1);
-        let words: Vec<&str> = line.split_whitespace().collect();
-        let tick: u64 = words[0]
-            .parse()
-            .map_err(|_| bad("the first word must be a tick number"))?;
-        let number = |w: Option<&&str>| -> Result<f32, String> {
-            w.and_then(|w| w.parse::<f32>().ok())
-                .filter(|v| v.is_finite() && (-1e5..1e5).contains(v))
-                .ok_or_else(|| bad("move needs two finite coordinates"))
-        };
-        let action = match (words.get(1).copied(), words.len()) {
-            (Some("move"), 4) => Action::Move(number(words.get(2))?, number(words.get(3))?),
-            (Some("down"), 2) => Action::Down,
-            (Some("up"), 2) => Action::Up,
-            (Some("key"), 3) => {
-                let mut chars = words[2].chars();
-                match (chars.next().map(|c| c.to_ascii_lowercase()), chars.next()) {
-                    (Some(c), None) if KEYS.contains(c) => Action::Key(c),
-                    _ => return Err(bad(&format!("key must be one of {KEYS}"))),
-                }
-            }
-            _ => return Err(bad("expected 'move X Y', 'down', 'up' or 'key K'")),
-        };
-        if out.last().is_some_and(|&(t, _)| t > tick) {
-            return Err(bad("ticks must not go back"));
-        }
-        out.push((tick, action));
-    }
-    Ok(out)
 }
 
 /// Everything the control panel switches.
@@ -255,68 +207,9 @@ impl Shell {
             text: "drawn by frameless".into(),
         }
     }
+}
 
-    /// Applies what the script says for the ticks up to now. Its pointer reaches egui's
-    /// widgets too, as `events`, the way real input does.
-    fn replay(&mut self, events: &mut Vec<egui::Event>) {
-        while let Some(&(tick, action)) = self.script.front() {
-            if tick > self.ticks {
-                break;
-            }
-            self.script.pop_front();
-            let (at, down) = self.scripted.get_or_insert((self.pointer, false));
-            let button = |pos, pressed| egui::Event::PointerButton {
-                pos,
-                button: egui::PointerButton::Primary,
-                pressed,
-                modifiers: egui::Modifiers::NONE,
-            };
-            match action {
-                Action::Move(x, y) => {
-                    *at = egui::pos2(x, y);
-                    events.push(egui::Event::PointerMoved(*at));
-                }
-                Action::Down => {
-                    *down = true;
-                    events.push(button(*at, true));
-                }
-                Action::Up => {
-                    *down = false;
-                    events.push(button(*at, false));
-                }
-                Action::Key(c) => self.key(c),
-            }
-        }
-    }
-
-    /// Does what key `c` (one of [`KEYS`]) switches.
-    fn key(&mut self, c: char) {
-        let before = self.controls;
-        let k = &mut self.controls;
-        match c {
-            '1'..='4' => k.grid = c as u32 - '0' as u32,
-            'v' => k.variant = k.variant.next(),
-            'f' => k.filter = (k.filter + 1) % FILTERS.len(),
-            'x' => k.random_exact = !k.random_exact,
-            'h' => {
-                k.variant = if k.variant == VariantChoice::Hole {
-                    VariantChoice::Regular
-                } else {
-                    VariantChoice::Hole
-                }
-            }
-            'r' => k.refinement = !k.refinement,
-            'c' => k.crisp_windows[0] = !k.crisp_windows[0],
-            'd' => k.damage_tracking = !k.damage_tracking,
-            'p' => k.paused = !k.paused,
-            's' => k.split = !k.split,
-            _ => k.help = !k.help,
-        }
-        if self.controls != before {
-            self.damage.push(PixelRect::of_size(self.size));
-        }
-    }
-
+impl Shell {
     fn variant(&self) -> Variant {
         match self.controls.variant {
             VariantChoice::Random => Variant::Random { seed: 7 },
@@ -337,110 +230,6 @@ impl Shell {
         }
     }
 
-    fn keys(&mut self, ui: &egui::Ui) {
-        let keys = [
-            (egui::Key::Num1, '1'),
-            (egui::Key::Num2, '2'),
-            (egui::Key::Num3, '3'),
-            (egui::Key::Num4, '4'),
-            (egui::Key::V, 'v'),
-            (egui::Key::F, 'f'),
-            (egui::Key::X, 'x'),
-            (egui::Key::H, 'h'),
-            (egui::Key::R, 'r'),
-            (egui::Key::C, 'c'),
-            (egui::Key::D, 'd'),
-            (egui::Key::P, 'p'),
-            (egui::Key::S, 's'),
-            (egui::Key::F1, '?'),
-            (egui::Key::Questionmark, '?'),
-        ];
-        // Not while typing into the egui window's text field.
-        if ui.ctx().egui_wants_keyboard_input() {
-            return;
-        }
-        let pressed: Vec<char> = ui.input(|i| {
-            keys.iter()
-                .filter(|(key, _)| i.key_pressed(*key))
-                .map(|&(_, c)| c)
-                .collect()
-        });
-        for c in pressed {
-            self.key(c);
-        }
-    }
-
-    /// Drags desktop windows by their title bars (where the pointer is not over the panel),
-    /// raising a window when it is clicked.
-    fn pointer(&mut self, ui: &egui::Ui) {
-        let ctx = ui.ctx().clone();
-        let over_ui = ctx.is_pointer_over_egui();
-        let (pos, pressed, down) = match self.scripted {
-            // Replayed input: a press is the button going down since the last frame.
-            Some((at, down)) => (
-                Some(at),
-                down && self.drag.is_none() && !self.was_down,
-                down,
-            ),
-            None => ctx.input(|i| {
-                (
-                    i.pointer.hover_pos(),
-                    i.pointer.primary_pressed(),
-                    i.pointer.primary_down(),
-                )
-            }),
-        };
-        self.was_down = down;
-        let over_ui = match self.scripted {
-            Some((at, _)) => self.ui_rects.iter().any(|r| r.contains(at)),
-            None => over_ui,
-        };
-        let Some(pos) = pos else { return };
-        if pos != self.pointer && self.controls.variant == VariantChoice::Hole {
-            // The hole follows the pointer: its old and new places change.
-            self.damage.push(PixelRect::covering(
-                self.pointer.x - 130.0,
-                self.pointer.y - 130.0,
-                self.pointer.x + 130.0,
-                self.pointer.y + 130.0,
-                self.size,
-            ));
-            self.damage.push(PixelRect::covering(
-                pos.x - 130.0,
-                pos.y - 130.0,
-                pos.x + 130.0,
-                pos.y + 130.0,
-                self.size,
-            ));
-        }
-        self.pointer = pos;
-        if pressed && !over_ui {
-            // The topmost window under the pointer comes to the front.
-            if let Some(k) = (0..self.desktop.windows.len())
-                .rev()
-                .find(|&k| self.desktop.windows[k].contains(pos))
-            {
-                let w = self.desktop.windows.remove(k);
-                let grab = w
-                    .on_title(pos)
-                    .then(|| pos - egui::pos2(w.rect.0, w.rect.1));
-                self.desktop.windows.push(w);
-                self.drag = grab.map(|g| (self.desktop.windows.len() - 1, g));
-            }
-        }
-        if !down {
-            self.drag = None;
-        }
-        if let Some((k, grab)) = self.drag {
-            // What moved is found by comparing the desktop's recordings.
-            let to = pos - grab;
-            self.desktop.windows[k].rect.0 = to.x;
-            self.desktop.windows[k].rect.1 = to.y;
-        }
-    }
-}
-
-impl Shell {
     fn split_x(&self) -> u32 {
         let n = self.controls.grid;
         let tile = 64u32.div_ceil(n) * n;

@@ -5,12 +5,9 @@
 //! If every call whose bounds contain a pixel is matched, in order, by an identical call of the
 //! previous recording, the pixel is unchanged. So any order-preserving matching of identical
 //! calls is correct: the bounds of the unmatched calls (the removed ones where they were, the
-//! added ones where they are) are all the damage there is. [`diff`] finds such a matching
+//! added ones where they are) are all the damage there is. [`diff`](compare::diff) finds such a matching
 //! greedily, which is exact for moved, changed, added, removed and reordered calls, and at
 //! worst damages more than needed, never less.
-
-use std::collections::HashMap;
-use std::hash::{BuildHasherDefault, Hasher};
 
 use tiny_skia::{
     Color, FillRule, LineJoin, Paint, Path, PixmapPaint, PixmapRef, Rect, Stroke, Transform,
@@ -18,8 +15,10 @@ use tiny_skia::{
 
 use crate::Canvas;
 
+mod compare;
 mod fingerprint;
 
+pub(crate) use compare::diff;
 use fingerprint::Fingerprint;
 
 /// Drawing calls recorded for one tick, to be compared with the previous tick's and played
@@ -397,149 +396,9 @@ fn device_bounds(r: [f32; 4], outset: f32, transform: Transform) -> Bounds {
     Bounds::Rect([clamp(x0), clamp(y0), clamp(x1), clamp(y1)])
 }
 
-/// Keys are fingerprints already: the map uses them as they are.
-#[derive(Default)]
-struct KeyHasher(u64);
-
-impl Hasher for KeyHasher {
-    fn finish(&self) -> u64 {
-        self.0
-    }
-    fn write(&mut self, bytes: &[u8]) {
-        for b in bytes {
-            self.0 = (self.0 << 8) | u64::from(*b);
-        }
-    }
-    fn write_u64(&mut self, v: u64) {
-        self.0 = v;
-    }
-}
-
-type Positions = HashMap<u64, Vec<usize>, BuildHasherDefault<KeyHasher>>;
-
-/// Calls `damage` with the bounds of every call of `previous` and `current` that is not
-/// matched by an identical call of the other, in an order-preserving matching (see the
-/// module's documentation). Returns early with [`Bounds::Everywhere`] when one is.
-pub(crate) fn diff(previous: &[Signature], current: &[Signature], mut damage: impl FnMut(Bounds)) {
-    let mut start = 0;
-    while start < previous.len().min(current.len()) && previous[start].matches(&current[start]) {
-        start += 1;
-    }
-    let (mut end_p, mut end_c) = (previous.len(), current.len());
-    while end_p > start && end_c > start && previous[end_p - 1].matches(&current[end_c - 1]) {
-        end_p -= 1;
-        end_c -= 1;
-    }
-    let (prev, cur) = (&previous[start..end_p], &current[start..end_c]);
-    if prev.is_empty() || cur.is_empty() {
-        prev.iter().chain(cur).for_each(|s| damage(s.bounds));
-        return;
-    }
-    let positions = |list: &[Signature]| {
-        let mut map = Positions::default();
-        for (i, s) in list.iter().enumerate().filter(|(_, s)| s.seen) {
-            map.entry(s.key).or_default().push(i);
-        }
-        map
-    };
-    let (in_prev, in_cur) = (positions(prev), positions(cur));
-    // The distance from `from` to the next identical call in `list`, if any.
-    let next = |map: &Positions, list: &[Signature], s: &Signature, from: usize| {
-        let at = map.get(&s.key)?;
-        at[at.partition_point(|&i| i < from)..]
-            .iter()
-            .find(|&&i| list[i].matches(s))
-            .map(|&i| i - from)
-    };
-    let (mut i, mut j) = (0, 0);
-    while i < prev.len() && j < cur.len() {
-        if prev[i].matches(&cur[j]) {
-            i += 1;
-            j += 1;
-            continue;
-        }
-        // Skip whichever side reaches a match sooner: the calls skipped are unmatched.
-        match (
-            next(&in_prev, prev, &cur[j], i),
-            next(&in_cur, cur, &prev[i], j),
-        ) {
-            (None, None) => {
-                damage(prev[i].bounds);
-                damage(cur[j].bounds);
-                i += 1;
-                j += 1;
-            }
-            (Some(dp), dc) if dc.is_none_or(|dc| dp <= dc) => {
-                prev[i..i + dp].iter().for_each(|s| damage(s.bounds));
-                i += dp;
-            }
-            (_, Some(dc)) => {
-                cur[j..j + dc].iter().for_each(|s| damage(s.bounds));
-                j += dc;
-            }
-            (Some(_), None) => unreachable!("the guard above takes it"),
-        }
-    }
-    prev[i..]
-        .iter()
-        .chain(&cur[j..])
-        .for_each(|s| damage(s.bounds));
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    fn sig(key: u64) -> Signature {
-        Signature {
-            key,
-            seen: true,
-            bounds: Bounds::Rect([key as f32, 0.0, key as f32 + 1.0, 1.0]),
-        }
-    }
-
-    fn damaged(prev: &[u64], cur: &[u64]) -> Vec<u64> {
-        let (p, c): (Vec<_>, Vec<_>) = (
-            prev.iter().map(|&k| sig(k)).collect(),
-            cur.iter().map(|&k| sig(k)).collect(),
-        );
-        let mut out = Vec::new();
-        diff(&p, &c, |b| match b {
-            Bounds::Rect(r) => out.push(r[0] as u64),
-            other => panic!("{other:?}"),
-        });
-        out.sort();
-        out
-    }
-
-    #[test]
-    fn unmatched_calls_are_all_the_damage() {
-        assert_eq!(damaged(&[1, 2, 3], &[1, 2, 3]), Vec::<u64>::new());
-        // Changed in place: old and new.
-        assert_eq!(damaged(&[1, 2, 3], &[1, 9, 3]), vec![2, 9]);
-        // Added and removed in the middle: just that call.
-        assert_eq!(damaged(&[1, 2, 3], &[1, 2, 7, 3]), vec![7]);
-        assert_eq!(damaged(&[1, 2, 3, 4], &[1, 3, 4]), vec![2]);
-        // Raised to the top, or sent to the bottom: only the one that moved in the order.
-        assert_eq!(damaged(&[1, 2, 3, 4, 5], &[1, 3, 4, 5, 2]), vec![2, 2]);
-        assert_eq!(damaged(&[1, 2, 3, 4, 5], &[5, 1, 2, 3, 4]), vec![5, 5]);
-        // Everything replaced.
-        assert_eq!(damaged(&[1, 2], &[3, 4, 5]), vec![1, 2, 3, 4, 5]);
-        assert_eq!(damaged(&[], &[3]), vec![3]);
-        // Duplicates keep their order.
-        assert_eq!(damaged(&[1, 1, 2], &[1, 2, 1]), vec![1, 1]);
-    }
-
-    #[test]
-    fn a_call_it_cannot_see_never_matches() {
-        let mut unseen = sig(4);
-        unseen.seen = false;
-        let mut out = Vec::new();
-        diff(&[sig(1), unseen, sig(3)], &[sig(1), unseen, sig(3)], |b| {
-            out.push(b)
-        });
-        assert_eq!(out, vec![unseen.bounds, unseen.bounds]);
-    }
 
     #[test]
     fn fingerprints_tell_one_word_apart() {
