@@ -726,8 +726,12 @@ fn the_reused_demo_paints_every_frame_as_a_fresh_preparation_would() {
             images.push(pixels);
         }
         assert_eq!(differing(&images[0], &images[1]), 0, "frame {frame}");
-        let (reused, meshes) = reusing.meshes_reused();
-        assert_eq!(fresh.meshes_reused(), (0, meshes));
+        let (reused, meshes) = {
+            let s = reusing.frame_stats();
+            (s.meshes_reused, s.meshes)
+        };
+        let fresh_stats = fresh.frame_stats();
+        assert_eq!((fresh_stats.meshes_reused, fresh_stats.meshes), (0, meshes));
         reused_frames += usize::from(reused > 0);
     }
     assert!(

@@ -113,9 +113,16 @@ fn the_demo_frame_is_the_same_in_every_index_order_and_takes_the_same_fast_paths
                 assert_eq!(g, w, "{order:?}, n = {n}, tick {k}");
             }
             r.set_frame(&p, ppp);
+            // The same fast paths (how many meshes were kept from the frame before differs).
+            let stats = r.frame_stats();
             assert_eq!(
-                r.frame_stats(),
-                natural_stats,
+                (stats.triangles, stats.polygons, stats.quads, stats.meshes),
+                (
+                    natural_stats.triangles,
+                    natural_stats.polygons,
+                    natural_stats.quads,
+                    natural_stats.meshes
+                ),
                 "{order:?}: fell off a fast path"
             );
         }

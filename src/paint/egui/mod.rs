@@ -9,7 +9,6 @@ mod shading;
 mod textures;
 
 use std::collections::{HashMap, HashSet};
-use std::sync::atomic::{AtomicBool, Ordering};
 
 use epaint::textures::{TextureFilter, TextureOptions, TextureWrapMode, TexturesDelta};
 use epaint::{ClippedPrimitive, Color32, ImageData, Mesh, Primitive, TextureId, Vertex};
@@ -92,7 +91,7 @@ pub struct EguiRasterizer {
     cells: Option<CellHashes>,
     previous_cells: Option<CellHashes>,
     /// `frame_damage` has been called: `set_frame` works out the cells.
-    damage_wanted: AtomicBool,
+    damage_wanted: bool,
 }
 
 impl EguiRasterizer {
@@ -238,7 +237,7 @@ impl EguiRasterizer {
     /// [`update_textures`]: EguiRasterizer::update_textures
     pub fn set_frame(&mut self, primitives: &[ClippedPrimitive], pixels_per_point: f32) {
         // Damage costs about a sixth of preparing a frame: only once someone asks for it.
-        let cells = self.damage_wanted.load(Ordering::Relaxed).then(|| {
+        let cells = self.damage_wanted.then(|| {
             let versions = &self.versions;
             CellHashes::of_frame(primitives, pixels_per_point, |id| {
                 versions.get(&id).copied().unwrap_or(0)
@@ -351,10 +350,14 @@ impl EguiRasterizer {
     }
 
     /// How the frame given to [`set_frame`](EguiRasterizer::set_frame) is drawn: how many
-    /// triangles took each fast path. For checking that a mesh producer's output reaches
+    /// triangles took each fast path, and how many meshes were kept from the frame before. For checking that a mesh producer's output reaches
     /// them (a tessellator's index order does not matter; its geometry does).
     pub fn frame_stats(&self) -> FrameStats {
-        let mut stats = FrameStats::default();
+        let mut stats = FrameStats {
+            meshes: self.batches.len(),
+            meshes_reused: self.reused,
+            ..FrameStats::default()
+        };
         for item in self.batches.iter().flat_map(|b| &b.items) {
             match item {
                 Item::Triangle(..) => stats.triangles += 1,
@@ -363,16 +366,6 @@ impl EguiRasterizer {
             }
         }
         stats
-    }
-
-    /// How many of the meshes of the frame given to [`set_frame`] were the same as one of
-    /// the frame before's and kept its preparation (see [`set_reuse`]), and how many meshes
-    /// the frame has.
-    ///
-    /// [`set_frame`]: EguiRasterizer::set_frame
-    /// [`set_reuse`]: EguiRasterizer::set_reuse
-    pub fn meshes_reused(&self) -> (usize, usize) {
-        (self.reused, self.batches.len())
     }
 
     /// The display rectangles where the frame given to the last
@@ -384,8 +377,8 @@ impl EguiRasterizer {
     /// The cells are worked out in [`set_frame`](EguiRasterizer::set_frame) only once this
     /// has been called (a renderer that never asks does not pay for it), so the first two
     /// frames after the first call are the whole display too.
-    pub fn frame_damage(&self, size: Size) -> Vec<crate::PixelRect> {
-        self.damage_wanted.store(true, Ordering::Relaxed);
+    pub fn frame_damage(&mut self, size: Size) -> Vec<crate::PixelRect> {
+        self.damage_wanted = true;
         match (&self.cells, &self.previous_cells) {
             (Some(cells), Some(previous)) => cells.changed_since(previous, size),
             _ => vec![crate::PixelRect::of_size(size)],
@@ -402,6 +395,11 @@ pub struct FrameStats {
     pub polygons: usize,
     /// Axis-aligned rectangles (two triangles each): rectangles and glyphs.
     pub quads: usize,
+    /// The frame's meshes.
+    pub meshes: usize,
+    /// The meshes that were the same as one of the frame before's and kept its preparation
+    /// (see [`set_reuse`](EguiRasterizer::set_reuse)).
+    pub meshes_reused: usize,
 }
 
 /// The rasterizer paints the frame given to [`set_frame`](EguiRasterizer::set_frame), and
