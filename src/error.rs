@@ -58,7 +58,7 @@ pub enum Error {
     Window(Box<dyn std::error::Error + Send + Sync>),
     /// A tick rate that is not a positive, finite number of hertz (see
     /// [`TickRate::Hz`](crate::window::TickRate::Hz)).
-    #[cfg(feature = "window")]
+    #[cfg(feature = "offscreen")]
     TickRate {
         /// The rate that was asked for.
         hz: f32,
@@ -69,7 +69,7 @@ pub enum Error {
     },
     /// A scale factor for [`run_offscreen`](crate::window::run_offscreen) outside 0.25 to 8
     /// (or not finite), or one given to a window, whose monitor decides its own.
-    #[cfg(feature = "window")]
+    #[cfg(feature = "offscreen")]
     PixelsPerPoint(f32),
 }
 
@@ -109,13 +109,13 @@ impl fmt::Display for Error {
             ),
             #[cfg(feature = "window")]
             Error::Window(e) => write!(f, "window: {e}"),
-            #[cfg(feature = "window")]
+            #[cfg(feature = "offscreen")]
             Error::TickRate { hz, min, max } => write!(
                 f,
                 "tick rate {hz} Hz is not a positive, finite rate; use a rate from {min} to {max} \
                  Hz, TickRate::Display or TickRate::Unlimited"
             ),
-            #[cfg(feature = "window")]
+            #[cfg(feature = "offscreen")]
             Error::PixelsPerPoint(ppp) => write!(
                 f,
                 "pixels per point {ppp}: offscreen, the scale must be from 0.25 to 8; a \

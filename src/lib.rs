@@ -59,7 +59,10 @@
 //! - `scenes`: the built-in demo scenes (`testing::scenes`) of the renderer, benchmarks and tests.
 //! - `png` (default): PNG files for [`testing::RgbaImage`].
 //! - `egui`: the strided egui mesh rasterizer, `EguiRasterizer`.
-//! - `window`: `window::run_egui`, a winit + softbuffer window for unmodified egui apps.
+//! - `offscreen`: `window::run_offscreen` and `window::WindowApp`: an egui app (and content of
+//!   its own) run through frameless with no window, no winit and no softbuffer.
+//! - `window` (includes `offscreen`): `window::run_egui` and `window::run`, a winit +
+//!   softbuffer window for unmodified egui apps.
 //! - `kittest`: `kittest::Renderer`, CPU snapshots for egui_kittest test suites.
 
 mod bands;
@@ -88,7 +91,7 @@ mod target;
 pub mod testing;
 mod tiles;
 pub mod variant;
-#[cfg(feature = "window")]
+#[cfg(feature = "offscreen")]
 pub mod window;
 
 pub use compositor::{Compositor, Settings, TickReport};

@@ -1,8 +1,13 @@
 //! Window: runs an app (egui, and content of its own below it) in a winit + softbuffer window,
-//! presented through frameless, in the spirit of eframe's `run_native`.
+//! presented through frameless, in the spirit of eframe's `run_native` (feature `window`), or
+//! offscreen with the same egui frames, ticks and damage and no winit at all (feature
+//! `offscreen`, which `window` includes).
 
-use std::time::{Duration, Instant};
+use std::time::Duration;
+#[cfg(feature = "window")]
+use std::time::Instant;
 
+#[cfg(feature = "window")]
 use winit::event_loop::EventLoop;
 
 use crate::display::DisplayImage;
@@ -12,13 +17,17 @@ use crate::grid::Grid;
 
 mod app;
 mod pace;
+#[cfg(feature = "window")]
 mod runner;
 mod stage;
 
+#[cfg(feature = "window")]
 use app::EguiOnly;
 pub use app::{TickTimes, WindowApp};
+#[cfg(feature = "window")]
 use pace::{InputClock, Pacer};
 pub use pace::{Latency, TickRate};
+#[cfg(feature = "window")]
 use runner::{Runner, window_error};
 use stage::Stage;
 
@@ -141,6 +150,7 @@ fn per_second(count: u64, over: Duration) -> f64 {
 /// # Platform dependent behavior
 /// On Linux the event loop may run on any thread (tests run off the main thread); a process
 /// can create only one winit event loop, so `run_egui` can be called once per process.
+#[cfg(feature = "window")]
 pub fn run_egui(
     options: WindowOptions,
     app: impl FnMut(&mut egui::Ui),
@@ -156,6 +166,7 @@ pub fn run_egui(
 ///
 /// # Errors
 /// As [`run_egui`].
+#[cfg(feature = "window")]
 pub fn run(options: WindowOptions, app: impl WindowApp) -> Result<RunReport, Error> {
     let rate = options.tick_rate.validate()?;
     if let Some(ppp) = options.pixels_per_point {

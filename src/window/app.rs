@@ -152,8 +152,10 @@ impl<A: WindowApp + ?Sized> WindowApp for &mut A {
 }
 
 /// An egui UI alone, as [`run_egui`](super::run_egui) runs it.
+#[cfg(feature = "window")]
 pub(super) struct EguiOnly<F>(pub(super) F);
 
+#[cfg(feature = "window")]
 impl<F: FnMut(&mut egui::Ui)> WindowApp for EguiOnly<F> {
     fn ui(&mut self, ui: &mut egui::Ui) {
         (self.0)(ui)

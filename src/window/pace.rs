@@ -7,7 +7,9 @@
 //! sleeps until then. Input that arrives in between waits for that tick and is handed to egui
 //! in one frame, so a drag at any pointer rate costs one egui frame per tick.
 
-use std::time::{Duration, Instant};
+use std::time::Duration;
+#[cfg(feature = "window")]
+use std::time::Instant;
 
 use crate::error::Error;
 
@@ -73,6 +75,7 @@ impl TickRate {
 /// Decides when the next tick may start. Ticks keep to a schedule of whole intervals, so
 /// that a wake-up that comes a little late does not slow the rate; after a pause longer than
 /// an interval the schedule starts again from the tick that ends it.
+#[cfg(feature = "window")]
 #[derive(Debug)]
 pub(super) struct Pacer {
     rate: TickRate,
@@ -81,6 +84,7 @@ pub(super) struct Pacer {
     next: Option<Instant>,
 }
 
+#[cfg(feature = "window")]
 impl Pacer {
     /// A pacer at `rate` (checked by the caller) with no monitor rate known yet.
     pub(super) fn new(rate: TickRate) -> Pacer {
@@ -180,6 +184,7 @@ impl Latency {
 }
 
 /// Follows input events from their arrival to the present that shows them.
+#[cfg(feature = "window")]
 #[derive(Debug, Default)]
 pub(super) struct InputClock {
     /// Arrived, not yet seen by an egui frame.
@@ -189,6 +194,7 @@ pub(super) struct InputClock {
     samples: Vec<Duration>,
 }
 
+#[cfg(feature = "window")]
 impl InputClock {
     /// An input event arrived at `at`.
     pub(super) fn arrived(&mut self, at: Instant) {
@@ -256,6 +262,7 @@ mod tests {
         }
     }
 
+    #[cfg(feature = "window")]
     #[test]
     fn ticks_keep_to_the_schedule() {
         let mut pacer = Pacer::new(TickRate::Hz(100.0));
@@ -272,6 +279,7 @@ mod tests {
         assert_eq!(pacer.next_tick(), Some(t0 + 510 * MS));
     }
 
+    #[cfg(feature = "window")]
     #[test]
     fn unlimited_ticks_are_always_due() {
         let mut pacer = Pacer::new(TickRate::Unlimited);
@@ -281,6 +289,7 @@ mod tests {
         assert_eq!(pacer.interval(), None);
     }
 
+    #[cfg(feature = "window")]
     #[test]
     fn the_monitor_sets_the_display_rate() {
         let mut pacer = Pacer::new(TickRate::Display);
@@ -292,6 +301,7 @@ mod tests {
         assert_eq!(fixed.interval(), Some(20 * MS));
     }
 
+    #[cfg(feature = "window")]
     #[test]
     fn latency_runs_from_arrival_to_the_present_after_the_frame_that_saw_it() {
         let mut clock = InputClock::default();

@@ -1,6 +1,6 @@
 //! `window::run_offscreen`: a window app rendered with no window, as the window would show it
 //! once idle; no display needed.
-#![cfg(all(feature = "window", feature = "tiny-skia"))]
+#![cfg(all(feature = "offscreen", feature = "tiny-skia"))]
 
 use frameless::tiny_skia::{FillRule, Paint, PathBuilder, Transform};
 use frameless::window::{WindowApp, WindowOptions, run_offscreen};
