@@ -48,6 +48,59 @@ impl Phase {
     }
 }
 
+/// A damage tile is about this many display pixels a side ([`Grid::tile_side`]).
+pub(crate) const TILE_PIXELS: u32 = 64;
+
+/// Where one phase's pixels lie on the display: phase pixel `(px, py)` samples display pixel
+/// `(n px + dx, n py + dy)`. Stages ask it, rather than working the lattice out themselves,
+/// for the phase pixels that a span of display pixels holds and for the display pixel of a
+/// phase pixel.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) struct Lattice {
+    n: u32,
+    dx: u32,
+    dy: u32,
+}
+
+impl Lattice {
+    /// The lattice of `phase` of `grid`.
+    pub(crate) fn new(grid: Grid, phase: Phase) -> Lattice {
+        Lattice {
+            n: grid.n(),
+            dx: phase.dx(),
+            dy: phase.dy(),
+        }
+    }
+
+    /// The grid size `n`.
+    pub(crate) fn n(self) -> u32 {
+        self.n
+    }
+
+    /// The display pixel that phase pixel `(px, py)` samples (it may lie past the display's
+    /// right or bottom edge when `n` does not divide its size).
+    pub(crate) fn display_of(self, px: u32, py: u32) -> (u32, u32) {
+        (self.n * px + self.dx, self.n * py + self.dy)
+    }
+
+    /// The phase columns whose display column lies in `x0..x1`.
+    pub(crate) fn columns(self, x0: u32, x1: u32) -> std::ops::Range<u32> {
+        Self::span(x0, x1, self.dx, self.n)
+    }
+
+    /// The phase rows whose display row lies in `y0..y1`.
+    pub(crate) fn rows(self, y0: u32, y1: u32) -> std::ops::Range<u32> {
+        Self::span(y0, y1, self.dy, self.n)
+    }
+
+    /// The `k` with `n k + d` in `lo..hi`: from the first at or after `lo` to the first at or
+    /// after `hi`.
+    fn span(lo: u32, hi: u32, d: u32, n: u32) -> std::ops::Range<u32> {
+        let first = lo.saturating_sub(d).div_ceil(n);
+        first..hi.saturating_sub(d).div_ceil(n).max(first)
+    }
+}
+
 const ORDER_1: [(u8, u8); 1] = [(0, 0)];
 const ORDER_2: [(u8, u8); 4] = [(0, 0), (1, 1), (1, 0), (0, 1)];
 const ORDER_3: [(u8, u8); 9] = [
@@ -128,6 +181,12 @@ impl Grid {
             dx,
             dy,
         }
+    }
+
+    /// The side of the compositor's damage tiles in display pixels: 64 rounded up to whole
+    /// blocks, so that a tile holds every phase of its blocks.
+    pub fn tile_side(self) -> u32 {
+        TILE_PIXELS.div_ceil(self.n()) * self.n()
     }
 
     /// All phases in tick order.
@@ -223,6 +282,33 @@ mod tests {
             let mut quadrants: Vec<_> = group.iter().map(|p| (p.0 / 2, p.1 / 2)).collect();
             quadrants.sort();
             assert_eq!(quadrants, [(0, 0), (0, 1), (1, 0), (1, 1)]);
+        }
+    }
+
+    #[test]
+    fn a_lattice_span_holds_exactly_the_phase_pixels_inside_it() {
+        for n in 1..=4 {
+            let grid = Grid::new(n).unwrap();
+            for phase in grid.phases() {
+                let lattice = Lattice::new(grid, phase);
+                for lo in 0..12 {
+                    for hi in 0..12 {
+                        let want: Vec<u32> = (0..12)
+                            .filter(|k| (lo..hi).contains(&(n * k + phase.dx())))
+                            .collect();
+                        let got: Vec<u32> = lattice.columns(lo, hi).collect();
+                        assert_eq!(got, want, "n = {n}, {phase:?}, {lo}..{hi}");
+                        let want: Vec<u32> = (0..12)
+                            .filter(|k| (lo..hi).contains(&(n * k + phase.dy())))
+                            .collect();
+                        assert_eq!(lattice.rows(lo, hi).collect::<Vec<u32>>(), want);
+                    }
+                }
+                assert_eq!(
+                    lattice.display_of(3, 5),
+                    (3 * n + phase.dx(), 5 * n + phase.dy())
+                );
+            }
         }
     }
 

@@ -3,7 +3,7 @@
 use crate::display::DisplayImage;
 use crate::error::Error;
 use crate::geometry::PixelRect;
-use crate::grid::{Grid, Phase};
+use crate::grid::{Grid, Lattice, Phase};
 use crate::pixel::OPAQUE;
 
 /// What one [`Compositor::present_into`](crate::Compositor::present_into) call wrote.
@@ -90,7 +90,7 @@ impl PresentTracker {
             for change in missed() {
                 written += match change.phase {
                     Some(p) if grid.n() > 1 => {
-                        copy_phase(display, grid.n(), p, change.rect, buffer)
+                        copy_phase(display, Lattice::new(grid, p), change.rect, buffer)
                     }
                     _ => copy_rect(display, change.rect, buffer),
                 };
@@ -160,19 +160,23 @@ fn copy_rect(display: &DisplayImage, rect: PixelRect, buffer: &mut [u32]) -> usi
 
 fn copy_phase(
     display: &DisplayImage,
-    n: u32,
-    phase: Phase,
+    lattice: Lattice,
     rect: PixelRect,
     buffer: &mut [u32],
 ) -> usize {
     let width = display.size().width() as usize;
     let rect = rect.intersect(&PixelRect::of_size(display.size()));
-    let (n, dx, dy) = (n as usize, phase.dx() as usize, phase.dy() as usize);
-    let first_col = rect.x0 as usize + (dx + n - rect.x0 as usize % n) % n;
-    let first_row = rect.y0 as usize + (dy + n - rect.y0 as usize % n) % n;
-    if first_col >= rect.x1 as usize {
+    let n = lattice.n() as usize;
+    let (columns, rows) = (
+        lattice.columns(rect.x0, rect.x1),
+        lattice.rows(rect.y0, rect.y1),
+    );
+    if columns.is_empty() {
         return 0;
     }
+    // The first display column and row of the phase in the rectangle.
+    let (first_col, first_row) = lattice.display_of(columns.start, rows.start);
+    let (first_col, first_row) = (first_col as usize, first_row as usize);
     let rows = (first_row.min(rect.y1 as usize), rect.y1 as usize);
     in_bands(buffer, width, rows, |band, first| {
         let mut written = 0;

@@ -3,7 +3,7 @@
 use std::sync::Arc;
 
 use crate::geometry::{PixelRect, Size};
-use crate::grid::{Grid, Phase};
+use crate::grid::{Grid, Lattice, Phase};
 use crate::permutations::Permutations;
 
 /// Maps display coordinates to phase-image coordinates for one phase (the offset method,
@@ -253,8 +253,12 @@ impl PhaseTarget {
     /// The display pixel that phase pixel `(x, y)` samples; it may lie outside the display
     /// (right or bottom edge, when `n` does not divide the size), and then it is discarded.
     pub fn sample_position(&self, x: u32, y: u32) -> (u32, u32) {
-        let n = self.grid.n();
-        (n * x + self.phase.dx(), n * y + self.phase.dy())
+        self.lattice().display_of(x, y)
+    }
+
+    /// Where this tick's phase pixels lie on the display.
+    pub(crate) fn lattice(&self) -> Lattice {
+        Lattice::new(self.grid, self.phase)
     }
 
     /// The display pixel that phase pixel `(x, y)` is resolved into: its

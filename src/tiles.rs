@@ -10,8 +10,6 @@ use crate::geometry::{PixelRect, Size};
 use crate::grid::{Grid, Phase};
 use crate::plan::{Region, Treatment};
 
-/// A tile is about this many display pixels a side, rounded up to whole blocks.
-const TILE_PIXELS: u32 = 64;
 /// Refinement waits for the scene to settle (no tile owing a phase), so that a drag does not
 /// refine its trail every tick; but no longer than this many ticks, so that a display with
 /// something always moving (a spinner) still refines the rest.
@@ -75,10 +73,9 @@ impl Tiles {
 
     /// New geometry: every tile owes everything again; crisp marks are kept by area.
     pub(crate) fn reset(&mut self, size: Size, grid: Grid) {
-        let n = grid.n();
         self.size = size;
         self.grid = grid;
-        self.side = TILE_PIXELS.div_ceil(n) * n;
+        self.side = grid.tile_side();
         self.cols = size.width().div_ceil(self.side);
         self.rows = size.height().div_ceil(self.side);
         self.tiles.clear();

@@ -231,8 +231,7 @@ impl Shell {
     }
 
     fn split_x(&self) -> u32 {
-        let n = self.controls.grid;
-        let tile = 64u32.div_ceil(n) * n;
+        let tile = Grid::new(self.controls.grid).map_or(64, |grid| grid.tile_side());
         (self.size.width() / 2 / tile * tile).max(tile)
     }
 

@@ -14,18 +14,19 @@ pub(super) fn scatter<const N: usize>(
     width: usize,
     rect: PixelRect,
 ) -> u64 {
-    let phase = target.phase();
-    let (dx, dy) = (phase.dx() as usize, phase.dy() as usize);
+    let lattice = target.lattice();
+    let dx = target.phase().dx() as usize;
+    let dy = target.phase().dy() as usize;
     let src_stride = target.size().width() as usize * 4;
-    let (x0, x1) = (rect.x0 as usize, rect.x1 as usize);
-    // The phase columns whose display column N*px + dx lies in x0..x1.
-    let px0 = x0.saturating_sub(dx).div_ceil(N);
-    let px1 = x1.saturating_sub(dx).div_ceil(N);
+    let x1 = rect.x1 as usize;
+    // The phase columns whose display column N*px + dx lies in the rectangle's columns.
+    let columns = lattice.columns(rect.x0, rect.x1);
+    let (px0, px1) = (columns.start as usize, columns.end as usize);
     if px1 <= px0 {
         return 0;
     }
     let mut written = 0;
-    let py0 = (rect.y0 as usize).saturating_sub(dy).div_ceil(N);
+    let py0 = lattice.rows(rect.y0, rect.y1).start as usize;
     for py in py0.. {
         let row = N * py + dy;
         if row >= rect.y1 as usize {

@@ -24,8 +24,10 @@ impl EguiRasterizer {
         }
         let (dx, dy) = (i64::from(phase.dx()), i64::from(phase.dy()));
         // The phase rows whose samples lie in the region's display rows, in bands.
-        let rows = |y: u32| ((i64::from(y) - dy + n - 1) / n).max(0) as usize;
-        let (first, end) = (rows(region.y0), rows(region.y1.min(display.height())));
+        let rows = target
+            .lattice()
+            .rows(region.y0, region.y1.min(display.height()));
+        let (first, end) = (rows.start as usize, rows.end as usize);
         if first >= end {
             return;
         }
