@@ -12,8 +12,8 @@ const MIN_PIXELS: usize = 16 * 1024;
 
 /// Bands are at most this many rows, so that a thread done early takes another band.
 /// Each band of the egui rasterizer walks the frame's batches once, so bands are not made
-/// smaller than they need to be: at 1920x1080 on two threads, bands of at most 32 rows made
-/// its paint 1.42x as fast as on one thread, at most 128 rows 1.58x (`peer --only threads`).
+/// smaller than they need to be (the README's thread table, from `peer --only threads`,
+/// measures what this limit gives).
 const MAX_ROWS: usize = 128;
 
 /// The rows per band for `rows` rows of `row_pixels` pixels of work each: two bands a thread

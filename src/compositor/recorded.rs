@@ -27,9 +27,14 @@ impl Compositor {
         diff(&previous, current, |bounds| match bounds {
             Bounds::Nothing => {}
             Bounds::Everywhere => all = true,
-            Bounds::Rect([l, t, r, b]) if !all => {
-                let rect =
-                    PixelRect::covering(l - margin, t - margin, r + margin, b + margin, size);
+            Bounds::Rect(r) if !all => {
+                let rect = PixelRect::covering(
+                    r.left() - margin,
+                    r.top() - margin,
+                    r.right() + margin,
+                    r.bottom() + margin,
+                    size,
+                );
                 self.tiles.damage(&rect, refine);
             }
             Bounds::Rect(_) => {}

@@ -127,8 +127,8 @@ impl Signature {
 pub(crate) enum Bounds {
     /// Nothing (a degenerate or non-finite call, which the canvas skips).
     Nothing,
-    /// Within `[left, top, right, bottom]`, before anti-aliasing and phase footprints.
-    Rect([f32; 4]),
+    /// Within this rectangle, before anti-aliasing and phase footprints.
+    Rect(Rect),
     /// Anywhere.
     Everywhere,
 }
@@ -174,7 +174,7 @@ impl<'p> Recording<'p> {
         let seen = f.paint(paint);
         f.word(fill_rule as u64);
         f.transform(transform);
-        let bounds = device_bounds(path_box(path), 0.0, transform);
+        let bounds = device_bounds(path.bounds(), 0.0, transform);
         let op = Op::FillPath {
             path: path.clone(),
             paint: paint.clone(),
@@ -190,8 +190,7 @@ impl<'p> Recording<'p> {
         f.floats(&[rect.left(), rect.top(), rect.right(), rect.bottom()]);
         let seen = f.paint(paint);
         f.transform(transform);
-        let r = [rect.left(), rect.top(), rect.right(), rect.bottom()];
-        let bounds = device_bounds(r, 0.0, transform);
+        let bounds = device_bounds(rect, 0.0, transform);
         let op = Op::FillRect {
             rect,
             paint: paint.clone(),
@@ -229,7 +228,7 @@ impl<'p> Recording<'p> {
             LineJoin::Miter | LineJoin::MiterClip => stroke.miter_limit.max(1.5),
             LineJoin::Round | LineJoin::Bevel => 1.5,
         };
-        let bounds = device_bounds(path_box(path), width * 0.5 * reach, transform);
+        let bounds = device_bounds(path.bounds(), width * 0.5 * reach, transform);
         let op = Op::StrokePath {
             path: path.clone(),
             paint: paint.clone(),
@@ -257,13 +256,9 @@ impl<'p> Recording<'p> {
         f.word(paint.quality as u64);
         f.transform(transform);
         let (x0, y0) = (x as f32, y as f32);
-        let r = [
-            x0,
-            y0,
-            x0 + pixmap.width() as f32,
-            y0 + pixmap.height() as f32,
-        ];
-        let bounds = device_bounds(r, 0.0, transform);
+        let (x1, y1) = (x0 + pixmap.width() as f32, y0 + pixmap.height() as f32);
+        let bounds = Rect::from_ltrb(x0, y0, x1, y1)
+            .map_or(Bounds::Everywhere, |r| device_bounds(r, 0.0, transform));
         let op = Op::DrawPixmap {
             x,
             y,
@@ -293,7 +288,7 @@ impl<'p> Recording<'p> {
         let mut f = Fingerprint::new(6);
         f.word(key.unwrap_or(0));
         let bounds = match bounds {
-            Some(r) => Bounds::Rect([r.left(), r.top(), r.right(), r.bottom()]),
+            Some(r) => Bounds::Rect(r),
             None => Bounds::Everywhere,
         };
         self.push(Op::With(Box::new(draw)), f.finish(), key.is_some(), bounds);
@@ -313,7 +308,7 @@ impl<'p> Recording<'p> {
     pub fn play(&self, canvas: &mut Canvas<'_>) {
         for call in &self.calls {
             if let Bounds::Rect(bounds) = call.signature.bounds
-                && canvas.misses_clip_ltrb(bounds)
+                && canvas.misses_clip(bounds)
             {
                 continue;
             }
@@ -354,20 +349,14 @@ impl<'p> Recording<'p> {
     }
 }
 
-/// The path's own bounding box, `[left, top, right, bottom]`.
-fn path_box(path: &Path) -> [f32; 4] {
-    let b = path.bounds();
-    [b.left(), b.top(), b.right(), b.bottom()]
-}
-
-/// `[l, t, r, b]` grown by `outset` on every side, mapped by `transform`: the bounding box of
-/// its four corners, computed in `f64`.
-fn device_bounds(r: [f32; 4], outset: f32, transform: Transform) -> Bounds {
+/// `r` grown by `outset` on every side, mapped by `transform`: the bounding box of its four
+/// corners, computed in `f64`.
+fn device_bounds(r: Rect, outset: f32, transform: Transform) -> Bounds {
     if !transform.is_finite() {
         // The canvas skips the call.
         return Bounds::Nothing;
     }
-    let [l, t, rr, b] = r.map(f64::from);
+    let [l, t, rr, b] = [r.left(), r.top(), r.right(), r.bottom()].map(f64::from);
     let o = f64::from(outset);
     let (l, t, rr, b) = (l - o, t - o, rr + o, b + o);
     let ts = [
@@ -393,7 +382,9 @@ fn device_bounds(r: [f32; 4], outset: f32, transform: Transform) -> Bounds {
         return Bounds::Everywhere;
     }
     let clamp = |v: f64| v.clamp(-1e30, 1e30) as f32;
-    Bounds::Rect([clamp(x0), clamp(y0), clamp(x1), clamp(y1)])
+    // Finite and ordered, so always a rectangle; were it not, anywhere is the safe answer.
+    Rect::from_ltrb(clamp(x0), clamp(y0), clamp(x1), clamp(y1))
+        .map_or(Bounds::Everywhere, Bounds::Rect)
 }
 
 #[cfg(test)]
@@ -428,9 +419,10 @@ mod tests {
             ..Stroke::default()
         };
         rec.stroke_path(&path, &paint, &stroke, Transform::from_scale(2.0, 2.0));
-        let Bounds::Rect([l, t, r, b]) = rec.calls[0].signature.bounds else {
+        let Bounds::Rect(bounds) = rec.calls[0].signature.bounds else {
             panic!("bounded");
         };
+        let (l, t, r, b) = (bounds.left(), bounds.top(), bounds.right(), bounds.bottom());
         // Half the width times the miter limit (4), scaled by 2: 16 beyond the box.
         assert!(l <= 20.0 - 16.0 && t <= 20.0 - 16.0, "{l} {t}");
         assert!(r >= 60.0 + 16.0 && b >= 21.0 + 16.0, "{r} {b}");

@@ -155,14 +155,10 @@ impl<'a> Canvas<'a> {
     }
 
     /// True when device-space `bounds` cannot reach the clip's pixels: the shape is skipped.
-    fn misses_clip(&self, bounds: Rect) -> bool {
-        self.misses_clip_ltrb([bounds.left(), bounds.top(), bounds.right(), bounds.bottom()])
-    }
-
-    /// [`misses_clip`](Canvas::misses_clip) for device-space bounds `[left, top, right,
-    /// bottom]`, which may be empty; a [`Recording`](crate::Recording) skips its calls by it
-    /// before the canvas maps their paths.
-    pub(crate) fn misses_clip_ltrb(&self, [l, t, r, b]: [f32; 4]) -> bool {
+    /// A [`Recording`](crate::Recording) skips its calls by the same rule before the canvas
+    /// maps their paths.
+    pub(crate) fn misses_clip(&self, bounds: Rect) -> bool {
+        let (l, t, r, b) = (bounds.left(), bounds.top(), bounds.right(), bounds.bottom());
         // A phase pixel covers up to n display pixels; anti-aliasing reaches one more.
         let margin = self.phase.scale().recip() as f32 + 1.0;
         let c = self.clip;

@@ -66,8 +66,8 @@ pub(super) struct Running {
     /// What egui knows of the window, and the events its viewport commands raised.
     pub(super) viewport: egui::ViewportInfo,
     /// The window's state may have changed since `viewport` was read (it opened, moved,
-    /// resized, changed focus or scale). Reading it costs several X server round trips,
-    /// about 0.3 ms, so it is read again only then, not every egui frame.
+    /// resized, changed focus or scale). Reading it costs several round trips to the X
+    /// server, so it is read again only then, not every egui frame.
     pub(super) viewport_stale: bool,
     /// The theme the window's decorations were last given (a new window follows the system).
     pub(super) theme: egui::SystemTheme,

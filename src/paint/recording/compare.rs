@@ -104,7 +104,9 @@ mod tests {
         Signature {
             key,
             seen: true,
-            bounds: Bounds::Rect([key as f32, 0.0, key as f32 + 1.0, 1.0]),
+            bounds: Bounds::Rect(
+                tiny_skia::Rect::from_ltrb(key as f32, 0.0, key as f32 + 1.0, 1.0).unwrap(),
+            ),
         }
     }
 
@@ -115,7 +117,7 @@ mod tests {
         );
         let mut out = Vec::new();
         diff(&p, &c, |b| match b {
-            Bounds::Rect(r) => out.push(r[0] as u64),
+            Bounds::Rect(r) => out.push(r.left() as u64),
             other => panic!("{other:?}"),
         });
         out.sort();
