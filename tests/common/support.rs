@@ -81,3 +81,9 @@ impl Lcg {
 pub fn long() -> bool {
     std::env::var_os("FRAMELESS_LONG").is_some()
 }
+
+/// How many of two displays' `0x00RRGGBB` pixels differ (displays of one size).
+pub fn differing(a: &[u32], b: &[u32]) -> usize {
+    assert_eq!(a.len(), b.len(), "displays of different sizes");
+    a.iter().zip(b).filter(|(x, y)| x != y).count()
+}

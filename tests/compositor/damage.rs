@@ -61,13 +61,7 @@ fn assert_exact(scene: &mut dyn Scene, name: &str, size: Size, background: [u8; 
         for seed in 0..3 {
             let mut c = tracked(size, n, background);
             settle_after_random_damage(scene, &mut c, seed);
-            let off = c
-                .display()
-                .pixels()
-                .iter()
-                .zip(full.pixels())
-                .filter(|(a, b)| a != b)
-                .count();
+            let off = crate::support::differing(c.display().pixels(), full.pixels());
             assert_eq!(
                 off, 0,
                 "{name}, n = {n}, seed {seed}: {off} pixels differ from full redraw"

@@ -142,13 +142,7 @@ fn the_egui_demo_scattered_under_the_randomized_grid_needs_refining_and_then_is_
         for _ in 0..n * n {
             scenes::tick(&mut plain, &mut demo);
         }
-        let wrong = plain
-            .display()
-            .pixels()
-            .iter()
-            .zip(full.pixels())
-            .filter(|(a, b)| a != b)
-            .count();
+        let wrong = crate::support::differing(plain.display().pixels(), full.pixels());
         assert!(
             wrong > 1000,
             "n = {n}: only {wrong} pixels off before refining"

@@ -16,11 +16,7 @@ fn settings(n: u32, scene: &dyn Scene) -> Settings {
     Settings::new(Grid::new(n).unwrap()).with_background(scene.background())
 }
 
-/// How many of two displays' `0x00RRGGBB` pixels differ.
-fn differing(a: &[u32], b: &[u32]) -> usize {
-    assert_eq!(a.len(), b.len(), "displays of different sizes");
-    a.iter().zip(b).filter(|(x, y)| x != y).count()
-}
+use crate::support::differing;
 
 fn converged(scene: &mut EguiScene, size: Size, n: u32) -> RgbaImage {
     let mut c = Compositor::new(size, settings(n, scene));

@@ -99,11 +99,7 @@ fn converged(svg_text: &str, n: u32) -> frameless::DisplayImage {
 }
 
 fn differing(a: &frameless::DisplayImage, b: &frameless::DisplayImage) -> usize {
-    a.pixels()
-        .iter()
-        .zip(b.pixels())
-        .filter(|(x, y)| x != y)
-        .count()
+    crate::support::differing(a.pixels(), b.pixels())
 }
 
 #[test]
