@@ -374,13 +374,8 @@ impl Compositor {
         .into_iter();
         for region in &regions {
             let rect = region.rect;
-            match region.treatment {
-                Treatment::Fill | Treatment::Phase => {
-                    let mode = if region.treatment == Treatment::Fill {
-                        ResolveMode::Fill
-                    } else {
-                        ResolveMode::Scatter
-                    };
+            match ResolveMode::of(region.treatment) {
+                Some(mode) => {
                     #[cfg(feature = "parallel")]
                     let painted = painted_apart
                         .next()
@@ -414,7 +409,7 @@ impl Compositor {
                         self.presents.record(rect, None);
                     }
                 }
-                Treatment::Full => {
+                None => {
                     let full = self.full.as_ref().expect("painted above");
                     report.resolved_pixels += copy_full(full, &mut self.display, rect);
                     self.presents.record(rect, None);

@@ -13,6 +13,7 @@ use regular::{fill, scatter};
 use crate::display::DisplayImage;
 use crate::geometry::PixelRect;
 use crate::grid::Phase;
+use crate::plan::Treatment;
 use crate::target::PhaseTarget;
 use crate::variant::Variant;
 
@@ -26,6 +27,19 @@ pub enum ResolveMode {
     /// first tick after the display was created, resized or switched to another grid, so that
     /// nothing stale or blank is ever shown; later ticks refine it to full resolution.
     Fill,
+}
+
+impl ResolveMode {
+    /// How a region the tick plan gives `treatment` is resolved: [`Treatment::Fill`] fills,
+    /// [`Treatment::Phase`] scatters, and [`Treatment::Full`] has no mode, since it is copied
+    /// from a full-resolution image rather than resolved from a phase.
+    pub fn of(treatment: Treatment) -> Option<ResolveMode> {
+        match treatment {
+            Treatment::Fill => Some(ResolveMode::Fill),
+            Treatment::Phase => Some(ResolveMode::Scatter),
+            Treatment::Full => None,
+        }
+    }
 }
 
 /// The resolve stage on its own: writes `target` into `display` by `mode`, converting to
