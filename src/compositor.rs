@@ -7,13 +7,13 @@ use crate::damage::Damage;
 use crate::display::DisplayImage;
 use crate::error::Error;
 use crate::geometry::{PixelRect, Size};
-use crate::grid::Grid;
+use crate::grid::{Grid, Phase};
 use crate::paint::PhasePainter;
 #[cfg(feature = "tiny-skia")]
 use crate::paint::recording::Signature;
 use crate::permutations::Permutations;
 use crate::pixel::{Rgba, rgba_to_xrgb};
-use crate::plan::{TickPlan, Treatment};
+use crate::plan::{Region, TickPlan, Treatment};
 use crate::present::{PresentStats, PresentTracker};
 use crate::resolve::{ResolveMode, copy_full, hole_bounds, resolve_region, resolve_variant};
 use crate::schedule::Schedule;
@@ -300,12 +300,7 @@ impl Compositor {
             self.presents.record(whole, None);
             report.paint_calls = 1;
             report.painted_pixels = whole.area();
-            self.plan = TickPlan {
-                tick,
-                grid: self.settings.grid,
-                phase,
-                regions,
-            };
+            self.keep_plan(tick, phase, regions);
             return report;
         }
         self.target.set_phase(tick, phase);
@@ -398,14 +393,8 @@ impl Compositor {
                         let written = (mode == ResolveMode::Scatter).then_some(phase);
                         self.presents.record(rect, written);
                     } else {
-                        report.resolved_pixels += resolve_variant(
-                            &self.target,
-                            &mut self.display,
-                            &variant,
-                            rect,
-                            phase,
-                            tick,
-                        );
+                        report.resolved_pixels +=
+                            resolve_variant(&self.target, &mut self.display, &variant, rect);
                         self.presents.record(rect, None);
                     }
                 }
@@ -416,13 +405,19 @@ impl Compositor {
                 }
             }
         }
+        self.keep_plan(tick, phase, regions);
+        report
+    }
+
+    /// Keeps what this tick did, for [`last_plan`](Compositor::last_plan) (its regions' vector
+    /// is reused by the next tick's plan).
+    fn keep_plan(&mut self, tick: u64, phase: Phase, regions: Vec<Region>) {
         self.plan = TickPlan {
             tick,
             grid: self.settings.grid,
             phase,
             regions,
         };
-        report
     }
 
     /// Changes the display size. The display is cleared to the background and the next tick

@@ -12,7 +12,6 @@ use regular::{fill, scatter};
 
 use crate::display::DisplayImage;
 use crate::geometry::PixelRect;
-use crate::grid::Phase;
 use crate::plan::Treatment;
 use crate::target::PhaseTarget;
 use crate::variant::Variant;
@@ -86,17 +85,16 @@ pub(crate) fn resolve_region(
     })
 }
 
-/// Resolves `target` (phase `phase`, at tick `tick`) into the blocks of `rect` by a variant
-/// other than the regular grid, in bands of whole block rows on every thread. Returns the
-/// display pixels written. For [`Variant::Random`] the target holds the permutations.
+/// Resolves `target` (its phase, at its tick) into the blocks of `rect` by a variant other
+/// than the regular grid, in bands of whole block rows on every thread. Returns the display
+/// pixels written. For [`Variant::Random`] the target holds the permutations.
 pub(crate) fn resolve_variant(
     target: &PhaseTarget,
     display: &mut DisplayImage,
     variant: &Variant,
     rect: PixelRect,
-    phase: Phase,
-    tick: u64,
 ) -> u64 {
+    let (phase, tick) = (target.phase(), target.tick());
     let rect = rect.intersect(&PixelRect::of_size(display.size()));
     if rect.is_empty() {
         return 0;
