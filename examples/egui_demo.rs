@@ -43,6 +43,9 @@ struct Cli {
     /// label and a button: an app whose own work is small, for measuring the runner).
     #[arg(long, default_value = "demo", value_parser = ["demo", "lone"])]
     app: String,
+    /// Open the window without a title bar and borders.
+    #[arg(long)]
+    no_decorations: bool,
     /// Save the last displayed frame as PNG when the window closes.
     #[arg(long)]
     screenshot: Option<std::path::PathBuf>,
@@ -61,6 +64,7 @@ fn main() -> ExitCode {
         size: (f64::from(cli.size.width()), f64::from(cli.size.height())),
         exit_after: cli.seconds,
         tick_rate: cli.tick_rate,
+        decorations: !cli.no_decorations,
         ..WindowOptions::default()
     };
     let mut demo = Demo {

@@ -56,6 +56,10 @@ pub struct WindowOptions {
     /// window the monitor's scale factor rules, so [`run`] refuses `Some`. Default: `None`,
     /// one pixel a point.
     pub pixels_per_point: Option<f32>,
+    /// Whether the window has a title bar and borders (under Wayland without server-side
+    /// decorations, winit draws them itself). Offscreen there is no window to decorate, as
+    /// there is no title. Default: `true`.
+    pub decorations: bool,
 }
 
 impl Default for WindowOptions {
@@ -68,6 +72,7 @@ impl Default for WindowOptions {
             exit_after: None,
             tick_rate: TickRate::Display,
             pixels_per_point: None,
+            decorations: true,
         }
     }
 }

@@ -105,7 +105,7 @@ impl Weston {
     /// Runs window example `name` with `args`, which must close it after 3 s; grabs the
     /// screen at 2 s, once it is idle and faded in. The screen, what the example presented
     /// last (its `--screenshot`, into `dir`) and its report, once it exited with status 0.
-    fn show(&self, name: &str, args: &[&str], dir: &Path) -> (RgbaImage, RgbaImage, String) {
+    fn show(&mut self, name: &str, args: &[&str], dir: &Path) -> (RgbaImage, RgbaImage, String) {
         let presented = dir.join("presented.png");
         let app = self
             .command(support::example(name))
@@ -133,8 +133,20 @@ impl Weston {
         )
     }
 
+    /// Whether Weston still runs, or how it ended, for a failure's message.
+    fn state(&mut self) -> String {
+        match self.child.try_wait() {
+            Ok(None) => "weston still runs".into(),
+            Ok(Some(status)) => format!(
+                "weston ended: {status} (its log: {})",
+                self.runtime.join("weston.log").display()
+            ),
+            Err(e) => format!("weston's state is unknown: {e}"),
+        }
+    }
+
     /// The compositor's whole screen, as `weston-screenshooter` grabs it.
-    fn screenshot(&self) -> RgbaImage {
+    fn screenshot(&mut self) -> RgbaImage {
         let dir = self.runtime.join("shots");
         let _ = std::fs::remove_dir_all(&dir);
         std::fs::create_dir_all(&dir).unwrap();
@@ -143,7 +155,11 @@ impl Weston {
             .current_dir(&dir)
             .status()
             .expect("weston-screenshooter (Debian's weston package has it)");
-        assert!(status.success(), "weston-screenshooter: {status}");
+        assert!(
+            status.success(),
+            "weston-screenshooter: {status}; {}",
+            self.state()
+        );
         let shot = std::fs::read_dir(&dir)
             .unwrap()
             .map(|e| e.unwrap().path())
@@ -225,15 +241,22 @@ impl<F: FnMut(&mut egui::Ui)> WindowApp for Ui<F> {
 fn the_egui_demo_shows_what_it_presents_under_wayland_at_scale_1_and_2() {
     const POINTS: (u32, u32) = (500, 350);
     for scale in [1u32, 2] {
-        let Some(weston) = Weston::start(&format!("demo-{scale}"), scale) else {
+        let Some(mut weston) = Weston::start(&format!("demo-{scale}"), scale) else {
             return;
         };
         let size = format!("{}x{}", POINTS.0, POINTS.1);
-        let (screen, presented, stdout) = weston.show(
-            "egui_demo",
-            &["--size", &size, "--grid", "2", "--seconds", "3"],
-            &out_dir(&format!("demo-{scale}")),
-        );
+        let mut args = vec!["--size", &size, "--grid", "2", "--seconds", "3"];
+        // At scale 2 the window opens at scale 1 and then enters the output: winit redraws
+        // its decorations for the new scale, and their drawing grows the shared-memory pool
+        // that holds the old ones. Weston 10's pixman renderer keeps reading the old ones at
+        // the pool's old address, which the growth unmapped, and crashes (a segfault in
+        // `pixman_image_composite32`, seen with gdb, in about 1 run in 12). Our own buffers
+        // are only resized once Weston has released them.
+        if scale != 1 {
+            args.push("--no-decorations");
+        }
+        let (screen, presented, stdout) =
+            weston.show("egui_demo", &args, &out_dir(&format!("demo-{scale}")));
         // Converged and idle long before the screen was grabbed (the last tick comes at
         // about 0.1 s).
         assert!(
@@ -284,7 +307,7 @@ fn the_egui_demo_shows_what_it_presents_under_wayland_at_scale_1_and_2() {
 
 #[test]
 fn the_shell_shows_what_it_presents_and_idles_under_wayland() {
-    let Some(weston) = Weston::start("shell", 1) else {
+    let Some(mut weston) = Weston::start("shell", 1) else {
         return;
     };
     let (screen, presented, stdout) =
@@ -325,7 +348,7 @@ fn resizing_ui(ui: &mut egui::Ui) {
 
 #[test]
 fn a_window_resizes_and_closes_when_its_app_asks_under_wayland() {
-    let Some(weston) = Weston::start("resize", 1) else {
+    let Some(mut weston) = Weston::start("resize", 1) else {
         return;
     };
     let dir = out_dir("resize");

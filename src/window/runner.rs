@@ -105,6 +105,7 @@ impl<A: WindowApp> Runner<A> {
     fn open(&mut self, event_loop: &ActiveEventLoop) -> Result<Running, Error> {
         let attributes = Window::default_attributes()
             .with_title(self.options.title.clone())
+            .with_decorations(self.options.decorations)
             .with_inner_size(winit::dpi::LogicalSize::new(
                 self.options.size.0,
                 self.options.size.1,
