@@ -43,10 +43,27 @@ pub(crate) fn threads() -> usize {
 
 /// Calls `work(first_row, band)` for consecutive bands of `rows_per_band` rows of `data`, a
 /// row being `row_len` elements: at once on the pool's threads with the `parallel` feature.
+///
+/// Each band is a job of its own that an idle thread can take. (Left to rayon's splitting,
+/// 17 bands on 2 threads became 4 runs of about 4 bands; a run once started cannot be
+/// taken, and egui's demo at 1920x1080 kept one thread busy 1.5 ms and the other 0.9.)
 pub(crate) fn for_each_band<T: Send>(
     data: &mut [T],
     row_len: usize,
     rows_per_band: usize,
+    work: impl Fn(usize, &mut [T]) + Sync,
+) {
+    for_each_band_costliest_first(data, row_len, rows_per_band, |_| 0, work);
+}
+
+/// [`for_each_band`], starting the bands that `cost(first_row)` estimates dearest first:
+/// the cheap ones, done last, even out the threads' ends (longest-processing-time-first
+/// scheduling). The order changes when a band is drawn, never what it holds.
+pub(crate) fn for_each_band_costliest_first<T: Send>(
+    data: &mut [T],
+    row_len: usize,
+    rows_per_band: usize,
+    cost: impl Fn(usize) -> u64,
     work: impl Fn(usize, &mut [T]) + Sync,
 ) {
     let chunk = (row_len * rows_per_band).max(1);
@@ -57,12 +74,21 @@ pub(crate) fn for_each_band<T: Send>(
     #[cfg(feature = "parallel")]
     {
         use rayon::prelude::*;
-        data.par_chunks_mut(chunk)
+        let mut bands: Vec<(usize, &mut [T])> = data
+            .chunks_mut(chunk)
             .enumerate()
-            .for_each(|(k, band)| work(k * rows_per_band, band));
+            .map(|(k, band)| (k * rows_per_band, band))
+            .collect();
+        // A stable sort: with no estimate (all zero) the bands stay in order.
+        bands.sort_by_cached_key(|&(row, _)| std::cmp::Reverse(cost(row)));
+        bands
+            .into_par_iter()
+            .with_max_len(1)
+            .for_each(|(row, band)| work(row, band));
     }
     #[cfg(not(feature = "parallel"))]
     {
+        let _ = cost;
         for (k, band) in data.chunks_mut(chunk).enumerate() {
             work(k * rows_per_band, band);
         }
@@ -85,6 +111,15 @@ mod tests {
                 });
                 let want: Vec<usize> = (1..=rows * 3).collect();
                 assert_eq!(data, want, "{rows} rows, {per_band} a band");
+                // In any order of cost, each band still gets its own rows.
+                let mut data = vec![0usize; rows * 3];
+                let cost = |row: usize| (row * 7919 % 13) as u64;
+                for_each_band_costliest_first(&mut data, 3, per_band, cost, |first, band| {
+                    for (k, v) in band.iter_mut().enumerate() {
+                        *v += first * 3 + k + 1;
+                    }
+                });
+                assert_eq!(data, want, "{rows} rows, {per_band} a band, by cost");
             }
         }
     }

@@ -231,18 +231,18 @@ impl EguiScene {
     }
 
     /// Renders the scene at `time` at full resolution straight into `pixels` (`0x00RRGGBB`
-    /// words): cleared to the background, then rasterized, with no phase image and no
-    /// resolve ([`EguiRasterizer::paint_frame_xrgb`]).
+    /// words, whatever they held) over the background, with no phase image and no resolve
+    /// ([`EguiRasterizer::paint_frame_xrgb_over`]).
     pub fn paint_xrgb(
         &mut self,
         pixels: &mut [u32],
         size: frameless::Size,
         time: f64,
     ) -> Result<(), frameless::Error> {
-        let [r, g, b, _] = self.background();
-        pixels.fill(u32::from_be_bytes([0, r, g, b]));
         self.run(time, (size.width(), size.height()));
-        self.rasterizer.paint_frame_xrgb(pixels, size)
+        let background = self.background();
+        self.rasterizer
+            .paint_frame_xrgb_over(pixels, size, background)
     }
     /// What changed between the egui frames at `from` and `to`: `None` when unknown.
     fn changed(

@@ -4,13 +4,14 @@
 use super::*;
 
 /// What `threads` times, in the order of its table.
-const THREAD_ROWS: [&str; 8] = [
+const THREAD_ROWS: [&str; 9] = [
     "this machine: an arithmetic loop, the same work split over the threads",
     "this machine: frameless's full-resolution paint, one whole copy per thread (the ceiling)",
     "egui_software_backend 0.0.3, tile cache + rayon (its default), a new frame",
     "egui_software_backend 0.0.3, direct, a new frame",
     "frameless full resolution, a new frame (`set_frame` + a full-redraw tick: clear + paint)",
     "frameless full resolution, paint alone (the clear before it not timed)",
+    "frameless `set_frame` alone (the meshes prepared for drawing, nothing drawn)",
     "frameless n = 2, a new frame (`set_frame` + a tick of everything)",
     "frameless n = 2 + damage, the dragged demo (a frame)",
 ];
@@ -166,11 +167,14 @@ pub(super) fn threads(cli: &Cli) -> Result<(), String> {
                     black_box(s.words[s.words.len() / 2]);
                     times[5][k].push(t.elapsed());
                     let t = Instant::now();
+                    s.fresh.set_frame(&still.primitives37, 1.0);
+                    times[6][k].push(t.elapsed());
+                    let t = Instant::now();
                     let (r, c) = &mut s.phased;
                     r.set_frame(&still.primitives37, 1.0);
                     c.tick_with(r);
                     black_box(c.display().pixels()[0]);
-                    times[6][k].push(t.elapsed());
+                    times[7][k].push(t.elapsed());
                 }
                 // The drag goes on where the last round left it, BLOCK frames a round.
                 let (r, c, shown) = &mut s.dragged;
@@ -178,7 +182,7 @@ pub(super) fn threads(cli: &Cli) -> Result<(), String> {
                     let f = &drag[1 + (round * BLOCK + i) % (drag.len() - 1)];
                     let t = Instant::now();
                     dragged_frame(r, c, shown, f, size)?;
-                    times[7][k].push(t.elapsed());
+                    times[8][k].push(t.elapsed());
                 }
                 Ok(())
             })?;

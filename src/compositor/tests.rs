@@ -17,12 +17,14 @@ impl<F: Fn(usize, usize) -> bool> PhasePainter for Words<F> {
         caps.paints_xrgb = true;
         caps
     }
-    fn paint_xrgb(&mut self, pixels: &mut [u32], size: Size) {
+    fn paint_xrgb(&mut self, pixels: &mut [u32], size: Size, background: [u8; 4]) {
         assert_eq!(pixels.len(), size.area());
         for (i, px) in pixels.iter_mut().enumerate() {
-            if (self.lit)(i % 7, i / 7) {
-                *px = rgba_to_xrgb(self.colour);
-            }
+            *px = rgba_to_xrgb(if (self.lit)(i % 7, i / 7) {
+                self.colour
+            } else {
+                background
+            });
         }
     }
 }

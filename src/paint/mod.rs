@@ -66,11 +66,12 @@ pub trait PhasePainter {
         Capabilities::NONE
     }
 
-    /// Draws the scene at full resolution over `pixels` (`0x00RRGGBB`, rows of
-    /// `size.width()`, already cleared to the background). Called only when
-    /// [`Capabilities::paints_xrgb`] is set.
-    fn paint_xrgb(&mut self, pixels: &mut [u32], size: crate::geometry::Size) {
-        let _ = (pixels, size);
+    /// Draws the scene at full resolution over `background` (premultiplied RGBA) into
+    /// `pixels` (`0x00RRGGBB`, rows of `size.width()`), writing every one of them: they hold
+    /// what the last tick showed, not the background (so the painter may skip clearing what
+    /// it covers opaquely). Called only when [`Capabilities::paints_xrgb`] is set.
+    fn paint_xrgb(&mut self, pixels: &mut [u32], size: crate::geometry::Size, background: [u8; 4]) {
+        let _ = (pixels, size, background);
     }
 }
 

@@ -26,9 +26,9 @@ impl<P: crate::PhasePainter + ?Sized> crate::PhasePainter for Timed<'_, P> {
         self.painter.capabilities()
     }
 
-    fn paint_xrgb(&mut self, pixels: &mut [u32], size: Size) {
+    fn paint_xrgb(&mut self, pixels: &mut [u32], size: Size, background: [u8; 4]) {
         let start = Instant::now();
-        self.painter.paint_xrgb(pixels, size);
+        self.painter.paint_xrgb(pixels, size, background);
         self.spent += start.elapsed();
     }
 }

@@ -164,11 +164,15 @@ proptest! {
                 .collect();
             let mut words = vec![0u32; size.area()];
             r.paint_frame_xrgb(&mut words, size).unwrap();
-            (displays, words)
+            // Over a background, from whatever the buffer held: the same as cleared first.
+            let mut over = vec![0xdead_beef_u32; size.area()];
+            r.paint_frame_xrgb_over(&mut over, size, [0, 0, 0, 255]).unwrap();
+            prop_assert!(over == words, "over a background, not what clearing first gives");
+            Ok((displays, words))
         };
-        let want = in_pool(1, render);
+        let want = in_pool(1, render)?;
         for threads in [2, 3, 8] {
-            prop_assert!(in_pool(threads, render) == want, "{} threads", threads);
+            prop_assert!(in_pool(threads, render)? == want, "{} threads", threads);
         }
     }
 }

@@ -33,21 +33,33 @@ impl EguiRasterizer {
         }
         let data = &mut target.data_mut()[4 * stride * first..4 * stride * end];
         let per_band = crate::bands::rows_per_band(end - first, stride);
-        crate::bands::for_each_band(data, 4 * stride, per_band, |row, band| {
-            let (b0, b1) = (
-                (first + row) as i64,
-                (first + row + band.len() / (4 * stride)) as i64,
-            );
-            // The display rows of phase rows b0..b1, within the region.
-            let display_row = |p: i64| (p * n + dy).clamp(0, i64::from(u32::MAX)) as u32;
-            let band_region = crate::PixelRect {
-                y0: region.y0.max(display_row(b0)),
-                y1: region.y1.min(display_row(b1)),
-                ..region
-            };
-            let dst = Strided::new(band, stride, n, dx, dy).starting_at_row(b0);
-            self.rasterize(dst, display, band_region);
-        });
+        let costs = self.row_costs(display, per_band < end - first);
+        // The display rows of phase rows first + row.., a band's worth.
+        let band_cost = |row: usize| {
+            let at = |p: usize| ((first + p) as i64 * n + dy) as usize;
+            costs.of(at(row), at(row + per_band))
+        };
+        crate::bands::for_each_band_costliest_first(
+            data,
+            4 * stride,
+            per_band,
+            band_cost,
+            |row, band| {
+                let (b0, b1) = (
+                    (first + row) as i64,
+                    (first + row + band.len() / (4 * stride)) as i64,
+                );
+                // The display rows of phase rows b0..b1, within the region.
+                let display_row = |p: i64| (p * n + dy).clamp(0, i64::from(u32::MAX)) as u32;
+                let band_region = crate::PixelRect {
+                    y0: region.y0.max(display_row(b0)),
+                    y1: region.y1.min(display_row(b1)),
+                    ..region
+                };
+                let dst = Strided::new(band, stride, n, dx, dy).starting_at_row(b0);
+                self.rasterize(dst, display, band_region);
+            },
+        );
     }
 
     /// Rasterizes the frame given to [`set_frame`](EguiRasterizer::set_frame) at full
@@ -87,6 +99,34 @@ impl EguiRasterizer {
     ///
     /// [`Compositor`]: crate::Compositor
     pub fn paint_frame_xrgb(&mut self, pixels: &mut [u32], size: Size) -> Result<(), Error> {
+        self.paint_xrgb_bands(pixels, size, None)
+    }
+
+    /// [`paint_frame_xrgb`](EguiRasterizer::paint_frame_xrgb) over `background`
+    /// (premultiplied RGBA; its alpha is not used) instead of over what `pixels` held: the
+    /// same bytes as clearing `pixels` to it first, in one pass. Whatever `pixels` hold is
+    /// replaced, and the pixels that an opaque fill of the frame covers (a panel's or a
+    /// window's background) are not cleared at all, since nothing under such a fill shows.
+    ///
+    /// # Errors
+    /// [`Error::BufferSize`] if `pixels` does not hold `size.area()` words; nothing is drawn.
+    pub fn paint_frame_xrgb_over(
+        &mut self,
+        pixels: &mut [u32],
+        size: Size,
+        background: [u8; 4],
+    ) -> Result<(), Error> {
+        self.paint_xrgb_bands(pixels, size, Some(crate::pixel::rgba_to_xrgb(background)))
+    }
+
+    /// The frame in bands of rows into `pixels`, each band first cleared to `background`
+    /// where no opaque fill covers it, if one is given.
+    fn paint_xrgb_bands(
+        &self,
+        pixels: &mut [u32],
+        size: Size,
+        background: Option<u32>,
+    ) -> Result<(), Error> {
         if pixels.len() != size.area() {
             return Err(Error::BufferSize {
                 expected: size.area(),
@@ -94,14 +134,111 @@ impl EguiRasterizer {
             });
         }
         let width = size.width() as usize;
-        let per_band = crate::bands::rows_per_band(size.height() as usize, width);
-        crate::bands::for_each_band(pixels, width, per_band, |row, band| {
-            let rows = (band.len() / width) as u32;
-            let region = crate::PixelRect::from_xywh(0, row as u32, size.width(), rows);
-            let dst = Strided::new(band, width, 1, 0, 0).starting_at_row(row as i64);
-            self.rasterize(dst, size, region);
-        });
+        let rows = size.height() as usize;
+        let per_band = crate::bands::rows_per_band(rows, width);
+        let costs = self.row_costs(size, per_band < rows);
+        let band_cost = |row: usize| costs.of(row, row + per_band);
+        crate::bands::for_each_band_costliest_first(
+            pixels,
+            width,
+            per_band,
+            band_cost,
+            |row, band| {
+                if let Some(word) = background {
+                    self.clear_uncovered(band, width, row, word);
+                }
+                let rows = (band.len() / width) as u32;
+                let region = crate::PixelRect::from_xywh(0, row as u32, size.width(), rows);
+                let dst = Strided::new(band, width, 1, 0, 0).starting_at_row(row as i64);
+                self.rasterize(dst, size, region);
+            },
+        );
         Ok(())
+    }
+
+    /// Fills the rows of `band` (display rows from `first_row`, `width` words each) with
+    /// `word` where no opaque fill of the frame covers them.
+    fn clear_uncovered(&self, band: &mut [u32], width: usize, first_row: usize, word: u32) {
+        let (y0, y1) = (first_row as i64, (first_row + band.len() / width) as i64);
+        let w = width as i64;
+        let covers: Vec<PixelBox> = self
+            .opaque
+            .iter()
+            .map(|r| PixelBox {
+                x0: r.x0.clamp(0, w),
+                x1: r.x1.clamp(0, w),
+                ..*r
+            })
+            .filter(|r| r.y0 < y1 && r.y1 > y0 && r.x0 < r.x1)
+            .collect();
+        let mut spans = Vec::with_capacity(covers.len());
+        for (k, row) in band.chunks_exact_mut(width).enumerate() {
+            let y = y0 + k as i64;
+            spans.clear();
+            spans.extend(
+                covers
+                    .iter()
+                    .filter(|r| r.y0 <= y && y < r.y1)
+                    .map(|r| (r.x0 as usize, r.x1 as usize)),
+            );
+            spans.sort_unstable();
+            let mut x = 0;
+            for &(a, b) in &spans {
+                if a > x {
+                    row[x..a].fill(word);
+                }
+                x = x.max(b);
+            }
+            if x < width {
+                row[x..].fill(word);
+            }
+        }
+    }
+
+    /// What drawing each display row of the frame costs, roughly, for handing out the
+    /// dearest bands first; nothing when the frame is drawn in one band (`banded` false).
+    /// Each item costs a row what it may cover of it plus a fixed setup share. One pass
+    /// over the items: at 1920x1080 egui's demo had one thread busy 1.28 ms and the other
+    /// 1.05 with every band a job of its own, in row order.
+    fn row_costs(&self, display: Size, banded: bool) -> RowCosts {
+        /// The setup of an item, in pixels' worth of drawing.
+        const SETUP: i64 = 16;
+        let rows = display.height() as usize;
+        if !banded {
+            return RowCosts(Vec::new());
+        }
+        let (w, h) = (i64::from(display.width()), rows as i64);
+        // Differences first: each item adds its per-row cost at its first row and takes it
+        // away after its last.
+        let mut sums = vec![0i64; rows + 1];
+        for batch in &self.batches {
+            let clip = batch.clip;
+            for (item, &[y0, y1]) in batch.items.iter().zip(&batch.rows) {
+                let (x0, x1) = match item {
+                    Item::Polygon(p, _) => (p.bounds().x0, p.bounds().x1),
+                    Item::Triangle(t, _) => (t.bounds().x0, t.bounds().x1),
+                    Item::Quad(lo, hi, _) => (lo.x.div_euclid(256), hi.x.div_euclid(256) + 1),
+                };
+                let (x0, x1) = (x0.max(clip.x0).max(0), x1.min(clip.x1).min(w));
+                let y0 = i64::from(y0).max(clip.y0).clamp(0, h);
+                let y1 = i64::from(y1).min(clip.y1).clamp(0, h);
+                if x0 >= x1 || y0 >= y1 {
+                    continue;
+                }
+                let per_row = x1 - x0 + SETUP;
+                sums[y0 as usize] += per_row;
+                sums[y1 as usize] -= per_row;
+            }
+        }
+        // Then each row's cost, then the costs of all rows before each.
+        let mut row = 0;
+        let mut total = 0;
+        for v in &mut sums {
+            row += *v;
+            *v = total;
+            total += row;
+        }
+        RowCosts(sums)
     }
 
     /// Only the pixels of `region` are drawn: the same samples as a whole frame, fewer of them.
@@ -151,6 +288,18 @@ impl EguiRasterizer {
                 }
             }
         }
+    }
+}
+
+/// The estimated cost of the rows before each display row (see `row_costs`), or nothing.
+struct RowCosts(Vec<i64>);
+
+impl RowCosts {
+    /// The estimate for display rows `y0..y1` (clamped to the display); 0 without estimates.
+    fn of(&self, y0: usize, y1: usize) -> u64 {
+        let last = self.0.len().saturating_sub(1);
+        let at = |y: usize| self.0.get(y.min(last)).copied().unwrap_or(0);
+        (at(y1) - at(y0)).max(0) as u64
     }
 }
 

@@ -77,6 +77,9 @@ pub struct EguiRasterizer {
     corners: Vec<Option<Corner>>,
     /// The prepared frame, a batch a mesh.
     batches: Vec<Batch>,
+    /// Display pixels that an opaque flat fill of the prepared frame surely covers (within
+    /// its clip): what was under them is never shown (see `hide_occluded`).
+    opaque: Vec<PixelBox>,
     /// Every mesh is prepared anew, and no copy of the last frame's meshes is kept (see
     /// `reuse`).
     always_prepare: bool,
@@ -414,8 +417,8 @@ impl crate::PhasePainter for EguiRasterizer {
         EguiRasterizer::capabilities(self)
     }
 
-    fn paint_xrgb(&mut self, pixels: &mut [u32], size: Size) {
-        if let Err(e) = self.paint_frame_xrgb(pixels, size) {
+    fn paint_xrgb(&mut self, pixels: &mut [u32], size: Size, background: [u8; 4]) {
+        if let Err(e) = self.paint_frame_xrgb_over(pixels, size, background) {
             log::warn!("full redraw skipped: {e}");
         }
     }
@@ -513,6 +516,14 @@ mod tests {
                 .collect();
             r.set_frame(&primitives, 1.0);
             let with_occlusion = render(&r, size, n);
+            // At full resolution over a background, the pixels under opaque fills are never
+            // cleared: from any prior contents, the same as a buffer cleared first.
+            let background = [9, 9, 9, 255];
+            let mut cleared = vec![crate::pixel::rgba_to_xrgb(background); size.area()];
+            r.paint_frame_xrgb(&mut cleared, size).unwrap();
+            let mut over: Vec<u32> = (0..size.area() as u32).map(|i| i.wrapping_mul(0x9e37_79b9)).collect();
+            r.paint_frame_xrgb_over(&mut over, size, background).unwrap();
+            prop_assert!(over == cleared, "over a background differs from clearing first");
             let mut hid = 0;
             for item in r.batches.iter_mut().flat_map(|b| &mut b.items) {
                 if let Item::Polygon(p, _) = item {

@@ -28,6 +28,8 @@ impl EguiRasterizer {
                 }
             }
         }
+        self.opaque.clear();
+        self.opaque.extend(occluders.iter().map(|&(_, r)| r));
         if occluders.is_empty() {
             return;
         }
