@@ -1,0 +1,211 @@
+//! A running window whose scale factor changes, under Xvfb: the test is the X server's
+//! XSETTINGS manager (as a desktop's settings daemon is) and changes `Xft/DPI` from 96 to
+//! 144 while egui's demo runs. winit rereads it and sends `ScaleFactorChanged` and the resize;
+//! the window must then be 1.5 times its logical size in pixels, the X server's screen must
+//! show exactly what the runner presented last, and that must be exactly `run_offscreen` at
+//! 1.5 pixels per point. A process of its own: no other window may overlap it, and no other
+//! window test may see these settings.
+//!
+//! It fails, and is ignored until winit is fixed (run it with `--ignored`): winit 0.30.13
+//! sends `ScaleFactorChanged { scale_factor: 1.5 }` and resizes the window to 900x600, but
+//! `Window::scale_factor()` keeps answering 1.0 (the XSETTINGS path,
+//! `refresh_dpi_for_monitor`, does not update the window's `last_monitor`; only a synthetic
+//! `ConfigureNotify` from a window manager does, and Xvfb has none). egui-winit asks
+//! `Window::scale_factor()` for every frame's pixels per point and every pointer position, so
+//! egui lays out 900x600 points at one pixel a point. The runner cannot correct it alone: the
+//! pointer positions egui-winit converts would stay wrong.
+#![cfg(all(feature = "window", feature = "tiny-skia"))]
+
+use std::time::Duration;
+
+use frameless::Grid;
+use frameless::testing::RgbaImage;
+use frameless::window::{WindowApp, WindowOptions, run_offscreen};
+use x11rb::connection::Connection;
+use x11rb::protocol::xproto::{ConnectionExt, CreateWindowAux, PropMode, WindowClass};
+use x11rb::rust_connection::RustConnection;
+use x11rb::wrapper::ConnectionExt as _;
+
+#[path = "common/support.rs"]
+#[allow(dead_code, reason = "shared by the tests, each uses a part")]
+mod support;
+
+#[path = "../examples/common/x11_drive.rs"]
+#[allow(dead_code, reason = "shared with window_cost, each uses a part")]
+mod x11_drive;
+
+/// The logical size: at scale 1.5 it still fits xvfb-run's default 1280x1024 screen.
+const POINTS: (u32, u32) = (600, 400);
+
+/// An XSETTINGS manager holding one setting, `Xft/DPI`: the owner of screen 0's settings
+/// selection, with the settings in its `_XSETTINGS_SETTINGS` property. Gone with its
+/// connection.
+struct XSettings {
+    conn: RustConnection,
+    window: u32,
+    property: u32,
+    serial: u32,
+}
+
+impl XSettings {
+    /// Takes screen 0's settings selection with `Xft/DPI` at `dpi`.
+    fn own(dpi: u32) -> XSettings {
+        let (conn, screen) = x11rb::connect(None).expect("an X server (xvfb-run)");
+        let root = conn.setup().roots[screen].root;
+        let window = conn.generate_id().unwrap();
+        let aux = CreateWindowAux::new();
+        conn.create_window(
+            0,
+            window,
+            root,
+            0,
+            0,
+            1,
+            1,
+            0,
+            WindowClass::INPUT_ONLY,
+            0,
+            &aux,
+        )
+        .unwrap();
+        let atom = |name: &str| {
+            conn.intern_atom(false, name.as_bytes())
+                .unwrap()
+                .reply()
+                .unwrap()
+                .atom
+        };
+        let (selection, property) = (atom("_XSETTINGS_S0"), atom("_XSETTINGS_SETTINGS"));
+        let mut settings = XSettings {
+            conn,
+            window,
+            property,
+            serial: 0,
+        };
+        settings.set_dpi(dpi);
+        settings
+            .conn
+            .set_selection_owner(window, selection, x11rb::CURRENT_TIME)
+            .unwrap();
+        let owner = settings
+            .conn
+            .get_selection_owner(selection)
+            .unwrap()
+            .reply()
+            .unwrap()
+            .owner;
+        assert_eq!(owner, window, "another XSETTINGS manager runs");
+        settings
+    }
+
+    /// Sets `Xft/DPI` to `dpi` (the XSETTINGS format: a little-endian header with a
+    /// serial and the count, then the integer setting, its value in 1024ths of a dot per
+    /// inch).
+    fn set_dpi(&mut self, dpi: u32) {
+        self.serial += 1;
+        let name = b"Xft/DPI";
+        let mut data = vec![b'l', 0, 0, 0];
+        data.extend(self.serial.to_le_bytes());
+        data.extend(1u32.to_le_bytes());
+        data.extend([0u8, 0]); // an integer, then a byte of padding
+        data.extend((name.len() as u16).to_le_bytes());
+        data.extend(name);
+        data.resize(data.len().next_multiple_of(4), 0);
+        data.extend(self.serial.to_le_bytes()); // when it last changed
+        data.extend((dpi as i32 * 1024).to_le_bytes());
+        self.conn
+            .change_property8(
+                PropMode::REPLACE,
+                self.window,
+                self.property,
+                self.property,
+                &data,
+            )
+            .unwrap();
+        self.conn.flush().unwrap();
+    }
+}
+
+/// An egui UI alone, as `run_offscreen` takes it.
+struct Ui<F>(F);
+
+impl<F: FnMut(&mut egui::Ui)> WindowApp for Ui<F> {
+    fn ui(&mut self, ui: &mut egui::Ui) {
+        (self.0)(ui)
+    }
+}
+
+#[test]
+#[ignore = "winit 0.30.13 keeps Window::scale_factor() at the old value after an XSETTINGS change (see the top of the file)"]
+fn a_running_window_follows_a_change_of_its_scale_factor() {
+    if !support::has_display() {
+        return;
+    }
+    let x11 = x11_drive::X11::connect().unwrap();
+    // The pointer away from the window, so that nothing is hovered.
+    x11.move_to(1279, 1023).unwrap();
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("target/rescale");
+    std::fs::create_dir_all(&dir).unwrap();
+    let mut settings = XSettings::own(96);
+    let presented = dir.join("presented.png");
+    let size = format!("{}x{}", POINTS.0, POINTS.1);
+    let (app, window) = x11
+        .start(
+            &support::example("egui_demo"),
+            &[
+                "--size",
+                &size,
+                "--grid",
+                "2",
+                "--seconds",
+                "5",
+                "--screenshot",
+                presented.to_str().unwrap(),
+            ],
+            &[],
+        )
+        .unwrap();
+    // Settled at scale 1 (the last tick comes at about 0.3 s), then 1.5.
+    std::thread::sleep(Duration::from_millis(1500));
+    settings.set_dpi(144);
+    std::thread::sleep(Duration::from_millis(2000));
+    let (w, h) = (POINTS.0 * 3 / 2, POINTS.1 * 3 / 2);
+    let origin = x11.origin(window).unwrap();
+    let screen_png = dir.join("screen.png");
+    support::grab_screen(&screen_png, origin, w, h);
+    let out = app.wait_with_output().unwrap();
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "{stdout}{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let presented = RgbaImage::load_png(&presented).unwrap();
+    assert_eq!(
+        (presented.size().width(), presented.size().height()),
+        (w, h),
+        "the display is not the window's physical size at the new scale: {stdout}"
+    );
+    let screen = RgbaImage::load_png(&screen_png).unwrap();
+    let off = presented
+        .data()
+        .chunks(4)
+        .zip(screen.data().chunks(4))
+        .filter(|(p, q)| p[..3] != q[..3])
+        .count();
+    assert_eq!(off, 0, "{off} screen pixels differ from the presented");
+    let mut demo = egui_demo_lib::DemoWindows::default();
+    let options = WindowOptions {
+        size: (f64::from(POINTS.0), f64::from(POINTS.1)),
+        grid: Grid::new(2).unwrap(),
+        pixels_per_point: Some(1.5),
+        ..WindowOptions::default()
+    };
+    let report = run_offscreen(&options, Ui(|ui: &mut egui::Ui| demo.ui(ui)), 10_000);
+    let offscreen = RgbaImage::from_display(&report.unwrap().display.unwrap());
+    offscreen.save_png(dir.join("offscreen.png")).unwrap();
+    assert!(
+        offscreen == presented,
+        "the rescaled window is not what run_offscreen renders at 1.5 pixels per point"
+    );
+}
