@@ -9,7 +9,7 @@ const THREAD_ROWS: [&str; 9] = [
     "this machine: frameless's full-resolution paint, one whole copy per thread (the ceiling)",
     "egui_software_backend 0.0.3, tile cache + rayon (its default), a new frame",
     "egui_software_backend 0.0.3, direct, a new frame",
-    "frameless full resolution, a new frame (`set_frame` + a full-redraw tick: clear + paint)",
+    "frameless full resolution, a new frame (`set_frame` + a full-redraw tick: paint over the background)",
     "frameless full resolution, paint alone (the clear before it not timed)",
     "frameless `set_frame` alone (the meshes prepared for drawing, nothing drawn)",
     "frameless n = 2, a new frame (`set_frame` + a tick of everything)",
