@@ -6,14 +6,12 @@
 //! 1.5 pixels per point. A process of its own: no other window may overlap it, and no other
 //! window test may see these settings.
 //!
-//! It fails, and is ignored until winit is fixed (run it with `--ignored`): winit 0.30.13
-//! sends `ScaleFactorChanged { scale_factor: 1.5 }` and resizes the window to 900x600, but
-//! `Window::scale_factor()` keeps answering 1.0 (the XSETTINGS path,
-//! `refresh_dpi_for_monitor`, does not update the window's `last_monitor`; only a synthetic
-//! `ConfigureNotify` from a window manager does, and Xvfb has none). egui-winit asks
-//! `Window::scale_factor()` for every frame's pixels per point and every pointer position, so
-//! egui lays out 900x600 points at one pixel a point. The runner cannot correct it alone: the
-//! pointer positions egui-winit converts would stay wrong.
+//! winit 0.30.13 sends `ScaleFactorChanged { scale_factor: 1.5 }` and resizes the window,
+//! but `Window::scale_factor()` keeps answering 1.0 there (the XSETTINGS path does not
+//! update the window's monitor; only a window manager's synthetic `ConfigureNotify` does,
+//! and Xvfb has none), and egui-winit takes each frame's pixels per point from it. Without
+//! the runner's correction (`ScaleFollower`) egui laid out 900x600 points at one pixel a
+//! point, and this test failed.
 #![cfg(all(feature = "window", feature = "tiny-skia"))]
 
 use std::time::Duration;
@@ -136,7 +134,6 @@ impl<F: FnMut(&mut egui::Ui)> WindowApp for Ui<F> {
 }
 
 #[test]
-#[ignore = "winit 0.30.13 keeps Window::scale_factor() at the old value after an XSETTINGS change (see the top of the file)"]
 fn a_running_window_follows_a_change_of_its_scale_factor() {
     if !support::has_display() {
         return;

@@ -71,6 +71,71 @@ pub(super) struct Running {
     pub(super) viewport_stale: bool,
     /// The theme the window's decorations were last given (a new window follows the system).
     pub(super) theme: egui::SystemTheme,
+    /// The scale factor winit last announced, and how the zoom is corrected while
+    /// `Window::scale_factor()` still answers another (see [`follow_announced_scale`]).
+    pub(super) scale: ScaleFollower,
+}
+
+/// winit 0.30.13 under X11 announces a new scale factor (`ScaleFactorChanged`, after an
+/// XSETTINGS `Xft/DPI` change) and resizes the window, but `Window::scale_factor()` keeps
+/// the old one until a window manager's synthetic `ConfigureNotify` comes, which without a
+/// window manager it never does. egui-winit takes each frame's pixels per point, screen size
+/// and pointer positions from `Window::scale_factor()` times egui's zoom factor, so while the
+/// two disagree the zoom is multiplied by their ratio: egui then lays out, draws and places
+/// input at the announced scale. The app's own zoom (egui's keyboard zoom, or
+/// `set_zoom_factor`) is kept apart and multiplied in.
+#[derive(Debug)]
+pub(super) struct ScaleFollower {
+    /// The scale factor winit announced last (or gave when the window opened).
+    announced: f64,
+    /// The ratio the zoom is multiplied by now: 1 while winit's answer is right.
+    correction: f32,
+    /// The zoom factor without the correction.
+    app_zoom: f32,
+    /// The zoom factor as last set here, to notice the app changing it.
+    set: f32,
+}
+
+impl ScaleFollower {
+    pub(super) fn new(window: &Window, ctx: &egui::Context) -> ScaleFollower {
+        let zoom = ctx.zoom_factor();
+        ScaleFollower {
+            announced: window.scale_factor(),
+            correction: 1.0,
+            app_zoom: zoom,
+            set: zoom,
+        }
+    }
+}
+
+/// Follows the scale factor winit announced (see [`ScaleFollower`]); true if the zoom
+/// changed. Call with every window event, before egui-winit sees it.
+pub(super) fn follow_announced_scale(r: &mut Running, event: &WindowEvent) -> bool {
+    let ctx = r.egui.egui_ctx().clone();
+    let f = &mut r.scale;
+    if let WindowEvent::ScaleFactorChanged { scale_factor, .. } = event {
+        f.announced = *scale_factor;
+    }
+    // The app may have zoomed since the zoom was set here.
+    let zoom = ctx.zoom_factor();
+    if zoom != f.set {
+        f.app_zoom = zoom / f.correction;
+        f.set = zoom;
+    }
+    let correction = (f.announced / r.window.scale_factor()) as f32;
+    if correction == f.correction || !correction.is_finite() || correction <= 0.0 {
+        return false;
+    }
+    f.correction = correction;
+    f.set = if correction == 1.0 {
+        f.app_zoom
+    } else {
+        f.app_zoom * correction
+    };
+    // Written straight into the options, not by `set_zoom_factor`, which waits for the next
+    // frame: egui-winit converts this event's positions with the zoom as it is now.
+    ctx.options_mut(|o| o.zoom_factor = f.set);
+    true
 }
 
 pub(super) struct Runner<A> {
@@ -127,6 +192,7 @@ impl<A: WindowApp> Runner<A> {
         let inner = window.inner_size();
         let size = Size::new(inner.width.max(1), inner.height.max(1))?;
         let stage = Stage::new(egui.egui_ctx(), size, self.options.grid);
+        let scale = ScaleFollower::new(&window, egui.egui_ctx());
         let mut running = Running {
             window,
             surface,
@@ -139,6 +205,7 @@ impl<A: WindowApp> Runner<A> {
             viewport: egui::ViewportInfo::default(),
             viewport_stale: true,
             theme: egui::SystemTheme::SystemDefault,
+            scale,
         };
         resize_surface(&mut running, inner.width, inner.height)?;
         Ok(running)
@@ -317,6 +384,10 @@ impl<A: WindowApp> ApplicationHandler for Runner<A> {
             return;
         };
         let arrived = Instant::now();
+        if follow_announced_scale(r, &event) {
+            r.viewport_stale = true;
+            r.wants_frame = true;
+        }
         let Some(response) = window_query(|| r.egui.on_window_event(&r.window, &event)) else {
             self.gone = true;
             self.close_gone(event_loop);
