@@ -1,9 +1,11 @@
 //! A running window whose scale factor changes, under Xvfb: the test is the X server's
 //! XSETTINGS manager (as a desktop's settings daemon is) and changes `Xft/DPI` from 96 to
-//! 144 while egui's demo runs. winit rereads it and sends `ScaleFactorChanged` and the resize;
-//! the window must then be 1.5 times its logical size in pixels, the X server's screen must
-//! show exactly what the runner presented last, and that must be exactly `run_offscreen` at
-//! 1.5 pixels per point. A process of its own: no other window may overlap it, and no other
+//! 144 while egui's demo runs, then rests the pointer on the window. winit rereads it and
+//! sends `ScaleFactorChanged` and the resize; the window must then be 1.5 times its logical
+//! size in pixels, the X server's screen must show exactly what the runner presented last,
+//! and that must be exactly `run_offscreen` at 1.5 pixels per point with the pointer where
+//! 1.5 pixels a point puts it (over a demo's name, which it highlights; put elsewhere, the
+//! images differ). A process of its own: no other window may overlap it, and no other
 //! window test may see these settings.
 //!
 //! winit 0.30.13 sends `ScaleFactorChanged { scale_factor: 1.5 }` and resizes the window,
@@ -124,12 +126,26 @@ impl XSettings {
     }
 }
 
-/// An egui UI alone, as `run_offscreen` takes it.
-struct Ui<F>(F);
+/// Where the pointer rests in the window after the change, in physical pixels: over the
+/// demo list's "Code Editor", which it highlights.
+const POINTER: (i16, i16) = (780, 233);
+
+/// An egui UI with the pointer resting at `pointer` points from its first frame, as
+/// `run_offscreen` takes it.
+struct Ui<F> {
+    ui: F,
+    pointer: Option<egui::Pos2>,
+}
 
 impl<F: FnMut(&mut egui::Ui)> WindowApp for Ui<F> {
     fn ui(&mut self, ui: &mut egui::Ui) {
-        (self.0)(ui)
+        (self.ui)(ui)
+    }
+
+    fn raw_input(&mut self, input: &mut egui::RawInput) {
+        if let Some(at) = self.pointer.take() {
+            input.events.push(egui::Event::PointerMoved(at));
+        }
     }
 }
 
@@ -155,19 +171,23 @@ fn a_running_window_follows_a_change_of_its_scale_factor() {
                 "--grid",
                 "2",
                 "--seconds",
-                "5",
+                "6",
                 "--screenshot",
                 presented.to_str().unwrap(),
             ],
             &[],
         )
         .unwrap();
-    // Settled at scale 1 (the last tick comes at about 0.3 s), then 1.5.
+    // Settled at scale 1 (the last tick comes at about 0.3 s), then 1.5, then the pointer
+    // comes to rest over the window: egui must see it where 1.5 pixels a point puts it.
     std::thread::sleep(Duration::from_millis(1500));
     settings.set_dpi(144);
     std::thread::sleep(Duration::from_millis(2000));
     let (w, h) = (POINTS.0 * 3 / 2, POINTS.1 * 3 / 2);
     let origin = x11.origin(window).unwrap();
+    x11.move_to(origin.0 + POINTER.0, origin.1 + POINTER.1)
+        .unwrap();
+    std::thread::sleep(Duration::from_millis(1500));
     let screen_png = dir.join("screen.png");
     support::grab_screen(&screen_png, origin, w, h);
     let out = app.wait_with_output().unwrap();
@@ -198,7 +218,13 @@ fn a_running_window_follows_a_change_of_its_scale_factor() {
         pixels_per_point: Some(1.5),
         ..WindowOptions::default()
     };
-    let report = run_offscreen(&options, Ui(|ui: &mut egui::Ui| demo.ui(ui)), 10_000);
+    // The pointer as egui-winit converts it: physical pixels over pixels per point.
+    let pointer = egui::pos2(f32::from(POINTER.0) / 1.5, f32::from(POINTER.1) / 1.5);
+    let app = Ui {
+        ui: |ui: &mut egui::Ui| demo.ui(ui),
+        pointer: Some(pointer),
+    };
+    let report = run_offscreen(&options, app, 10_000);
     let offscreen = RgbaImage::from_display(&report.unwrap().display.unwrap());
     offscreen.save_png(dir.join("offscreen.png")).unwrap();
     assert!(
