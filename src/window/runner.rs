@@ -82,8 +82,10 @@ pub(super) struct Running {
 /// window manager it never does. egui-winit takes each frame's pixels per point, screen size
 /// and pointer positions from `Window::scale_factor()` times egui's zoom factor, so while the
 /// two disagree the zoom is multiplied by their ratio: egui then lays out, draws and places
-/// input at the announced scale. The app's own zoom (egui's keyboard zoom, or
-/// `set_zoom_factor`) is kept apart and multiplied in.
+/// input at the announced scale. A zoom step from the keyboard (egui multiplies the zoom it
+/// has) is kept apart and multiplied in; a zoom an app sets with `set_zoom_factor` while the
+/// two disagree is taken as the whole zoom, correction included, since the two cannot be
+/// told apart.
 #[derive(Debug)]
 pub(super) struct ScaleFollower {
     /// The scale factor winit announced last (or gave when the window opened).

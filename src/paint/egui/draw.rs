@@ -197,16 +197,34 @@ impl EguiRasterizer {
 
     /// What drawing each display row of the frame costs, roughly, for handing out the
     /// dearest bands first; nothing when the frame is drawn in one band (`banded` false).
-    /// Each item costs a row what it may cover of it plus a fixed setup share. One pass
-    /// over the items: at 1920x1080 egui's demo had one thread busy 1.28 ms and the other
-    /// 1.05 with every band a job of its own, in row order.
+    /// Worked out once a frame and display size (at 1920x1080 egui's demo took 0.05 ms, which
+    /// every phase of a tick would otherwise pay again before its bands start).
     fn row_costs(&self, display: Size, banded: bool) -> RowCosts {
+        if !banded {
+            return RowCosts(None);
+        }
+        let mut cached = self
+            .row_costs
+            .lock()
+            .unwrap_or_else(std::sync::PoisonError::into_inner);
+        match &*cached {
+            Some((size, sums)) if *size == display => RowCosts(Some(sums.clone())),
+            _ => {
+                let sums: std::sync::Arc<[i64]> = self.estimate_row_costs(display).into();
+                *cached = Some((display, sums.clone()));
+                RowCosts(Some(sums))
+            }
+        }
+    }
+
+    /// The costs of the rows before each display row: each item costs a row what it may
+    /// cover of it plus a fixed setup share, in one pass over the items. (At 1920x1080, with
+    /// every band a job of its own in row order, egui's demo had one thread busy 1.28 ms and
+    /// the other 1.05.)
+    fn estimate_row_costs(&self, display: Size) -> Vec<i64> {
         /// The setup of an item, in pixels' worth of drawing.
         const SETUP: i64 = 16;
         let rows = display.height() as usize;
-        if !banded {
-            return RowCosts(Vec::new());
-        }
         let (w, h) = (i64::from(display.width()), rows as i64);
         // Differences first: each item adds its per-row cost at its first row and takes it
         // away after its last.
@@ -238,7 +256,7 @@ impl EguiRasterizer {
             *v = total;
             total += row;
         }
-        RowCosts(sums)
+        sums
     }
 
     /// Only the pixels of `region` are drawn: the same samples as a whole frame, fewer of them.
@@ -291,14 +309,18 @@ impl EguiRasterizer {
     }
 }
 
-/// The estimated cost of the rows before each display row (see `row_costs`), or nothing.
-struct RowCosts(Vec<i64>);
+/// The estimated cost of the rows before each display row (see `estimate_row_costs`), or
+/// nothing.
+struct RowCosts(Option<std::sync::Arc<[i64]>>);
 
 impl RowCosts {
     /// The estimate for display rows `y0..y1` (clamped to the display); 0 without estimates.
     fn of(&self, y0: usize, y1: usize) -> u64 {
-        let last = self.0.len().saturating_sub(1);
-        let at = |y: usize| self.0.get(y.min(last)).copied().unwrap_or(0);
+        let Some(sums) = &self.0 else {
+            return 0;
+        };
+        let last = sums.len().saturating_sub(1);
+        let at = |y: usize| sums.get(y.min(last)).copied().unwrap_or(0);
         (at(y1) - at(y0)).max(0) as u64
     }
 }

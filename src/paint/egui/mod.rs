@@ -80,6 +80,9 @@ pub struct EguiRasterizer {
     /// Display pixels that an opaque flat fill of the prepared frame surely covers (within
     /// its clip): what was under them is never shown (see `hide_occluded`).
     opaque: Vec<PixelBox>,
+    /// The prepared frame's estimated row costs for a display size (see `row_costs`),
+    /// worked out by the first paint in bands that needs them.
+    row_costs: std::sync::Mutex<Option<(Size, std::sync::Arc<[i64]>)>>,
     /// Every mesh is prepared anew, and no copy of the last frame's meshes is kept (see
     /// `reuse`).
     always_prepare: bool,
@@ -239,6 +242,10 @@ impl EguiRasterizer {
     ///
     /// [`update_textures`]: EguiRasterizer::update_textures
     pub fn set_frame(&mut self, primitives: &[ClippedPrimitive], pixels_per_point: f32) {
+        *self
+            .row_costs
+            .get_mut()
+            .unwrap_or_else(std::sync::PoisonError::into_inner) = None;
         // Damage costs about a sixth of preparing a frame: only once someone asks for it.
         let cells = self.damage_wanted.then(|| {
             let versions = &self.versions;
