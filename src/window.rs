@@ -21,9 +21,7 @@ mod pace;
 mod runner;
 mod stage;
 
-#[cfg(feature = "window")]
-use app::EguiOnly;
-pub use app::{TickTimes, WindowApp};
+pub use app::{TickTimes, UiApp, WindowApp};
 #[cfg(feature = "window")]
 use pace::{InputClock, Pacer};
 pub use pace::{Latency, TickRate};
@@ -160,7 +158,7 @@ pub fn run_egui(
     options: WindowOptions,
     app: impl FnMut(&mut egui::Ui),
 ) -> Result<RunReport, Error> {
-    run(options, EguiOnly(app))
+    run(options, UiApp(app))
 }
 
 /// Runs `app` in a window until it is closed: [`run_egui`] for apps that also paint content

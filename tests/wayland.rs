@@ -12,12 +12,16 @@ use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
 
 use frameless::testing::RgbaImage;
-use frameless::window::{RunReport, TickTimes, WindowApp, WindowOptions, run_offscreen};
+use frameless::window::{RunReport, TickTimes, UiApp, WindowApp, WindowOptions, run_offscreen};
 use frameless::{Grid, TickReport};
 
 #[path = "common/support.rs"]
 #[allow(dead_code, reason = "shared by the tests, each uses a part")]
 mod support;
+
+#[path = "common/wayland.rs"]
+mod shared;
+use shared::{find, last_tick, out_dir};
 
 /// A headless Weston, stopped when dropped.
 struct Weston {
@@ -80,12 +84,7 @@ impl Weston {
 
     /// `program` set up to run on this compositor, with no X display.
     fn command(&self, program: impl AsRef<std::ffi::OsStr>) -> Command {
-        let mut command = Command::new(program);
-        command
-            .env("XDG_RUNTIME_DIR", &self.runtime)
-            .env("WAYLAND_DISPLAY", &self.socket)
-            .env_remove("DISPLAY");
-        command
+        shared::client(program, &self.runtime, &self.socket)
     }
 
     /// Runs example `name` to its end; its exit status, stdout and stderr.
@@ -176,67 +175,6 @@ impl Drop for Weston {
     }
 }
 
-/// Where `part` lies in `screen`, and how many of its pixels differ there (colour channels
-/// and alpha, which must be opaque): the place where its middle row shows exactly and the
-/// fewest pixels differ, if any. Weston places a new window where it likes.
-fn find(screen: &RgbaImage, part: &RgbaImage) -> Option<((u32, u32), usize)> {
-    fn row(image: &RgbaImage, x: u32, y: u32, len: u32) -> &[u8] {
-        let width = image.size().width() as usize;
-        let at = (y as usize * width + x as usize) * 4;
-        &image.data()[at..at + len as usize * 4]
-    }
-    let (sw, sh) = (screen.size().width(), screen.size().height());
-    let (w, h) = (part.size().width(), part.size().height());
-    let mut best: Option<((u32, u32), usize)> = None;
-    for y in 0..=sh.checked_sub(h)? {
-        for x in 0..=sw.checked_sub(w)? {
-            if row(screen, x, y + h / 2, w) != row(part, 0, h / 2, w) {
-                continue;
-            }
-            let differing = (0..h)
-                .flat_map(|k| {
-                    row(screen, x, y + k, w)
-                        .chunks(4)
-                        .zip(row(part, 0, k, w).chunks(4))
-                })
-                .filter(|(a, b)| a != b)
-                .count();
-            if best.is_none_or(|(_, d)| differing < d) {
-                best = Some(((x, y), differing));
-            }
-        }
-    }
-    best
-}
-
-/// A directory of this test's own for the images it writes.
-fn out_dir(name: &str) -> PathBuf {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("target/wayland")
-        .join(name);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
-/// The "last tick at S s" of a window example's report.
-fn last_tick(stdout: &str) -> f64 {
-    stdout
-        .split("last tick at ")
-        .nth(1)
-        .and_then(|rest| rest.split_whitespace().next())
-        .and_then(|s| s.parse().ok())
-        .unwrap_or_else(|| panic!("no last tick in {stdout}"))
-}
-
-/// An egui UI alone, as `run_offscreen` takes it.
-struct Ui<F>(F);
-
-impl<F: FnMut(&mut egui::Ui)> WindowApp for Ui<F> {
-    fn ui(&mut self, ui: &mut egui::Ui) {
-        (self.0)(ui)
-    }
-}
-
 #[test]
 fn the_egui_demo_shows_what_it_presents_under_wayland_at_scale_1_and_2() {
     const POINTS: (u32, u32) = (500, 350);
@@ -296,7 +234,7 @@ fn the_egui_demo_shows_what_it_presents_under_wayland_at_scale_1_and_2() {
             pixels_per_point: Some(scale as f32),
             ..WindowOptions::default()
         };
-        let report = run_offscreen(&options, Ui(|ui: &mut egui::Ui| demo.ui(ui)), 10_000);
+        let report = run_offscreen(&options, UiApp(|ui: &mut egui::Ui| demo.ui(ui)), 10_000);
         let offscreen = RgbaImage::from_display(&report.unwrap().display.unwrap());
         assert!(
             offscreen == presented,
@@ -400,7 +338,7 @@ fn a_window_resizes_and_closes_when_its_app_asks_under_wayland() {
         grid: Grid::new(2).unwrap(),
         ..WindowOptions::default()
     };
-    let offscreen = run_offscreen(&options, Ui(resizing_ui), 10_000).unwrap();
+    let offscreen = run_offscreen(&options, UiApp(resizing_ui), 10_000).unwrap();
     assert!(
         RgbaImage::from_display(&offscreen.display.unwrap()) == presented,
         "the resized window is not what run_offscreen renders at that size"

@@ -8,7 +8,7 @@ use std::time::Duration;
 
 use frameless::Grid;
 use frameless::testing::RgbaImage;
-use frameless::window::{WindowApp, WindowOptions, run_egui, run_offscreen};
+use frameless::window::{UiApp, WindowOptions, run_egui, run_offscreen};
 
 #[path = "common/support.rs"]
 #[allow(dead_code, reason = "shared by the tests, each uses a part")]
@@ -20,15 +20,6 @@ mod x11_drive;
 
 /// The logical size: at scale 2 it still fits xvfb-run's default 1280x1024 screen.
 const POINTS: (u32, u32) = (600, 400);
-
-/// An egui UI alone, as `run_offscreen` takes it.
-struct Ui<F>(F);
-
-impl<F: FnMut(&mut egui::Ui)> WindowApp for Ui<F> {
-    fn ui(&mut self, ui: &mut egui::Ui) {
-        (self.0)(ui)
-    }
-}
 
 /// Pixels differing between two images of the same size.
 fn differing(a: &RgbaImage, b: &RgbaImage) -> usize {
@@ -104,7 +95,7 @@ fn scaled_windows_show_what_they_present_and_what_offscreen_renders() {
             pixels_per_point: Some(scale),
             ..WindowOptions::default()
         };
-        let report = run_offscreen(&options, Ui(|ui: &mut egui::Ui| demo.ui(ui)), 10_000);
+        let report = run_offscreen(&options, UiApp(|ui: &mut egui::Ui| demo.ui(ui)), 10_000);
         let offscreen = RgbaImage::from_display(&report.unwrap().display.unwrap());
         offscreen
             .save_png(dir.join(format!("offscreen-{scale}.png")))
@@ -134,7 +125,7 @@ fn offscreen_refuses_a_scale_out_of_range() {
             pixels_per_point: Some(bad),
             ..WindowOptions::default()
         };
-        let e = run_offscreen(&options, Ui(|_: &mut egui::Ui| {}), 10).unwrap_err();
+        let e = run_offscreen(&options, UiApp(|_: &mut egui::Ui| {}), 10).unwrap_err();
         assert!(e.to_string().contains("0.25 to 8"), "{bad}: {e}");
     }
 }

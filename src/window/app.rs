@@ -151,12 +151,22 @@ impl<A: WindowApp + ?Sized> WindowApp for &mut A {
     }
 }
 
-/// An egui UI alone, as [`run_egui`](super::run_egui) runs it.
-#[cfg(feature = "window")]
-pub(super) struct EguiOnly<F>(pub(super) F);
+/// An egui UI alone as a [`WindowApp`]: what [`run_egui`](super::run_egui) runs, and how a
+/// screenshot test hands the same closure to [`run_offscreen`](super::run_offscreen).
+///
+/// ```
+/// # #[cfg(feature = "offscreen")] {
+/// use frameless::window::{UiApp, WindowOptions, run_offscreen};
+/// let report = run_offscreen(&WindowOptions::default(), UiApp(|ui: &mut egui::Ui| {
+///     ui.label("hello");
+/// }), 1_000)?;
+/// assert!(report.display.is_some());
+/// # }
+/// # Ok::<(), frameless::Error>(())
+/// ```
+pub struct UiApp<F>(pub F);
 
-#[cfg(feature = "window")]
-impl<F: FnMut(&mut egui::Ui)> WindowApp for EguiOnly<F> {
+impl<F: FnMut(&mut egui::Ui)> WindowApp for UiApp<F> {
     fn ui(&mut self, ui: &mut egui::Ui) {
         (self.0)(ui)
     }
