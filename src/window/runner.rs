@@ -324,6 +324,11 @@ impl<A: WindowApp> Runner<A> {
                 })
             })
             .collect();
+        // On Wayland this asks the compositor for a frame callback with the commit, and
+        // winit holds the next `RedrawRequested` until it comes: a window the compositor
+        // does not show (hidden, on another workspace) gets no callback and runs no tick.
+        // Elsewhere it does nothing.
+        r.window.pre_present_notify();
         buffer
             .present_with_damage(&damage)
             .map_err(softbuffer_error)?;

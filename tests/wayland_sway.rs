@@ -1,0 +1,326 @@
+//! The window layer under a second Wayland compositor, sway (wlroots; its headless backend and
+//! pixman renderer), which does what headless Weston cannot: it resizes, hides and closes a
+//! window on its own (`swaymsg`), as a user's clicks would, and `grim` grabs its screen. The
+//! screen must show exactly what the runner presented; the compositor's close request ends the
+//! run with status 0; a hidden window runs no tick. Without sway installed the tests are
+//! skipped, except in CI, which installs it.
+#![cfg(all(feature = "window", feature = "tiny-skia"))]
+
+use std::os::unix::fs::MetadataExt as _;
+use std::path::PathBuf;
+use std::process::{Child, Command, Stdio};
+use std::time::{Duration, Instant};
+
+use frameless::Grid;
+use frameless::testing::RgbaImage;
+use frameless::window::{UiApp, WindowOptions, run_offscreen};
+
+#[path = "common/support.rs"]
+#[allow(dead_code, reason = "shared by the tests, each uses a part")]
+mod support;
+
+#[path = "common/wayland.rs"]
+mod shared;
+use shared::{find, last_tick, out_dir};
+
+/// The criteria that pick our window out of sway's tree (every example's title starts so).
+const OURS: &str = "[title=\"^frameless\"]";
+
+/// A headless sway, stopped when dropped.
+struct Sway {
+    child: Child,
+    runtime: PathBuf,
+    /// The Wayland socket's name in `runtime`.
+    socket: String,
+    /// sway's IPC socket, for `swaymsg`.
+    ipc: PathBuf,
+}
+
+impl Sway {
+    /// Starts sway for test `name` with a 1280x800 output; new windows float at the size they
+    /// ask for, with no border. `None` (skipped) where sway is not installed outside CI.
+    fn start(name: &str) -> Option<Sway> {
+        if let Err(e) = Command::new("sway").arg("--version").output() {
+            assert!(
+                std::env::var_os("CI").is_none(),
+                "CI must install sway: {e}"
+            );
+            eprintln!("skipped: no sway ({e})");
+            return None;
+        }
+        let runtime = std::env::temp_dir().join(format!("frameless-sway-{name}"));
+        let _ = std::fs::remove_dir_all(&runtime);
+        std::fs::create_dir_all(&runtime).unwrap();
+        std::fs::set_permissions(
+            &runtime,
+            std::os::unix::fs::PermissionsExt::from_mode(0o700),
+        )
+        .unwrap();
+        let config = runtime.join("config");
+        std::fs::write(
+            &config,
+            format!(
+                "output HEADLESS-1 resolution 1280x800\n\
+                 default_border none\n\
+                 default_floating_border none\n\
+                 for_window {OURS} floating enable\n"
+            ),
+        )
+        .unwrap();
+        // sway refuses to run as root (it could not drop the rights again), and CI runs as
+        // root: there it runs as `nobody`, in a runtime directory of that user's. Our clients
+        // (root) may still connect to its sockets.
+        let mut command = if std::fs::metadata(&runtime).unwrap().uid() == 0 {
+            std::os::unix::fs::chown(&runtime, Some(65534), Some(65534)).unwrap();
+            let mut c = Command::new("setpriv");
+            c.args(["--reuid=65534", "--regid=65534", "--clear-groups", "sway"]);
+            c
+        } else {
+            Command::new("sway")
+        };
+        let child = command
+            .arg("--config")
+            .arg(&config)
+            .env("XDG_RUNTIME_DIR", &runtime)
+            .env("WLR_BACKENDS", "headless")
+            .env("WLR_RENDERER", "pixman")
+            .env("WLR_LIBINPUT_NO_DEVICES", "1")
+            .env_remove("DISPLAY")
+            .env_remove("WAYLAND_DISPLAY")
+            .stdout(Stdio::null())
+            .stderr(
+                std::fs::File::create(std::env::temp_dir().join(format!("sway-{name}.log")))
+                    .unwrap(),
+            )
+            .spawn()
+            .expect("sway starts");
+        let mut sway = Sway {
+            child,
+            runtime,
+            socket: String::new(),
+            ipc: PathBuf::new(),
+        };
+        // wlroots names its socket wayland-N, and sway its IPC socket after its pid.
+        let deadline = Instant::now() + Duration::from_secs(20);
+        while sway.socket.is_empty() || sway.ipc.as_os_str().is_empty() {
+            assert!(
+                sway.child.try_wait().unwrap().is_none(),
+                "sway ended at its start (its log: {})",
+                std::env::temp_dir()
+                    .join(format!("sway-{name}.log"))
+                    .display()
+            );
+            assert!(Instant::now() < deadline, "sway did not open its sockets");
+            std::thread::sleep(Duration::from_millis(50));
+            for entry in std::fs::read_dir(&sway.runtime).unwrap() {
+                let path = entry.unwrap().path();
+                let file = path.file_name().unwrap().to_string_lossy().into_owned();
+                if file.starts_with("wayland-") && !file.ends_with(".lock") {
+                    sway.socket = file;
+                } else if file.starts_with("sway-ipc.") {
+                    sway.ipc = path;
+                }
+            }
+        }
+        Some(sway)
+    }
+
+    /// `program` set up to run on this compositor, with no X display.
+    fn command(&self, program: impl AsRef<std::ffi::OsStr>) -> Command {
+        shared::client(program, &self.runtime, &self.socket)
+    }
+
+    /// Whether sway carried out `command` (sway's command language) on our window.
+    fn tell(&self, command: &str) -> bool {
+        let out = Command::new("swaymsg")
+            .arg("--socket")
+            .arg(&self.ipc)
+            .arg(format!("{OURS} {command}"))
+            .output()
+            .expect("swaymsg (in Debian's sway package)");
+        out.status.success() && String::from_utf8_lossy(&out.stdout).contains("\"success\": true")
+    }
+
+    /// Waits until our window is in sway's tree (a command on it succeeds).
+    fn wait_for_window(&self, app: &mut Child) {
+        let deadline = Instant::now() + Duration::from_secs(20);
+        while !self.tell("mark --add ours") {
+            assert!(
+                app.try_wait().unwrap().is_none(),
+                "the app ended before its window appeared"
+            );
+            assert!(Instant::now() < deadline, "the window never appeared");
+            std::thread::sleep(Duration::from_millis(50));
+        }
+    }
+
+    /// The compositor's whole output, as `grim` grabs it.
+    fn screenshot(&self, path: PathBuf) -> RgbaImage {
+        let status = self
+            .command("grim")
+            .arg(&path)
+            .status()
+            .expect("grim (CI installs it)");
+        assert!(status.success(), "grim: {status}");
+        RgbaImage::load_png(path).unwrap()
+    }
+}
+
+impl Drop for Sway {
+    fn drop(&mut self) {
+        self.child.kill().ok();
+        self.child.wait().ok();
+    }
+}
+
+/// Waits at most `limit` for `app` to end; its output, or a failure that says it did not.
+fn ended_within(mut app: Child, limit: Duration, what: &str) -> std::process::Output {
+    let deadline = Instant::now() + limit;
+    while app.try_wait().unwrap().is_none() {
+        if Instant::now() >= deadline {
+            app.kill().ok();
+            let out = app.wait_with_output().unwrap();
+            panic!(
+                "{what}: still running {limit:?} later: {}",
+                String::from_utf8_lossy(&out.stderr)
+            );
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    app.wait_with_output().unwrap()
+}
+
+#[test]
+fn the_compositor_resizes_hides_shows_and_closes_the_egui_demo_under_sway() {
+    const RESIZED: (u32, u32) = (700, 500);
+    let Some(sway) = Sway::start("demo") else {
+        return;
+    };
+    let dir = out_dir("sway-demo");
+    let presented = dir.join("presented.png");
+    // A time limit far beyond the test's few seconds: a close that is not acted upon ends
+    // the run only then, and the test fails on the time it took.
+    let mut app = sway
+        .command(support::example("egui_demo"))
+        .args(["--size", "800x600", "--grid", "2", "--seconds", "60"])
+        .arg("--screenshot")
+        .arg(&presented)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    sway.wait_for_window(&mut app);
+    let opened = Instant::now();
+    std::thread::sleep(Duration::from_millis(1000));
+    assert!(
+        sway.tell(&format!("resize set {} {}", RESIZED.0, RESIZED.1)),
+        "sway did not resize the window"
+    );
+    std::thread::sleep(Duration::from_millis(1500));
+    let resized = sway.screenshot(dir.join("resized.png"));
+    // Hidden (sway's scratchpad is its minimize) and shown again.
+    assert!(sway.tell("move scratchpad"), "sway did not hide the window");
+    std::thread::sleep(Duration::from_millis(1000));
+    let hidden = sway.screenshot(dir.join("hidden.png"));
+    assert!(sway.tell("scratchpad show"), "sway did not show the window");
+    std::thread::sleep(Duration::from_millis(1000));
+    let shown = sway.screenshot(dir.join("shown.png"));
+    // The compositor's close request (xdg_toplevel.close), as its close button sends it.
+    assert!(sway.tell("kill"), "sway did not send the close request");
+    let out = ended_within(app, Duration::from_secs(10), "the closed egui demo");
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "{}: {}",
+        out.status,
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(
+        opened.elapsed() < Duration::from_secs(30),
+        "ended by its time limit, not by the close request: {stdout}"
+    );
+    let presented = RgbaImage::load_png(&presented).unwrap();
+    assert_eq!(
+        (presented.size().width(), presented.size().height()),
+        RESIZED,
+        "the display did not follow the compositor's size"
+    );
+    for (what, screen) in [("resized", &resized), ("shown again", &shown)] {
+        let found = find(screen, &presented);
+        assert!(
+            found.is_some_and(|(_, differing)| differing == 0),
+            "{what}: the screen does not show what was presented: {found:?}"
+        );
+    }
+    assert!(
+        find(&hidden, &presented).is_none_or(|(_, differing)| differing > 0),
+        "the hidden window is still on the screen"
+    );
+    // Still since soon after the resize: no tick while it was hidden and shown again.
+    let last = last_tick(&stdout);
+    assert!(last < 3.5, "the still demo ticked at {last} s: {stdout}");
+    let mut demo = egui_demo_lib::DemoWindows::default();
+    let options = WindowOptions {
+        size: (f64::from(RESIZED.0), f64::from(RESIZED.1)),
+        grid: Grid::new(2).unwrap(),
+        ..WindowOptions::default()
+    };
+    let offscreen = run_offscreen(&options, UiApp(|ui: &mut egui::Ui| demo.ui(ui)), 10_000);
+    assert!(
+        RgbaImage::from_display(&offscreen.unwrap().display.unwrap()) == presented,
+        "the window the compositor resized is not what run_offscreen renders at that size"
+    );
+}
+
+#[test]
+fn a_hidden_window_runs_no_tick_under_sway() {
+    let Some(sway) = Sway::start("hidden") else {
+        return;
+    };
+    // The shell animates: it ticks at the display's rate while it is shown.
+    let app = || {
+        let mut app = sway
+            .command(support::example("shell"))
+            .args(["--seconds", "5"])
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
+        sway.wait_for_window(&mut app);
+        app
+    };
+    let ticks = |out: &std::process::Output| -> u64 {
+        let stdout = String::from_utf8_lossy(&out.stdout);
+        assert!(out.status.success(), "{stdout}");
+        stdout
+            .split(" ticks,")
+            .next()
+            .and_then(|t| t.trim().parse().ok())
+            .unwrap_or_else(|| panic!("no ticks in {stdout}"))
+    };
+    let shown = ticks(&ended_within(app(), Duration::from_secs(20), "the shell"));
+    // Shown 1 s, hidden 3 s, shown again.
+    let hiding = app();
+    std::thread::sleep(Duration::from_millis(1000));
+    assert!(sway.tell("move scratchpad"), "sway did not hide the window");
+    std::thread::sleep(Duration::from_millis(3000));
+    assert!(sway.tell("scratchpad show"), "sway did not show the window");
+    let out = ended_within(hiding, Duration::from_secs(20), "the hidden shell");
+    let hidden = ticks(&out);
+    let last = last_tick(&String::from_utf8_lossy(&out.stdout));
+    println!("shown 5 s: {shown} ticks; hidden 3 s of 5: {hidden} ticks, the last at {last} s");
+    // Shown all the time it ticks about 5 s x 60 Hz; hidden for 3 of those seconds, about
+    // 2 s x 60 Hz, and again at the end.
+    assert!(
+        shown > 200,
+        "the shown shell ticked only {shown} times in 5 s"
+    );
+    assert!(
+        hidden * 10 < shown * 6,
+        "hidden for 3 s of 5, the shell ticked {hidden} times (shown all along: {shown})"
+    );
+    assert!(
+        last > 4.5,
+        "the shell did not tick again once shown: last tick at {last} s"
+    );
+}
