@@ -101,14 +101,48 @@ fn close_and_wait(mut shell: std::process::Child, window: &str) {
             }
             std::thread::sleep(Duration::from_millis(50));
         }
-        eprintln!("attempt {attempt}: the shell did not close within 15 s of WM_DELETE_WINDOW");
+        eprintln!(
+            "attempt {attempt}: the shell did not close within 15 s of WM_DELETE_WINDOW; its \
+             threads: {}",
+            threads(shell.id())
+        );
     }
+    let threads = threads(shell.id());
     shell.kill().ok();
     let out = shell.wait_with_output().unwrap();
     panic!(
-        "the shell ignored two window-manager closes: {}",
+        "the shell ignored two window-manager closes; its threads: {threads}; its stderr: {}",
         String::from_utf8_lossy(&out.stderr)
     );
+}
+
+/// Where each thread of process `pid` is: its name, state and the kernel function it sleeps
+/// in (`/proc`), so that a close not acted upon says whether the shell was waiting for events
+/// (`do_epoll_wait`, where winit waits: the close never woke it) or stuck (a lock's `futex_wait`, a
+/// write to a full pipe).
+fn threads(pid: u32) -> String {
+    let Ok(tasks) = std::fs::read_dir(format!("/proc/{pid}/task")) else {
+        return "gone".into();
+    };
+    let read = |task: &std::path::Path, file: &str| {
+        std::fs::read_to_string(task.join(file)).unwrap_or_default()
+    };
+    tasks
+        .filter_map(Result::ok)
+        .map(|task| {
+            let task = task.path();
+            let stat = read(&task, "stat");
+            // The state is the field after the parenthesized name.
+            let state = stat.rsplit(") ").next().unwrap_or("?").chars().next();
+            format!(
+                "{} {} in {}",
+                read(&task, "comm").trim(),
+                state.unwrap_or('?'),
+                read(&task, "wchan").trim()
+            )
+        })
+        .collect::<Vec<_>>()
+        .join("; ")
 }
 
 /// For a test that opens shells: `None` without a display (outside CI), else the lock that
