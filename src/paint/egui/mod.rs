@@ -324,6 +324,9 @@ impl EguiRasterizer {
             if *fresh {
                 let source = Source::of(m, *version, pixels_per_point, keep);
                 batch.prepare(&textures[&m.texture_id], m, source, corners);
+                // The rows of its items (a reused batch keeps its own: they depend on
+                // the items alone, not on the clip or on what occlusion hides).
+                batch.find_rows();
             }
         };
         #[cfg(feature = "parallel")]
@@ -345,9 +348,6 @@ impl EguiRasterizer {
             self.batches.push(Batch { clip, ..batch });
         }
         self.hide_occluded();
-        for batch in &mut self.batches {
-            batch.find_rows();
-        }
     }
 
     /// What the rasterizer can do as a painter: [`Capabilities::STRIDED`](crate::Capabilities::STRIDED),
