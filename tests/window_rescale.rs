@@ -10,10 +10,9 @@
 //!
 //! winit 0.30.13 sends `ScaleFactorChanged { scale_factor: 1.5 }` and resizes the window,
 //! but `Window::scale_factor()` keeps answering 1.0 there (the XSETTINGS path does not
-//! update the window's monitor; only a window manager's synthetic `ConfigureNotify` does,
-//! and Xvfb has none), and egui-winit takes each frame's pixels per point from it. Without
-//! the runner's correction (`ScaleFollower`) egui laid out 900x600 points at one pixel a
-//! point, and this test failed.
+//! update the window's monitor), and egui-winit takes each frame's pixels per point from it.
+//! Without the runner's correction (`ScaleFollower`) egui laid out 900x600 points at one
+//! pixel a point, and this test failed, under openbox as well as with no window manager.
 #![cfg(all(feature = "window", feature = "tiny-skia"))]
 
 use std::time::Duration;
@@ -154,10 +153,88 @@ fn a_running_window_follows_a_change_of_its_scale_factor() {
     if !support::has_display() {
         return;
     }
+    // With no window manager, then under openbox (which reparents the window into a frame
+    // and answers its resize with a synthetic ConfigureNotify, a path of winit's of its own).
+    follows_a_change_of_scale("no window manager");
+    let Some(wm) = WindowManager::start() else {
+        return;
+    };
+    follows_a_change_of_scale("openbox");
+    drop(wm);
+}
+
+/// openbox on the test's X server, stopped when dropped.
+struct WindowManager(std::process::Child);
+
+impl WindowManager {
+    /// Starts openbox and waits until it manages the screen (it has set
+    /// `_NET_SUPPORTING_WM_CHECK` on the root window); `None` (skipped) where it is not
+    /// installed outside CI.
+    fn start() -> Option<WindowManager> {
+        let child = match std::process::Command::new("openbox")
+            .stdout(std::process::Stdio::null())
+            .stderr(std::process::Stdio::null())
+            .spawn()
+        {
+            Ok(child) => WindowManager(child),
+            Err(e) => {
+                assert!(
+                    std::env::var_os("CI").is_none(),
+                    "CI must install openbox: {e}"
+                );
+                eprintln!("skipped under a window manager: no openbox ({e})");
+                return None;
+            }
+        };
+        let (conn, screen) = x11rb::connect(None).expect("an X server (xvfb-run)");
+        let root = conn.setup().roots[screen].root;
+        let check = conn
+            .intern_atom(false, b"_NET_SUPPORTING_WM_CHECK")
+            .unwrap()
+            .reply()
+            .unwrap()
+            .atom;
+        let deadline = std::time::Instant::now() + Duration::from_secs(20);
+        loop {
+            let prop = conn
+                .get_property(
+                    false,
+                    root,
+                    check,
+                    x11rb::protocol::xproto::AtomEnum::WINDOW,
+                    0,
+                    1,
+                )
+                .unwrap()
+                .reply()
+                .unwrap();
+            if prop.value_len > 0 {
+                return Some(child);
+            }
+            assert!(
+                std::time::Instant::now() < deadline,
+                "openbox did not start managing"
+            );
+            std::thread::sleep(Duration::from_millis(50));
+        }
+    }
+}
+
+impl Drop for WindowManager {
+    fn drop(&mut self) {
+        self.0.kill().ok();
+        self.0.wait().ok();
+    }
+}
+
+/// The test, under whatever manages the X server's windows (`wm`, for the messages).
+fn follows_a_change_of_scale(wm: &str) {
     let x11 = x11_drive::X11::connect().unwrap();
     // The pointer away from the window, so that nothing is hovered.
     x11.move_to(1279, 1023).unwrap();
-    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("target/rescale");
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("target/rescale")
+        .join(wm.replace(' ', "-"));
     std::fs::create_dir_all(&dir).unwrap();
     let mut settings = XSettings::own(96);
     let presented = dir.join("presented.png");
@@ -194,14 +271,14 @@ fn a_running_window_follows_a_change_of_its_scale_factor() {
     let stdout = String::from_utf8_lossy(&out.stdout);
     assert!(
         out.status.success(),
-        "{stdout}{}",
+        "{wm}: {stdout}{}",
         String::from_utf8_lossy(&out.stderr)
     );
     let presented = RgbaImage::load_png(&presented).unwrap();
     assert_eq!(
         (presented.size().width(), presented.size().height()),
         (w, h),
-        "the display is not the window's physical size at the new scale: {stdout}"
+        "{wm}: the display is not the window's physical size at the new scale: {stdout}"
     );
     let screen = RgbaImage::load_png(&screen_png).unwrap();
     let off = presented
@@ -210,7 +287,10 @@ fn a_running_window_follows_a_change_of_its_scale_factor() {
         .zip(screen.data().chunks(4))
         .filter(|(p, q)| p[..3] != q[..3])
         .count();
-    assert_eq!(off, 0, "{off} screen pixels differ from the presented");
+    assert_eq!(
+        off, 0,
+        "{wm}: {off} screen pixels differ from the presented"
+    );
     let mut demo = egui_demo_lib::DemoWindows::default();
     let options = WindowOptions {
         size: (f64::from(POINTS.0), f64::from(POINTS.1)),
@@ -229,6 +309,6 @@ fn a_running_window_follows_a_change_of_its_scale_factor() {
     offscreen.save_png(dir.join("offscreen.png")).unwrap();
     assert!(
         offscreen == presented,
-        "the rescaled window is not what run_offscreen renders at 1.5 pixels per point"
+        "{wm}: the rescaled window is not what run_offscreen renders at 1.5 pixels per point"
     );
 }

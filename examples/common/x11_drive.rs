@@ -58,7 +58,15 @@ impl X11 {
                 .map_err(|e| e.to_string())?
                 .reply()
                 .map_err(|e| e.to_string())?;
-            for w in tree.children {
+            // The root's children, and theirs: a window manager puts each top-level window
+            // into a frame of its own (reparenting), and the frame is the root's child.
+            let mut windows = tree.children.clone();
+            for &frame in &tree.children {
+                if let Ok(Ok(inner)) = self.conn.query_tree(frame).map(|c| c.reply()) {
+                    windows.extend(inner.children);
+                }
+            }
+            for w in windows {
                 let Ok(Ok(prop)) = self
                     .conn
                     .get_property(false, w, net_wm_pid, AtomEnum::CARDINAL, 0, 1)

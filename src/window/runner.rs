@@ -78,8 +78,8 @@ pub(super) struct Running {
 
 /// winit 0.30.13 under X11 announces a new scale factor (`ScaleFactorChanged`, after an
 /// XSETTINGS `Xft/DPI` change) and resizes the window, but `Window::scale_factor()` keeps
-/// the old one until a window manager's synthetic `ConfigureNotify` comes, which without a
-/// window manager it never does. egui-winit takes each frame's pixels per point, screen size
+/// the old one, with or without a window manager (tested with none and under openbox).
+/// egui-winit takes each frame's pixels per point, screen size
 /// and pointer positions from `Window::scale_factor()` times egui's zoom factor, so while the
 /// two disagree the zoom is multiplied by their ratio: egui then lays out, draws and places
 /// input at the announced scale. A zoom step from the keyboard (egui multiplies the zoom it
