@@ -145,6 +145,30 @@ fn threads(pid: u32) -> String {
         .join("; ")
 }
 
+/// What the shell says on stdout once its script is done (a thread reads it): under load a
+/// script takes longer than its ticks at 60 Hz (once, with both cores busy, the screen was
+/// grabbed mid-script after a fixed wait).
+fn script_done(shell: &mut std::process::Child) -> std::sync::mpsc::Receiver<String> {
+    let stdout = std::io::BufReader::new(shell.stdout.take().unwrap());
+    let (tx, done) = std::sync::mpsc::channel();
+    std::thread::spawn(move || {
+        use std::io::BufRead as _;
+        for line in stdout.lines().map_while(Result::ok) {
+            if line.starts_with("script done") {
+                tx.send(line).ok();
+            }
+        }
+    });
+    done
+}
+
+/// Waits until the script is done, then 2 s more for the display to settle and refine.
+fn wait_for(done: &std::sync::mpsc::Receiver<String>) {
+    done.recv_timeout(Duration::from_secs(90))
+        .expect("the shell's script did not end within 90 s");
+    std::thread::sleep(Duration::from_secs(2));
+}
+
 /// For a test that opens shells: `None` without a display (outside CI), else the lock that
 /// keeps it the only one running and a fresh folder for its files.
 fn window_test(name: &str) -> Option<(std::sync::MutexGuard<'static, ()>, std::path::PathBuf)> {
@@ -256,12 +280,13 @@ fn the_shell_survives_resizing_unmapping_and_rapid_switching_while_dragging() {
     std::fs::write(&script_path, script).unwrap();
     let presented = dir.join("presented.png");
     let screen = dir.join("screen.png");
-    let (shell, window) = start_shell(&[
+    let (mut shell, window) = start_shell(&[
         "--script",
         script_path.to_str().unwrap(),
         "--screenshot",
         presented.to_str().unwrap(),
     ]);
+    let done = script_done(&mut shell);
     // Meanwhile: resized smaller and larger, unmapped (minimized) and mapped again.
     for step in [
         &["windowsize", &window, "700", "420"][..],
@@ -276,10 +301,9 @@ fn the_shell_survives_resizing_unmapping_and_rapid_switching_while_dragging() {
         xdotool(step);
         std::thread::sleep(Duration::from_millis(250));
     }
-    // Until the script has paused the animations and the display has settled: its 301
-    // ticks take 5 s at the default 60 Hz pace (none run while unmapped), counted from the
-    // shell's start, 2 s before this.
-    std::thread::sleep(Duration::from_secs(7));
+    // Until the script has paused the animations (its last event), then the display has
+    // settled.
+    wait_for(&done);
     support::grab_screen(&screen, (0, 0), 1000, 640);
     close_and_wait(shell, &window);
     let presented = frameless::testing::RgbaImage::load_png(&presented).unwrap();
@@ -355,9 +379,9 @@ fn the_screen_shows_what_the_headless_render_of_the_same_input_shows() {
     let headless = dir.join("headless.png");
     // The X pointer away from the window: no egui widget is hovered in either.
     xdotool(&["mousemove", "1270", "1010"]);
-    let (shell, window) = start_shell(&["--paused", "--script", script_path.to_str().unwrap()]);
-    // Long enough for the script and for the display to settle and refine.
-    std::thread::sleep(Duration::from_secs(5));
+    let (mut shell, window) = start_shell(&["--paused", "--script", script_path.to_str().unwrap()]);
+    // Until the script is done and the display has settled and refined.
+    wait_for(&script_done(&mut shell));
     support::grab_screen(&screen, (0, 0), 1100, 720);
     close_and_wait(shell, &window);
     let run = Command::new(support::example("shell"))
