@@ -408,3 +408,112 @@ fn resizing_app_under_wayland() {
     let display = report.display.unwrap();
     RgbaImage::from_display(&display).save_png(out).unwrap();
 }
+
+#[test]
+fn a_minimized_window_runs_no_tick_under_wayland() {
+    let Some(mut weston) = Weston::start("minimize", 1) else {
+        return;
+    };
+    let dir = out_dir("minimize");
+    let mut app = weston
+        .command(std::env::current_exe().unwrap())
+        .args([
+            "--exact",
+            "minimizing_app_under_wayland",
+            "--ignored",
+            "--nocapture",
+        ])
+        .env("FRAMELESS_MINIMIZE_OUT", dir.join("presented.png"))
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut lines = std::io::BufReader::new(app.stdout.take().unwrap()).lines();
+    let said = lines
+        .by_ref()
+        .map_while(Result::ok)
+        .find(|l| l.starts_with("minimized"));
+    assert!(said.is_some(), "the app never minimized itself");
+    std::thread::sleep(Duration::from_millis(1000));
+    let screen = weston.screenshot();
+    screen.save_png(dir.join("screen.png")).unwrap();
+    let rest: Vec<String> = lines.map_while(Result::ok).collect();
+    let out = app.wait_with_output().unwrap();
+    assert!(
+        out.status.success(),
+        "{}\n{}",
+        rest.join("\n"),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    println!("{}", rest.join("\n"));
+    // What it showed last, before it was minimized, is no longer on the screen.
+    let presented = RgbaImage::load_png(dir.join("presented.png")).unwrap();
+    assert!(
+        find(&screen, &presented).is_none_or(|(_, differing)| differing > 0),
+        "the minimized window is still on the screen"
+    );
+}
+
+/// The app that [`a_minimized_window_runs_no_tick_under_wayland`] runs on its Weston: it
+/// animates (a new frame every tick), minimizes itself after 1 s (`ViewportCommand::Minimized`)
+/// and ends by its time limit, 4 s; no tick may run from 0.3 s after the minimizing on (the
+/// compositor sends no frame callback to a window it does not show).
+#[test]
+#[ignore = "run by a_minimized_window_runs_no_tick_under_wayland on its Weston"]
+fn minimizing_app_under_wayland() {
+    let out = std::env::var_os("FRAMELESS_MINIMIZE_OUT")
+        .expect("run by a_minimized_window_runs_no_tick_under_wayland");
+    #[derive(Default)]
+    struct Minimizing {
+        started: Option<Instant>,
+        minimized_at: Option<Instant>,
+        /// Ticks before the minimizing, and from 0.3 s after it on.
+        shown_ticks: u32,
+        hidden_ticks: u32,
+    }
+    impl WindowApp for Minimizing {
+        fn ui(&mut self, ui: &mut egui::Ui) {
+            let ctx = ui.ctx().clone();
+            let started = *self.started.get_or_insert_with(Instant::now);
+            if self.minimized_at.is_none() && started.elapsed() > Duration::from_secs(1) {
+                ctx.send_viewport_cmd(egui::ViewportCommand::Minimized(true));
+                self.minimized_at = Some(Instant::now());
+                println!("minimized");
+            }
+            ui.heading(format!("{:.2} s", started.elapsed().as_secs_f64()));
+            ctx.request_repaint();
+        }
+        fn ticked(&mut self, _: &TickReport, _: &TickTimes) {
+            match self.minimized_at {
+                None => self.shown_ticks += 1,
+                Some(at) if at.elapsed() > Duration::from_millis(300) => self.hidden_ticks += 1,
+                Some(_) => {}
+            }
+        }
+    }
+    let options = WindowOptions {
+        size: (400.0, 200.0),
+        grid: Grid::new(2).unwrap(),
+        exit_after: Some(Duration::from_secs(4)),
+        ..WindowOptions::default()
+    };
+    let mut app = Minimizing::default();
+    let report: RunReport = frameless::window::run(options, &mut app).unwrap();
+    println!(
+        "{} ticks shown, {} minimized",
+        app.shown_ticks, app.hidden_ticks
+    );
+    assert!(app.minimized_at.is_some(), "never minimized");
+    assert!(
+        app.shown_ticks > 20,
+        "only {} ticks in the first second",
+        app.shown_ticks
+    );
+    assert_eq!(
+        app.hidden_ticks, 0,
+        "ticks ran while the window was minimized"
+    );
+    RgbaImage::from_display(&report.display.unwrap())
+        .save_png(out)
+        .unwrap();
+}
