@@ -53,7 +53,8 @@ pub(super) fn threads(cli: &Cli) -> Result<(), String> {
         .map(|&k| rayon::ThreadPoolBuilder::new().num_threads(k).build())
         .collect::<Result<_, _>>()
         .map_err(|e| e.to_string())?;
-    // Each pool's own renderers, so that no state is shared between the thread counts.
+    // Renderers for each pool, so that nothing is shared between the thread counts in a round
+    // (the pools swap them every round, below).
     struct State {
         cached: Peer,
         peer: Peer,
@@ -121,7 +122,14 @@ pub(super) fn threads(cli: &Cli) -> Result<(), String> {
     let mut times = vec![vec![Vec::new(); pools.len()]; THREAD_ROWS.len()];
     const BLOCK: usize = 8;
     for round in 0..cli.rounds as usize {
-        for (k, (pool, s)) in pools.iter().zip(&mut states).enumerate() {
+        // Each round the pools swap their states: on a virtual machine how fast memory is can
+        // depend on where an allocation lands (here, passes over buffers of the display's
+        // size were steadily faster for some buffers than for others in one process), and a
+        // pool that kept its own buffers all run long measured their placement as much as
+        // its threads.
+        let count = states.len();
+        for (k, pool) in pools.iter().enumerate() {
+            let s = &mut states[(k + round) % count];
             pool.install(|| -> Result<(), String> {
                 for i in 0..BLOCK {
                     let t = Instant::now();
