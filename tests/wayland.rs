@@ -132,6 +132,46 @@ impl Weston {
         )
     }
 
+    /// Runs this binary's ignored test `app` on this compositor (a process of its own: the
+    /// window system is chosen per process), which saves its last display as
+    /// `presented.png` in `dir` (told by `FRAMELESS_WAYLAND_OUT`); once it prints a line
+    /// starting with `says`, waits `settle` and grabs the screen (also saved into `dir`).
+    /// The screen and the lines the app printed after that one, once it exited with status 0.
+    fn run_app_test(
+        &mut self,
+        app: &str,
+        dir: &Path,
+        says: &str,
+        settle: Duration,
+    ) -> (RgbaImage, Vec<String>) {
+        let mut child = self
+            .command(std::env::current_exe().unwrap())
+            .args(["--exact", app, "--ignored", "--nocapture"])
+            .env("FRAMELESS_WAYLAND_OUT", dir.join("presented.png"))
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
+        let mut lines = std::io::BufReader::new(child.stdout.take().unwrap()).lines();
+        let said = lines
+            .by_ref()
+            .map_while(Result::ok)
+            .find(|l| l.starts_with(says));
+        assert!(said.is_some(), "{app} never said '{says}'");
+        std::thread::sleep(settle);
+        let screen = self.screenshot();
+        screen.save_png(dir.join("screen.png")).unwrap();
+        let rest: Vec<String> = lines.map_while(Result::ok).collect();
+        let out = child.wait_with_output().unwrap();
+        assert!(
+            out.status.success(),
+            "{app}: {}\n{}",
+            rest.join("\n"),
+            String::from_utf8_lossy(&out.stderr)
+        );
+        (screen, rest)
+    }
+
     /// Whether Weston still runs, or how it ended, for a failure's message.
     fn state(&mut self) -> String {
         match self.child.try_wait() {
@@ -290,38 +330,14 @@ fn a_window_resizes_and_closes_when_its_app_asks_under_wayland() {
         return;
     };
     let dir = out_dir("resize");
-    let mut app = weston
-        .command(std::env::current_exe().unwrap())
-        .args([
-            "--exact",
-            "resizing_app_under_wayland",
-            "--ignored",
-            "--nocapture",
-        ])
-        .env("FRAMELESS_RESIZE_OUT", dir.join("presented.png"))
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    // The app says when it has its new size; the screen is grabbed once that has settled and
-    // Weston's desktop shell has faded the new window in (grabbed at 0.7 s after the resize,
-    // its text was still one level darker than presented).
-    let mut lines = std::io::BufReader::new(app.stdout.take().unwrap()).lines();
-    let said = lines
-        .by_ref()
-        .map_while(Result::ok)
-        .find(|l| l.starts_with("resized"));
-    assert!(said.is_some(), "the app never got its new size");
-    std::thread::sleep(Duration::from_millis(1500));
-    let screen = weston.screenshot();
-    screen.save_png(dir.join("screen.png")).unwrap();
-    let rest: Vec<String> = lines.map_while(Result::ok).collect();
-    let out = app.wait_with_output().unwrap();
-    assert!(
-        out.status.success(),
-        "{}\n{}",
-        rest.join("\n"),
-        String::from_utf8_lossy(&out.stderr)
+    // The screen is grabbed once the new size has settled and Weston's desktop shell has
+    // faded the new window in (grabbed at 0.7 s after the resize, its text was still one
+    // level darker than presented).
+    let (screen, _) = weston.run_app_test(
+        "resizing_app_under_wayland",
+        &dir,
+        "resized",
+        Duration::from_millis(1500),
     );
     let presented = RgbaImage::load_png(dir.join("presented.png")).unwrap();
     assert_eq!(
@@ -352,7 +368,7 @@ fn a_window_resizes_and_closes_when_its_app_asks_under_wayland() {
 #[test]
 #[ignore = "run by a_window_resizes_and_closes_when_its_app_asks_under_wayland on its Weston"]
 fn resizing_app_under_wayland() {
-    let out = std::env::var_os("FRAMELESS_RESIZE_OUT")
+    let out = std::env::var_os("FRAMELESS_WAYLAND_OUT")
         .expect("run by a_window_resizes_and_closes_when_its_app_asks_under_wayland");
     struct Resizing {
         resized_at: Option<Instant>,
@@ -415,37 +431,13 @@ fn a_minimized_window_runs_no_tick_under_wayland() {
         return;
     };
     let dir = out_dir("minimize");
-    let mut app = weston
-        .command(std::env::current_exe().unwrap())
-        .args([
-            "--exact",
-            "minimizing_app_under_wayland",
-            "--ignored",
-            "--nocapture",
-        ])
-        .env("FRAMELESS_MINIMIZE_OUT", dir.join("presented.png"))
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    let mut lines = std::io::BufReader::new(app.stdout.take().unwrap()).lines();
-    let said = lines
-        .by_ref()
-        .map_while(Result::ok)
-        .find(|l| l.starts_with("minimized"));
-    assert!(said.is_some(), "the app never minimized itself");
-    std::thread::sleep(Duration::from_millis(1000));
-    let screen = weston.screenshot();
-    screen.save_png(dir.join("screen.png")).unwrap();
-    let rest: Vec<String> = lines.map_while(Result::ok).collect();
-    let out = app.wait_with_output().unwrap();
-    assert!(
-        out.status.success(),
-        "{}\n{}",
-        rest.join("\n"),
-        String::from_utf8_lossy(&out.stderr)
+    let (screen, said) = weston.run_app_test(
+        "minimizing_app_under_wayland",
+        &dir,
+        "minimized",
+        Duration::from_millis(1000),
     );
-    println!("{}", rest.join("\n"));
+    println!("{}", said.join("\n"));
     // What it showed last, before it was minimized, is no longer on the screen.
     let presented = RgbaImage::load_png(dir.join("presented.png")).unwrap();
     assert!(
@@ -461,7 +453,7 @@ fn a_minimized_window_runs_no_tick_under_wayland() {
 #[test]
 #[ignore = "run by a_minimized_window_runs_no_tick_under_wayland on its Weston"]
 fn minimizing_app_under_wayland() {
-    let out = std::env::var_os("FRAMELESS_MINIMIZE_OUT")
+    let out = std::env::var_os("FRAMELESS_WAYLAND_OUT")
         .expect("run by a_minimized_window_runs_no_tick_under_wayland");
     #[derive(Default)]
     struct Minimizing {
