@@ -21,7 +21,7 @@ mod support;
 
 #[path = "common/wayland.rs"]
 mod shared;
-use shared::{find, last_tick, out_dir};
+use shared::{check_demo, find, last_tick, out_dir};
 
 /// A headless Weston, stopped when dropped.
 struct Weston {
@@ -241,44 +241,11 @@ fn the_egui_demo_shows_what_it_presents_under_wayland_at_scale_1_and_2() {
             last_tick(&stdout) < 1.5,
             "scale {scale}: not idle: {stdout}"
         );
-        assert_eq!(
-            (presented.size().width(), presented.size().height()),
-            (POINTS.0 * scale, POINTS.1 * scale),
-            "scale {scale}: the display is not the window's physical size"
-        );
-        // Presents follow the buffer's age: after the first two buffers (each copied whole,
-        // softbuffer's Wayland backend swaps two), a tick copies only the phases missed.
-        let count = |what: &str| -> u64 {
-            stdout
-                .split(what)
-                .next()
-                .and_then(|head| head.split_whitespace().last())
-                .and_then(|v| v.parse().ok())
-                .unwrap_or_else(|| panic!("no '{what}' in {stdout}"))
-        };
-        let (ticks, copied) = (count(" ticks,"), count(" pixels presented"));
-        let area = u64::from(POINTS.0 * scale * POINTS.1 * scale);
-        assert!(
-            ticks > 2 && copied < ticks * area,
-            "scale {scale}: {ticks} ticks copied {copied} pixels of {area}: every present was whole"
-        );
-        let found = find(&screen, &presented);
-        assert!(
-            found.is_some_and(|(_, differing)| differing == 0),
-            "scale {scale}: the screen does not show what was presented: {found:?}"
-        );
-        let mut demo = egui_demo_lib::DemoWindows::default();
-        let options = WindowOptions {
-            size: (f64::from(POINTS.0), f64::from(POINTS.1)),
-            grid: Grid::new(2).unwrap(),
-            pixels_per_point: Some(scale as f32),
-            ..WindowOptions::default()
-        };
-        let report = run_offscreen(&options, UiApp(|ui: &mut egui::Ui| demo.ui(ui)), 10_000);
-        let offscreen = RgbaImage::from_display(&report.unwrap().display.unwrap());
-        assert!(
-            offscreen == presented,
-            "scale {scale}: the window is not what run_offscreen renders"
+        check_demo(
+            &format!("Weston at scale {scale}"),
+            (&stdout, &screen, &presented),
+            POINTS,
+            scale,
         );
     }
 }

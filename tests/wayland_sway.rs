@@ -21,7 +21,7 @@ mod support;
 
 #[path = "common/wayland.rs"]
 mod shared;
-use shared::{find, last_tick, out_dir};
+use shared::{check_demo, find, last_tick, out_dir};
 
 /// The criteria that pick our window out of sway's tree (every example's title starts so).
 const OURS: &str = "[title=\"^frameless\"]";
@@ -37,9 +37,10 @@ struct Sway {
 }
 
 impl Sway {
-    /// Starts sway for test `name` with a 1280x800 output; new windows float at the size they
-    /// ask for, with no border. `None` (skipped) where sway is not installed outside CI.
-    fn start(name: &str) -> Option<Sway> {
+    /// Starts sway for test `name` with a 1280x800 output at `scale`; new windows float at the
+    /// size they ask for, with no border. `None` (skipped) where sway is not installed outside
+    /// CI.
+    fn start(name: &str, scale: u32) -> Option<Sway> {
         if let Err(e) = Command::new("sway").arg("--version").output() {
             assert!(
                 std::env::var_os("CI").is_none(),
@@ -60,7 +61,7 @@ impl Sway {
         std::fs::write(
             &config,
             format!(
-                "output HEADLESS-1 resolution 1280x800\n\
+                "output HEADLESS-1 resolution 1280x800 scale {scale}\n\
                  default_border none\n\
                  default_floating_border none\n\
                  for_window {OURS} floating enable\n"
@@ -154,6 +155,35 @@ impl Sway {
         }
     }
 
+    /// egui's demo (`egui_demo` with `args`) started on this compositor, saving its last
+    /// display as `presented` when it closes.
+    fn demo(&self, args: &[&str], presented: &std::path::Path) -> Child {
+        self.command(support::example("egui_demo"))
+            .args(args)
+            .arg("--screenshot")
+            .arg(presented)
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap()
+    }
+
+    /// Starts egui's demo with `args`, waits for its window and then `settle`, and grabs the
+    /// screen into `dir`: the screen, where the demo will save its last display, and the
+    /// still running demo.
+    fn show(
+        &self,
+        args: &[&str],
+        dir: &std::path::Path,
+        settle: Duration,
+    ) -> (RgbaImage, PathBuf, Child) {
+        let presented = dir.join("presented.png");
+        let mut app = self.demo(args, &presented);
+        self.wait_for_window(&mut app);
+        std::thread::sleep(settle);
+        (self.screenshot(dir.join("screen.png")), presented, app)
+    }
+
     /// The compositor's whole output, as `grim` grabs it.
     fn screenshot(&self, path: PathBuf) -> RgbaImage {
         let status = self
@@ -193,22 +223,17 @@ fn ended_within(mut app: Child, limit: Duration, what: &str) -> std::process::Ou
 #[test]
 fn the_compositor_resizes_hides_shows_and_closes_the_egui_demo_under_sway() {
     const RESIZED: (u32, u32) = (700, 500);
-    let Some(sway) = Sway::start("demo") else {
+    let Some(sway) = Sway::start("demo", 1) else {
         return;
     };
     let dir = out_dir("sway-demo");
     let presented = dir.join("presented.png");
     // A time limit far beyond the test's few seconds: a close that is not acted upon ends
     // the run only then, and the test fails on the time it took.
-    let mut app = sway
-        .command(support::example("egui_demo"))
-        .args(["--size", "800x600", "--grid", "2", "--seconds", "60"])
-        .arg("--screenshot")
-        .arg(&presented)
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
+    let mut app = sway.demo(
+        &["--size", "800x600", "--grid", "2", "--seconds", "60"],
+        &presented,
+    );
     sway.wait_for_window(&mut app);
     let opened = Instant::now();
     std::thread::sleep(Duration::from_millis(1000));
@@ -274,7 +299,7 @@ fn the_compositor_resizes_hides_shows_and_closes_the_egui_demo_under_sway() {
 
 #[test]
 fn a_hidden_window_runs_no_tick_under_sway() {
-    let Some(sway) = Sway::start("hidden") else {
+    let Some(sway) = Sway::start("hidden", 1) else {
         return;
     };
     // The shell animates: it ticks at the display's rate while it is shown.
@@ -323,4 +348,22 @@ fn a_hidden_window_runs_no_tick_under_sway() {
         last > 4.5,
         "the shell did not tick again once shown: last tick at {last} s"
     );
+}
+
+#[test]
+fn the_egui_demo_shows_what_it_presents_under_sway_at_scale_2() {
+    const POINTS: (u32, u32) = (500, 350);
+    let Some(sway) = Sway::start("scale-2", 2) else {
+        return;
+    };
+    let (screen, presented, app) = sway.show(
+        &["--size", "500x350", "--grid", "2", "--seconds", "3"],
+        &out_dir("sway-scale-2"),
+        Duration::from_millis(1500),
+    );
+    let out = ended_within(app, Duration::from_secs(10), "the egui demo");
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "{stdout}");
+    let presented = RgbaImage::load_png(&presented).unwrap();
+    check_demo("sway at scale 2", (&stdout, &screen, &presented), POINTS, 2);
 }

@@ -4,7 +4,9 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
+use frameless::Grid;
 use frameless::testing::RgbaImage;
+use frameless::window::{UiApp, WindowOptions, run_offscreen};
 
 /// Where `part` lies in `screen`, and how many of its pixels differ there (colour channels
 /// and alpha, which must be opaque): the place where its middle row shows exactly and the
@@ -67,4 +69,55 @@ pub fn client(program: impl AsRef<std::ffi::OsStr>, runtime: &Path, socket: &str
         .env("WAYLAND_DISPLAY", socket)
         .env_remove("DISPLAY");
     command
+}
+
+/// Checks egui's demo as a window example showed it, `points` in size at `scale`, under the
+/// compositor (`what` names the case in failures): the display is the window's physical
+/// size; presents followed the buffer's age (after the first buffers, each copied whole, a
+/// tick copies only the phases missed, so not every tick copied the whole display); the
+/// screen shows exactly what was presented; and that is what `run_offscreen` renders at the
+/// same scale.
+pub fn check_demo(
+    what: &str,
+    (stdout, screen, presented): (&str, &RgbaImage, &RgbaImage),
+    points: (u32, u32),
+    scale: u32,
+) {
+    assert_eq!(
+        (presented.size().width(), presented.size().height()),
+        (points.0 * scale, points.1 * scale),
+        "{what}: the display is not the window's physical size"
+    );
+    let count = |word: &str| -> u64 {
+        stdout
+            .split(word)
+            .next()
+            .and_then(|head| head.split_whitespace().last())
+            .and_then(|v| v.parse().ok())
+            .unwrap_or_else(|| panic!("{what}: no '{word}' in {stdout}"))
+    };
+    let (ticks, copied) = (count(" ticks,"), count(" pixels presented"));
+    let area = u64::from(points.0 * scale * points.1 * scale);
+    assert!(
+        ticks > 2 && copied < ticks * area,
+        "{what}: {ticks} ticks copied {copied} pixels of {area}: every present was whole"
+    );
+    let found = find(screen, presented);
+    assert!(
+        found.is_some_and(|(_, differing)| differing == 0),
+        "{what}: the screen does not show what was presented: {found:?}"
+    );
+    let mut demo = egui_demo_lib::DemoWindows::default();
+    let options = WindowOptions {
+        size: (f64::from(points.0), f64::from(points.1)),
+        grid: Grid::new(2).unwrap(),
+        pixels_per_point: Some(scale as f32),
+        ..WindowOptions::default()
+    };
+    let report = run_offscreen(&options, UiApp(|ui: &mut egui::Ui| demo.ui(ui)), 10_000);
+    let offscreen = RgbaImage::from_display(&report.unwrap().display.unwrap());
+    assert!(
+        offscreen == *presented,
+        "{what}: the window is not what run_offscreen renders at {scale} pixels per point"
+    );
 }
