@@ -203,6 +203,16 @@ impl Drop for Sway {
     }
 }
 
+/// The CPU time process `pid` has used so far, user and system (`/proc/PID/stat`, in clock
+/// ticks of 1/100 s, Linux's `USER_HZ`).
+fn cpu_seconds(pid: u32) -> f64 {
+    let stat = std::fs::read_to_string(format!("/proc/{pid}/stat")).expect("the process runs");
+    // The fields after the parenthesized name: utime and stime are the 12th and 13th.
+    let fields: Vec<&str> = stat.rsplit(") ").next().unwrap().split(' ').collect();
+    let ticks: u64 = fields[11].parse::<u64>().unwrap() + fields[12].parse::<u64>().unwrap();
+    ticks as f64 / 100.0
+}
+
 /// Waits at most `limit` for `app` to end; its output, or a failure that says it did not.
 fn ended_within(mut app: Child, limit: Duration, what: &str) -> std::process::Output {
     let deadline = Instant::now() + limit;
@@ -328,12 +338,23 @@ fn a_hidden_window_runs_no_tick_under_sway() {
     let hiding = app();
     std::thread::sleep(Duration::from_millis(1000));
     assert!(sway.tell("move scratchpad"), "sway did not hide the window");
-    std::thread::sleep(Duration::from_millis(3000));
+    // The CPU time it takes while hidden, from 0.5 s after the hiding to 3 s.
+    std::thread::sleep(Duration::from_millis(500));
+    let before = cpu_seconds(hiding.id());
+    std::thread::sleep(Duration::from_millis(2500));
+    let hidden_cpu = cpu_seconds(hiding.id()) - before;
     assert!(sway.tell("scratchpad show"), "sway did not show the window");
     let out = ended_within(hiding, Duration::from_secs(20), "the hidden shell");
     let hidden = ticks(&out);
     let last = last_tick(&String::from_utf8_lossy(&out.stdout));
-    println!("shown 5 s: {shown} ticks; hidden 3 s of 5: {hidden} ticks, the last at {last} s");
+    println!(
+        "shown 5 s: {shown} ticks; hidden 3 s of 5: {hidden} ticks, the last at {last} s, \
+         {hidden_cpu:.2} s of CPU in 2.5 s hidden"
+    );
+    assert!(
+        hidden_cpu < 0.1,
+        "the hidden shell took {hidden_cpu:.2} s of CPU in 2.5 s"
+    );
     // Shown all the time it ticks about 5 s x 60 Hz; hidden for 3 of those seconds, about
     // 2 s x 60 Hz, and again at the end.
     assert!(

@@ -8,8 +8,8 @@ use super::{FILTERS, Shell, VariantChoice};
 
 impl Shell {
     /// Applies what the script says for the ticks up to now. Its pointer reaches egui's
-    /// widgets too, as `events`, the way real input does.
-    /// Says on stdout when the script's last event has been applied.
+    /// widgets too, as `events`, the way real input does. Says on stdout when the script's
+    /// last event has been applied.
     pub(super) fn replay(&mut self, events: &mut Vec<egui::Event>) {
         let scripted = !self.script.is_empty();
         while let Some(&(tick, action)) = self.script.front() {
