@@ -73,18 +73,12 @@ pub(crate) fn for_each_band_costliest_first<T: Send>(
     }
     #[cfg(feature = "parallel")]
     {
-        use rayon::prelude::*;
-        let mut bands: Vec<(usize, &mut [T])> = data
+        let bands: Vec<(usize, &mut [T])> = data
             .chunks_mut(chunk)
             .enumerate()
             .map(|(k, band)| (k * rows_per_band, band))
             .collect();
-        // A stable sort: with no estimate (all zero) the bands stay in order.
-        bands.sort_by_cached_key(|&(row, _)| std::cmp::Reverse(cost(row)));
-        bands
-            .into_par_iter()
-            .with_max_len(1)
-            .for_each(|(row, band)| work(row, band));
+        for_each_costliest_first(bands, |&(row, _)| cost(row), |(row, band)| work(row, band));
     }
     #[cfg(not(feature = "parallel"))]
     {
@@ -95,9 +89,102 @@ pub(crate) fn for_each_band_costliest_first<T: Send>(
     }
 }
 
+/// Calls `work` on each of `jobs` at once on the pool's threads, the ones `cost` estimates
+/// dearest first (longest-processing-time-first: the cheap ones, done last, even out the
+/// threads' ends).
+///
+/// Each job has a home thread, the same one every time for the same costs: the jobs are
+/// dealt out dearest first, each to the thread with the least cost so far (with no
+/// estimates, in consecutive runs). A thread does its own jobs first, then takes the cheapest
+/// ones left of the others'. So work on the same rows or meshes tick after tick stays with
+/// one core and its caches: on this machine a cache line written by one core takes about
+/// 240 ns to reach the other.
+#[cfg(feature = "parallel")]
+pub(crate) fn for_each_costliest_first<T: Send>(
+    jobs: Vec<T>,
+    cost: impl Fn(&T) -> u64,
+    work: impl Fn(T) + Sync + Send,
+) {
+    use std::sync::{Mutex, PoisonError};
+    let threads = rayon::current_num_threads();
+    if threads <= 1 || jobs.len() <= 1 {
+        jobs.into_iter().for_each(work);
+        return;
+    }
+    let costs: Vec<u64> = jobs.iter().map(&cost).collect();
+    let count = jobs.len();
+    // A stable sort: equal estimates keep their order.
+    let mut order: Vec<usize> = (0..count).collect();
+    order.sort_by_key(|&j| std::cmp::Reverse(costs[j]));
+    let mut homes: Vec<Vec<usize>> = vec![Vec::new(); threads];
+    if costs.iter().all(|&c| c == 0) {
+        for j in 0..count {
+            homes[j * threads / count].push(j);
+        }
+    } else {
+        let mut load = vec![0u64; threads];
+        for &j in &order {
+            let (least, _) = load
+                .iter()
+                .enumerate()
+                .min_by_key(|&(t, &l)| (l, t))
+                .expect("at least two threads");
+            load[least] += costs[j];
+            homes[least].push(j);
+        }
+    }
+    let slots: Vec<Mutex<Option<T>>> = jobs.into_iter().map(|j| Mutex::new(Some(j))).collect();
+    let run = |j: usize| {
+        let job = slots[j]
+            .lock()
+            .unwrap_or_else(PoisonError::into_inner)
+            .take();
+        if let Some(job) = job {
+            work(job);
+        }
+    };
+    rayon::scope(|scope| {
+        for _ in 0..threads {
+            scope.spawn(|_| {
+                let me = rayon::current_thread_index().unwrap_or(0) % threads;
+                homes[me].iter().for_each(|&j| run(j));
+                for other in (1..threads).map(|k| (me + k) % threads) {
+                    homes[other].iter().rev().for_each(|&j| run(j));
+                }
+            });
+        }
+    });
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[cfg(feature = "parallel")]
+    #[test]
+    fn every_job_runs_once_on_any_pool_with_or_without_estimates() {
+        use std::sync::atomic::{AtomicUsize, Ordering};
+        for threads in [1, 2, 3, 8] {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap();
+            for count in [0usize, 1, 2, 5, 17, 100] {
+                for costly in [false, true] {
+                    let runs: Vec<AtomicUsize> = (0..count).map(|_| AtomicUsize::new(0)).collect();
+                    let cost = |&j: &usize| if costly { (j * 7919 % 13) as u64 } else { 0 };
+                    pool.install(|| {
+                        for_each_costliest_first((0..count).collect(), cost, |j| {
+                            runs[j].fetch_add(1, Ordering::Relaxed);
+                        })
+                    });
+                    let counts: Vec<usize> =
+                        runs.iter().map(|r| r.load(Ordering::Relaxed)).collect();
+                    assert_eq!(counts, vec![1; count], "{threads} threads, {count} jobs");
+                }
+            }
+        }
+    }
 
     #[test]
     fn every_row_is_in_one_band_with_its_own_number() {

@@ -329,11 +329,21 @@ impl EguiRasterizer {
                 batch.find_rows();
             }
         };
+        // The dearest meshes first, each on the thread that prepared it the frame before
+        // (the same place's batch, see `into_spares`), with each thread's own scratch.
         #[cfg(feature = "parallel")]
-        {
-            use rayon::prelude::*;
-            jobs.par_iter_mut().for_each_init(Vec::new, prepare);
-        }
+        crate::bands::for_each_costliest_first(
+            jobs.iter_mut().collect(),
+            |job| if job.4 { job.0.indices.len() as u64 } else { 0 },
+            |job| {
+                thread_local! {
+                    /// A thread's scratch for a mesh's corners, kept from mesh to mesh.
+                    static CORNERS: std::cell::RefCell<Vec<Option<prepare::Corner>>> =
+                        const { std::cell::RefCell::new(Vec::new()) };
+                }
+                CORNERS.with_borrow_mut(|corners| prepare(corners, job));
+            },
+        );
         #[cfg(not(feature = "parallel"))]
         {
             let mut corners = std::mem::take(&mut self.corners);

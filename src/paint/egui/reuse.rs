@@ -89,8 +89,10 @@ impl Previous {
         self.batches[candidates.swap_remove(at)].take()
     }
 
-    /// The batches no mesh took: their allocations serve the meshes prepared anew.
+    /// The batches no mesh took, the last frame's last first: their allocations serve the
+    /// meshes prepared anew, taken from the end (so a frame like the last one gets each mesh
+    /// the batch its place held).
     pub(super) fn into_spares(self) -> Vec<Batch> {
-        self.batches.into_iter().flatten().collect()
+        self.batches.into_iter().rev().flatten().collect()
     }
 }
