@@ -4,9 +4,10 @@
 use super::*;
 
 /// What `threads` times, in the order of its table.
-const THREAD_ROWS: [&str; 9] = [
+const THREAD_ROWS: [&str; 10] = [
     "this machine: an arithmetic loop, the same work split over the threads",
-    "this machine: frameless's full-resolution paint, one whole copy per thread (the ceiling)",
+    "this machine: frameless's full-resolution paint, one whole copy per thread (the paint's ceiling)",
+    "this machine: frameless's new frame (`set_frame` + paint over the background), one whole copy per thread (the frame's ceiling)",
     "egui_software_backend 0.0.3, tile cache + rayon (its default), a new frame",
     "egui_software_backend 0.0.3, direct, a new frame",
     "frameless full resolution, a new frame (`set_frame` + a full-redraw tick: paint over the background)",
@@ -93,9 +94,9 @@ pub(super) fn threads(cli: &Cli) -> Result<(), String> {
             s
         })
         .collect();
-    // The ceiling for splitting a paint: whole copies of it at once, each on a thread of its
-    // own (a pool of one), with nothing shared. Their throughput against one copy alone is
-    // what the machine allows for this work.
+    // The ceiling for splitting a paint, or a new frame: whole copies of it at once, each on
+    // a thread of its own (a pool of one), with nothing shared. Their throughput against one
+    // copy alone is what the machine allows for this work.
     let alone: Vec<rayon::ThreadPool> = (0..2)
         .map(|_| rayon::ThreadPoolBuilder::new().num_threads(1).build())
         .collect::<Result<_, _>>()
@@ -103,6 +104,7 @@ pub(super) fn threads(cli: &Cli) -> Result<(), String> {
     let mut copies: Vec<(EguiRasterizer, Vec<u32>)> = (0..2)
         .map(|_| {
             let mut r = EguiRasterizer::new();
+            r.set_reuse(false);
             r.update_textures(still.textures37.clone());
             r.set_frame(&still.primitives37, 1.0);
             (r, vec![0u32; size.area()])
@@ -156,33 +158,48 @@ pub(super) fn threads(cli: &Cli) -> Result<(), String> {
                     });
                     times[1][k].push(t.elapsed() / at_once as u32);
                     let t = Instant::now();
+                    let primitives = &still.primitives37;
+                    std::thread::scope(|scope| {
+                        for ((r, words), pool) in copies.iter_mut().zip(&alone).take(at_once) {
+                            scope.spawn(move || {
+                                pool.install(|| {
+                                    r.set_frame(primitives, 1.0);
+                                    r.paint_frame_xrgb_over(words, size, [0, 0, 0, 255])
+                                })
+                                .expect("the buffer has the display's size");
+                                black_box(words[words.len() / 2]);
+                            });
+                        }
+                    });
+                    times[2][k].push(t.elapsed() / at_once as u32);
+                    let t = Instant::now();
                     s.cached.render(&versions[i % 2], &none);
-                    times[2][k].push(t.elapsed());
+                    times[3][k].push(t.elapsed());
                     let t = Instant::now();
                     s.peer.render(&still.primitives, &none);
-                    times[3][k].push(t.elapsed());
+                    times[4][k].push(t.elapsed());
                     let t = Instant::now();
                     s.fresh.set_frame(&still.primitives37, 1.0);
                     s.full.damage_all();
                     s.full.tick_with(&mut s.fresh);
                     black_box(s.full.display().pixels()[0]);
-                    times[4][k].push(t.elapsed());
+                    times[5][k].push(t.elapsed());
                     s.words.fill(0);
                     let t = Instant::now();
                     s.fresh
                         .paint_frame_xrgb(&mut s.words, size)
                         .map_err(|e| e.to_string())?;
                     black_box(s.words[s.words.len() / 2]);
-                    times[5][k].push(t.elapsed());
+                    times[6][k].push(t.elapsed());
                     let t = Instant::now();
                     s.fresh.set_frame(&still.primitives37, 1.0);
-                    times[6][k].push(t.elapsed());
+                    times[7][k].push(t.elapsed());
                     let t = Instant::now();
                     let (r, c) = &mut s.phased;
                     r.set_frame(&still.primitives37, 1.0);
                     c.tick_with(r);
                     black_box(c.display().pixels()[0]);
-                    times[7][k].push(t.elapsed());
+                    times[8][k].push(t.elapsed());
                 }
                 // The drag goes on where the last round left it, BLOCK frames a round.
                 let (r, c, shown) = &mut s.dragged;
@@ -190,7 +207,7 @@ pub(super) fn threads(cli: &Cli) -> Result<(), String> {
                     let f = &drag[1 + (round * BLOCK + i) % (drag.len() - 1)];
                     let t = Instant::now();
                     dragged_frame(r, c, shown, f, size)?;
-                    times[8][k].push(t.elapsed());
+                    times[9][k].push(t.elapsed());
                 }
                 Ok(())
             })?;
@@ -227,10 +244,17 @@ pub(super) fn threads(cli: &Cli) -> Result<(), String> {
             predict(16.0)
         );
     }
+    let speed_up = |row: usize| medians[row].0 / medians[row].1;
+    println!(
+        "frameless's new frame split over 2 threads gains {:.2}x, whole copies of it at once {:.2}x (what the machine allows): {:.2} of it",
+        speed_up(5),
+        speed_up(2),
+        speed_up(5) / speed_up(2)
+    );
     println!(
         "frameless's new frame against the peer's with rayon, at 2 threads: {:.2}x (against its direct renderer: {:.2}x); identical bytes at 1 and 2 threads: {same}",
-        medians[4].1 / medians[2].1,
-        medians[4].1 / medians[3].1
+        medians[5].1 / medians[3].1,
+        medians[5].1 / medians[4].1
     );
     if !same {
         return Err("frameless's output changed with the thread count".into());
