@@ -1,8 +1,8 @@
 //! The window layer under a second Wayland compositor, sway (wlroots; its headless backend and
 //! pixman renderer), which does what headless Weston cannot: it resizes, hides and closes a
-//! window on its own (`swaymsg`), as a user's clicks would, and `grim` grabs its screen. The
-//! screen must show exactly what the runner presented; the compositor's close request ends the
-//! run with status 0; a hidden window runs no tick. Without sway installed the tests are
+//! window on its own (`swaymsg`), as a user's clicks would, rescales a live output, and
+//! `grim` grabs its screen. The screen must show exactly what the runner presented; the
+//! compositor's close request ends the run with status 0; a hidden window runs no tick. Without sway installed the tests are
 //! skipped, except in CI, which installs it.
 #![cfg(all(feature = "window", feature = "tiny-skia"))]
 
@@ -11,9 +11,7 @@ use std::path::PathBuf;
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
 
-use frameless::Grid;
 use frameless::testing::RgbaImage;
-use frameless::window::{UiApp, WindowOptions, run_offscreen};
 
 #[path = "common/support.rs"]
 #[allow(dead_code, reason = "shared by the tests, each uses a part")]
@@ -21,7 +19,7 @@ mod support;
 
 #[path = "common/wayland.rs"]
 mod shared;
-use shared::{check_demo, find, last_tick, out_dir};
+use shared::{check_demo, find, last_tick, offscreen_demo, out_dir};
 
 /// The criteria that pick our window out of sway's tree (every example's title starts so).
 const OURS: &str = "[title=\"^frameless\"]";
@@ -133,10 +131,15 @@ impl Sway {
 
     /// Whether sway carried out `command` (sway's command language) on our window.
     fn tell(&self, command: &str) -> bool {
+        self.message(&format!("{OURS} {command}"))
+    }
+
+    /// Whether sway carried out `command` (sway's command language).
+    fn message(&self, command: &str) -> bool {
         let out = Command::new("swaymsg")
             .arg("--socket")
             .arg(&self.ipc)
-            .arg(format!("{OURS} {command}"))
+            .arg(command)
             .output()
             .expect("swaymsg (in Debian's sway package)");
         out.status.success() && String::from_utf8_lossy(&out.stdout).contains("\"success\": true")
@@ -294,15 +297,8 @@ fn the_compositor_resizes_hides_shows_and_closes_the_egui_demo_under_sway() {
     // Still since soon after the resize: no tick while it was hidden and shown again.
     let last = last_tick(&stdout);
     assert!(last < 3.5, "the still demo ticked at {last} s: {stdout}");
-    let mut demo = egui_demo_lib::DemoWindows::default();
-    let options = WindowOptions {
-        size: (f64::from(RESIZED.0), f64::from(RESIZED.1)),
-        grid: Grid::new(2).unwrap(),
-        ..WindowOptions::default()
-    };
-    let offscreen = run_offscreen(&options, UiApp(|ui: &mut egui::Ui| demo.ui(ui)), 10_000);
     assert!(
-        RgbaImage::from_display(&offscreen.unwrap().display.unwrap()) == presented,
+        offscreen_demo(RESIZED, 1) == presented,
         "the window the compositor resized is not what run_offscreen renders at that size"
     );
 }
@@ -387,4 +383,50 @@ fn the_egui_demo_shows_what_it_presents_under_sway_at_scale_2() {
     assert!(out.status.success(), "{stdout}");
     let presented = RgbaImage::load_png(&presented).unwrap();
     check_demo("sway at scale 2", (&stdout, &screen, &presented), POINTS, 2);
+}
+
+#[test]
+fn the_egui_demo_follows_its_output_from_scale_1_to_2_under_sway() {
+    const POINTS: (u32, u32) = (500, 350);
+    let Some(sway) = Sway::start("rescale", 1) else {
+        return;
+    };
+    let dir = out_dir("sway-rescale");
+    let presented = dir.join("presented.png");
+    let mut app = sway.demo(
+        &["--size", "500x350", "--grid", "2", "--seconds", "5"],
+        &presented,
+    );
+    sway.wait_for_window(&mut app);
+    std::thread::sleep(Duration::from_millis(1500));
+    let before = sway.screenshot(dir.join("before.png"));
+    // The output's scale changes under the running window, as a user's display settings do.
+    assert!(
+        sway.message("output HEADLESS-1 scale 2"),
+        "sway did not change the output's scale"
+    );
+    // sway keeps the window's place in points, which at scale 2 lies partly past the output
+    // (640x400 points now): moved to its corner to be seen whole.
+    assert!(
+        sway.tell("move position 0 0"),
+        "sway did not move the window"
+    );
+    std::thread::sleep(Duration::from_millis(2000));
+    let screen = sway.screenshot(dir.join("screen.png"));
+    let out = ended_within(app, Duration::from_secs(10), "the egui demo");
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "{stdout}");
+    let presented = RgbaImage::load_png(&presented).unwrap();
+    check_demo(
+        "sway from scale 1 to 2",
+        (&stdout, &screen, &presented),
+        POINTS,
+        2,
+    );
+    // Before the change the window showed the demo at one pixel a point.
+    let found = find(&before, &offscreen_demo(POINTS, 1));
+    assert!(
+        found.is_some_and(|(_, differing)| differing == 0),
+        "at scale 1 the screen does not show the demo at one pixel a point: {found:?}"
+    );
 }

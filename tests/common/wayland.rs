@@ -107,6 +107,15 @@ pub fn check_demo(
         found.is_some_and(|(_, differing)| differing == 0),
         "{what}: the screen does not show what was presented: {found:?}"
     );
+    assert!(
+        offscreen_demo(points, scale) == *presented,
+        "{what}: the window is not what run_offscreen renders at {scale} pixels per point"
+    );
+}
+
+/// egui's demo as `run_offscreen` renders it settled at n = 2, `points` in size at `scale`
+/// pixels per point: what a window of the demo must show.
+pub fn offscreen_demo(points: (u32, u32), scale: u32) -> RgbaImage {
     let mut demo = egui_demo_lib::DemoWindows::default();
     let options = WindowOptions {
         size: (f64::from(points.0), f64::from(points.1)),
@@ -115,9 +124,5 @@ pub fn check_demo(
         ..WindowOptions::default()
     };
     let report = run_offscreen(&options, UiApp(|ui: &mut egui::Ui| demo.ui(ui)), 10_000);
-    let offscreen = RgbaImage::from_display(&report.unwrap().display.unwrap());
-    assert!(
-        offscreen == *presented,
-        "{what}: the window is not what run_offscreen renders at {scale} pixels per point"
-    );
+    RgbaImage::from_display(&report.unwrap().display.unwrap())
 }
