@@ -187,6 +187,18 @@ impl Sway {
         (self.screenshot(dir.join("screen.png")), presented, app)
     }
 
+    /// One output of the compositor (`name`), as `grim` grabs it.
+    fn screenshot_of(&self, name: &str, path: PathBuf) -> RgbaImage {
+        let status = self
+            .command("grim")
+            .args(["-o", name])
+            .arg(&path)
+            .status()
+            .expect("grim (CI installs it)");
+        assert!(status.success(), "grim: {status}");
+        RgbaImage::load_png(path).unwrap()
+    }
+
     /// The compositor's whole output, as `grim` grabs it.
     fn screenshot(&self, path: PathBuf) -> RgbaImage {
         let status = self
@@ -385,13 +397,12 @@ fn the_egui_demo_shows_what_it_presents_under_sway_at_scale_2() {
     check_demo("sway at scale 2", (&stdout, &screen, &presented), POINTS, 2);
 }
 
-#[test]
-fn the_egui_demo_follows_its_output_from_scale_1_to_2_under_sway() {
+/// egui's demo, 500x350 points, shown on sway's output `first` at scale 1; then `change`
+/// brings it to scale 2, where it is seen on output `then`. The screen must show the demo as
+/// `run_offscreen` renders it at one pixel a point before, and at two after (`check_demo`).
+fn follows_scale_2(sway: &Sway, what: &str, (first, then): (&str, &str), change: impl FnOnce()) {
     const POINTS: (u32, u32) = (500, 350);
-    let Some(sway) = Sway::start("rescale", 1) else {
-        return;
-    };
-    let dir = out_dir("sway-rescale");
+    let dir = out_dir(&format!("sway-{what}"));
     let presented = dir.join("presented.png");
     let mut app = sway.demo(
         &["--size", "500x350", "--grid", "2", "--seconds", "5"],
@@ -399,34 +410,65 @@ fn the_egui_demo_follows_its_output_from_scale_1_to_2_under_sway() {
     );
     sway.wait_for_window(&mut app);
     std::thread::sleep(Duration::from_millis(1500));
-    let before = sway.screenshot(dir.join("before.png"));
-    // The output's scale changes under the running window, as a user's display settings do.
-    assert!(
-        sway.message("output HEADLESS-1 scale 2"),
-        "sway did not change the output's scale"
-    );
-    // sway keeps the window's place in points, which at scale 2 lies partly past the output
-    // (640x400 points now): moved to its corner to be seen whole.
-    assert!(
-        sway.tell("move position 0 0"),
-        "sway did not move the window"
-    );
+    let before = sway.screenshot_of(first, dir.join("before.png"));
+    change();
     std::thread::sleep(Duration::from_millis(2000));
-    let screen = sway.screenshot(dir.join("screen.png"));
+    let screen = sway.screenshot_of(then, dir.join("screen.png"));
     let out = ended_within(app, Duration::from_secs(10), "the egui demo");
     let stdout = String::from_utf8_lossy(&out.stdout);
     assert!(out.status.success(), "{stdout}");
-    let presented = RgbaImage::load_png(&presented).unwrap();
-    check_demo(
-        "sway from scale 1 to 2",
-        (&stdout, &screen, &presented),
-        POINTS,
-        2,
-    );
-    // Before the change the window showed the demo at one pixel a point.
     let found = find(&before, &offscreen_demo(POINTS, 1));
     assert!(
         found.is_some_and(|(_, differing)| differing == 0),
-        "at scale 1 the screen does not show the demo at one pixel a point: {found:?}"
+        "{what}: at scale 1 the screen does not show the demo at one pixel a point: {found:?}"
     );
+    let presented = RgbaImage::load_png(&presented).unwrap();
+    check_demo(what, (&stdout, &screen, &presented), POINTS, 2);
+}
+
+#[test]
+fn the_egui_demo_follows_its_output_from_scale_1_to_2_under_sway() {
+    let Some(sway) = Sway::start("rescale", 1) else {
+        return;
+    };
+    follows_scale_2(&sway, "rescale", ("HEADLESS-1", "HEADLESS-1"), || {
+        // The output's scale changes under the running window, as a user's display settings
+        // do.
+        assert!(
+            sway.message("output HEADLESS-1 scale 2"),
+            "sway did not change the output's scale"
+        );
+        // sway keeps the window's place in points, which at scale 2 lies partly past the
+        // output (640x400 points now): moved to its corner to be seen whole.
+        assert!(
+            sway.tell("move position 0 0"),
+            "sway did not move the window"
+        );
+    });
+}
+
+#[test]
+fn the_egui_demo_moved_to_an_output_at_scale_2_follows_it_under_sway() {
+    let Some(sway) = Sway::start("move-output", 1) else {
+        return;
+    };
+    // A second output, at scale 2, right of the first (sway places the first anew when one
+    // is added: both are placed here).
+    assert!(sway.message("create_output"), "sway made no second output");
+    assert!(
+        sway.message("output HEADLESS-2 resolution 1280x800 position 1280 0 scale 2")
+            && sway.message("output HEADLESS-1 position 0 0"),
+        "sway did not set up the outputs"
+    );
+    follows_scale_2(&sway, "move-output", ("HEADLESS-1", "HEADLESS-2"), || {
+        assert!(
+            sway.tell("move container to output HEADLESS-2"),
+            "sway did not move the window"
+        );
+        // At the new output's corner (a floating window's place is relative to its output).
+        assert!(
+            sway.tell("move position 0 0"),
+            "sway did not place the window"
+        );
+    });
 }
