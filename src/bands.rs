@@ -144,7 +144,7 @@ pub(crate) fn for_each_costliest_first<T: Send>(
         }
     };
     rayon::scope(|scope| {
-        for _ in 0..threads {
+        for _ in 0..threads.min(count) {
             scope.spawn(|_| {
                 let me = rayon::current_thread_index().unwrap_or(0) % threads;
                 homes[me].iter().for_each(|&j| run(j));
