@@ -372,9 +372,8 @@ impl Compositor {
                     #[cfg(not(feature = "parallel"))]
                     let painted = false;
                     if !painted {
-                        self.target.clear_region(rect, background);
                         self.target.set_clip(rect);
-                        painter.paint(&mut self.target);
+                        painter.paint_over(&mut self.target, background);
                     }
                     report.paint_calls += 1;
                     report.painted_pixels += u64::from(rect.width().div_ceil(n as u32))

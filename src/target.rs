@@ -129,7 +129,7 @@ impl PhaseTarget {
     /// The phase pixels of every block `rect` touches, whichever of its pixels this phase
     /// samples (under the randomized grid that differs from block to block): columns
     /// `px0..px1` and rows `py0..py1`.
-    fn blocks_of(&self, rect: PixelRect) -> (usize, usize, u32, u32) {
+    pub(crate) fn blocks_of(&self, rect: PixelRect) -> (usize, usize, u32, u32) {
         let blocks = rect.blocks(self.grid.n());
         let px1 = blocks.x1.min(self.size.width()) as usize;
         let py1 = blocks.y1.min(self.size.height());

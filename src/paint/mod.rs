@@ -66,6 +66,16 @@ pub trait PhasePainter {
         Capabilities::NONE
     }
 
+    /// Draws the scene into `target`'s phase within its clip over `background`
+    /// (premultiplied RGBA): the same pixels as clearing the phase pixels of every block the
+    /// clip touches to `background` and then [`paint`](PhasePainter::paint), which is what
+    /// the default does. A painter that clears each part of the phase just before it paints
+    /// it saves a pass over the phase image.
+    fn paint_over(&mut self, target: &mut PhaseTarget, background: [u8; 4]) {
+        target.clear_region(target.clip(), background);
+        self.paint(target);
+    }
+
     /// Draws the scene at full resolution over `background` (premultiplied RGBA) into
     /// `pixels` (`0x00RRGGBB`, rows of `size.width()`), writing every one of them: they hold
     /// what the last tick showed, not the background (so the painter may skip clearing what

@@ -7,6 +7,13 @@ impl EguiRasterizer {
     /// Rasterizes the frame given to [`set_frame`](EguiRasterizer::set_frame) into the
     /// target's phase, at the phase's sample positions only.
     pub fn paint_frame(&self, target: &mut PhaseTarget) {
+        self.paint_phase(target, None);
+    }
+
+    /// [`paint_frame`](EguiRasterizer::paint_frame), over `background` if one is given: the
+    /// phase pixels of the blocks the target's clip touches are cleared to it first, each
+    /// band of rows just before it is drawn.
+    pub(super) fn paint_phase(&self, target: &mut PhaseTarget, background: Option<[u8; 4]>) {
         let display = target.display_size();
         let region = target.clip();
         let grid = target.grid();
@@ -18,6 +25,9 @@ impl EguiRasterizer {
             && let Some(perms) = target.permutations().cloned()
         {
             // The randomized grid: each block's own pixel for this phase, exact.
+            if let Some(background) = background {
+                target.clear_region(region, background);
+            }
             let dst = Permuted::new(target.data_mut(), stride, n, &perms, phase.index());
             self.rasterize(dst, display, region);
             return;
@@ -28,6 +38,24 @@ impl EguiRasterizer {
             .lattice()
             .rows(region.y0, region.y1.min(display.height()));
         let (first, end) = (rows.start as usize, rows.end as usize);
+        // The phase pixels to clear: those of the blocks the region touches, which may take
+        // in a phase row more above or below the rows whose samples lie in it (cleared here,
+        // the rest in the bands).
+        let clear = background.map(|background| {
+            let (px0, px1, py0, py1) = target.blocks_of(region);
+            let word = u32::from_ne_bytes(background);
+            if px0 >= px1 || py0 >= py1 {
+                return (0..0, 0..0, word);
+            }
+            (px0..px1, py0 as usize..py1 as usize, word)
+        });
+        if let Some((columns, rows, word)) = &clear {
+            let data = target.data_mut();
+            for y in rows.clone().filter(|y| !(first..end).contains(y)) {
+                let row = &mut data[4 * stride * y..4 * stride * (y + 1)];
+                fill_words(&mut row[4 * columns.start..4 * columns.end], *word);
+            }
+        }
         if first >= end {
             return;
         }
@@ -56,6 +84,13 @@ impl EguiRasterizer {
                     y1: region.y1.min(display_row(b1)),
                     ..region
                 };
+                if let Some((columns, rows, word)) = &clear {
+                    for (k, row) in band.chunks_exact_mut(4 * stride).enumerate() {
+                        if rows.contains(&(b0 as usize + k)) {
+                            fill_words(&mut row[4 * columns.start..4 * columns.end], *word);
+                        }
+                    }
+                }
                 let dst = Strided::new(band, stride, n, dx, dy).starting_at_row(b0);
                 self.rasterize(dst, display, band_region);
             },
@@ -306,6 +341,13 @@ impl EguiRasterizer {
                 }
             }
         }
+    }
+}
+
+/// Fills `bytes` (whole pixels) with the pixel `word` (its bytes in memory order).
+fn fill_words(bytes: &mut [u8], word: u32) {
+    for px in bytes.chunks_exact_mut(4) {
+        px.copy_from_slice(&word.to_ne_bytes());
     }
 }
 

@@ -430,6 +430,10 @@ impl crate::PhasePainter for EguiRasterizer {
         self.paint_frame(target);
     }
 
+    fn paint_over(&mut self, target: &mut PhaseTarget, background: [u8; 4]) {
+        self.paint_phase(target, Some(background));
+    }
+
     fn capabilities(&self) -> crate::Capabilities {
         EguiRasterizer::capabilities(self)
     }
@@ -496,6 +500,19 @@ mod tests {
         out
     }
 
+    /// A rasterizer that knows egui's font texture as one white texel (what flat fills use).
+    fn with_white_texture() -> EguiRasterizer {
+        let mut r = EguiRasterizer::new();
+        let mut delta = TexturesDelta::default();
+        let white = ColorImage::new([1, 1], vec![Color32::WHITE]);
+        delta.set.insert(
+            TextureId::Managed(0),
+            [ImageDelta::full(white, TextureOptions::LINEAR)].into(),
+        );
+        r.update_textures(delta);
+        r
+    }
+
     proptest! {
         #![proptest_config(ProptestConfig::with_cases(64))]
 
@@ -512,11 +529,7 @@ mod tests {
             n in 1u32..=4,
         ) {
             let size = Size::new(96, 64).unwrap();
-            let mut r = EguiRasterizer::new();
-            let mut delta = TexturesDelta::default();
-            let white = ColorImage::new([1, 1], vec![Color32::WHITE]);
-            delta.set.insert(TextureId::Managed(0), [ImageDelta::full(white, TextureOptions::LINEAR)].into());
-            r.update_textures(delta);
+            let mut r = with_white_texture();
             let primitives: Vec<ClippedPrimitive> = shapes
                 .iter()
                 .map(|&(cx, cy, rx, ry, k, [red, g, b], a, clip)| {
@@ -555,6 +568,63 @@ mod tests {
                 .filter(|(a, b)| a != b)
                 .count();
             prop_assert_eq!(differing, 0, "{} polygons, n = {}", hid, n);
+        }
+
+        /// Painting a phase over a background, cleared band by band, gives the bytes of
+        /// clearing the clip's blocks first and painting then, from any prior contents:
+        /// any size (odd ones too), grid, phase and clip, cut into bands by 1 or 3 threads.
+        #[test]
+        fn painting_over_a_background_equals_clearing_first(
+            shapes in prop::collection::vec(
+                (0.0f32..300.0, 0.0f32..200.0, 4.0f32..80.0, 4.0f32..60.0, 5usize..24,
+                 any::<[u8; 3]>(), prop::sample::select(vec![255u8, 200, 96])),
+                1..8,
+            ),
+            (w, h) in (1u32..=301, 1u32..=203),
+            n in 1u32..=3,
+            k in 0u32..9,
+            clip in (0u32..301, 0u32..203, 1u32..301, 1u32..203),
+            threads in prop::sample::select(vec![1usize, 3]),
+        ) {
+            let size = Size::new(w, h).unwrap();
+            let grid = Grid::new(n).unwrap();
+            let mut r = with_white_texture();
+            let primitives: Vec<ClippedPrimitive> = shapes
+                .iter()
+                .map(|&(cx, cy, rx, ry, k, [red, g, b], a)| ClippedPrimitive {
+                    clip_rect: Rect::from_min_max(Pos2::ZERO, pos2(w as f32, h as f32)),
+                    primitive: Primitive::Mesh(ellipse(
+                        cx, cy, rx, ry, k,
+                        Color32::from_rgba_premultiplied(red.min(a), g.min(a), b.min(a), a),
+                    )),
+                })
+                .collect();
+            r.set_frame(&primitives, 1.0);
+            let rect = crate::PixelRect::from_xywh(clip.0, clip.1, clip.2, clip.3)
+                .intersect(&crate::PixelRect::of_size(size));
+            let background = [9, 20, 30, 255];
+            let target = || {
+                let mut t = PhaseTarget::new(size, grid);
+                t.set_phase(0, grid.phase(k % grid.phase_count()));
+                for (i, b) in t.data_mut().iter_mut().enumerate() {
+                    *b = (i as u32).wrapping_mul(0x9e37_79b9).to_le_bytes()[1];
+                }
+                t.set_clip(rect);
+                t
+            };
+            let mut first = target();
+            first.clear_region(rect, background);
+            r.paint_frame(&mut first);
+            let mut over = target();
+            let paint = || crate::PhasePainter::paint_over(&mut r, &mut over, background);
+            #[cfg(feature = "parallel")]
+            rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap().install(paint);
+            #[cfg(not(feature = "parallel"))]
+            {
+                let _ = threads;
+                paint();
+            }
+            prop_assert!(over.data() == first.data(), "{}x{} n = {} clip {:?}", w, h, n, rect);
         }
     }
 }
