@@ -81,6 +81,15 @@ pub(crate) fn lerp_xrgb(old: u32, new: u32, weight: u32) -> u32 {
 /// modes read the byte as alpha. 0xFF is right under every reading of it.
 pub(crate) const OPAQUE: u32 = 0xff00_0000;
 
+/// Fills `bytes`, whole RGBA8 pixels, with `rgba` (written as one word a pixel, so that the
+/// loop compiles to a plain memset-like one).
+pub(crate) fn fill_rgba(bytes: &mut [u8], rgba: [u8; 4]) {
+    let word = u32::from_ne_bytes(rgba);
+    for px in bytes.chunks_exact_mut(4) {
+        px.copy_from_slice(&word.to_ne_bytes());
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

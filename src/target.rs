@@ -183,9 +183,7 @@ impl PhaseTarget {
         let per_band = crate::bands::rows_per_band((py1 - py0) as usize, px1 - px0);
         crate::bands::for_each_band(rows, stride, per_band, |_, band| {
             for row in band.chunks_exact_mut(stride) {
-                for px in row[px0 * 4..px1 * 4].chunks_exact_mut(4) {
-                    px.copy_from_slice(&premultiplied_rgba);
-                }
+                crate::pixel::fill_rgba(&mut row[px0 * 4..px1 * 4], premultiplied_rgba);
             }
         });
     }
@@ -303,11 +301,7 @@ impl PhaseTarget {
 
     /// Fills the whole phase image with one premultiplied RGBA8 colour.
     pub fn clear(&mut self, premultiplied_rgba: [u8; 4]) {
-        let word = u32::from_ne_bytes(premultiplied_rgba);
-        // Writing whole words lets this compile to a plain memset-like loop.
-        for px in self.data.chunks_exact_mut(4) {
-            px.copy_from_slice(&word.to_ne_bytes());
-        }
+        crate::pixel::fill_rgba(&mut self.data, premultiplied_rgba);
     }
 }
 

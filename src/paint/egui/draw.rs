@@ -43,17 +43,16 @@ impl EguiRasterizer {
         // the rest in the bands).
         let clear = background.map(|background| {
             let (px0, px1, py0, py1) = target.blocks_of(region);
-            let word = u32::from_ne_bytes(background);
             if px0 >= px1 || py0 >= py1 {
-                return (0..0, 0..0, word);
+                return (0..0, 0..0, background);
             }
-            (px0..px1, py0 as usize..py1 as usize, word)
+            (px0..px1, py0 as usize..py1 as usize, background)
         });
-        if let Some((columns, rows, word)) = &clear {
+        if let Some((columns, rows, rgba)) = &clear {
             let data = target.data_mut();
             for y in rows.clone().filter(|y| !(first..end).contains(y)) {
                 let row = &mut data[4 * stride * y..4 * stride * (y + 1)];
-                fill_words(&mut row[4 * columns.start..4 * columns.end], *word);
+                crate::pixel::fill_rgba(&mut row[4 * columns.start..4 * columns.end], *rgba);
             }
         }
         if first >= end {
@@ -84,10 +83,13 @@ impl EguiRasterizer {
                     y1: region.y1.min(display_row(b1)),
                     ..region
                 };
-                if let Some((columns, rows, word)) = &clear {
+                if let Some((columns, rows, rgba)) = &clear {
                     for (k, row) in band.chunks_exact_mut(4 * stride).enumerate() {
                         if rows.contains(&(b0 as usize + k)) {
-                            fill_words(&mut row[4 * columns.start..4 * columns.end], *word);
+                            crate::pixel::fill_rgba(
+                                &mut row[4 * columns.start..4 * columns.end],
+                                *rgba,
+                            );
                         }
                     }
                 }
@@ -341,13 +343,6 @@ impl EguiRasterizer {
                 }
             }
         }
-    }
-}
-
-/// Fills `bytes` (whole pixels) with the pixel `word` (its bytes in memory order).
-fn fill_words(bytes: &mut [u8], word: u32) {
-    for px in bytes.chunks_exact_mut(4) {
-        px.copy_from_slice(&word.to_ne_bytes());
     }
 }
 
