@@ -58,8 +58,13 @@ impl EguiRasterizer {
         if first >= end {
             return;
         }
+        // A band's work is the region's part of its rows, not the phase image's whole rows.
+        let columns = target
+            .lattice()
+            .columns(region.x0, region.x1.min(display.width()))
+            .len();
         let data = &mut target.data_mut()[4 * stride * first..4 * stride * end];
-        let per_band = crate::bands::rows_per_band(end - first, stride);
+        let per_band = crate::bands::rows_per_band(end - first, columns);
         let costs = self.row_costs(display, per_band < end - first);
         // The display rows of phase rows first + row.., a band's worth.
         let band_cost = |row: usize| {

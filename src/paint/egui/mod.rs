@@ -329,12 +329,13 @@ impl EguiRasterizer {
                 batch.find_rows();
             }
         };
-        // The dearest meshes first, each on the thread that prepared it the frame before
-        // (the same place's batch, see `into_spares`), with each thread's own scratch.
+        // The meshes to prepare, the dearest first, each on the thread that prepared it the
+        // frame before (the same place's batch, see `into_spares`), with each thread's own
+        // scratch.
         #[cfg(feature = "parallel")]
         crate::bands::for_each_costliest_first(
-            jobs.iter_mut().collect(),
-            |job| if job.4 { job.0.indices.len() as u64 } else { 0 },
+            jobs.iter_mut().filter(|job| job.4).collect(),
+            |job| job.0.indices.len() as u64,
             |job| {
                 thread_local! {
                     /// A thread's scratch for a mesh's corners, kept from mesh to mesh.
