@@ -113,21 +113,22 @@ pub(crate) fn for_each_costliest_first<T: Send>(
     }
     let costs: Vec<u64> = jobs.iter().map(&cost).collect();
     let count = jobs.len();
-    // A stable sort: equal estimates keep their order.
-    let mut order: Vec<usize> = (0..count).collect();
-    order.sort_by_key(|&j| std::cmp::Reverse(costs[j]));
     let mut homes: Vec<Vec<usize>> = vec![Vec::new(); threads];
     if costs.iter().all(|&c| c == 0) {
         for j in 0..count {
             homes[j * threads / count].push(j);
         }
     } else {
+        // A stable sort: equal estimates keep their order.
+        let mut order: Vec<usize> = (0..count).collect();
+        order.sort_by_key(|&j| std::cmp::Reverse(costs[j]));
         let mut load = vec![0u64; threads];
         for &j in &order {
+            // The first of the least loaded threads.
             let (least, _) = load
                 .iter()
                 .enumerate()
-                .min_by_key(|&(t, &l)| (l, t))
+                .min_by_key(|&(_, &l)| l)
                 .expect("at least two threads");
             load[least] += costs[j];
             homes[least].push(j);

@@ -89,13 +89,17 @@ impl EguiRasterizer {
                     ..region
                 };
                 if let Some((columns, rows, rgba)) = &clear {
-                    for (k, row) in band.chunks_exact_mut(4 * stride).enumerate() {
-                        if rows.contains(&(b0 as usize + k)) {
-                            crate::pixel::fill_rgba(
-                                &mut row[4 * columns.start..4 * columns.end],
-                                *rgba,
-                            );
-                        }
+                    // A phase row whose sample lies in the region is in a block it touches.
+                    let band_rows = b0 as usize..b1 as usize;
+                    debug_assert!(
+                        columns.is_empty()
+                            || (rows.start <= band_rows.start && band_rows.end <= rows.end)
+                    );
+                    for row in band.chunks_exact_mut(4 * stride) {
+                        crate::pixel::fill_rgba(
+                            &mut row[4 * columns.start..4 * columns.end],
+                            *rgba,
+                        );
                     }
                 }
                 let dst = Strided::new(band, stride, n, dx, dy).starting_at_row(b0);

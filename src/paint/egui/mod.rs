@@ -601,8 +601,9 @@ mod tests {
                 })
                 .collect();
             r.set_frame(&primitives, 1.0);
-            let rect = crate::PixelRect::from_xywh(clip.0, clip.1, clip.2, clip.3)
-                .intersect(&crate::PixelRect::of_size(size));
+            // A clip inside the display, never empty.
+            let (x0, y0) = (clip.0 % w, clip.1 % h);
+            let rect = crate::PixelRect::from_xywh(x0, y0, 1 + clip.2 % (w - x0), 1 + clip.3 % (h - y0));
             let background = [9, 20, 30, 255];
             let target = || {
                 let mut t = PhaseTarget::new(size, grid);
