@@ -1,9 +1,17 @@
-//! Bands of rows: the rows of an image cut into consecutive bands that are worked on at once,
-//! on every thread of rayon's pool with the `parallel` feature, one after another without.
+//! Dispatch: the one place work is cut into jobs and handed to threads, on every thread of
+//! rayon's pool with the `parallel` feature and one after another without.
 //!
-//! Work that writes each row from inputs that do not depend on the other rows (a phase's
-//! samples, a resolve, a copy) gives the same bytes however the rows are cut, so the result
-//! does not depend on the number of threads.
+//! Three kinds of work, three calls:
+//! - rows of an image, cut into bands ([`Cut`], [`run`]): a phase's samples, a resolve, a
+//!   clear, a copy. Work that writes each row from inputs that do not depend on the other rows
+//!   gives the same bytes however the rows are cut, so the result does not depend on the
+//!   number of threads. Bands are dealt dearest first to home threads
+//!   ([`for_each_costliest_first`]).
+//! - independent jobs of known cost ([`for_each_costliest_first`]): the meshes of a frame.
+//! - independent jobs of unknown cost that each need a scratch value
+//!   ([`map_with_scratch`]): a shared painter's regions, taken by whichever thread is free.
+
+use std::ops::Range;
 
 /// Bands hold at least this many pixels of work: below it a band costs more to hand out (a
 /// wake-up of the pool's threads) than to do, and a small display or region is done in one
@@ -12,24 +20,12 @@ const MIN_PIXELS: usize = 16 * 1024;
 
 /// Bands are at most this many rows, so that a thread done early takes another band.
 /// Each band of the egui rasterizer walks the frame's batches once, so bands are not made
-/// smaller than they need to be (the README's thread table, from `peer --only threads`,
-/// measures what this limit gives).
+/// smaller than they need to be (the threads benchmark, `peer --only threads`, measures what
+/// this limit gives).
 const MAX_ROWS: usize = 128;
 
-/// The rows per band for `rows` rows of `row_pixels` pixels of work each: two bands a thread
-/// of the current pool (rayon's global one, or the one a caller's `ThreadPool::install` runs
-/// in), at most [`MAX_ROWS`] rows and at least [`MIN_PIXELS`] pixels each; all of them in one
-/// band without the `parallel` feature or with one thread.
-pub(crate) fn rows_per_band(rows: usize, row_pixels: usize) -> usize {
-    let threads = threads();
-    if threads <= 1 {
-        return rows.max(1);
-    }
-    let least = MIN_PIXELS.div_ceil(row_pixels.max(1));
-    rows.div_ceil(2 * threads).min(MAX_ROWS).max(least)
-}
-
-/// The threads work is spread over.
+/// The threads work is spread over: rayon's current pool (the global one, or the one a
+/// caller's `ThreadPool::install` runs in); 1 without the `parallel` feature.
 pub(crate) fn threads() -> usize {
     #[cfg(feature = "parallel")]
     {
@@ -41,99 +37,175 @@ pub(crate) fn threads() -> usize {
     }
 }
 
-/// Calls `work(first_row, band)` for consecutive bands of `rows_per_band` rows of `data`, a
-/// row being `row_len` elements: at once on the pool's threads with the `parallel` feature.
+/// How a run of rows is cut into bands: consecutive bands of `per_band` rows from
+/// `rows.start` on (the last one shorter).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub(crate) struct Cut {
+    rows: Range<usize>,
+    per_band: usize,
+}
+
+impl Cut {
+    /// Bands for the current pool over `rows`, each row `row_pixels` pixels of work: two
+    /// bands a thread, at most [`MAX_ROWS`] rows and at least [`MIN_PIXELS`] pixels each; all
+    /// of them in one band on one thread.
+    pub(crate) fn for_pool(rows: Range<usize>, row_pixels: usize) -> Cut {
+        let count = rows.len();
+        let threads = threads();
+        let per_band = if threads <= 1 {
+            count.max(1)
+        } else {
+            let least = MIN_PIXELS.div_ceil(row_pixels.max(1));
+            count.div_ceil(2 * threads).min(MAX_ROWS).max(least)
+        };
+        Cut { rows, per_band }
+    }
+
+    /// [`Cut::for_pool`] with every band whole runs of `align` rows counted from row 0 (the
+    /// rows of one block of an `align x align` grid are never split): the first band starts
+    /// at the aligned row at or before `rows.start`.
+    pub(crate) fn aligned(rows: Range<usize>, row_pixels: usize, align: usize) -> Cut {
+        let align = align.max(1);
+        let start = rows.start / align * align;
+        let cut = Cut::for_pool(start..rows.end.max(start), row_pixels);
+        Cut {
+            per_band: cut.per_band.next_multiple_of(align),
+            ..cut
+        }
+    }
+
+    /// One band a thread of the current pool, the rows shared out evenly: for work whose
+    /// every band pays a fixed cost (a painter that walks its whole scene for each band).
+    pub(crate) fn one_per_thread(rows: Range<usize>) -> Cut {
+        let per_band = rows.len().div_ceil(threads()).max(1);
+        Cut { rows, per_band }
+    }
+
+    /// The rows of each band, in order.
+    pub(crate) fn bands(&self) -> impl Iterator<Item = Range<usize>> + '_ {
+        let (end, per) = (self.rows.end, self.per_band);
+        self.rows
+            .clone()
+            .step_by(per)
+            .map(move |start| start..(start + per).min(end))
+    }
+
+    /// The rows each band holds (the last one may hold fewer).
+    #[cfg_attr(not(feature = "egui"), allow(dead_code))]
+    pub(crate) fn per_band(&self) -> usize {
+        self.per_band
+    }
+}
+
+/// Runs `work(rows, band)` over the bands of `cut`, `band` being those rows of `image` (a
+/// row is `row_len` elements, `image` starts at row 0), at once on the pool's threads with
+/// the dearest bands by `cost(rows)` first; returns the sum of what the calls return.
 ///
 /// Each band is a job of its own that an idle thread can take. (Left to rayon's splitting,
 /// 17 bands on 2 threads became 4 runs of about 4 bands; a run once started cannot be
 /// taken, and egui's demo at 1920x1080 kept one thread busy 1.5 ms and the other 0.9.)
-pub(crate) fn for_each_band<T: Send>(
-    data: &mut [T],
+///
+/// # Panics
+/// If `image` holds fewer than `cut`'s rows.
+pub(crate) fn run<T: Send>(
+    image: &mut [T],
     row_len: usize,
-    rows_per_band: usize,
-    work: impl Fn(usize, &mut [T]) + Sync,
-) {
-    for_each_band_costliest_first(data, row_len, rows_per_band, |_| 0, work);
+    cut: &Cut,
+    cost: impl Fn(&Range<usize>) -> u64,
+    work: impl Fn(Range<usize>, &mut [T]) -> u64 + Sync,
+) -> u64 {
+    use std::sync::atomic::{AtomicU64, Ordering};
+    if cut.rows.is_empty() {
+        return 0;
+    }
+    let rows = &mut image[cut.rows.start * row_len..cut.rows.end * row_len];
+    if cut.per_band >= cut.rows.len() {
+        return work(cut.rows.clone(), rows);
+    }
+    let chunk = (row_len * cut.per_band).max(1);
+    let bands: Vec<(Range<usize>, &mut [T])> = cut.bands().zip(rows.chunks_mut(chunk)).collect();
+    let sum = AtomicU64::new(0);
+    for_each_costliest_first(
+        bands,
+        |(rows, _)| cost(rows),
+        |(rows, band)| {
+            sum.fetch_add(work(rows, band), Ordering::Relaxed);
+        },
+    );
+    sum.into_inner()
 }
 
-/// [`for_each_band`], starting the bands that `cost(first_row)` estimates dearest first:
-/// the cheap ones, done last, even out the threads' ends (longest-processing-time-first
-/// scheduling). The order changes when a band is drawn, never what it holds.
-pub(crate) fn for_each_band_costliest_first<T: Send>(
-    data: &mut [T],
-    row_len: usize,
-    rows_per_band: usize,
-    cost: impl Fn(usize) -> u64,
-    work: impl Fn(usize, &mut [T]) + Sync,
-) {
-    let chunk = (row_len * rows_per_band).max(1);
-    if data.len() <= chunk {
-        work(0, data);
-        return;
-    }
-    #[cfg(feature = "parallel")]
-    {
-        let bands: Vec<(usize, &mut [T])> = data
-            .chunks_mut(chunk)
-            .enumerate()
-            .map(|(k, band)| (k * rows_per_band, band))
-            .collect();
-        for_each_costliest_first(bands, |&(row, _)| cost(row), |(row, band)| work(row, band));
-    }
-    #[cfg(not(feature = "parallel"))]
-    {
-        let _ = cost;
-        for (k, band) in data.chunks_mut(chunk).enumerate() {
-            work(k * rows_per_band, band);
-        }
-    }
+/// The cost estimate of work whose bands cost alike.
+pub(crate) fn alike(_: &Range<usize>) -> u64 {
+    0
 }
 
 /// Calls `work` on each of `jobs` at once on the pool's threads, the ones `cost` estimates
 /// dearest first (longest-processing-time-first: the cheap ones, done last, even out the
-/// threads' ends).
+/// threads' ends); one after another, in order, on one thread.
 ///
 /// Each job has a home thread, the same one every time for the same costs: the jobs are
 /// dealt out dearest first, each to the thread with the least cost so far (with no
 /// estimates, in consecutive runs). A thread does its own jobs first, then takes the cheapest
 /// ones left of the others'. So work on the same rows or meshes tick after tick stays with
-/// one core and its caches: on this machine a cache line written by one core takes about
+/// one core and its caches: on a 2-core VM a cache line written by one core took about
 /// 240 ns to reach the other.
-#[cfg(feature = "parallel")]
 pub(crate) fn for_each_costliest_first<T: Send>(
     jobs: Vec<T>,
     cost: impl Fn(&T) -> u64,
     work: impl Fn(T) + Sync + Send,
 ) {
-    use std::sync::{Mutex, PoisonError};
-    let threads = rayon::current_num_threads();
+    let threads = threads();
     if threads <= 1 || jobs.len() <= 1 {
         jobs.into_iter().for_each(work);
         return;
     }
-    let costs: Vec<u64> = jobs.iter().map(&cost).collect();
-    let count = jobs.len();
+    #[cfg(feature = "parallel")]
+    {
+        let homes = deal(&jobs.iter().map(&cost).collect::<Vec<u64>>(), threads);
+        run_at_home(jobs, &homes, work);
+    }
+    #[cfg(not(feature = "parallel"))]
+    {
+        let _ = cost;
+        unreachable!("one thread without the parallel feature");
+    }
+}
+
+/// The jobs each of `threads` threads starts with, by index: dearest first, each to the
+/// first of the least loaded threads; with no estimates (all zero), in consecutive runs.
+#[cfg(feature = "parallel")]
+fn deal(costs: &[u64], threads: usize) -> Vec<Vec<usize>> {
+    let count = costs.len();
     let mut homes: Vec<Vec<usize>> = vec![Vec::new(); threads];
     if costs.iter().all(|&c| c == 0) {
         for j in 0..count {
             homes[j * threads / count].push(j);
         }
-    } else {
-        // A stable sort: equal estimates keep their order.
-        let mut order: Vec<usize> = (0..count).collect();
-        order.sort_by_key(|&j| std::cmp::Reverse(costs[j]));
-        let mut load = vec![0u64; threads];
-        for &j in &order {
-            // The first of the least loaded threads.
-            let (least, _) = load
-                .iter()
-                .enumerate()
-                .min_by_key(|&(_, &l)| l)
-                .expect("at least two threads");
-            load[least] += costs[j];
-            homes[least].push(j);
-        }
+        return homes;
     }
+    // A stable sort: equal estimates keep their order.
+    let mut order: Vec<usize> = (0..count).collect();
+    order.sort_by_key(|&j| std::cmp::Reverse(costs[j]));
+    let mut load = vec![0u64; threads];
+    for &j in &order {
+        let (least, _) = load
+            .iter()
+            .enumerate()
+            .min_by_key(|&(_, &l)| l)
+            .expect("at least one thread");
+        load[least] += costs[j];
+        homes[least].push(j);
+    }
+    homes
+}
+
+/// Runs each job once: every thread its `homes` first, then the others' from their cheap end.
+#[cfg(feature = "parallel")]
+fn run_at_home<T: Send>(jobs: Vec<T>, homes: &[Vec<usize>], work: impl Fn(T) + Sync + Send) {
+    use std::sync::{Mutex, PoisonError};
+    let threads = homes.len();
+    let count = jobs.len();
     let slots: Vec<Mutex<Option<T>>> = jobs.into_iter().map(|j| Mutex::new(Some(j))).collect();
     let run = |j: usize| {
         let job = slots[j]
@@ -157,58 +229,161 @@ pub(crate) fn for_each_costliest_first<T: Send>(
     });
 }
 
+/// `work(job, scratch)` for each of `jobs`, at once on the pool's threads, each job taken by
+/// whichever thread is free (rayon's work stealing); returns the results in the jobs' order.
+/// Each running job has a scratch value of its own, taken from `spare` (made by `make` when
+/// none is left) and put back after, so that `spare` keeps as many as ever ran at once.
+///
+/// For jobs whose cost is not known beforehand (a shared painter's regions: what a region
+/// costs depends on the content that reaches it). Handing each thread an equal share left
+/// one thread painting the costly ones alone (the last rows of a display are often a narrow
+/// remainder).
+pub(crate) fn map_with_scratch<J: Sync, S: Send, R: Send>(
+    jobs: &[J],
+    spare: &mut Vec<S>,
+    make: impl Fn() -> S + Sync,
+    work: impl Fn(&J, &mut S) -> R + Sync,
+) -> Vec<R> {
+    #[cfg(feature = "parallel")]
+    if threads() > 1 && jobs.len() > 1 {
+        use rayon::prelude::*;
+        use std::sync::{Mutex, PoisonError};
+        let pool = Mutex::new(std::mem::take(spare));
+        let out = jobs
+            .par_iter()
+            .with_max_len(1)
+            .map(|job| {
+                let taken = pool.lock().unwrap_or_else(PoisonError::into_inner).pop();
+                let mut scratch = taken.unwrap_or_else(&make);
+                let result = work(job, &mut scratch);
+                pool.lock()
+                    .unwrap_or_else(PoisonError::into_inner)
+                    .push(scratch);
+                result
+            })
+            .collect();
+        *spare = pool.into_inner().unwrap_or_else(PoisonError::into_inner);
+        return out;
+    }
+    let mut scratch = spare.pop().unwrap_or_else(&make);
+    let out = jobs.iter().map(|job| work(job, &mut scratch)).collect();
+    spare.push(scratch);
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+    use std::sync::atomic::{AtomicUsize, Ordering};
 
-    #[cfg(feature = "parallel")]
-    #[test]
-    fn every_job_runs_once_on_any_pool_with_or_without_estimates() {
-        use std::sync::atomic::{AtomicUsize, Ordering};
+    /// Runs `f` in a pool of each size (once on the calling thread without `parallel`).
+    fn in_pools(f: impl Fn(usize) + Sync + Send) {
+        #[cfg(feature = "parallel")]
         for threads in [1, 2, 3, 8] {
-            let pool = rayon::ThreadPoolBuilder::new()
+            rayon::ThreadPoolBuilder::new()
                 .num_threads(threads)
                 .build()
-                .unwrap();
+                .unwrap()
+                .install(|| f(threads));
+        }
+        #[cfg(not(feature = "parallel"))]
+        f(1);
+    }
+
+    #[test]
+    fn every_job_runs_once_on_any_pool_with_or_without_estimates() {
+        in_pools(|threads| {
             for count in [0usize, 1, 2, 5, 17, 100] {
                 for costly in [false, true] {
                     let runs: Vec<AtomicUsize> = (0..count).map(|_| AtomicUsize::new(0)).collect();
                     let cost = |&j: &usize| if costly { (j * 7919 % 13) as u64 } else { 0 };
-                    pool.install(|| {
-                        for_each_costliest_first((0..count).collect(), cost, |j| {
-                            runs[j].fetch_add(1, Ordering::Relaxed);
-                        })
+                    for_each_costliest_first((0..count).collect(), cost, |j| {
+                        runs[j].fetch_add(1, Ordering::Relaxed);
                     });
                     let counts: Vec<usize> =
                         runs.iter().map(|r| r.load(Ordering::Relaxed)).collect();
                     assert_eq!(counts, vec![1; count], "{threads} threads, {count} jobs");
                 }
             }
-        }
+        });
     }
 
     #[test]
     fn every_row_is_in_one_band_with_its_own_number() {
-        for rows in [1usize, 15, 16, 17, 100, 1081] {
-            for per_band in [1usize, 16, 40, rows] {
-                let mut data = vec![0usize; rows * 3];
-                for_each_band(&mut data, 3, per_band, |first, band| {
-                    for (k, v) in band.iter_mut().enumerate() {
-                        *v += first * 3 + k + 1;
+        in_pools(|threads| {
+            for rows in [1usize, 15, 16, 17, 100, 1081] {
+                for start in [0usize, 1, 7] {
+                    for align in [1usize, 2, 3, 4] {
+                        let range = start.min(rows)..rows;
+                        let cut = Cut::aligned(range.clone(), 3, align);
+                        let first = cut.bands().next().map_or(range.start, |b| b.start);
+                        assert!(first.is_multiple_of(align), "bands start on whole blocks");
+                        assert!(cut.per_band().is_multiple_of(align));
+                        for costly in [false, true] {
+                            let mut data = vec![0usize; rows * 3];
+                            let cost = |r: &Range<usize>| (r.start * 7919 % 13) as u64;
+                            let sum = run(
+                                &mut data,
+                                3,
+                                &cut,
+                                |r| if costly { cost(r) } else { 0 },
+                                |rows, band| {
+                                    assert_eq!(band.len(), rows.len() * 3);
+                                    for (k, v) in band.iter_mut().enumerate() {
+                                        *v += rows.start * 3 + k + 1;
+                                    }
+                                    rows.len() as u64
+                                },
+                            );
+                            let want: Vec<usize> = (0..rows * 3)
+                                .map(|k| if k / 3 >= first { k + 1 } else { 0 })
+                                .collect();
+                            assert_eq!(data, want, "{threads} threads, {rows} rows from {start}");
+                            assert_eq!(sum as usize, rows - first);
+                        }
                     }
-                });
-                let want: Vec<usize> = (1..=rows * 3).collect();
-                assert_eq!(data, want, "{rows} rows, {per_band} a band");
-                // In any order of cost, each band still gets its own rows.
-                let mut data = vec![0usize; rows * 3];
-                let cost = |row: usize| (row * 7919 % 13) as u64;
-                for_each_band_costliest_first(&mut data, 3, per_band, cost, |first, band| {
-                    for (k, v) in band.iter_mut().enumerate() {
-                        *v += first * 3 + k + 1;
-                    }
-                });
-                assert_eq!(data, want, "{rows} rows, {per_band} a band, by cost");
+                }
             }
-        }
+        });
+    }
+
+    #[test]
+    fn one_band_a_thread_covers_the_rows_in_order() {
+        in_pools(|threads| {
+            for rows in [0usize, 1, 2, 3, 1080] {
+                let cut = Cut::one_per_thread(5..5 + rows);
+                let bands: Vec<Range<usize>> = cut.bands().collect();
+                assert!(bands.len() <= threads.max(1));
+                let joined: Vec<usize> = bands.into_iter().flatten().collect();
+                assert_eq!(joined, (5..5 + rows).collect::<Vec<_>>());
+            }
+        });
+    }
+
+    #[test]
+    fn scratch_jobs_return_in_order_and_keep_their_scratch() {
+        in_pools(|threads| {
+            let mut spare: Vec<Vec<u8>> = Vec::new();
+            let made = AtomicUsize::new(0);
+            for _ in 0..3 {
+                let jobs: Vec<usize> = (0..20).collect();
+                let out = map_with_scratch(
+                    &jobs,
+                    &mut spare,
+                    || {
+                        made.fetch_add(1, Ordering::Relaxed);
+                        Vec::new()
+                    },
+                    |&j, scratch| {
+                        scratch.push(1);
+                        j * 2
+                    },
+                );
+                assert_eq!(out, (0..20).map(|j| j * 2).collect::<Vec<_>>());
+            }
+            // Scratch values are made only when none is spare: at most one a running job.
+            assert!(made.load(Ordering::Relaxed) <= threads.max(1));
+            assert_eq!(spare.iter().map(Vec::len).sum::<usize>(), 60);
+        });
     }
 }

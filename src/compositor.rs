@@ -2,6 +2,7 @@
 
 #[cfg(feature = "tiny-skia")]
 mod recorded;
+mod tick;
 
 use crate::damage::Damage;
 use crate::display::DisplayImage;
@@ -13,15 +14,13 @@ use crate::paint::PhasePainter;
 use crate::paint::recording::Signature;
 use crate::permutations::Permutations;
 use crate::pixel::{Rgba, rgba_to_xrgb};
-use crate::plan::{Region, TickPlan, Treatment};
+use crate::plan::{Region, TickPlan};
 use crate::present::{PresentStats, PresentTracker};
-use crate::resolve::{ResolveMode, copy_full, hole_bounds, resolve_region, resolve_variant};
+use crate::report::TickReport;
+use crate::resolve::hole_bounds;
 use crate::schedule::Schedule;
-pub use crate::settings::{Settings, TickReport};
+use crate::settings::Settings;
 use crate::target::PhaseTarget;
-use crate::target::Shared;
-#[cfg(feature = "parallel")]
-use crate::target::paint_apart;
 use crate::tiles::Tiles;
 use crate::variant::{HoleMode, Variant};
 
@@ -79,7 +78,6 @@ pub struct Compositor {
     recorded: Option<Vec<Signature>>,
     /// Phase images and full-resolution images that a shared painter paints into at once,
     /// one a thread.
-    #[cfg(feature = "parallel")]
     scratch: (Vec<PhaseTarget>, Vec<PhaseTarget>),
 }
 
@@ -108,7 +106,6 @@ impl Compositor {
             crisp: Vec::new(),
             #[cfg(feature = "tiny-skia")]
             recorded: None,
-            #[cfg(feature = "parallel")]
             scratch: (Vec::new(), Vec::new()),
         };
         c.prepare_full_target();
@@ -210,7 +207,7 @@ impl Compositor {
     /// it into the display. An idle tick (nothing owed) calls nothing. Without damage
     /// tracking, this is one call that paints a phase of the whole display.
     pub fn tick(&mut self, mut paint: impl FnMut(&mut PhaseTarget)) -> TickReport {
-        self.tick_core(&mut paint, None)
+        self.run_tick(&mut paint, None)
     }
 
     /// The same tick with any [`PhasePainter`]: the
@@ -220,7 +217,7 @@ impl Compositor {
     /// closure passed where only `PhasePainter` is asked for cannot have its argument's type
     /// inferred.
     pub fn tick_with<P: PhasePainter + ?Sized>(&mut self, painter: &mut P) -> TickReport {
-        self.tick_core(painter, None)
+        self.run_tick(painter, None)
     }
 
     /// [`Compositor::tick`] with a painter that can be called from several threads at once
@@ -233,172 +230,7 @@ impl Compositor {
     /// shows. A tick that paints one region is painted by one thread.
     pub fn tick_shared(&mut self, paint: impl Fn(&mut PhaseTarget) + Sync) -> TickReport {
         let mut serial = |target: &mut PhaseTarget| paint(target);
-        self.tick_core(&mut serial, Some(&paint))
-    }
-
-    fn tick_core<P: PhasePainter + ?Sized>(
-        &mut self,
-        painter: &mut P,
-        shared: Option<Shared<'_>>,
-    ) -> TickReport {
-        #[cfg(not(feature = "parallel"))]
-        let _ = shared;
-        let tick = self.schedule.ticks();
-        let phase = self.schedule.advance();
-        if !self.settings.damage_tracking {
-            self.tiles.damage_all(false);
-        }
-        let mut regions = std::mem::take(&mut self.plan.regions);
-        let fill = self.needs_fill;
-        // The regular grid shows a strided painter's samples as they are; the randomized one
-        // too, for a painter that samples where each phase pixel is resolved.
-        let caps = painter.capabilities();
-        let exact = caps.converges_exactly
-            && match self.settings.variant {
-                Variant::Regular => true,
-                Variant::Random { .. } => caps.samples_where_resolved,
-                _ => false,
-            };
-        self.tiles.plan(tick, phase, fill, exact, &mut regions);
-        self.needs_fill = false;
-        let background = self.settings.background;
-        let n = u64::from(self.settings.grid.n());
-        let mut report = TickReport {
-            tick,
-            phase,
-            mode: if fill {
-                ResolveMode::Fill
-            } else {
-                ResolveMode::Scatter
-            },
-            paint_calls: 0,
-            painted_pixels: 0,
-            resolved_pixels: 0,
-            refined: false,
-        };
-        // Full redraw of the whole display by a painter that writes the display's own format:
-        // straight into it, with no phase image and no resolve.
-        let whole = PixelRect::of_size(self.display.size());
-        let direct = self.settings.grid.n() == 1
-            && self.settings.variant == Variant::Regular
-            && caps.paints_xrgb
-            && regions.len() == 1
-            && regions[0].rect == whole;
-        if direct {
-            // The painter clears what it does not cover: a separate clear of the display
-            // took 0.6 ms at 1920x1080 on one thread and on two, as long as a quarter of the
-            // frame's paint.
-            let size = self.display.size();
-            painter.paint_xrgb(self.display.pixels_mut(), size, background);
-            self.presents.record(whole, None);
-            report.paint_calls = 1;
-            report.painted_pixels = whole.area();
-            self.keep_plan(tick, phase, regions);
-            return report;
-        }
-        self.target.set_phase(tick, phase);
-        // Full-resolution regions are painted in one call over their bounding box, and only
-        // the regions are copied: one painting of the scene, never more than a full redraw.
-        let full_bounds = regions
-            .iter()
-            .filter(|r| r.treatment == Treatment::Full)
-            .fold(PixelRect::default(), |acc, r| acc.union(&r.rect));
-        if !full_bounds.is_empty() {
-            let size = self.display.size();
-            let full = self
-                .full
-                .get_or_insert_with(|| full_target(size, background));
-            full.set_phase(tick, Grid::FULL.phase(0));
-            full.clear_region(full_bounds, background);
-            full.set_clip(full_bounds);
-            #[cfg(feature = "parallel")]
-            let painted = match shared {
-                Some(f) if crate::bands::threads() > 1 => {
-                    // Bands of the bounding box's rows, a thread each: each band pays for
-                    // every shape that reaches it, whole (a shape is culled, not cut), so
-                    // bands are few.
-                    let rows = full_bounds.height() as usize;
-                    let per = rows.div_ceil(crate::bands::threads()).max(1) as u32;
-                    let bands: Vec<PixelRect> = (full_bounds.y0..full_bounds.y1)
-                        .step_by(per as usize)
-                        .map(|y| PixelRect {
-                            y0: y,
-                            y1: (y + per).min(full_bounds.y1),
-                            ..full_bounds
-                        })
-                        .collect();
-                    let bytes = paint_apart(f, full, &mut self.scratch.1, &bands, background);
-                    for (band, bytes) in bands.iter().zip(&bytes) {
-                        full.set_region_bytes(*band, bytes);
-                    }
-                    true
-                }
-                _ => false,
-            };
-            #[cfg(not(feature = "parallel"))]
-            let painted = false;
-            if !painted {
-                painter.paint(full);
-            }
-            report.paint_calls += 1;
-            report.painted_pixels += full_bounds.area();
-            report.refined = true;
-        }
-        // A shared painter paints the phase regions at once, before they are resolved.
-        #[cfg(feature = "parallel")]
-        let mut painted_apart = {
-            let phased: Vec<PixelRect> = regions
-                .iter()
-                .filter(|r| r.treatment != Treatment::Full)
-                .map(|r| r.rect)
-                .collect();
-            match shared {
-                Some(f) if crate::bands::threads() > 1 && phased.len() > 1 => {
-                    paint_apart(f, &self.target, &mut self.scratch.0, &phased, background)
-                }
-                _ => Vec::new(),
-            }
-        }
-        .into_iter();
-        for region in &regions {
-            let rect = region.rect;
-            match ResolveMode::of(region.treatment) {
-                Some(mode) => {
-                    #[cfg(feature = "parallel")]
-                    let painted = painted_apart
-                        .next()
-                        .map(|bytes| self.target.set_region_bytes(rect, &bytes))
-                        .is_some();
-                    #[cfg(not(feature = "parallel"))]
-                    let painted = false;
-                    if !painted {
-                        self.target.set_clip(rect);
-                        painter.paint_over(&mut self.target, background);
-                    }
-                    report.paint_calls += 1;
-                    report.painted_pixels += u64::from(rect.width().div_ceil(n as u32))
-                        * u64::from(rect.height().div_ceil(n as u32));
-                    let variant = self.settings.variant;
-                    if mode == ResolveMode::Fill || variant == Variant::Regular {
-                        report.resolved_pixels +=
-                            resolve_region(&self.target, &mut self.display, mode, rect);
-                        let written = (mode == ResolveMode::Scatter).then_some(phase);
-                        self.presents.record(rect, written);
-                    } else {
-                        report.resolved_pixels +=
-                            resolve_variant(&self.target, &mut self.display, &variant, rect);
-                        self.presents.record(rect, None);
-                    }
-                }
-                None => {
-                    let full = self.full.as_ref().expect("painted above");
-                    report.resolved_pixels += copy_full(full, &mut self.display, rect);
-                    self.presents.record(rect, None);
-                }
-            }
-        }
-        self.keep_plan(tick, phase, regions);
-        report
+        self.run_tick(&mut serial, Some(&paint))
     }
 
     /// Keeps what this tick did, for [`last_plan`](Compositor::last_plan) (its regions' vector

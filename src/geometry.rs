@@ -71,18 +71,6 @@ pub struct PixelRect {
 }
 
 impl PixelRect {
-    /// The `n x n` blocks this rectangle touches, in block coordinates: block `(bx, by)`
-    /// holds display pixels `n*bx..n*bx+n` by `n*by..n*by+n`, and its phase pixel in every
-    /// phase image is `(bx, by)`. One home for the grid's block span.
-    pub(crate) fn blocks(&self, n: u32) -> PixelRect {
-        PixelRect {
-            x0: self.x0 / n,
-            y0: self.y0 / n,
-            x1: self.x1.div_ceil(n),
-            y1: self.y1.div_ceil(n),
-        }
-    }
-
     /// The rectangle covering a whole display.
     pub fn of_size(size: Size) -> PixelRect {
         PixelRect {

@@ -48,27 +48,41 @@ impl Phase {
     }
 }
 
-/// A damage tile is about this many display pixels a side ([`Grid::tile_side`]).
-pub(crate) const TILE_PIXELS: u32 = 64;
-
 /// Where one phase's pixels lie on the display: phase pixel `(px, py)` samples display pixel
-/// `(n px + dx, n py + dy)`. Stages ask it, rather than working the lattice out themselves,
-/// for the phase pixels that a span of display pixels holds and for the display pixel of a
-/// phase pixel.
+/// `(n px + dx, n py + dy)`, and lies in block `(px, py)`. Every stage asks it, rather than
+/// working the lattice out itself, for the phase pixels that a span of display pixels holds,
+/// the display pixel of a phase pixel and the blocks of a rectangle.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(crate) struct Lattice {
     n: u32,
     dx: u32,
     dy: u32,
+    /// `2^32 / n` rounded up: `a / n` is `(a * recip) >> 32` for `a < 2^24` (a 64-bit
+    /// division costs tens of cycles, and the rasterizer finds spans several times per item
+    /// and tick).
+    recip: u64,
 }
+
+/// Below this, [`Lattice`]'s division by a multiply is exact.
+const FAST_DIVISION: u32 = 1 << 24;
 
 impl Lattice {
     /// The lattice of `phase` of `grid`.
     pub(crate) fn new(grid: Grid, phase: Phase) -> Lattice {
+        Lattice::of_offsets(grid.n(), phase.dx(), phase.dy())
+    }
+
+    /// The lattice of the phase at offset `(dx, dy)` of an `n x n` grid.
+    ///
+    /// # Panics
+    /// In debug builds, unless `n` is in `1..=4` and the offsets are below it.
+    pub(crate) fn of_offsets(n: u32, dx: u32, dy: u32) -> Lattice {
+        debug_assert!((1..=4).contains(&n) && dx < n && dy < n);
         Lattice {
-            n: grid.n(),
-            dx: phase.dx(),
-            dy: phase.dy(),
+            n,
+            dx,
+            dy,
+            recip: (1u64 << 32) / u64::from(n) + 1,
         }
     }
 
@@ -84,20 +98,87 @@ impl Lattice {
     }
 
     /// The phase columns whose display column lies in `x0..x1`.
+    #[inline]
     pub(crate) fn columns(self, x0: u32, x1: u32) -> std::ops::Range<u32> {
-        Self::span(x0, x1, self.dx, self.n)
+        self.span(x0, x1, self.dx)
     }
 
     /// The phase rows whose display row lies in `y0..y1`.
+    #[inline]
     pub(crate) fn rows(self, y0: u32, y1: u32) -> std::ops::Range<u32> {
-        Self::span(y0, y1, self.dy, self.n)
+        self.span(y0, y1, self.dy)
+    }
+
+    /// The blocks that display pixels `rect` touch, as a rectangle of block (and phase
+    /// pixel) coordinates.
+    pub(crate) fn blocks(self, rect: &crate::geometry::PixelRect) -> crate::geometry::PixelRect {
+        let (columns, rows) = (
+            self.touched_blocks(rect.x0, rect.x1),
+            self.touched_blocks(rect.y0, rect.y1),
+        );
+        crate::geometry::PixelRect {
+            x0: columns.start,
+            y0: rows.start,
+            x1: columns.end,
+            y1: rows.end,
+        }
+    }
+
+    /// The block columns (or rows) that display columns `lo..hi` touch.
+    pub(crate) fn touched_blocks(self, lo: u32, hi: u32) -> std::ops::Range<u32> {
+        self.div_floor(lo)..self.div_ceil(hi)
+    }
+
+    /// The block columns (or rows) that lie wholly in display columns `lo..hi`.
+    pub(crate) fn whole_blocks(self, lo: u32, hi: u32) -> std::ops::Range<u32> {
+        let first = self.div_ceil(lo);
+        first..self.div_floor(hi).max(first)
+    }
+
+    /// The phase pixels of the blocks that display pixels `rect` touch: what painting the
+    /// phase of a block-aligned region costs.
+    pub(crate) fn blocks_in(self, rect: &crate::geometry::PixelRect) -> u64 {
+        let blocks = self.blocks(rect);
+        u64::from(blocks.width()) * u64::from(blocks.height())
+    }
+
+    /// The block column (or row) of display column `a`, and `a`'s offset inside it.
+    pub(crate) fn block_and_offset(self, a: u32) -> (u32, u32) {
+        let block = self.div_floor(a);
+        (block, a - self.n * block)
+    }
+
+    /// The display pixel at the top-left corner of block `(bx, by)`.
+    pub(crate) fn block_origin(self, bx: u32, by: u32) -> (u32, u32) {
+        (self.n * bx, self.n * by)
     }
 
     /// The `k` with `n k + d` in `lo..hi`: from the first at or after `lo` to the first at or
     /// after `hi`.
-    fn span(lo: u32, hi: u32, d: u32, n: u32) -> std::ops::Range<u32> {
-        let first = lo.saturating_sub(d).div_ceil(n);
-        first..hi.saturating_sub(d).div_ceil(n).max(first)
+    #[inline]
+    fn span(self, lo: u32, hi: u32, d: u32) -> std::ops::Range<u32> {
+        let first = self.div_ceil(lo.saturating_sub(d));
+        first..self.div_ceil(hi.saturating_sub(d)).max(first)
+    }
+
+    /// `a / n` rounded down.
+    #[inline(always)]
+    fn div_floor(self, a: u32) -> u32 {
+        if a < FAST_DIVISION {
+            ((u64::from(a) * self.recip) >> 32) as u32
+        } else {
+            a / self.n
+        }
+    }
+
+    /// `a / n` rounded up.
+    #[inline(always)]
+    fn div_ceil(self, a: u32) -> u32 {
+        if a < FAST_DIVISION - 4 {
+            self.div_floor(a + self.n - 1)
+        } else {
+            a.div_ceil(self.n)
+        }
     }
 }
 
@@ -181,12 +262,6 @@ impl Grid {
             dx,
             dy,
         }
-    }
-
-    /// The side of the compositor's damage tiles in display pixels: 64 rounded up to whole
-    /// blocks, so that a tile holds every phase of its blocks.
-    pub fn tile_side(self) -> u32 {
-        TILE_PIXELS.div_ceil(self.n()) * self.n()
     }
 
     /// All phases in tick order.
@@ -308,6 +383,50 @@ mod tests {
                     lattice.display_of(3, 5),
                     (3 * n + phase.dx(), 5 * n + phase.dy())
                 );
+            }
+        }
+    }
+
+    #[test]
+    fn lattice_division_is_exact_over_its_whole_range() {
+        for n in 1..=4 {
+            let lattice = Lattice::of_offsets(n, 0, 0);
+            for a in (0..FAST_DIVISION + 64).chain(u32::MAX - 64..=u32::MAX) {
+                assert_eq!(lattice.div_floor(a), a / n, "{a} / {n}");
+                assert_eq!(lattice.div_ceil(a), a.div_ceil(n), "{a} / {n} up");
+            }
+        }
+    }
+
+    #[test]
+    fn blocks_hold_their_rectangle() {
+        use crate::geometry::PixelRect;
+        for n in 1..=4 {
+            let lattice = Lattice::of_offsets(n, 0, 0);
+            for (lo, hi) in [(0u32, 0u32), (0, 1), (1, 7), (5, 6), (3, 12), (13, 13)] {
+                let rect = PixelRect {
+                    x0: lo,
+                    y0: lo,
+                    x1: hi,
+                    y1: hi,
+                };
+                let blocks = lattice.blocks(&rect);
+                let touched: Vec<u32> =
+                    (0..16).filter(|b| b * n < hi && (b + 1) * n > lo).collect();
+                assert_eq!(
+                    (blocks.x0..blocks.x1).collect::<Vec<_>>(),
+                    touched,
+                    "n = {n}"
+                );
+                let whole: Vec<u32> = (0..16)
+                    .filter(|b| b * n >= lo && (b + 1) * n <= hi)
+                    .collect();
+                assert_eq!(
+                    lattice.whole_blocks(lo, hi).collect::<Vec<_>>(),
+                    whole,
+                    "n = {n}"
+                );
+                assert_eq!(lattice.block_origin(3, 2), (3 * n, 2 * n));
             }
         }
     }

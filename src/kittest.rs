@@ -3,10 +3,11 @@
 
 use egui::TexturesDelta;
 
-use crate::compositor::{Compositor, Settings};
+use crate::compositor::Compositor;
 use crate::geometry::{PixelRect, Size};
 use crate::grid::Grid;
 use crate::paint::egui::EguiRasterizer;
+use crate::settings::Settings;
 use crate::target::PhaseTarget;
 
 /// An [`egui_kittest::TestRenderer`] that renders with the [`EguiRasterizer`].

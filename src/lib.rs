@@ -15,17 +15,20 @@
 //! # How the modules layer
 //! Each module imports only from the lines above its own, never from beside or below it, so
 //! there is no circle (modules on one line do not import each other; a unit test in
-//! `src/layers.rs` checks every import against this list):
-//! 1. `error`, `pixel` (formats), `bands` (rows cut for the threads)
-//! 2. `geometry` (sizes, rectangles), then `grid` (blocks and phases)
+//! `src/layers.rs` reads every import, `use` groups across lines and `super::` paths included,
+//! and checks it against this list):
+//! 1. `error`, `pixel` (formats), `bands` (work cut into jobs and handed to threads)
+//! 2. `geometry` (sizes, rectangles), then `grid` (blocks, phases and where they lie)
 //! 3. `display`, `damage` (what changed), `permutations` (the randomized grid's sample in
 //!    each block)
 //! 4. `schedule` (which phase), `plan` (what a tick does where), `variant` (which of the
 //!    paper's mappings), then `tiles` (which tiles owe what)
 //! 5. `target` (the phase image), then `present`, then `resolve` (with `regular`, `permuted`,
-//!    `blended`, `hole`), then `raster` (the strided scan converter)
-//! 6. `settings`, then `paint` (the tiny-skia canvas and recording, the egui rasterizer)
-//! 7. `compositor`, which runs a tick through all of the above
+//!    `blended`, `hole`), then `report` (what a tick did) and `raster` (the strided scan
+//!    converter)
+//! 6. `settings`, then `paint` (the tiny-skia canvas and recording, the egui rasterizer, and
+//!    a shared painter's regions painted at once)
+//! 7. `compositor`, which runs a tick through all of the above, stage by stage (`tick.rs`)
 //! 8. tools and runners: `testing` (images, `diff`, `scenes`), `kittest`, `window`
 //!
 //! ```
@@ -53,9 +56,10 @@
 //!
 //! # Features
 //! - `tiny-skia` (default): [`PhaseTarget::pixmap`] and [`PhaseTarget::canvas`].
-//! - `parallel` (default): bands of rows painted by the egui rasterizer on every thread of
-//!   rayon's pool (the global one, or yours inside `ThreadPool::install`); the same bytes at
-//!   every thread count.
+//! - `parallel` (default): the stages of a tick (the egui rasterizer's paint and mesh
+//!   preparation, a shared tiny-skia painter's regions, clear, resolve, present) on every
+//!   thread of rayon's pool (the global one, or yours inside `ThreadPool::install`); the same
+//!   bytes at every thread count.
 //! - `scenes`: the built-in demo scenes (`testing::scenes`) of the renderer, benchmarks and tests.
 //! - `png` (default): PNG files for [`testing::RgbaImage`].
 //! - `egui`: the strided egui mesh rasterizer, `EguiRasterizer`.
@@ -84,6 +88,7 @@ mod present;
 // The strided scan converter is general; without the egui rasterizer nothing uses it yet.
 #[cfg_attr(not(feature = "egui"), allow(dead_code, unused_imports))]
 mod raster;
+mod report;
 mod resolve;
 mod schedule;
 mod settings;
@@ -94,7 +99,7 @@ pub mod variant;
 #[cfg(feature = "offscreen")]
 pub mod window;
 
-pub use compositor::{Compositor, Settings, TickReport};
+pub use compositor::Compositor;
 pub use damage::Damage;
 pub use display::DisplayImage;
 pub use error::Error;
@@ -109,7 +114,10 @@ pub use paint::tiny_skia::Canvas;
 pub use paint::{Capabilities, PhasePainter};
 pub use pixel::Rgba;
 pub use present::PresentStats;
+pub use report::TickReport;
+pub use settings::Settings;
 pub use target::PhaseTarget;
+pub use tiles::TILE_SIDE;
 pub use variant::Variant;
 
 /// The stages of a tick and what they produce, for driving them by hand, measuring them one by

@@ -1,5 +1,6 @@
 //! Present: copies the display into a window buffer, only the pixels the buffer lacks.
 
+use crate::bands::{self, Cut};
 use crate::display::DisplayImage;
 use crate::error::Error;
 use crate::geometry::PixelRect;
@@ -113,49 +114,20 @@ impl PresentTracker {
     }
 }
 
-/// Runs `work(band, first_row)` over bands of the buffer's rows `y0..y1`, `band` holding
-/// the rows from `first_row` on; returns the sum of what the calls return.
-fn in_bands(
-    buffer: &mut [u32],
-    width: usize,
-    (y0, y1): (usize, usize),
-    work: impl Fn(&mut [u32], usize) -> usize + Sync,
-) -> usize {
-    use std::sync::atomic::{AtomicUsize, Ordering};
-    if y0 >= y1 {
-        return 0;
-    }
-    let written = AtomicUsize::new(0);
-    let per_band = crate::bands::rows_per_band(y1 - y0, width);
-    crate::bands::for_each_band(
-        &mut buffer[y0 * width..y1 * width],
-        width,
-        per_band,
-        |row, band| {
-            written.fetch_add(work(band, y0 + row), Ordering::Relaxed);
-        },
-    );
-    written.into_inner()
-}
-
 fn copy_rect(display: &DisplayImage, rect: PixelRect, buffer: &mut [u32]) -> usize {
     let width = display.size().width() as usize;
     let rect = rect.intersect(&PixelRect::of_size(display.size()));
     let (x0, x1) = (rect.x0 as usize, rect.x1 as usize);
-    in_bands(
-        buffer,
-        width,
-        (rect.y0 as usize, rect.y1 as usize),
-        |band, first| {
-            for (k, dst) in band.chunks_exact_mut(width).enumerate() {
-                let src = &display.pixels()[(first + k) * width..][..width];
-                for (d, s) in dst[x0..x1].iter_mut().zip(&src[x0..x1]) {
-                    *d = *s | OPAQUE;
-                }
+    let cut = Cut::for_pool(rect.y0 as usize..rect.y1 as usize, x1 - x0);
+    bands::run(buffer, width, &cut, bands::alike, |rows, band| {
+        for (dst, row) in band.chunks_exact_mut(width).zip(rows.clone()) {
+            let src = &display.pixels()[row * width..][..width];
+            for (d, s) in dst[x0..x1].iter_mut().zip(&src[x0..x1]) {
+                *d = *s | OPAQUE;
             }
-            band.len() / width * (x1 - x0)
-        },
-    )
+        }
+        (rows.len() * (x1 - x0)) as u64
+    }) as usize
 }
 
 fn copy_phase(
@@ -167,33 +139,27 @@ fn copy_phase(
     let width = display.size().width() as usize;
     let rect = rect.intersect(&PixelRect::of_size(display.size()));
     let n = lattice.n() as usize;
-    let (columns, rows) = (
-        lattice.columns(rect.x0, rect.x1),
-        lattice.rows(rect.y0, rect.y1),
-    );
+    let columns = lattice.columns(rect.x0, rect.x1);
     if columns.is_empty() {
         return 0;
     }
-    // The first display column and row of the phase in the rectangle.
-    let (first_col, first_row) = lattice.display_of(columns.start, rows.start);
-    let (first_col, first_row) = (first_col as usize, first_row as usize);
-    let rows = (first_row.min(rect.y1 as usize), rect.y1 as usize);
-    in_bands(buffer, width, rows, |band, first| {
+    let cut = Cut::for_pool(rect.y0 as usize..rect.y1 as usize, width);
+    bands::run(buffer, width, &cut, bands::alike, |rows, band| {
         let mut written = 0;
-        // The phase's rows in this band: `first_row` plus whole steps of `n`.
-        let start = first + (n - (first - first_row) % n) % n;
-        let end = first + band.len() / width;
-        for row in (start..end).step_by(n) {
-            let at = (row - first) * width;
-            let src = &display.pixels()[row * width + first_col..row * width + rect.x1 as usize];
-            let dst = &mut band[at + first_col..at + rect.x1 as usize];
+        for k in lattice.rows(rows.start as u32, rows.end as u32) {
+            // The phase's first display column in the rectangle, on its display row.
+            let (x0, row) = lattice.display_of(columns.start, k);
+            let (x0, row) = (x0 as usize, row as usize);
+            let src = &display.pixels()[row * width + x0..row * width + rect.x1 as usize];
+            let at = (row - rows.start) * width;
+            let dst = &mut band[at + x0..at + rect.x1 as usize];
             for (d, s) in dst.iter_mut().step_by(n).zip(src.iter().step_by(n)) {
                 *d = *s | OPAQUE;
                 written += 1;
             }
         }
         written
-    })
+    }) as usize
 }
 
 #[cfg(test)]

@@ -10,6 +10,7 @@ mod regular;
 pub(crate) use hole::hole_bounds;
 use regular::{fill, scatter};
 
+use crate::bands::{self, Cut};
 use crate::display::DisplayImage;
 use crate::geometry::PixelRect;
 use crate::plan::Treatment;
@@ -85,10 +86,29 @@ pub(crate) fn resolve_region(
     })
 }
 
+/// The resolve stage for one region of a tick: writes `target` into the blocks of `rect` by
+/// `mode` and `variant` (a fill is the same for every variant). Returns the display pixels
+/// written, and whether they are exactly the phase's own pixels of the rectangle (what the
+/// present stage can copy as a phase).
+pub(crate) fn resolve_into(
+    target: &PhaseTarget,
+    display: &mut DisplayImage,
+    mode: ResolveMode,
+    variant: &Variant,
+    rect: PixelRect,
+) -> (u64, bool) {
+    if mode == ResolveMode::Fill || *variant == Variant::Regular {
+        let written = resolve_region(target, display, mode, rect);
+        (written, mode == ResolveMode::Scatter)
+    } else {
+        (resolve_variant(target, display, variant, rect), false)
+    }
+}
+
 /// Resolves `target` (its phase, at its tick) into the blocks of `rect` by a variant other
 /// than the regular grid, in bands of whole block rows on every thread. Returns the display
 /// pixels written. For [`Variant::Random`] the target holds the permutations.
-pub(crate) fn resolve_variant(
+fn resolve_variant(
     target: &PhaseTarget,
     display: &mut DisplayImage,
     variant: &Variant,
@@ -110,7 +130,7 @@ pub(crate) fn resolve_variant(
         match variant {
             Variant::Random { .. } => permuted::resolve(target, rows, phase),
             Variant::Semi { filter } => blended::resolve(target, rows, *filter, phase),
-            Variant::Hole(hole) => hole::resolve(target, rows, hole, phase, tick),
+            Variant::Hole(hole) => hole::resolve(target, rows, hole, tick),
             Variant::Regular => unreachable!("the regular grid resolves by resolve_region"),
         }
     })
@@ -125,34 +145,32 @@ struct Rows<'a> {
     rect: PixelRect,
 }
 
-/// Runs `work(band, first_row, width, rect)` over bands of the display rows of `rect`, each
-/// band whole blocks of `n` rows (so a block is never split), `band` holding the display's
-/// rows from `first_row` on and `rect` cut down to them. Returns the pixels written.
+/// Runs `work(band, first_row, width, rect)` over bands of the display rows of `rect` (cut by
+/// [`bands`](crate::bands), whole blocks of `n` rows each, so a block is never split), `band`
+/// holding the display's rows from `first_row` on and `rect` cut down to them. Returns the
+/// pixels written.
 fn in_bands(
     display: &mut DisplayImage,
     rect: PixelRect,
     n: usize,
     work: impl Fn(&mut [u32], usize, usize, PixelRect) -> u64 + Sync,
 ) -> u64 {
-    use std::sync::atomic::{AtomicU64, Ordering};
     let width = display.size().width() as usize;
-    let (y0, y1) = (rect.y0 as usize, rect.y1 as usize);
-    let start = y0 / n * n;
-    let per_band =
-        crate::bands::rows_per_band(y1 - start, rect.width() as usize).next_multiple_of(n);
-    let written = AtomicU64::new(0);
-    let rows = &mut display.pixels_mut()[start * width..y1 * width];
-    crate::bands::for_each_band(rows, width, per_band, |row, band| {
-        let first = start + row;
-        let last = first + band.len() / width;
-        let cut = PixelRect {
-            y0: rect.y0.max(first as u32),
-            y1: rect.y1.min(last as u32),
-            ..rect
-        };
-        written.fetch_add(work(band, first, width, cut), Ordering::Relaxed);
-    });
-    written.into_inner()
+    let cut = Cut::aligned(rect.y0 as usize..rect.y1 as usize, rect.width() as usize, n);
+    bands::run(
+        display.pixels_mut(),
+        width,
+        &cut,
+        bands::alike,
+        |rows, band| {
+            let cut = PixelRect {
+                y0: rect.y0.max(rows.start as u32),
+                y1: rect.y1.min(rows.end as u32),
+                ..rect
+            };
+            work(band, rows.start, width, cut)
+        },
+    )
 }
 
 /// Copies the pixels of `rect` from a full-resolution (1 x 1 grid) target into the display.

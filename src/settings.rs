@@ -1,10 +1,8 @@
 //! Settings: how a compositor renders (grid, background, damage tracking, refinement,
-//! variant), and what one tick did.
+//! variant).
 
 use crate::grid::Grid;
-use crate::grid::Phase;
 use crate::pixel::Rgba;
-use crate::resolve::ResolveMode;
 use crate::variant::Variant;
 
 /// How a [`Compositor`](crate::Compositor) renders.
@@ -106,33 +104,5 @@ impl Default for Settings {
             refinement: true,
             variant: Variant::Regular,
         }
-    }
-}
-
-/// What one tick did.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct TickReport {
-    /// The tick's number, counting from 0 (saturating at `u64::MAX`).
-    pub tick: u64,
-    /// The phase it sampled.
-    pub phase: Phase,
-    /// How the phase image was written into the display: [`ResolveMode::Fill`] on the first
-    /// tick after a reset, else [`ResolveMode::Scatter`].
-    pub mode: ResolveMode,
-    /// Painter calls (one per region painted); 0 for an idle tick.
-    pub paint_calls: u32,
-    /// Pixels of the images painted into that the regions cover: phase pixels for phase
-    /// regions, display pixels for full-resolution ones.
-    pub painted_pixels: u64,
-    /// Display pixels written by the resolve step.
-    pub resolved_pixels: u64,
-    /// True when some region was rendered at full resolution (refinement or a crisp region).
-    pub refined: bool,
-}
-
-impl TickReport {
-    /// True when the tick did nothing at all.
-    pub fn is_idle(&self) -> bool {
-        self.paint_calls == 0
     }
 }

@@ -2,6 +2,7 @@
 
 use std::sync::Arc;
 
+use crate::bands::{self, Cut};
 use crate::geometry::{PixelRect, Size};
 use crate::grid::{Grid, Lattice, Phase};
 use crate::permutations::Permutations;
@@ -124,13 +125,11 @@ impl PhaseTarget {
         self.clip = clip.intersect(&PixelRect::of_size(self.display));
     }
 
-    /// Clears the phase pixels of the blocks that `rect` touches to one premultiplied RGBA8
-    /// colour.
     /// The phase pixels of every block `rect` touches, whichever of its pixels this phase
     /// samples (under the randomized grid that differs from block to block): columns
     /// `px0..px1` and rows `py0..py1`.
     pub(crate) fn blocks_of(&self, rect: PixelRect) -> (usize, usize, u32, u32) {
-        let blocks = rect.blocks(self.grid.n());
+        let blocks = self.lattice().blocks(&rect);
         let px1 = blocks.x1.min(self.size.width()) as usize;
         let py1 = blocks.y1.min(self.size.height());
         (blocks.x0 as usize, px1, blocks.y0, py1)
@@ -138,7 +137,6 @@ impl PhaseTarget {
 
     /// Takes `other`'s geometry (made anew if it differs), phase, tick and permutations: a
     /// scratch target that paints what `other` would.
-    #[cfg(feature = "parallel")]
     pub(crate) fn follow(&mut self, other: &PhaseTarget) {
         if self.display != other.display || self.grid != other.grid {
             *self = PhaseTarget::new(other.display, other.grid);
@@ -149,7 +147,6 @@ impl PhaseTarget {
     }
 
     /// The bytes of the phase pixels of `rect`'s blocks, row after row.
-    #[cfg(feature = "parallel")]
     pub(crate) fn region_bytes(&self, rect: PixelRect) -> Vec<u8> {
         let (px0, px1, py0, py1) = self.blocks_of(rect);
         let stride = self.size.width() as usize * 4;
@@ -163,7 +160,6 @@ impl PhaseTarget {
 
     /// Writes back what [`region_bytes`](PhaseTarget::region_bytes) took from a target of the
     /// same geometry.
-    #[cfg(feature = "parallel")]
     pub(crate) fn set_region_bytes(&mut self, rect: PixelRect, bytes: &[u8]) {
         let (px0, px1, py0, py1) = self.blocks_of(rect);
         let stride = self.size.width() as usize * 4;
@@ -173,18 +169,20 @@ impl PhaseTarget {
         }
     }
 
+    /// Clears the phase pixels of the blocks that `rect` touches (see
+    /// [`blocks_of`](PhaseTarget::blocks_of)) to one premultiplied RGBA8 colour.
     pub(crate) fn clear_region(&mut self, rect: PixelRect, premultiplied_rgba: [u8; 4]) {
         let (px0, px1, py0, py1) = self.blocks_of(rect);
-        let stride = self.size.width() as usize * 4;
         if py0 >= py1 || px0 >= px1 {
             return;
         }
-        let rows = &mut self.data[py0 as usize * stride..py1 as usize * stride];
-        let per_band = crate::bands::rows_per_band((py1 - py0) as usize, px1 - px0);
-        crate::bands::for_each_band(rows, stride, per_band, |_, band| {
+        let stride = self.size.width() as usize * 4;
+        let cut = Cut::for_pool(py0 as usize..py1 as usize, px1 - px0);
+        bands::run(&mut self.data, stride, &cut, bands::alike, |_, band| {
             for row in band.chunks_exact_mut(stride) {
                 crate::pixel::fill_rgba(&mut row[px0 * 4..px1 * 4], premultiplied_rgba);
             }
+            0
         });
     }
 
@@ -307,54 +305,6 @@ impl PhaseTarget {
 
 /// A painter that can be called from several threads at once.
 pub(crate) type Shared<'a> = &'a (dyn Fn(&mut PhaseTarget) + Sync);
-
-/// Paints `rects` with `paint`, at once on rayon's pool, each into a scratch target that
-/// follows `like` (its geometry, phase and permutations); returns the bytes of each
-/// rectangle's blocks, as [`PhaseTarget::region_bytes`] gives them, in order.
-///
-/// Each rectangle is a task of its own, taken by whichever thread is free: what a region
-/// costs depends on the content that reaches it, and handing each thread an equal share of
-/// the rectangles left one thread painting the costly ones alone (the last rows of a
-/// display are often a narrow remainder). Scratch targets are kept in `scratch` between
-/// calls, as many as were ever painting at once.
-#[cfg(feature = "parallel")]
-pub(crate) fn paint_apart(
-    paint: Shared<'_>,
-    like: &PhaseTarget,
-    scratch: &mut Vec<PhaseTarget>,
-    rects: &[PixelRect],
-    background: [u8; 4],
-) -> Vec<Vec<u8>> {
-    use rayon::prelude::*;
-    use std::sync::{Mutex, PoisonError};
-    let spare = Mutex::new(std::mem::take(scratch));
-    let take = || {
-        spare
-            .lock()
-            .unwrap_or_else(PoisonError::into_inner)
-            .pop()
-            .unwrap_or_else(|| like.clone())
-    };
-    let out = rects
-        .par_iter()
-        .with_max_len(1)
-        .map(|rect| {
-            let mut target = take();
-            target.follow(like);
-            target.clear_region(*rect, background);
-            target.set_clip(*rect);
-            paint(&mut target);
-            let bytes = target.region_bytes(*rect);
-            spare
-                .lock()
-                .unwrap_or_else(PoisonError::into_inner)
-                .push(target);
-            bytes
-        })
-        .collect();
-    *scratch = spare.into_inner().unwrap_or_else(PoisonError::into_inner);
-    out
-}
 
 #[cfg(test)]
 mod tests {

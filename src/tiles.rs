@@ -10,6 +10,11 @@ use crate::geometry::{PixelRect, Size};
 use crate::grid::{Grid, Phase};
 use crate::plan::{Region, Treatment};
 
+/// The side of a damage tile, in display pixels, for every grid: a multiple of 1, 2, 3 and 4,
+/// so that a tile holds whole blocks (every phase of them) whatever the grid, and the egui
+/// rasterizer's damage cells, which are tiles, line up with the compositor's at any `n`.
+pub const TILE_SIDE: u32 = 60;
+
 /// Refinement waits for the scene to settle (no tile owing a phase), so that a drag does not
 /// refine its trail every tick; but no longer than this many ticks, so that a display with
 /// something always moving (a spinner) still refines the rest.
@@ -75,7 +80,7 @@ impl Tiles {
     pub(crate) fn reset(&mut self, size: Size, grid: Grid) {
         self.size = size;
         self.grid = grid;
-        self.side = grid.tile_side();
+        self.side = TILE_SIDE;
         self.cols = size.width().div_ceil(self.side);
         self.rows = size.height().div_ceil(self.side);
         self.tiles.clear();
@@ -356,14 +361,14 @@ mod tests {
         for tick in 5..9 {
             let r = plan(&mut tiles, tick, false);
             assert_eq!(r.len(), 1);
-            assert_eq!(r[0].rect, PixelRect::from_xywh(64, 64, 64, 64));
+            assert_eq!(r[0].rect, PixelRect::from_xywh(60, 60, 60, 60));
             assert_eq!(r[0].treatment, Treatment::Phase);
         }
         let r = plan(&mut tiles, 9, false);
         assert_eq!(
             r,
             [Region {
-                rect: PixelRect::from_xywh(64, 64, 64, 64),
+                rect: PixelRect::from_xywh(60, 60, 60, 60),
                 treatment: Treatment::Full
             }]
         );
@@ -377,8 +382,9 @@ mod tests {
     fn rectangles_cover_exactly_the_marked_tiles() {
         let size = Size::new(1000, 700).unwrap();
         let mut tiles = Tiles::new(size, Grid::new(3).unwrap());
+        // Tiles are the same 60 px at every grid: at n = 3, 20 blocks a side.
         let side = tiles.side();
-        assert_eq!(side, 66);
+        assert_eq!(side, 60);
         tiles.damage(&PixelRect::from_xywh(10, 10, 300, 5), false);
         tiles.damage(&PixelRect::from_xywh(900, 600, 500, 500), false);
         let mut regions = Vec::new();
@@ -390,8 +396,9 @@ mod tests {
             &mut regions,
         );
         let covered: u64 = regions.iter().map(|r| r.rect.area()).sum();
-        let want = 5 * u64::from(side) * u64::from(side)
-            + u64::from(1000 - 13 * side) * u64::from(700 - 9 * side);
+        // Columns 10..310 reach tiles 0 to 5 of row 0; the second rectangle, cut by the
+        // display, is the corner from (900, 600): parts of tiles 15, 16 and rows 10, 11.
+        let want = 6 * u64::from(side) * u64::from(side) + 100 * 100;
         assert_eq!(covered, want, "{regions:?}");
     }
 }

@@ -231,7 +231,7 @@ impl Shell {
     }
 
     fn split_x(&self) -> u32 {
-        let tile = Grid::new(self.controls.grid).map_or(64, |grid| grid.tile_side());
+        let tile = frameless::TILE_SIDE;
         (self.size.width() / 2 / tile * tile).max(tile)
     }
 

@@ -4,7 +4,7 @@
 use super::Compositor;
 use crate::geometry::PixelRect;
 use crate::paint::recording::{Bounds, Recording, Signature, diff};
-use crate::settings::TickReport;
+use crate::report::TickReport;
 
 impl Compositor {
     /// Finds the damage of `recording` by itself: compares it with the recording given here

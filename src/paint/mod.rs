@@ -97,5 +97,6 @@ pub(crate) mod egui;
 pub(crate) mod guard;
 #[cfg(feature = "tiny-skia")]
 pub(crate) mod recording;
+pub(crate) mod regions;
 #[cfg(feature = "tiny-skia")]
 pub(crate) mod tiny_skia;

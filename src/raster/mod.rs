@@ -10,6 +10,8 @@
 //! It is the crate's general implementation of the paper's strided method (section 4.2) and
 //! knows nothing of egui: the egui rasterizer feeds it epaint's meshes.
 
+use crate::grid::Lattice;
+
 mod fixed;
 mod permuted;
 mod pixels;

@@ -13,6 +13,8 @@ pub(crate) struct Permuted<'a, P: ?Sized> {
     /// Phase pixels a row: the display's blocks a row.
     pub stride: usize,
     pub n: i64,
+    /// The grid's blocks: asked which blocks a span of display pixels touches.
+    blocks: Lattice,
     perms: &'a Permutations,
     /// The phase index the permutations are read at.
     phase: u32,
@@ -30,6 +32,7 @@ impl<'a, P: Pixels + ?Sized> Permuted<'a, P> {
             data,
             stride,
             n,
+            blocks: Lattice::of_offsets(n as u32, 0, 0),
             perms,
             phase,
         }
@@ -51,11 +54,20 @@ impl<'a, P: Pixels + ?Sized> Permuted<'a, P> {
         if area.x0 >= area.x1 || area.y0 >= area.y1 {
             return;
         }
-        let n = self.n;
+        let (n, grid) = (self.n, self.blocks);
+        // The blocks that display pixels lo..hi (within the display) touch, and lie wholly in.
+        let touched = |lo: i64, hi: i64| {
+            let b = grid.touched_blocks(lo as u32, hi as u32);
+            i64::from(b.start)..i64::from(b.end)
+        };
+        let whole = |lo: i64, hi: i64| {
+            let b = grid.whole_blocks(lo.max(0) as u32, hi.max(0) as u32);
+            (i64::from(b.start), i64::from(b.end))
+        };
         // Per block row: the runs of its n display rows, then one pass over the blocks
         // under any of them, each testing its own sample against its row's run.
         let mut runs = [(0i64, 0i64); 4];
-        for by in area.y0 / n..=(area.y1 - 1) / n {
+        for by in touched(area.y0, area.y1) {
             let (mut lo, mut hi) = (i64::MAX, i64::MIN);
             // The columns inside on every row of the block row.
             let (mut all_lo, mut all_hi) = (i64::MIN, i64::MAX);
@@ -95,14 +107,15 @@ impl<'a, P: Pixels + ?Sized> Permuted<'a, P> {
                 }
             };
             // Whole blocks inside on every row.
-            let (b0, b1) = ((all_lo.max(0) + n - 1) / n, all_hi.max(0) / n);
+            let (b0, b1) = whole(all_lo, all_hi);
+            let blocks = touched(lo, hi);
             match inside.as_mut() {
                 Some(fill) if b0 < b1 => {
-                    test(self.data, lo / n..b0);
+                    test(self.data, blocks.start..b0);
                     fill(self.data, row + b0 as usize..row + b1 as usize);
-                    test(self.data, b1..(hi - 1) / n + 1);
+                    test(self.data, b1..blocks.end);
                 }
-                _ => test(self.data, lo / n..(hi - 1) / n + 1),
+                _ => test(self.data, blocks),
             }
         }
     }

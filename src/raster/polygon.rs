@@ -247,7 +247,7 @@ impl ConvexPolygon {
         let mut count = 0;
         for h in &self.hidden {
             let (x0, x1) = (h.x0.clamp(clip.x0, clip.x1), h.x1.clamp(clip.x0, clip.x1));
-            let (rows, cols) = (h.y0..h.y1, dst.span(x0, x1.max(x0), dst.dx));
+            let (rows, cols) = (h.y0..h.y1, dst.columns(x0, x1.max(x0)));
             if !rows.is_empty() && !cols.is_empty() {
                 hidden[count] = (rows, cols);
                 count += 1;

@@ -8,42 +8,28 @@ use super::*;
 pub(crate) struct Strided<'a, P: ?Sized> {
     pub data: &'a mut P,
     pub stride: usize,
+    /// The grid size and the phase's offsets, for the edge functions' setup.
     pub n: i64,
     pub dx: i64,
     pub dy: i64,
+    /// Where the phase's samples lie: asked for the samples within a span of display pixels.
+    lattice: Lattice,
     /// The first phase row `data` holds: a band of the phase's rows starts there.
     row0: i64,
-    /// `2^32 / n` rounded up, for [`div_small`].
-    recip: u64,
-}
-
-/// The reciprocal [`div_small`] multiplies by to divide by `n`.
-pub(super) fn reciprocal(n: i64) -> u64 {
-    (1u64 << 32) / n as u64 + 1
-}
-
-/// `a / n` for `0 <= a < 2^24` and `n` in `1..=4`, by a multiply with `recip`, the
-/// [`reciprocal`] of `n` (exact in that range; a 64-bit division costs tens of cycles, and
-/// spans are found several times per item and tick).
-#[inline(always)]
-pub(super) fn div_small(a: i64, recip: u64) -> i64 {
-    debug_assert!((0..1 << 24).contains(&a));
-    ((a as u64 * recip) >> 32) as i64
 }
 
 impl<'a, P: Pixels + ?Sized> Strided<'a, P> {
     /// The phase at offset `(dx, dy)` of an `n x n` grid, in `data` with rows of `stride`
     /// pixels.
     pub(crate) fn new(data: &'a mut P, stride: usize, n: i64, dx: i64, dy: i64) -> Self {
-        debug_assert!((1..=4).contains(&n) && (0..n).contains(&dx) && (0..n).contains(&dy));
         Strided {
             data,
             stride,
             n,
             dx,
             dy,
+            lattice: Lattice::of_offsets(n as u32, dx as u32, dy as u32),
             row0: 0,
-            recip: reciprocal(n),
         }
     }
 
@@ -54,13 +40,12 @@ impl<'a, P: Pixels + ?Sized> Strided<'a, P> {
         self
     }
 
-    /// The phase columns (or rows) whose display pixel lies in `lo..hi`, for
-    /// `0 <= lo <= hi <= 2^24 - n` (clipped to the display).
+    /// The phase columns whose display column lies in `x0..x1`, for `0 <= x0 <= x1` within
+    /// the display.
     #[inline]
-    pub(super) fn span(&self, lo: i64, hi: i64, offset: i64) -> std::ops::Range<i64> {
-        let first = div_small(lo - offset + self.n - 1, self.recip);
-        let end = div_small(hi - offset + self.n - 1, self.recip);
-        first..end.max(first)
+    pub(super) fn columns(&self, x0: i64, x1: i64) -> std::ops::Range<i64> {
+        let cols = self.lattice.columns(x0 as u32, x1 as u32);
+        i64::from(cols.start)..i64::from(cols.end)
     }
 
     /// The phase columns and rows of the samples in display pixels `bounds` and `clip`
@@ -76,8 +61,9 @@ impl<'a, P: Pixels + ?Sized> Strided<'a, P> {
         if x0 >= x1 || y0 >= y1 {
             return None;
         }
-        let cols = self.span(x0, x1, self.dx);
-        let rows = self.span(y0, y1, self.dy);
+        let cols = self.columns(x0, x1);
+        let rows = self.lattice.rows(y0 as u32, y1 as u32);
+        let rows = i64::from(rows.start)..i64::from(rows.end);
         (!cols.is_empty() && !rows.is_empty()).then_some((cols, rows))
     }
 
@@ -119,19 +105,5 @@ pub(crate) trait Shade {
         _py: i64,
     ) -> bool {
         false
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn div_small_is_exact_over_its_whole_range() {
-        for n in 1..=4i64 {
-            for a in 0..1i64 << 24 {
-                assert_eq!(div_small(a, reciprocal(n)), a / n, "{a} / {n}");
-            }
-        }
     }
 }

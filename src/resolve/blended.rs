@@ -54,14 +54,18 @@ fn semi_rows<const N: usize>(
     weights: &[u32; 16],
 ) -> u64 {
     let stride = target.size().width() as usize * 4;
+    let lattice = target.lattice();
     let (x0, x1) = (rect.x0 as usize, rect.x1 as usize);
-    debug_assert_eq!(x0 % N, 0);
+    let (bx0, offset) = lattice.block_and_offset(rect.x0);
+    debug_assert_eq!(offset, 0);
+    let bx0 = bx0 as usize;
     let mut written = 0u64;
-    for y in rect.y0 as usize..rect.y1 as usize {
-        let (by, oy) = (y / N, y % N);
+    for y in rect.y0..rect.y1 {
+        let (by, oy) = lattice.block_and_offset(y);
+        let (by, oy, y) = (by as usize, oy as usize, y as usize);
         let mut w = [0u32; N];
         w.copy_from_slice(&weights[oy * N..oy * N + N]);
-        let src = &target.data()[by * stride + x0 / N * 4..(by + 1) * stride];
+        let src = &target.data()[by * stride + bx0 * 4..(by + 1) * stride];
         let row = &mut pixels[(y - first) * width + x0..(y - first) * width + x1];
         for (block, p) in row.chunks_mut(N).zip(src.chunks_exact(4)) {
             let s = convert(load(p));

@@ -4,29 +4,23 @@
 
 use super::Rows;
 use crate::geometry::{PixelRect, Size};
-use crate::grid::Phase;
 use crate::permutations::mix;
 use crate::pixel::{load_rgba as load, rgba_word_to_xrgb as convert};
 use crate::target::PhaseTarget;
 use crate::variant::Hole;
 
-/// Writes phase `phase` of `target` into `rows` with `hole` at `tick`; returns the display
+/// Writes the phase of `target` into `rows` with `hole` at `tick`; returns the display
 /// pixels written.
-pub(super) fn resolve(
-    target: &PhaseTarget,
-    rows: Rows<'_>,
-    hole: &Hole,
-    phase: Phase,
-    tick: u64,
-) -> u64 {
+pub(super) fn resolve(target: &PhaseTarget, rows: Rows<'_>, hole: &Hole, tick: u64) -> u64 {
     let Rows {
         pixels,
         first,
         width,
         rect,
     } = rows;
-    let n = target.grid().n();
-    let blocks = rect.blocks(n);
+    let lattice = target.lattice();
+    let n = lattice.n();
+    let blocks = lattice.blocks(&rect);
     let (bx0, by0, bx1, by1) = (blocks.x0, blocks.y0, blocks.x1, blocks.y1);
     let stride = target.size().width() as usize * 4;
     let (xs, xe) = (rect.x0, rect.x1);
@@ -39,7 +33,7 @@ pub(super) fn resolve(
             let s = convert(load(&src[bx as usize * 4..bx as usize * 4 + 4]));
             let whole =
                 full.contains(&bx) || (border.contains(&bx) && writes_block(hole, n, bx, by, tick));
-            let (x0, y0) = (bx * n, by * n);
+            let (x0, y0) = lattice.block_origin(bx, by);
             if whole {
                 for y in y0.max(rect.y0)..(y0 + n).min(rect.y1) {
                     for x in x0.max(xs)..(x0 + n).min(xe) {
@@ -48,7 +42,7 @@ pub(super) fn resolve(
                     }
                 }
             } else {
-                let (x, y) = (x0 + phase.dx(), y0 + phase.dy());
+                let (x, y) = lattice.display_of(bx, by);
                 if x >= xs && x < xe && y >= rect.y0 && y < rect.y1 {
                     pixels[at(x, y)] = s;
                     written += 1;

@@ -17,8 +17,9 @@ pub(super) fn resolve(target: &PhaseTarget, rows: Rows<'_>, phase: Phase) -> u64
         width,
         rect,
     } = rows;
-    let n = target.grid().n();
-    let blocks = rect.blocks(n);
+    let lattice = target.lattice();
+    let n = lattice.n();
+    let blocks = lattice.blocks(&rect);
     let (bx0, by0, bx1, by1) = (blocks.x0, blocks.y0, blocks.x1, blocks.y1);
     let stride = target.size().width() as usize;
     let perms = target
@@ -32,14 +33,15 @@ pub(super) fn resolve(target: &PhaseTarget, rows: Rows<'_>, phase: Phase) -> u64
         let src = &target.data()[by as usize * stride * 4..][..stride * 4];
         let sample = |bx: usize| convert(load(&src[bx * 4..bx * 4 + 4]));
         // Blocks wholly inside the rectangle write without a test.
-        let whole_rows = by * n >= rect.y0 && by * n + n <= rect.y1;
-        let (inner0, inner1) = if whole_rows {
-            (xs.div_ceil(n).min(bx1), (xe / n).max(bx0))
+        let (_, y0) = lattice.block_origin(0, by);
+        let inner = if lattice.whole_blocks(rect.y0, rect.y1).contains(&by) {
+            lattice.whole_blocks(xs, xe)
         } else {
-            (bx1, bx1)
+            bx1..bx1
         };
-        let (inner0, inner1) = (inner0.max(bx0), inner1.max(inner0.max(bx0)));
-        let base = (by as usize * nu - first) * w;
+        let inner0 = inner.start.clamp(bx0, bx1);
+        let inner1 = inner.end.clamp(inner0, bx1);
+        let base = (y0 as usize - first) * w;
         for bx in inner0 as usize..inner1 as usize {
             let (dx, dy) = split(offsets[bx]);
             pixels[base + dy as usize * w + bx * nu + dx as usize] = sample(bx);
@@ -47,7 +49,8 @@ pub(super) fn resolve(target: &PhaseTarget, rows: Rows<'_>, phase: Phase) -> u64
         written += u64::from(inner1 - inner0);
         for bx in (bx0..inner0).chain(inner1..bx1) {
             let (dx, dy) = split(offsets[bx as usize]);
-            let (x, y) = (bx * n + dx, by * n + dy);
+            let (x0, y0) = lattice.block_origin(bx, by);
+            let (x, y) = (x0 + dx, y0 + dy);
             if x >= xs && x < xe && y >= rect.y0 && y < rect.y1 {
                 pixels[(y as usize - first) * w + x as usize] = sample(bx as usize);
                 written += 1;

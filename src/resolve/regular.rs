@@ -57,18 +57,21 @@ pub(super) fn fill<const N: usize>(
     width: usize,
     rect: PixelRect,
 ) -> u64 {
+    let lattice = target.lattice();
     let src_stride = target.size().width() as usize * 4;
     let (x0, x1) = (rect.x0 as usize, rect.x1 as usize);
-    let py0 = rect.y0 as usize / N;
-    let py1 = (rect.y1 as usize).div_ceil(N);
-    for py in py0..py1 {
-        let first = (N * py).max(rect.y0 as usize);
-        let last = (N * py + N).min(rect.y1 as usize);
-        let src_row = &target.data()[py * src_stride..(py + 1) * src_stride];
+    let blocks = lattice.blocks(&rect);
+    for py in blocks.y0..blocks.y1 {
+        let (_, top) = lattice.block_origin(0, py);
+        let first = (top as usize).max(rect.y0 as usize);
+        let last = (top as usize + N).min(rect.y1 as usize);
+        let src_row = &target.data()[py as usize * src_stride..][..src_stride];
         let (head, rest) = pixels[(first - first_row) * width..].split_at_mut(width);
-        for (x, dst) in head[x0..x1].iter_mut().enumerate() {
-            let px = (x0 + x) / N;
-            *dst = convert(load(&src_row[px * 4..px * 4 + 4]));
+        for px in blocks.x0..blocks.x1 {
+            let (left, _) = lattice.block_origin(px, 0);
+            let (left, px) = (left as usize, px as usize);
+            let word = convert(load(&src_row[px * 4..px * 4 + 4]));
+            head[left.max(x0)..(left + N).min(x1)].fill(word);
         }
         for copy in rest.chunks_exact_mut(width).take(last - first - 1) {
             copy[x0..x1].copy_from_slice(&head[x0..x1]);

@@ -1,12 +1,14 @@
 //! Scenes: content as a function of time, and the built-in scenes the renderer, the
 //! benchmark and the tests draw.
 
-use crate::compositor::{Compositor, Settings, TickReport};
+use crate::compositor::Compositor;
 use crate::damage::Damage;
 use crate::display::DisplayImage;
 use crate::geometry::Size;
 use crate::grid::Grid;
 use crate::paint::recording::Recording;
+use crate::report::TickReport;
+use crate::settings::Settings;
 use crate::target::PhaseTarget;
 
 mod builtins;

@@ -3,8 +3,8 @@
 
 use std::time::Duration;
 
-use crate::compositor::Settings;
 use crate::geometry::Size;
+use crate::settings::Settings;
 
 /// An app that runs in a frameless window through [`run`](super::run): an egui UI on top, and
 /// optionally content of its own painted below it (with the tiny-skia

@@ -4,10 +4,11 @@
 use std::time::{Duration, Instant};
 
 use super::app::{TickTimes, WindowApp};
-use crate::compositor::{Compositor, Settings};
+use crate::compositor::Compositor;
 use crate::geometry::Size;
 use crate::grid::Grid;
 use crate::paint::egui::EguiRasterizer;
+use crate::settings::Settings;
 
 /// A painter that counts the time spent in it.
 struct Timed<'a, P: ?Sized> {

@@ -540,7 +540,7 @@ fn frame_damage_is_the_cells_that_changed_once_asked_for() {
     let size = Size::new(256, 192).unwrap();
     let whole = vec![frameless::PixelRect::of_size(size)];
     let clip = egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(256.0, 192.0));
-    // A red square, and a blue one that moves from cell (2, 1) to cell (3, 2).
+    // A red square, and a blue one that moves from cell (2, 1) to cell (3, 2) (60 px cells).
     let frame = |x: f32, y: f32| {
         vec![
             primitive(quad_mesh(4.0, 4.0, 40.0, 40.0, Color32::RED), clip),
@@ -562,7 +562,9 @@ fn frame_damage_is_the_cells_that_changed_once_asked_for() {
     // A move damages the cells the square left and the ones it entered (one pixel of slack),
     // nothing else.
     r.set_frame(&frame(200.0, 140.0), 1.0);
-    let cell = |c: u32, row: u32| frameless::PixelRect::from_xywh(c * 64, row * 64, 64, 64);
+    // A damage cell is one of the compositor's tiles.
+    let side = frameless::TILE_SIDE;
+    let cell = |c: u32, row: u32| frameless::PixelRect::from_xywh(c * side, row * side, side, side);
     assert_eq!(r.frame_damage(size), vec![cell(2, 1), cell(3, 2)]);
     // A texture's new contents damage every cell that samples it.
     r.update_textures(texture(
@@ -571,6 +573,51 @@ fn frame_damage_is_the_cells_that_changed_once_asked_for() {
     ));
     r.set_frame(&frame(200.0, 140.0), 1.0);
     assert_eq!(r.frame_damage(size), vec![cell(0, 0), cell(3, 2)]);
+}
+
+#[test]
+fn egui_damage_cells_are_the_compositors_tiles_at_every_grid() {
+    // A changed cell damages exactly its own tile: the tick paints the cells the square left
+    // and entered, and not a pixel more (with 64 px cells and 66 px tiles at n = 3, each
+    // cell reached four tiles).
+    let size = Size::new(400, 300).unwrap();
+    let clip = egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(400.0, 300.0));
+    let frame = |x: f32| {
+        vec![primitive(
+            quad_mesh(x, 130.0, x + 20.0, 150.0, Color32::BLUE),
+            clip,
+        )]
+    };
+    for n in 1..=4 {
+        let mut r = EguiRasterizer::new();
+        r.update_textures(white_texture());
+        let settings = Settings::new(Grid::new(n).unwrap()).with_damage_tracking(true);
+        let mut c = Compositor::new(size, settings);
+        let _ = r.frame_damage(size);
+        for x in [130.0, 130.0, 130.0] {
+            r.set_frame(&frame(x), 1.0);
+            c.add_damage(&frameless::Damage::Rects(r.frame_damage(size)));
+            while !c.is_settled() {
+                c.tick_with(&mut r);
+            }
+        }
+        r.set_frame(&frame(250.0), 1.0);
+        let damage = r.frame_damage(size);
+        assert_eq!(damage.len(), 2, "n = {n}: {damage:?}");
+        c.add_damage(&frameless::Damage::Rects(damage.clone()));
+        c.tick_with(&mut r);
+        let mut painted: Vec<frameless::PixelRect> = c
+            .last_plan()
+            .regions()
+            .iter()
+            .map(|region| region.rect)
+            .collect();
+        painted.sort_by_key(|rect| (rect.y0, rect.x0));
+        assert_eq!(
+            painted, damage,
+            "n = {n}: the tick paints other tiles than the cells"
+        );
+    }
 }
 
 /// A flat convex fill as egui emits one: a fan over the rim of an ellipse.

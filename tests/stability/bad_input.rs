@@ -521,7 +521,7 @@ fn renderer_damage_stats_show_a_still_scene_settling_to_no_work() {
         "--scene",
         "still",
         "--size",
-        "96x64",
+        "120x60",
         "--ticks",
         "12",
         "--damage",
@@ -541,7 +541,9 @@ fn renderer_damage_stats_show_a_still_scene_settling_to_no_work() {
         .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
         .collect();
     assert_eq!(rows.len(), 12);
-    // Four phases, one refinement, then nothing at all.
+    // Four phases, one refinement, then nothing at all. (The display is one row of two
+    // 60 px tiles: a refining tick renders half the display or one row of tiles, whichever
+    // is more, so one tick refines it all.)
     assert_eq!(rows.iter().filter(|r| r[5] == 1).count(), 1, "{text}");
     for row in &rows[5..] {
         assert_eq!(&row[1..], &[0, 0, 0, 0, 0], "{text}");
@@ -553,7 +555,7 @@ fn renderer_damage_stats_show_a_still_scene_settling_to_no_work() {
         "--scene",
         "still",
         "--size",
-        "96x64",
+        "120x60",
         "--ticks",
         "12",
         "--damage",

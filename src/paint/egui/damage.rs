@@ -10,9 +10,9 @@ use epaint::{ClippedPrimitive, Primitive, TextureId};
 
 use crate::geometry::{PixelRect, Size};
 
-/// The side of a damage cell, in display pixels: the compositor's tile size, so that a
-/// changed cell damages about one tile.
-pub(crate) const CELL: u32 = crate::grid::TILE_PIXELS;
+/// The side of a damage cell, in display pixels: a cell is one of the compositor's tiles, so
+/// a changed cell damages exactly one tile, at every grid size.
+pub(crate) const CELL: u32 = crate::tiles::TILE_SIDE;
 
 /// Cells per side at most: [`Size::MAX_DIMENSION`] pixels. Whatever is drawn beyond lands in
 /// the last cell, which no display reaches.

@@ -1,7 +1,10 @@
 //! Drawing a prepared frame: into a phase, in bands of rows, or at full resolution into
 //! `0x00RRGGBB` words; and where the samples go (a regular phase or permuted positions).
 
+use std::ops::Range;
+
 use super::*;
+use crate::bands::{self, Cut};
 
 impl EguiRasterizer {
     /// Rasterizes the frame given to [`set_frame`](EguiRasterizer::set_frame) into the
@@ -59,41 +62,37 @@ impl EguiRasterizer {
             return;
         }
         // A band's work is the region's part of its rows, not the phase image's whole rows.
-        let columns = target
-            .lattice()
+        let lattice = target.lattice();
+        let columns = lattice
             .columns(region.x0, region.x1.min(display.width()))
             .len();
-        let data = &mut target.data_mut()[4 * stride * first..4 * stride * end];
-        let per_band = crate::bands::rows_per_band(end - first, columns);
-        let costs = self.row_costs(display, per_band < end - first);
-        // The display rows of phase rows first + row.., a band's worth.
-        let band_cost = |row: usize| {
-            let at = |p: usize| ((first + p) as i64 * n + dy) as usize;
-            costs.of(at(row), at(row + per_band))
+        let cut = Cut::for_pool(first..end, columns);
+        let costs = self.row_costs(display, cut.per_band() < end - first);
+        // The display row of phase row `p` (or where it would be, past the display).
+        let display_row = |p: usize| lattice.display_of(0, p as u32).1;
+        let band_cost = |rows: &Range<usize>| {
+            costs.of(
+                display_row(rows.start) as usize,
+                display_row(rows.end) as usize,
+            )
         };
-        crate::bands::for_each_band_costliest_first(
-            data,
+        bands::run(
+            target.data_mut(),
             4 * stride,
-            per_band,
+            &cut,
             band_cost,
-            |row, band| {
-                let (b0, b1) = (
-                    (first + row) as i64,
-                    (first + row + band.len() / (4 * stride)) as i64,
-                );
-                // The display rows of phase rows b0..b1, within the region.
-                let display_row = |p: i64| (p * n + dy).clamp(0, i64::from(u32::MAX)) as u32;
+            |rows, band| {
+                // The display rows of the band's phase rows, within the region.
                 let band_region = crate::PixelRect {
-                    y0: region.y0.max(display_row(b0)),
-                    y1: region.y1.min(display_row(b1)),
+                    y0: region.y0.max(display_row(rows.start)),
+                    y1: region.y1.min(display_row(rows.end)),
                     ..region
                 };
-                if let Some((columns, rows, rgba)) = &clear {
+                if let Some((columns, clear_rows, rgba)) = &clear {
                     // A phase row whose sample lies in the region is in a block it touches.
-                    let band_rows = b0 as usize..b1 as usize;
                     debug_assert!(
                         columns.is_empty()
-                            || (rows.start <= band_rows.start && band_rows.end <= rows.end)
+                            || (clear_rows.start <= rows.start && rows.end <= clear_rows.end)
                     );
                     for row in band.chunks_exact_mut(4 * stride) {
                         crate::pixel::fill_rgba(
@@ -102,8 +101,9 @@ impl EguiRasterizer {
                         );
                     }
                 }
-                let dst = Strided::new(band, stride, n, dx, dy).starting_at_row(b0);
+                let dst = Strided::new(band, stride, n, dx, dy).starting_at_row(rows.start as i64);
                 self.rasterize(dst, display, band_region);
+                0
             },
         );
     }
@@ -181,24 +181,19 @@ impl EguiRasterizer {
         }
         let width = size.width() as usize;
         let rows = size.height() as usize;
-        let per_band = crate::bands::rows_per_band(rows, width);
-        let costs = self.row_costs(size, per_band < rows);
-        let band_cost = |row: usize| costs.of(row, row + per_band);
-        crate::bands::for_each_band_costliest_first(
-            pixels,
-            width,
-            per_band,
-            band_cost,
-            |row, band| {
-                if let Some(word) = background {
-                    self.clear_uncovered(band, width, row, word);
-                }
-                let rows = (band.len() / width) as u32;
-                let region = crate::PixelRect::from_xywh(0, row as u32, size.width(), rows);
-                let dst = Strided::new(band, width, 1, 0, 0).starting_at_row(row as i64);
-                self.rasterize(dst, size, region);
-            },
-        );
+        let cut = Cut::for_pool(0..rows, width);
+        let costs = self.row_costs(size, cut.per_band() < rows);
+        let band_cost = |rows: &Range<usize>| costs.of(rows.start, rows.end);
+        bands::run(pixels, width, &cut, band_cost, |rows, band| {
+            if let Some(word) = background {
+                self.clear_uncovered(band, width, rows.start, word);
+            }
+            let region =
+                crate::PixelRect::from_xywh(0, rows.start as u32, size.width(), rows.len() as u32);
+            let dst = Strided::new(band, width, 1, 0, 0).starting_at_row(rows.start as i64);
+            self.rasterize(dst, size, region);
+            0
+        });
         Ok(())
     }
 

@@ -1,4 +1,5 @@
-//! Textures: egui's images as the rasterizer keeps them, sampled nearest or bilinear.
+//! Textures: egui's images as the rasterizer keeps them (taken from egui's texture deltas),
+//! sampled nearest or bilinear.
 
 use super::*;
 
@@ -70,6 +71,83 @@ impl Texture {
                 }
                 out
             }
+        }
+    }
+}
+
+impl EguiRasterizer {
+    /// Takes one egui frame's texture changes. Call once per egui frame, before painting that
+    /// frame's primitives.
+    ///
+    /// frameless paints a frame's primitives over several ticks (until the next egui frame), so
+    /// the textures this delta frees are kept until the *next* call, when the primitives that
+    /// may still use them have been replaced. The delta is consumed (egui 0.37 asserts that
+    /// no delta is dropped unapplied).
+    pub fn update_textures(&mut self, mut delta: TexturesDelta) {
+        for id in std::mem::take(&mut self.pending_free) {
+            self.textures.remove(&id);
+            *self.versions.entry(id).or_default() += 1;
+        }
+        for (id, deltas) in &delta.set {
+            *self.versions.entry(*id).or_default() += 1;
+            for d in deltas {
+                let ImageData::Color(image) = &d.image;
+                let [w, h] = image.size;
+                let texels: Vec<[u8; 4]> = image.pixels.iter().map(|c| c.to_array()).collect();
+                if texels.len() != w * h || w == 0 || h == 0 {
+                    self.warn(format!(
+                        "texture {id:?} has {} texels for {w}x{h}; skipped",
+                        texels.len()
+                    ));
+                    continue;
+                }
+                match d.pos {
+                    None => {
+                        self.textures.insert(
+                            *id,
+                            Texture {
+                                width: w,
+                                height: h,
+                                additive: !texels.iter().all(|&t| mesh::is_premultiplied(t)),
+                                texels,
+                                options: d.options,
+                            },
+                        );
+                    }
+                    Some([x, y]) => self.patch(*id, [x, y], [w, h], &texels, d.options),
+                }
+            }
+        }
+        self.pending_free.extend(delta.free.iter().copied());
+        delta.clear();
+    }
+
+    fn patch(
+        &mut self,
+        id: TextureId,
+        [x, y]: [usize; 2],
+        [w, h]: [usize; 2],
+        texels: &[[u8; 4]],
+        options: TextureOptions,
+    ) {
+        let Some(tex) = self.textures.get_mut(&id) else {
+            self.warn(format!("patch for unknown texture {id:?}; skipped"));
+            return;
+        };
+        if x.checked_add(w).is_none_or(|r| r > tex.width)
+            || y.checked_add(h).is_none_or(|b| b > tex.height)
+        {
+            let (tw, th) = (tex.width, tex.height);
+            self.warn(format!(
+                "patch {w}x{h} at ({x},{y}) lies outside texture {id:?} of {tw}x{th}; skipped"
+            ));
+            return;
+        }
+        tex.options = options;
+        tex.additive |= !texels.iter().all(|&t| mesh::is_premultiplied(t));
+        for (row, src) in texels.chunks_exact(w).enumerate() {
+            let at = (y + row) * tex.width + x;
+            tex.texels[at..at + w].copy_from_slice(src);
         }
     }
 }

@@ -1,0 +1,191 @@
+//! One tick, stage by stage: plan what it owes, paint what is owed at full resolution, then
+//! paint and resolve the phase regions (or, for full redraw by a painter that writes the
+//! display's own format, paint straight into the display).
+
+use super::{Compositor, full_target};
+use crate::geometry::PixelRect;
+use crate::grid::Grid;
+use crate::paint::regions::{paint_apart, paint_full_in_bands};
+use crate::paint::{Capabilities, PhasePainter};
+use crate::plan::{Region, Treatment};
+use crate::report::TickReport;
+use crate::resolve::{ResolveMode, copy_full, resolve_into};
+use crate::target::Shared;
+use crate::variant::Variant;
+
+impl Compositor {
+    /// One tick: `painter` draws, or `shared` (the same painter, callable from several
+    /// threads) where the pool has more than one thread.
+    pub(super) fn run_tick<P: PhasePainter + ?Sized>(
+        &mut self,
+        painter: &mut P,
+        shared: Option<Shared<'_>>,
+    ) -> TickReport {
+        let caps = painter.capabilities();
+        let (mut report, regions) = self.plan_tick(caps);
+        if self.paints_into_display(caps, &regions) {
+            self.paint_display(painter, &mut report);
+        } else {
+            self.target.set_phase(report.tick, report.phase);
+            self.paint_full_resolution(painter, shared, &regions, &mut report);
+            self.paint_and_resolve(painter, shared, &regions, &mut report);
+        }
+        self.keep_plan(report.tick, report.phase, regions);
+        report
+    }
+
+    /// Planning: the next phase, and the regions that the tiles owe this tick.
+    fn plan_tick(&mut self, caps: Capabilities) -> (TickReport, Vec<Region>) {
+        let tick = self.schedule.ticks();
+        let phase = self.schedule.advance();
+        if !self.settings.damage_tracking {
+            self.tiles.damage_all(false);
+        }
+        let mut regions = std::mem::take(&mut self.plan.regions);
+        let fill = std::mem::take(&mut self.needs_fill);
+        // The regular grid shows a strided painter's samples as they are; the randomized one
+        // too, for a painter that samples where each phase pixel is resolved.
+        let exact = caps.converges_exactly
+            && match self.settings.variant {
+                Variant::Regular => true,
+                Variant::Random { .. } => caps.samples_where_resolved,
+                _ => false,
+            };
+        self.tiles.plan(tick, phase, fill, exact, &mut regions);
+        let mode = if fill {
+            ResolveMode::Fill
+        } else {
+            ResolveMode::Scatter
+        };
+        let report = TickReport {
+            tick,
+            phase,
+            mode,
+            paint_calls: 0,
+            painted_pixels: 0,
+            resolved_pixels: 0,
+            refined: false,
+        };
+        (report, regions)
+    }
+
+    /// Whether the tick is a full redraw of the whole display by a painter that writes the
+    /// display's own format: then it paints straight into it, with no phase image and no
+    /// resolve.
+    fn paints_into_display(&self, caps: Capabilities, regions: &[Region]) -> bool {
+        self.settings.grid == Grid::FULL
+            && self.settings.variant == Variant::Regular
+            && caps.paints_xrgb
+            && matches!(regions, [only] if only.rect == PixelRect::of_size(self.display.size()))
+    }
+
+    /// Full redraw straight into the display. The painter clears what it does not cover: a
+    /// separate clear of the display took 0.6 ms at 1920x1080 on one thread and on two, as
+    /// long as a quarter of the frame's paint.
+    fn paint_display<P: PhasePainter + ?Sized>(
+        &mut self,
+        painter: &mut P,
+        report: &mut TickReport,
+    ) {
+        let size = self.display.size();
+        painter.paint_xrgb(self.display.pixels_mut(), size, self.settings.background);
+        let whole = PixelRect::of_size(size);
+        self.presents.record(whole, None);
+        report.paint_calls = 1;
+        report.painted_pixels = whole.area();
+    }
+
+    /// The full-resolution regions (refinement, crisp tiles), painted in one call over their
+    /// bounding box into the full-resolution image: one painting of the scene, never more
+    /// than a full redraw. Only the regions themselves are copied, by
+    /// [`paint_and_resolve`](Compositor::paint_and_resolve).
+    fn paint_full_resolution<P: PhasePainter + ?Sized>(
+        &mut self,
+        painter: &mut P,
+        shared: Option<Shared<'_>>,
+        regions: &[Region],
+        report: &mut TickReport,
+    ) {
+        let bounds = regions
+            .iter()
+            .filter(|r| r.treatment == Treatment::Full)
+            .fold(PixelRect::default(), |acc, r| acc.union(&r.rect));
+        if bounds.is_empty() {
+            return;
+        }
+        let (size, background) = (self.display.size(), self.settings.background);
+        let full = self
+            .full
+            .get_or_insert_with(|| full_target(size, background));
+        full.set_phase(report.tick, Grid::FULL.phase(0));
+        full.clear_region(bounds, background);
+        full.set_clip(bounds);
+        match shared {
+            Some(paint) if crate::bands::threads() > 1 => {
+                paint_full_in_bands(paint, full, &mut self.scratch.1, bounds, background);
+            }
+            _ => painter.paint(full),
+        }
+        report.paint_calls += 1;
+        report.painted_pixels += bounds.area();
+        report.refined = true;
+    }
+
+    /// Each region in turn: a phase region is painted (a shared painter's all at once,
+    /// beforehand) and resolved into the display; a full-resolution one is copied in.
+    fn paint_and_resolve<P: PhasePainter + ?Sized>(
+        &mut self,
+        painter: &mut P,
+        shared: Option<Shared<'_>>,
+        regions: &[Region],
+        report: &mut TickReport,
+    ) {
+        let background = self.settings.background;
+        let phased: Vec<PixelRect> = match shared {
+            Some(_) if crate::bands::threads() > 1 => regions
+                .iter()
+                .filter(|r| r.treatment != Treatment::Full)
+                .map(|r| r.rect)
+                .collect(),
+            _ => Vec::new(),
+        };
+        let mut painted_apart = match shared {
+            Some(paint) if phased.len() > 1 => paint_apart(
+                paint,
+                &self.target,
+                &mut self.scratch.0,
+                &phased,
+                background,
+            ),
+            _ => Vec::new(),
+        }
+        .into_iter();
+        let lattice = self.target.lattice();
+        for region in regions {
+            let rect = region.rect;
+            let Some(mode) = ResolveMode::of(region.treatment) else {
+                let full = self
+                    .full
+                    .as_ref()
+                    .expect("painted by paint_full_resolution");
+                report.resolved_pixels += copy_full(full, &mut self.display, rect);
+                self.presents.record(rect, None);
+                continue;
+            };
+            match painted_apart.next() {
+                Some(bytes) => self.target.set_region_bytes(rect, &bytes),
+                None => {
+                    self.target.set_clip(rect);
+                    painter.paint_over(&mut self.target, background);
+                }
+            }
+            report.paint_calls += 1;
+            report.painted_pixels += lattice.blocks_in(&rect);
+            let variant = self.settings.variant;
+            let (written, as_phase) =
+                resolve_into(&self.target, &mut self.display, mode, &variant, rect);
+            report.resolved_pixels += written;
+            self.presents.record(rect, as_phase.then_some(report.phase));
+        }
+    }
+}
