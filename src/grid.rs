@@ -148,6 +148,26 @@ impl Lattice {
         (block, a - self.n * block)
     }
 
+    /// The block columns (or rows) whose centre, `n bx + n/2`, lies in `lo..=hi` display
+    /// pixels (none for a NaN bound; columns past `u32::MAX` are cut off).
+    pub(crate) fn blocks_centred_in(self, lo: f32, hi: f32) -> std::ops::Range<u32> {
+        if lo.is_nan() || hi.is_nan() {
+            return 0..0;
+        }
+        let (n, half) = (self.n as f32, self.n as f32 / 2.0);
+        let first = ((lo - half) / n).ceil().max(0.0);
+        let end = ((hi - half) / n).floor() + 1.0;
+        if end <= first {
+            return 0..0;
+        }
+        first as u32..end.min(u32::MAX as f32) as u32
+    }
+
+    /// The centre of block column (or row) `b`, in display pixels.
+    pub(crate) fn block_centre(self, b: u32) -> f32 {
+        (self.n * b) as f32 + self.n as f32 / 2.0
+    }
+
     /// The display pixel at the top-left corner of block `(bx, by)`.
     pub(crate) fn block_origin(self, bx: u32, by: u32) -> (u32, u32) {
         (self.n * bx, self.n * by)
@@ -428,6 +448,27 @@ mod tests {
                 );
                 assert_eq!(lattice.block_origin(3, 2), (3 * n, 2 * n));
             }
+        }
+    }
+
+    #[test]
+    fn blocks_centred_in_a_span_are_those_whose_centre_lies_in_it() {
+        for n in 1..=4 {
+            let lattice = Lattice::of_offsets(n, 0, 0);
+            for (lo, hi) in [
+                (0.0f32, 0.0f32),
+                (-5.0, 3.0),
+                (1.0, 9.5),
+                (2.5, 2.5),
+                (7.0, 3.0),
+            ] {
+                let want: Vec<u32> = (0..16)
+                    .filter(|&b| (lo..=hi).contains(&lattice.block_centre(b)))
+                    .collect();
+                let got: Vec<u32> = lattice.blocks_centred_in(lo, hi).collect();
+                assert_eq!(got, want, "n = {n}, {lo}..={hi}");
+            }
+            assert!(lattice.blocks_centred_in(f32::NAN, 4.0).is_empty());
         }
     }
 

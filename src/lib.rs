@@ -69,6 +69,20 @@
 //!   softbuffer window for unmodified egui apps.
 //! - `kittest`: `kittest::Renderer`, CPU snapshots for egui_kittest test suites.
 
+// A link to an item behind a feature resolves only with that feature on: every link is
+// checked in the build with all of them (what docs.rs shows, and CI's `cargo doc
+// --all-features`), and a build with fewer lets those links fall back to plain text.
+#![cfg_attr(
+    not(all(
+        feature = "tiny-skia",
+        feature = "scenes",
+        feature = "egui",
+        feature = "window",
+        feature = "kittest"
+    )),
+    allow(rustdoc::broken_intra_doc_links)
+)]
+
 mod bands;
 mod compositor;
 mod damage;

@@ -172,7 +172,7 @@ fn wait_for(done: &std::sync::mpsc::Receiver<String>) {
 /// For a test that opens shells: `None` without a display (outside CI), else the lock that
 /// keeps it the only one running and a fresh folder for its files.
 fn window_test(name: &str) -> Option<(std::sync::MutexGuard<'static, ()>, std::path::PathBuf)> {
-    if !has_display() {
+    if !support::has_display() {
         return None;
     }
     let one = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
@@ -183,18 +183,6 @@ fn window_test(name: &str) -> Option<(std::sync::MutexGuard<'static, ()>, std::p
 
 /// The tests share one X server and its pointer: one shell at a time.
 static ONE_AT_A_TIME: std::sync::Mutex<()> = std::sync::Mutex::new(());
-
-fn has_display() -> bool {
-    if std::env::var_os("DISPLAY").is_none() {
-        assert!(
-            std::env::var_os("CI").is_none(),
-            "CI must run this test under xvfb-run"
-        );
-        eprintln!("skipped: no display; run under `xvfb-run -a`");
-        return false;
-    }
-    true
-}
 
 #[test]
 fn the_shell_drags_a_window_shows_on_screen_what_it_presented_and_closes_cleanly() {

@@ -301,6 +301,46 @@ impl<'p> Recording<'p> {
         });
     }
 
+    /// Plays every call with tiny-skia's own `PixmapMut` calls, in order, with nothing of
+    /// frameless in between: the same drawing in plain tiny-skia, the reference that a full
+    /// redraw (`n = 1`) of the recording is tested against. Returns `false`, after drawing
+    /// the other calls, when the recording holds a [`draw_with`](Recording::draw_with) call,
+    /// which draws only through a [`Canvas`].
+    pub fn play_into_pixmap(&self, pixmap: &mut tiny_skia::PixmapMut<'_>) -> bool {
+        let mut all = true;
+        for call in &self.calls {
+            match &call.op {
+                Op::Fill(color) => pixmap.fill(*color),
+                Op::FillPath {
+                    path,
+                    paint,
+                    fill_rule,
+                    transform,
+                } => pixmap.fill_path(path, paint, *fill_rule, *transform, None),
+                Op::FillRect {
+                    rect,
+                    paint,
+                    transform,
+                } => pixmap.fill_rect(*rect, paint, *transform, None),
+                Op::StrokePath {
+                    path,
+                    paint,
+                    stroke,
+                    transform,
+                } => pixmap.stroke_path(path, paint, stroke, *transform, None),
+                Op::DrawPixmap {
+                    x,
+                    y,
+                    pixmap: source,
+                    paint,
+                    transform,
+                } => pixmap.draw_pixmap(*x, *y, *source, paint, *transform, None),
+                Op::With(_) => all = false,
+            }
+        }
+        all
+    }
+
     /// Draws every call into `canvas`, in order. A call whose recorded bounds miss the
     /// canvas's clip is skipped before its path is mapped: the canvas would skip it all the
     /// same, by the same rule, after mapping it (the recorded bounds hold the mapped ones).

@@ -334,7 +334,9 @@ impl<'a> Canvas<'a> {
     }
 
     /// The pixmap underneath, for calls the canvas does not wrap. Draw with
-    /// `phase_transform().pre_concat(your_transform)`.
+    /// [`tiny_skia_transform(your_transform)`](Canvas::tiny_skia_transform), which keeps the
+    /// phase offset far from the origin (`phase_transform().pre_concat(your_transform)` is
+    /// composed in `f32` and loses it at coordinates of about 1e7).
     pub fn pixmap(&mut self) -> &mut PixmapMut<'a> {
         &mut self.pixmap
     }

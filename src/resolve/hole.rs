@@ -4,6 +4,7 @@
 
 use super::Rows;
 use crate::geometry::{PixelRect, Size};
+use crate::grid::Lattice;
 use crate::permutations::mix;
 use crate::pixel::{load_rgba as load, rgba_word_to_xrgb as convert};
 use crate::target::PhaseTarget;
@@ -27,12 +28,12 @@ pub(super) fn resolve(target: &PhaseTarget, rows: Rows<'_>, hole: &Hole, tick: u
     let at = |x: u32, y: u32| (y as usize - first) * width + x as usize;
     let mut written = 0u64;
     for by in by0..by1 {
-        let (full, border) = hole_spans(hole, n, by);
+        let (full, border) = hole_spans(hole, lattice, by);
         let src = &target.data()[by as usize * stride..(by as usize + 1) * stride];
         for bx in bx0..bx1 {
             let s = convert(load(&src[bx as usize * 4..bx as usize * 4 + 4]));
-            let whole =
-                full.contains(&bx) || (border.contains(&bx) && writes_block(hole, n, bx, by, tick));
+            let whole = full.contains(&bx)
+                || (border.contains(&bx) && writes_block(hole, lattice, bx, by, tick));
             let (x0, y0) = lattice.block_origin(bx, by);
             if whole {
                 for y in y0.max(rect.y0)..(y0 + n).min(rect.y1) {
@@ -55,27 +56,24 @@ pub(super) fn resolve(target: &PhaseTarget, rows: Rows<'_>, hole: &Hole, tick: u
 
 /// For block row `by`: the blocks whose centre is inside the hole, and those in its border
 /// band (a superset, tested one by one), as ranges of block columns.
-fn hole_spans(hole: &Hole, n: u32, by: u32) -> (std::ops::Range<u32>, std::ops::Range<u32>) {
-    let half = n as f32 / 2.0;
-    let dy = (by * n) as f32 + half - hole.centre.1;
+fn hole_spans(
+    hole: &Hole,
+    lattice: Lattice,
+    by: u32,
+) -> (std::ops::Range<u32>, std::ops::Range<u32>) {
+    let dy = lattice.block_centre(by) - hole.centre.1;
     let span = |radius: f32| {
         let reach2 = radius * radius - dy * dy;
         if !(reach2 >= 0.0 && hole.centre.0.is_finite()) {
             return 0..0;
         }
         let reach = reach2.sqrt();
-        // Block centres bx * n + half within centre.x ± reach.
-        let lo = ((hole.centre.0 - reach - half) / n as f32).ceil().max(0.0);
-        let hi = ((hole.centre.0 + reach - half) / n as f32).floor() + 1.0;
-        if hi <= lo || hi.is_nan() {
-            return 0..0;
-        }
-        lo as u32..hi.min(u32::MAX as f32) as u32
+        lattice.blocks_centred_in(hole.centre.0 - reach, hole.centre.0 + reach)
     };
     // The inner span is shrunk by a hair, so rounding never puts a border block inside;
     // writes_block decides those exactly.
     let inner = span(hole.radius - 1e-3);
-    let outer = span(hole.radius + border_width(hole, n) + 1.0);
+    let outer = span(hole.radius + border_width(hole, lattice.n()) + 1.0);
     (inner, outer)
 }
 
@@ -87,9 +85,8 @@ fn border_width(hole: &Hole, n: u32) -> f32 {
 /// Whether block `(bx, by)`'s sample writes the whole block at `tick`: always inside the
 /// hole; in the border with a probability that falls from 1 at the circle to 0 at the
 /// border's outer edge, drawn from the seed, the block and the tick.
-fn writes_block(hole: &Hole, n: u32, bx: u32, by: u32, tick: u64) -> bool {
-    let half = n as f32 / 2.0;
-    let (cx, cy) = ((bx * n) as f32 + half, (by * n) as f32 + half);
+fn writes_block(hole: &Hole, lattice: Lattice, bx: u32, by: u32, tick: u64) -> bool {
+    let (cx, cy) = (lattice.block_centre(bx), lattice.block_centre(by));
     let d = ((cx - hole.centre.0).powi(2) + (cy - hole.centre.1).powi(2)).sqrt();
     if !(d.is_finite() && hole.radius.is_finite()) {
         return false;
@@ -97,7 +94,7 @@ fn writes_block(hole: &Hole, n: u32, bx: u32, by: u32, tick: u64) -> bool {
     if d <= hole.radius {
         return true;
     }
-    let band = border_width(hole, n);
+    let band = border_width(hole, lattice.n());
     if d >= hole.radius + band {
         return false;
     }

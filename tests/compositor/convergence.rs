@@ -91,11 +91,50 @@ fn antialiased_still_scene_converges_close_to_full_redraw() {
     }
 }
 
+/// The oracle for tiny-skia content is tiny-skia itself, as Skia's PNGs are for tiny-skia's
+/// own tests: every built-in scene's full redraw (n = 1, one tick) is byte for byte what its
+/// recording gives played with tiny-skia's own calls into a plain `Pixmap` cleared to the
+/// scene's background, in the display's `0x00RRGGBB` (premultiplied channels, as over black).
 #[test]
-fn full_redraw_is_exact_after_one_tick() {
-    let full = full_render(true);
-    let frames = run_still(1, true, 1);
-    assert_eq!(frames[0], full);
+fn full_redraw_of_every_builtin_scene_is_plain_tiny_skias_render() {
+    let names = scenes::BUILTIN.iter().copied().chain(["dashboard"]);
+    for name in names {
+        for anti_alias in [true, false] {
+            for (w, h, time) in [(320, 200, 0u64), (321, 199, 7)] {
+                let options = SceneOptions {
+                    anti_alias,
+                    ..SceneOptions::default()
+                };
+                let mut scene = scenes::builtin(name, options).unwrap();
+                let background = scene.background();
+                let display = size(w, h);
+                let mut pixmap = frameless::tiny_skia::Pixmap::new(w, h).unwrap();
+                for px in pixmap.data_mut().chunks_exact_mut(4) {
+                    px.copy_from_slice(&background);
+                }
+                let recording = scene.record(display, time as f64).expect("scenes record");
+                assert!(recording.play_into_pixmap(&mut pixmap.as_mut()));
+                drop(recording);
+                let want: Vec<u32> = pixmap
+                    .data()
+                    .chunks_exact(4)
+                    .map(|p| u32::from(p[0]) << 16 | u32::from(p[1]) << 8 | u32::from(p[2]))
+                    .collect();
+                let settings = Settings::new(Grid::FULL).with_background(background);
+                let mut c = Compositor::starting_at_tick(display, settings, time);
+                scenes::tick(&mut c, scene.as_mut());
+                let off = want
+                    .iter()
+                    .zip(c.display().pixels())
+                    .filter(|(a, b)| a != b)
+                    .count();
+                assert_eq!(
+                    off, 0,
+                    "{name}, anti-aliasing {anti_alias}, {w}x{h} at tick {time}: {off} pixels off"
+                );
+            }
+        }
+    }
 }
 
 /// Paints every phase pixel with a colour unique to the tick, so the display shows which tick

@@ -3,7 +3,7 @@
 //!
 //! `PROPTEST_CASES=2000 cargo test --release --test stability` runs longer.
 
-use frameless::testing::{RgbaImage, diff};
+use frameless::testing::RgbaImage;
 use frameless::tiny_skia::{FillRule, Paint, PathBuilder, Rect, Stroke, Transform};
 use frameless::{Compositor, Grid, PhaseTarget, Settings, Size};
 use proptest::prelude::*;
@@ -95,17 +95,25 @@ fn flip_distance(n: u32) -> f64 {
 }
 
 /// Where an aliased polygon's converged display differs from full redraw, the pixel centre is
-/// within rounding distance of an edge. Returns the largest distance seen.
+/// within rounding distance of an edge. Returns the largest distance seen. `error` display
+/// pixels are added to both coordinates of every point in the phases only: a phase transform
+/// that far off, for showing that the property catches one.
 fn residual_only_at_edges(
     w: u32,
     h: u32,
     n: u32,
     points: &[(f32, f32)],
+    error: f32,
 ) -> Result<f64, TestCaseError> {
     let size = Size::new(w, h).unwrap();
     let paint = |t: &mut PhaseTarget| polygon_paint(t, points, false);
+    let moved: Vec<(f32, f32)> = points
+        .iter()
+        .map(|&(x, y)| (x + error, y + error))
+        .collect();
+    let off = |t: &mut PhaseTarget| polygon_paint(t, &moved, false);
     let full = converge(size, 1, 1, &paint);
-    let frameless = converge(size, n, n * n, &paint);
+    let frameless = converge(size, n, n * n, &off);
     let mut worst = 0.0f64;
     for y in 0..h {
         for x in 0..w {
@@ -158,7 +166,7 @@ proptest! {
         n in 2u32..=4,
         points in prop::collection::vec((-10.0f32..80.0, -10.0f32..60.0), 3..8),
     ) {
-        residual_only_at_edges(w, h, n, &points)?;
+        residual_only_at_edges(w, h, n, &points, 0.0)?;
     }
 
     #[test]
@@ -227,27 +235,20 @@ proptest! {
     }
 }
 
+/// The edge property above guards the phase transform: a transform off by half a display
+/// pixel (the `(n-1)/2` centring left out is that at n = 2) must fail it, and so must a
+/// quarter pixel. Without the error, a concrete polygon's worst residual sits inside the bound.
 #[test]
-fn flip_distance_is_not_loose() {
-    // The property above would hide a real offset error if its bound were generous. A
-    // half-pixel phase error moves edges by 0.25 px or more; the bound stays far below.
-    for n in 2..=4 {
-        assert!(flip_distance(n) <= 0.125, "n = {n}");
-    }
-    // And a concrete polygon's worst residual sits inside it.
+fn the_edge_property_fails_for_a_phase_error_of_a_quarter_pixel_or_more() {
     let points = [(3.3, 2.1), (57.9, 9.7), (31.2, 44.6), (8.8, 30.05)];
     for n in 2..=4 {
-        let worst = residual_only_at_edges(64, 48, n, &points).unwrap();
+        let worst = residual_only_at_edges(64, 48, n, &points, 0.0).unwrap();
         assert!(worst <= flip_distance(n), "n = {n}: {worst}");
+        for error in [0.5, 0.25] {
+            assert!(
+                residual_only_at_edges(64, 48, n, &points, error).is_err(),
+                "n = {n}: a phase error of {error} px passes the edge property"
+            );
+        }
     }
-}
-
-#[test]
-fn diff_reports_identical_for_identical_renders() {
-    let size = Size::new(20, 10).unwrap();
-    let paint =
-        |t: &mut PhaseTarget| polygon_paint(t, &[(1.0, 1.0), (18.0, 2.0), (9.0, 9.0)], true);
-    let a = converge(size, 2, 4, &paint);
-    let b = converge(size, 2, 4, &paint);
-    assert!(diff::compare(&a, &b).unwrap().is_identical());
 }
