@@ -4,6 +4,7 @@
 mod recorded;
 mod tick;
 
+use crate::budget::{Budget, CostModel};
 use crate::damage::Damage;
 use crate::display::DisplayImage;
 use crate::error::Error;
@@ -79,6 +80,8 @@ pub struct Compositor {
     /// Phase images and full-resolution images that a shared painter paints into at once,
     /// one a thread.
     scratch: (Vec<PhaseTarget>, Vec<PhaseTarget>),
+    /// What each painter cost per pixel and per call in recent ticks, for a time budget.
+    costs: CostModel,
 }
 
 impl Compositor {
@@ -107,6 +110,7 @@ impl Compositor {
             #[cfg(feature = "tiny-skia")]
             recorded: None,
             scratch: (Vec::new(), Vec::new()),
+            costs: CostModel::default(),
         };
         c.prepare_full_target();
         c.apply_variant();
@@ -264,15 +268,25 @@ impl Compositor {
     /// setter does: [`set_grid`](Compositor::set_grid),
     /// [`set_variant`](Compositor::set_variant),
     /// [`set_damage_tracking`](Compositor::set_damage_tracking),
-    /// [`set_refinement`](Compositor::set_refinement) and
-    /// [`set_background`](Compositor::set_background). Settings that are the same change
-    /// nothing.
+    /// [`set_refinement`](Compositor::set_refinement),
+    /// [`set_background`](Compositor::set_background) and
+    /// [`set_budget`](Compositor::set_budget). Settings that are the same change nothing.
     pub fn set_settings(&mut self, settings: Settings) {
+        self.set_budget(settings.budget);
         self.set_grid(settings.grid);
         self.set_variant(settings.variant);
         self.set_damage_tracking(settings.damage_tracking);
         self.set_refinement(settings.refinement);
         self.set_background(settings.background);
+    }
+
+    /// Changes the budget from the next tick on (`None`: the plain method at the grid); see
+    /// [`Budget`]. What tiles owe is kept.
+    pub fn set_budget(&mut self, budget: Option<Budget>) {
+        self.settings = match budget {
+            Some(b) => self.settings.with_budget(b),
+            None => self.settings.without_budget(),
+        };
     }
 
     /// Switches to another grid. The next tick fills every block of the new grid and starts

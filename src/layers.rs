@@ -5,7 +5,7 @@ use std::path::Path;
 
 /// The modules from the ground up; one line's modules do not import each other.
 const LAYERS: &[&[&str]] = &[
-    &["error", "pixel", "bands"],
+    &["error", "pixel", "bands", "budget"],
     &["geometry"],
     &["grid"],
     &["display", "damage", "permutations"],

@@ -17,7 +17,8 @@
 //! there is no circle (modules on one line do not import each other; a unit test in
 //! `src/layers.rs` reads every import, `use` groups across lines and `super::` paths included,
 //! and checks it against this list):
-//! 1. `error`, `pixel` (formats), `bands` (work cut into jobs and handed to threads)
+//! 1. `error`, `pixel` (formats), `bands` (work cut into jobs and handed to threads),
+//!    `budget` (what a tick may spend, and what painting costs)
 //! 2. `geometry` (sizes, rectangles), then `grid` (blocks, phases and where they lie)
 //! 3. `display`, `damage` (what changed), `permutations` (the randomized grid's sample in
 //!    each block)
@@ -84,6 +85,7 @@
 )]
 
 mod bands;
+mod budget;
 mod compositor;
 mod damage;
 mod display;
@@ -113,6 +115,7 @@ pub mod variant;
 #[cfg(feature = "offscreen")]
 pub mod window;
 
+pub use budget::Budget;
 pub use compositor::Compositor;
 pub use damage::Damage;
 pub use display::DisplayImage;

@@ -1,6 +1,7 @@
 //! Settings: how a compositor renders (grid, background, damage tracking, refinement,
-//! variant).
+//! variant, budget).
 
+use crate::budget::Budget;
 use crate::grid::Grid;
 use crate::pixel::Rgba;
 use crate::variant::Variant;
@@ -13,6 +14,7 @@ pub struct Settings {
     pub(crate) damage_tracking: bool,
     pub(crate) refinement: bool,
     pub(crate) variant: Variant,
+    pub(crate) budget: Option<Budget>,
 }
 
 impl Settings {
@@ -53,6 +55,24 @@ impl Settings {
     /// The paper's mapping from phase image to display. Default: [`Variant::Regular`].
     pub fn variant(&self) -> Variant {
         self.variant
+    }
+
+    /// What a tick may spend on rendering damaged tiles at full resolution beyond the grid's
+    /// phase, or `None` for the plain method at the grid. Default: `None`.
+    pub fn budget(&self) -> Option<Budget> {
+        self.budget
+    }
+
+    /// Sets the budget; see [`Budget`]. A budget of zero is the same as none.
+    pub fn with_budget(mut self, budget: Budget) -> Settings {
+        self.budget = (!budget.is_zero()).then_some(budget);
+        self
+    }
+
+    /// Takes the budget away: the plain method at the grid.
+    pub fn without_budget(mut self) -> Settings {
+        self.budget = None;
+        self
     }
 
     /// Sets the variant; see [`Settings::variant`].
@@ -103,6 +123,7 @@ impl Default for Settings {
             damage_tracking: false,
             refinement: true,
             variant: Variant::Regular,
+            budget: None,
         }
     }
 }

@@ -6,6 +6,7 @@
 //! exactly what full redraw shows; then it costs nothing until new damage. A crisp tile owes
 //! a full-resolution render as soon as it is damaged, and no phases.
 
+use crate::budget::Cost;
 use crate::geometry::{PixelRect, Size};
 use crate::grid::{Grid, Phase};
 use crate::plan::{Region, Treatment};
@@ -25,7 +26,7 @@ pub(crate) const REFINE_PATIENCE: u64 = 32;
 const REFINE_SHARE: (u64, u64) = (1, 2);
 /// More rectangles than this in one treatment are painted as their bounding box: each
 /// rectangle is one painter call.
-const MAX_RECTS: usize = 24;
+pub(crate) const MAX_RECTS: usize = 24;
 
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 struct Tile {
@@ -37,6 +38,8 @@ struct Tile {
     full_now: bool,
     /// Damage makes it crisp instead of blurred.
     crisp: bool,
+    /// The tick it was last damaged before (the number of the first tick to plan for it).
+    damaged_at: u64,
 }
 
 /// The per-tile state of one display.
@@ -56,6 +59,12 @@ pub(crate) struct Tiles {
     marks: Vec<bool>,
     /// Scratch: the tiles rendered at full resolution this tick.
     full: Vec<bool>,
+    /// Scratch: the tiles a budget may take, in the order it takes them.
+    candidates: Vec<u32>,
+    /// Scratch: prefix sums of the phase pixels and tiles a tick paints (see `spend`).
+    phase_sums: Vec<(u64, u64)>,
+    /// The number of the next tick to plan: what damage is stamped with.
+    now: u64,
 }
 
 impl Tiles {
@@ -71,6 +80,9 @@ impl Tiles {
             refine_continues: false,
             marks: Vec::new(),
             full: Vec::new(),
+            candidates: Vec::new(),
+            phase_sums: Vec::new(),
+            now: 0,
         };
         t.reset(size, grid);
         t
@@ -126,6 +138,7 @@ impl Tiles {
         for row in rows {
             for col in cols.clone() {
                 let t = &mut self.tiles[(row * self.cols + col) as usize];
+                t.damaged_at = self.now;
                 if t.crisp && self.grid.n() > 1 {
                     t.owed = 0;
                     t.refine = false;
@@ -181,30 +194,91 @@ impl Tiles {
     /// Plans tick `tick` at `phase` and records it as done: the regions it renders, in
     /// `regions` (cleared first). `fill`: the display was just reset, so the phase is written
     /// over whole blocks everywhere. `exact_painter`: the painter's phases converge to its
-    /// full-resolution render bit for bit, so nothing needs refining.
+    /// full-resolution render bit for bit, so nothing needs refining. `budget`: whether a
+    /// plan of that cost fits the tick's budget; with one, tiles that owe anything are taken
+    /// at full resolution while it lasts (see [`Budget`](crate::Budget)), after what the plan
+    /// without a budget does.
     pub(crate) fn plan(
         &mut self,
         tick: u64,
         phase: Phase,
         fill: bool,
         exact_painter: bool,
+        budget: Option<&dyn Fn(&Cost) -> bool>,
         regions: &mut Vec<Region>,
     ) {
         regions.clear();
+        self.now = tick.saturating_add(1);
         let bit = 1u16 << phase.index();
-        if fill {
+        let refining = if fill {
+            self.full.clear();
+            self.full.resize(self.tiles.len(), false);
+            None
+        } else {
+            Some(self.plan_refinement(tick))
+        };
+        if let Some(fits) = budget {
+            self.spend(fill, bit, fits);
+        }
+        let rest = if fill {
+            Treatment::Fill
+        } else {
+            Treatment::Phase
+        };
+        if fill && !self.full.contains(&true) {
+            // The plan without a budget: one fill of the whole display.
             regions.push(Region {
                 rect: PixelRect::of_size(self.size),
                 treatment: Treatment::Fill,
             });
-            for t in &mut self.tiles {
-                t.owed &= !bit;
-                if exact_painter && t.owed == 0 {
-                    t.refine = false;
-                }
+        } else {
+            self.marks.clear();
+            let phased = (self.tiles.iter().zip(&self.full))
+                .map(|(t, &f)| !f && (fill || t.owed & bit != 0));
+            self.marks.extend(phased);
+            for rect in self.rects_of_marks() {
+                regions.push(Region {
+                    rect,
+                    treatment: rest,
+                });
             }
-            return;
         }
+        self.marks.clear();
+        self.marks.extend_from_slice(&self.full);
+        for rect in self.rects_of_marks() {
+            regions.push(Region {
+                rect,
+                treatment: Treatment::Full,
+            });
+        }
+        for (t, &full) in self.tiles.iter_mut().zip(&self.full) {
+            if full {
+                *t = Tile {
+                    crisp: t.crisp,
+                    damaged_at: t.damaged_at,
+                    ..Tile::default()
+                };
+            } else {
+                t.owed &= !bit;
+            }
+            if exact_painter && t.owed == 0 {
+                // Its phases are the full-resolution render already.
+                t.refine = false;
+            }
+        }
+        // Refinement cut short goes on next tick; done, it waits for patience again.
+        if let Some((true, cut)) = refining {
+            self.refine_continues = cut;
+            if !cut {
+                self.refine_waiting_since = None;
+            }
+        }
+    }
+
+    /// Marks in `full` the tiles rendered at full resolution without a budget: the crisp
+    /// ones damaged, and on a refining tick those waiting for their refinement. Returns
+    /// whether the tick refines and whether its refinement was cut short.
+    fn plan_refinement(&mut self, tick: u64) -> (bool, bool) {
         let waiting = self.tiles.iter().any(|t| t.owed == 0 && t.refine);
         if !waiting {
             self.refine_waiting_since = None;
@@ -222,7 +296,7 @@ impl Tiles {
         // moving inside that box are rendered with them: shown sharp at this tick's time.
         let refine_all = waiting && (!moving || patience_over || self.refine_continues);
         let waits = |t: &Tile| t.owed == 0 && t.refine;
-        let budget = self.size.area() as u64 * REFINE_SHARE.0 / REFINE_SHARE.1;
+        let most = self.size.area() as u64 * REFINE_SHARE.0 / REFINE_SHARE.1;
         let mut bounds = PixelRect::default();
         let mut cut = false;
         for row in (0..self.rows).filter(|_| refine_all) {
@@ -236,7 +310,7 @@ impl Tiles {
                 .rect_of(first as u32, row)
                 .union(&self.rect_of(last as u32, row));
             let grown = bounds.union(&span);
-            if !bounds.is_empty() && grown.area() > budget {
+            if !bounds.is_empty() && grown.area() > most {
                 cut = true;
                 break;
             }
@@ -249,47 +323,97 @@ impl Tiles {
             self.full
                 .push(t.full_now || (inside && (t.refine || t.owed != 0)));
         }
-        self.marks.clear();
-        self.marks.extend_from_slice(&self.full);
-        let full_rects = self.rects_of_marks();
-        self.marks.clear();
-        let phase_marks =
-            (self.tiles.iter().zip(&self.full)).map(|(t, &f)| !f && t.owed & bit != 0);
-        self.marks.extend(phase_marks);
-        let phase_rects = self.rects_of_marks();
-        for rect in phase_rects {
-            regions.push(Region {
-                rect,
-                treatment: Treatment::Phase,
-            });
-        }
-        for rect in full_rects {
-            regions.push(Region {
-                rect,
-                treatment: Treatment::Full,
-            });
-        }
-        for (t, &full) in self.tiles.iter_mut().zip(&self.full) {
-            if full {
-                *t = Tile {
-                    crisp: t.crisp,
-                    ..Tile::default()
+        (refine_all, cut)
+    }
+
+    /// Takes more tiles at full resolution (marks them in `full`) while `fits` says the plan
+    /// still fits the budget: every tile that owes anything is a candidate, the most recently
+    /// damaged first, then those owing the most phases, then those owing only their
+    /// refinement (each group in raster order). A candidate that does not fit is passed over
+    /// for the next, which may. The full-resolution tiles are painted as their bounding box,
+    /// so every candidate inside it is taken with it, and its phase pixels are saved.
+    fn spend(&mut self, fill: bool, bit: u16, fits: &dyn Fn(&Cost) -> bool) {
+        let owes = |t: &Tile| fill || t.owed != 0 || t.refine;
+        let phased = |t: &Tile| fill || t.owed & bit != 0;
+        let lattice = crate::grid::Lattice::new(self.grid, self.grid.phase(0));
+        // Prefix sums over the tile grid of the phase pixels and tiles the phase paints
+        // now: the phase work that a bounding box of full-resolution tiles saves, at once.
+        let (cols, rows) = (self.cols as usize, self.rows as usize);
+        let mut sums = std::mem::take(&mut self.phase_sums);
+        sums.clear();
+        sums.resize((cols + 1) * (rows + 1), (0, 0));
+        let mut bounds: Option<(u32, u32, u32, u32)> = None; // tile columns and rows, end excluded
+        for row in 0..rows {
+            for col in 0..cols {
+                let i = row * cols + col;
+                let (t, full) = (&self.tiles[i], self.full[i]);
+                let here = if !full && phased(t) {
+                    (lattice.blocks_in(&self.rect_of(col as u32, row as u32)), 1)
+                } else {
+                    (0, 0)
                 };
-            } else {
-                t.owed &= !bit;
-            }
-            if exact_painter && t.owed == 0 {
-                // Its phases are the full-resolution render already.
-                t.refine = false;
-            }
-        }
-        // Refinement cut short goes on next tick; done, it waits for patience again.
-        if refine_all {
-            self.refine_continues = cut;
-            if !cut {
-                self.refine_waiting_since = None;
+                if full {
+                    bounds = Some(grow(bounds, col as u32, row as u32));
+                }
+                let at = |r: usize, c: usize| sums[r * (cols + 1) + c];
+                let (up, left, corner) = (at(row, col + 1), at(row + 1, col), at(row, col));
+                sums[(row + 1) * (cols + 1) + col + 1] = (
+                    here.0 + up.0 + left.0 - corner.0,
+                    here.1 + up.1 + left.1 - corner.1,
+                );
             }
         }
+        let mut candidates = std::mem::take(&mut self.candidates);
+        candidates.clear();
+        candidates.extend(
+            (0..self.tiles.len() as u32)
+                .filter(|&i| !self.full[i as usize] && owes(&self.tiles[i as usize])),
+        );
+        candidates.sort_by_key(|&i| {
+            let t = &self.tiles[i as usize];
+            let phases = if fill { 16 } else { t.owed.count_ones() };
+            (
+                std::cmp::Reverse(t.damaged_at),
+                std::cmp::Reverse(phases),
+                i,
+            )
+        });
+        let total = sums[(rows + 1) * (cols + 1) - 1];
+        let cost_of = |b: (u32, u32, u32, u32)| {
+            let (c0, c1, r0, r1) = (b.0 as usize, b.1 as usize, b.2 as usize, b.3 as usize);
+            let at = |r: usize, c: usize| sums[r * (cols + 1) + c];
+            let inside = (
+                at(r1, c1).0 + at(r0, c0).0 - at(r0, c1).0 - at(r1, c0).0,
+                at(r1, c1).1 + at(r0, c0).1 - at(r0, c1).1 - at(r1, c0).1,
+            );
+            let pixels = self
+                .rect_of(b.0, b.2)
+                .union(&self.rect_of(b.1 - 1, b.3 - 1))
+                .area();
+            Cost {
+                full_pixels: pixels,
+                phase_pixels: total.0 - inside.0,
+                phase_calls: (total.1 - inside.1).min(MAX_RECTS as u64),
+            }
+        };
+        // Today's plan is kept as it is unless the budget takes something beyond it.
+        let planned = bounds;
+        for &i in &candidates {
+            let grown = grow(bounds, i % self.cols, i / self.cols);
+            if bounds != Some(grown) && fits(&cost_of(grown)) {
+                bounds = Some(grown);
+            }
+        }
+        if let Some((c0, c1, r0, r1)) = bounds.filter(|_| bounds != planned) {
+            for &i in &candidates {
+                let (col, row) = (i % self.cols, i / self.cols);
+                if (c0..c1).contains(&col) && (r0..r1).contains(&row) {
+                    self.full[i as usize] = true;
+                }
+            }
+        }
+        self.candidates = candidates;
+        self.phase_sums = sums;
     }
 
     /// The marked tiles as few rectangles: runs along each tile row, merged with the same run
@@ -329,6 +453,15 @@ impl Tiles {
     }
 }
 
+/// The tile rectangle `(col0, col1, row0, row1)` (ends excluded) grown to hold tile
+/// `(col, row)`.
+fn grow(bounds: Option<(u32, u32, u32, u32)>, col: u32, row: u32) -> (u32, u32, u32, u32) {
+    match bounds {
+        None => (col, col + 1, row, row + 1),
+        Some((c0, c1, r0, r1)) => (c0.min(col), c1.max(col + 1), r0.min(row), r1.max(row + 1)),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -336,7 +469,7 @@ mod tests {
     fn plan(tiles: &mut Tiles, tick: u64, fill: bool) -> Vec<Region> {
         let mut regions = Vec::new();
         let phase = tiles.grid.phase(tick as u32);
-        tiles.plan(tick, phase, fill, false, &mut regions);
+        tiles.plan(tick, phase, fill, false, None, &mut regions);
         regions
     }
 
@@ -393,6 +526,7 @@ mod tests {
             Grid::new(3).unwrap().phase(0),
             false,
             false,
+            None,
             &mut regions,
         );
         let covered: u64 = regions.iter().map(|r| r.rect.area()).sum();

@@ -2,7 +2,10 @@
 //! paint and resolve the phase regions (or, for full redraw by a painter that writes the
 //! display's own format, paint straight into the display).
 
+use std::time::{Duration, Instant};
+
 use super::{Compositor, full_target};
+use crate::budget::{Budget, Cost};
 use crate::geometry::PixelRect;
 use crate::grid::Grid;
 use crate::paint::regions::{paint_apart, paint_full_in_bands};
@@ -22,20 +25,29 @@ impl Compositor {
         shared: Option<Shared<'_>>,
     ) -> TickReport {
         let caps = painter.capabilities();
-        let (mut report, regions) = self.plan_tick(caps);
+        // A painter's costs are learnt apart from other painters' (a closure is a type).
+        let painter_key = std::any::type_name::<P>();
+        let (mut report, regions) = self.plan_tick(caps, painter_key);
         if self.paints_into_display(caps, &regions) {
             self.paint_display(painter, &mut report);
         } else {
             self.target.set_phase(report.tick, report.phase);
-            self.paint_full_resolution(painter, shared, &regions, &mut report);
-            self.paint_and_resolve(painter, shared, &regions, &mut report);
+            let full = self.paint_full_resolution(painter, shared, &regions, &mut report);
+            let phases = self.paint_and_resolve(painter, shared, &regions, &mut report);
+            self.learn_costs(painter_key, &regions, full + phases.0, phases.1);
         }
         self.keep_plan(report.tick, report.phase, regions);
         report
     }
 
-    /// Planning: the next phase, and the regions that the tiles owe this tick.
-    fn plan_tick(&mut self, caps: Capabilities) -> (TickReport, Vec<Region>) {
+    /// Planning: the next phase, and the regions that the tiles owe this tick, with what the
+    /// budget takes at full resolution besides (predicted from `painter`'s costs for a time
+    /// budget).
+    fn plan_tick(
+        &mut self,
+        caps: Capabilities,
+        painter: &'static str,
+    ) -> (TickReport, Vec<Region>) {
         let tick = self.schedule.ticks();
         let phase = self.schedule.advance();
         if !self.settings.damage_tracking {
@@ -51,7 +63,18 @@ impl Compositor {
                 Variant::Random { .. } => caps.samples_where_resolved,
                 _ => false,
             };
-        self.tiles.plan(tick, phase, fill, exact, &mut regions);
+        let budget = self.settings.budget;
+        let costs = *self.costs.of(painter);
+        let fits = |cost: &Cost| match budget {
+            Some(Budget::Pixels(most)) => cost.full_pixels + cost.phase_pixels <= most,
+            Some(Budget::Time(most)) => costs
+                .predict(cost)
+                .is_some_and(|seconds| seconds <= most.as_secs_f64()),
+            None => false,
+        };
+        let spend = budget.map(|_| &fits as &dyn Fn(&Cost) -> bool);
+        self.tiles
+            .plan(tick, phase, fill, exact, spend, &mut regions);
         let mode = if fill {
             ResolveMode::Fill
         } else {
@@ -99,20 +122,20 @@ impl Compositor {
     /// bounding box into the full-resolution image: one painting of the scene, never more
     /// than a full redraw. Only the regions themselves are copied, by
     /// [`paint_and_resolve`](Compositor::paint_and_resolve).
+    ///
+    /// Returns the time it took.
     fn paint_full_resolution<P: PhasePainter + ?Sized>(
         &mut self,
         painter: &mut P,
         shared: Option<Shared<'_>>,
         regions: &[Region],
         report: &mut TickReport,
-    ) {
-        let bounds = regions
-            .iter()
-            .filter(|r| r.treatment == Treatment::Full)
-            .fold(PixelRect::default(), |acc, r| acc.union(&r.rect));
+    ) -> Duration {
+        let bounds = full_bounds(regions);
         if bounds.is_empty() {
-            return;
+            return Duration::ZERO;
         }
+        let start = Instant::now();
         let (size, background) = (self.display.size(), self.settings.background);
         let full = self
             .full
@@ -129,17 +152,22 @@ impl Compositor {
         report.paint_calls += 1;
         report.painted_pixels += bounds.area();
         report.refined = true;
+        start.elapsed()
     }
 
     /// Each region in turn: a phase region is painted (a shared painter's all at once,
     /// beforehand) and resolved into the display; a full-resolution one is copied in.
+    ///
+    /// Returns the time the full-resolution copies took and the time the phase regions took.
     fn paint_and_resolve<P: PhasePainter + ?Sized>(
         &mut self,
         painter: &mut P,
         shared: Option<Shared<'_>>,
         regions: &[Region],
         report: &mut TickReport,
-    ) {
+    ) -> (Duration, Duration) {
+        let start = Instant::now();
+        let mut copying = Duration::ZERO;
         let background = self.settings.background;
         let phased: Vec<PixelRect> = match shared {
             Some(_) if crate::bands::threads() > 1 => regions
@@ -164,12 +192,14 @@ impl Compositor {
         for region in regions {
             let rect = region.rect;
             let Some(mode) = ResolveMode::of(region.treatment) else {
+                let copy = Instant::now();
                 let full = self
                     .full
                     .as_ref()
                     .expect("painted by paint_full_resolution");
                 report.resolved_pixels += copy_full(full, &mut self.display, rect);
                 self.presents.record(rect, None);
+                copying += copy.elapsed();
                 continue;
             };
             match painted_apart.next() {
@@ -187,5 +217,34 @@ impl Compositor {
             report.resolved_pixels += written;
             self.presents.record(rect, as_phase.then_some(report.phase));
         }
+        (copying, start.elapsed().saturating_sub(copying))
     }
+
+    /// Takes what this tick's full-resolution and phase work cost into `painter`'s cost fits.
+    fn learn_costs(
+        &mut self,
+        painter: &'static str,
+        regions: &[Region],
+        full: Duration,
+        phases: Duration,
+    ) {
+        let lattice = self.target.lattice();
+        let (mut pixels, mut calls) = (0, 0);
+        for region in regions.iter().filter(|r| r.treatment != Treatment::Full) {
+            pixels += lattice.blocks_in(&region.rect);
+            calls += 1;
+        }
+        let costs = self.costs.of(painter);
+        costs.phase.observe(pixels, calls, phases.as_secs_f64());
+        let bounds = full_bounds(regions);
+        costs.full.observe(bounds.area(), 1, full.as_secs_f64());
+    }
+}
+
+/// The bounding box of the full-resolution regions: what is painted for them.
+fn full_bounds(regions: &[Region]) -> PixelRect {
+    regions
+        .iter()
+        .filter(|r| r.treatment == Treatment::Full)
+        .fold(PixelRect::default(), |acc, r| acc.union(&r.rect))
 }

@@ -23,6 +23,7 @@ mod egui_scene;
 mod svg;
 
 mod auto_damage;
+mod budget;
 mod convergence;
 mod damage;
 mod threads;

@@ -1,0 +1,206 @@
+//! The budget: how much a tick may spend on rendering at full resolution, and the cost model
+//! that predicts what a plan costs from what the painter just cost.
+
+use std::time::Duration;
+
+/// What a tick may spend on painting and resolving, for
+/// [`Settings::with_budget`](crate::Settings::with_budget).
+///
+/// Each tick the planner first plans what today's method does at the grid (the phases owed,
+/// the refinement due; that is never dropped and is paid first), then spends what the budget
+/// has left on rendering damaged tiles at full resolution instead: crisp and exact at once,
+/// with no blur and no fade. Where everything fits, the tick shows exactly what full redraw
+/// shows; where nothing beyond the phase fits, it is the plain method at the grid. The order
+/// in which tiles are taken when the budget runs short is what a person looks at first: the
+/// tiles damaged most recently (where things move now), then those that owe the most phases
+/// (the stalest pixels), then those that owe only their refinement.
+///
+/// A budget of zero is the same as none.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[non_exhaustive]
+pub enum Budget {
+    /// Time per tick for painting and resolving, predicted from what the painter cost in the
+    /// recent ticks (per pixel and per call, for each painter and each treatment); a wrong
+    /// prediction is corrected in the next ticks. The choice depends on the machine's speed:
+    /// for tests, use [`Budget::Pixels`].
+    Time(Duration),
+    /// Pixels painted per tick (display pixels at full resolution, phase pixels in a phase),
+    /// the full-resolution tiles counted as their bounding box, which is what is painted:
+    /// the same choices on every machine and at every thread count, for screenshot tests and
+    /// benchmarks. At least the display's area, every tick is a full redraw.
+    Pixels(u64),
+}
+
+impl Budget {
+    /// True for a budget that allows nothing: the same as no budget.
+    pub fn is_zero(&self) -> bool {
+        match *self {
+            Budget::Time(t) => t.is_zero(),
+            Budget::Pixels(p) => p == 0,
+        }
+    }
+}
+
+/// What a tick's plan paints: its full-resolution bounding box and its phase pixels.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub(crate) struct Cost {
+    /// Display pixels of the full-resolution bounding box (0 for none).
+    pub(crate) full_pixels: u64,
+    /// Phase (and fill) pixels painted.
+    pub(crate) phase_pixels: u64,
+    /// Painter calls for the phase regions (tiles in a phase, merged into regions: at most
+    /// `MAX_RECTS`).
+    pub(crate) phase_calls: u64,
+}
+
+/// A painter's cost for one treatment, `seconds = per_pixel * pixels + per_call * calls`,
+/// fitted by least squares over the recent ticks, each tick's weight falling by [`FORGET`]
+/// with every newer one.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub(crate) struct LinearFit {
+    pp: f64,
+    pc: f64,
+    cc: f64,
+    pt: f64,
+    ct: f64,
+    samples: u32,
+}
+
+/// How much of the past a cost fit keeps per tick: about the last ten ticks count.
+const FORGET: f64 = 0.9;
+
+impl LinearFit {
+    /// Takes one tick's measurement: `pixels` painted in `calls` calls took `seconds`.
+    pub(crate) fn observe(&mut self, pixels: u64, calls: u64, seconds: f64) {
+        if pixels == 0 || !seconds.is_finite() || seconds < 0.0 {
+            return;
+        }
+        let (p, c) = (pixels as f64, calls as f64);
+        let f = FORGET;
+        self.pp = f * self.pp + p * p;
+        self.pc = f * self.pc + p * c;
+        self.cc = f * self.cc + c * c;
+        self.pt = f * self.pt + p * seconds;
+        self.ct = f * self.ct + c * seconds;
+        self.samples = self.samples.saturating_add(1);
+    }
+
+    /// `(per_pixel, per_call)` in seconds, or `None` before any measurement. Both are at
+    /// least zero: where the two-parameter fit is singular or gives a negative part, the cost
+    /// is taken as all per pixel.
+    pub(crate) fn rates(&self) -> Option<(f64, f64)> {
+        if self.samples == 0 || self.pp <= 0.0 {
+            return None;
+        }
+        let det = self.pp * self.cc - self.pc * self.pc;
+        if det > 1e-9 * self.pp * self.cc {
+            let a = (self.pt * self.cc - self.ct * self.pc) / det;
+            let b = (self.pp * self.ct - self.pc * self.pt) / det;
+            if a >= 0.0 && b >= 0.0 {
+                return Some((a, b));
+            }
+        }
+        Some(((self.pt / self.pp).max(0.0), 0.0))
+    }
+}
+
+/// One painter's cost fits, for each treatment.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub(crate) struct PainterCost {
+    /// Regions painted at full resolution (one call over their bounding box).
+    pub(crate) full: LinearFit,
+    /// Phase and fill regions.
+    pub(crate) phase: LinearFit,
+}
+
+impl PainterCost {
+    /// The predicted seconds of painting and resolving `cost`, or `None` before the phase
+    /// cost was ever measured. Until a full-resolution render has been measured, a display
+    /// pixel is taken to cost what a phase pixel does.
+    pub(crate) fn predict(&self, cost: &Cost) -> Option<f64> {
+        let phase = self.phase.rates()?;
+        let full = self.full.rates().unwrap_or(phase);
+        let full_calls = u64::from(cost.full_pixels > 0) as f64;
+        Some(
+            full.0 * cost.full_pixels as f64
+                + full.1 * full_calls
+                + phase.0 * cost.phase_pixels as f64
+                + phase.1 * cost.phase_calls as f64,
+        )
+    }
+}
+
+/// The cost fits of every painter a compositor has ticked with, by the painter's type name
+/// (a closure is a type of its own).
+#[derive(Clone, Debug, Default)]
+pub(crate) struct CostModel {
+    painters: Vec<(&'static str, PainterCost)>,
+}
+
+impl CostModel {
+    /// The fits of painter `key`, made empty when it is new.
+    pub(crate) fn of(&mut self, key: &'static str) -> &mut PainterCost {
+        let at = match self.painters.iter().position(|(k, _)| *k == key) {
+            Some(at) => at,
+            None => {
+                self.painters.push((key, PainterCost::default()));
+                self.painters.len() - 1
+            }
+        };
+        &mut self.painters[at].1
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_fit_finds_per_pixel_and_per_call_costs_and_follows_a_change() {
+        let mut fit = LinearFit::default();
+        assert_eq!(fit.rates(), None);
+        // 2 ns a pixel and 30 us a call, over varied ticks.
+        let truth = |p: u64, c: u64| 2e-9 * p as f64 + 30e-6 * c as f64;
+        for k in 0..40u64 {
+            let (p, c) = (10_000 + 7_919 * (k % 13), 1 + k % 5);
+            fit.observe(p, c, truth(p, c));
+        }
+        let (a, b) = fit.rates().unwrap();
+        assert!(
+            (a - 2e-9).abs() < 1e-12 && (b - 30e-6).abs() < 1e-8,
+            "{a} {b}"
+        );
+        // The painter gets twice as slow: within a few dozen ticks the fit says so.
+        for k in 0..60u64 {
+            let (p, c) = (10_000 + 7_919 * (k % 13), 1 + k % 5);
+            fit.observe(p, c, 2.0 * truth(p, c));
+        }
+        let (a, b) = fit.rates().unwrap();
+        assert!(
+            (a - 4e-9).abs() < 1e-11 && (b - 60e-6).abs() < 1e-7,
+            "{a} {b}"
+        );
+    }
+
+    #[test]
+    fn a_fit_with_one_call_a_tick_or_bad_times_stays_usable() {
+        let mut fit = LinearFit::default();
+        fit.observe(0, 1, 1.0);
+        fit.observe(100, 1, f64::NAN);
+        fit.observe(100, 1, -1.0);
+        assert_eq!(fit.rates(), None, "nothing usable was measured");
+        for _ in 0..5 {
+            fit.observe(1000, 1, 1e-3);
+        }
+        let (a, b) = fit.rates().unwrap();
+        assert!(a >= 0.0 && b >= 0.0);
+        let predicted = a * 1000.0 + b;
+        assert!((predicted - 1e-3).abs() < 1e-9, "{predicted}");
+    }
+
+    #[test]
+    fn zero_budgets_are_none() {
+        assert!(Budget::Pixels(0).is_zero() && Budget::Time(Duration::ZERO).is_zero());
+        assert!(!Budget::Pixels(1).is_zero());
+    }
+}
