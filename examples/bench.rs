@@ -55,6 +55,22 @@ struct Cli {
     /// against the regular grid and full redraw, in the same run.
     #[arg(long)]
     variants: bool,
+    /// With a budget: the grid of the budget's row where the budget runs out, 1 to 4, or auto
+    /// (the compositor picks it).
+    #[arg(long, default_value = "2", value_parser = cli::parse_grid_arg)]
+    grid: cli::GridArg,
+    /// A budget to time beside the fixed grids, in the same rounds: its row, and a last line
+    /// `budget T ms: p95 tick X ms, full redraw median F ms` for scripts.
+    #[command(flatten)]
+    budget: cli::BudgetArgs,
+}
+
+/// The `q` quantile of `times` in milliseconds (the one at or above it).
+fn percentile_ms(times: &[Duration], q: f64) -> f64 {
+    let mut ms: Vec<f64> = times.iter().map(|t| t.as_secs_f64() * 1e3).collect();
+    ms.sort_by(f64::total_cmp);
+    let at = ((ms.len() as f64 * q).ceil() as usize).clamp(1, ms.len()) - 1;
+    ms[at]
 }
 
 /// Ticks timed in a row per method and round.
@@ -79,11 +95,28 @@ fn run(cli: &Cli) -> Result<(), String> {
         .iter()
         .map(|&g| Compositor::new(size, Settings::new(g).with_background(scene.background())))
         .collect();
+    if cli.grid != cli::GridArg::Fixed(Grid::N2) && cli.budget.budget().is_none() {
+        return Err("--grid sets the budget's row: give --budget-ms or --budget-pixels".into());
+    }
+    // The budget's row: the same scene, every tile damaged every tick as in the other rows.
+    let budgeted = match cli.budget.budget() {
+        Some(_) => {
+            let settings = Settings::default().with_background(scene.background());
+            compositors.push(Compositor::new(size, cli.budget.apply(settings, cli.grid)?));
+            true
+        }
+        None => false,
+    };
 
     // Warm up, and check the workload: every method must converge to an image close to full
     // redraw, and that image must not be blank, or the timings below would measure nothing.
     for c in &mut compositors {
-        for _ in 0..2 * c.settings().grid().phase_count() {
+        // The budget's row learns its costs, and an automatic grid settles on its grid.
+        let warm = match c.settings().budget() {
+            Some(_) => 3 * frameless::AUTO_GRID_PATIENCE,
+            None => 2 * c.settings().grid().phase_count(),
+        };
+        for _ in 0..warm {
             scenes::tick(c, scene.as_mut());
         }
     }
@@ -109,7 +142,7 @@ fn run(cli: &Cli) -> Result<(), String> {
     }
 
     // Each round times every method once, so slow drifts of the machine hit all alike.
-    let mut ticks = vec![Vec::new(); grids.len()];
+    let mut ticks = vec![Vec::new(); compositors.len()];
     let mut resolves = vec![Vec::new(); grids.len()];
     let mut copies = Vec::new();
     let mut buffer = vec![0u32; size.area()];
@@ -195,6 +228,29 @@ fn run(cli: &Cli) -> Result<(), String> {
             },
         );
     }
+    let budget_line = budgeted.then(|| {
+        let c = compositors.last().expect("the budget's row");
+        let k = compositors.len() - 1;
+        let tick = cli::median_ms(&ticks[k]);
+        let p95 = percentile_ms(&ticks[k], 0.95);
+        let settings = c.settings();
+        let budget = settings.budget().expect("a budget");
+        let grid = match settings.auto_grid() {
+            true => format!("auto grid, at n={} now", settings.grid().n()),
+            false => format!("n={} where it runs out", settings.grid().n()),
+        };
+        println!(
+            "{:<18} {tick:>10.3} {:>8.2}x    (p95 {p95:.3} ms; {budget}, {grid})",
+            "budget",
+            full_tick / tick,
+        );
+        let spend = match budget {
+            frameless::Budget::Time(t) => format!("{} ms", t.as_secs_f64() * 1e3),
+            frameless::Budget::Pixels(p) => format!("{p} px"),
+            _ => unreachable!("the budgets the flags make"),
+        };
+        format!("budget {spend}: p95 tick {p95:.3} ms, full redraw median {full_tick:.3} ms")
+    });
     println!("copying the whole display once: {copy:.3} ms");
     if let Some(ui) = egui_scene::EguiUi::by_name(&cli.scene) {
         // The rasterizer on its own at full resolution, straight into 0x00RRGGBB words, as a
@@ -244,6 +300,10 @@ fn run(cli: &Cli) -> Result<(), String> {
     }
     if cli.variants {
         variant_table(cli, scene.as_mut(), size)?;
+    }
+    if let Some(line) = budget_line {
+        // Last, for scripts.
+        println!("{line}");
     }
     Ok(())
 }

@@ -11,7 +11,7 @@ use clap::Parser;
 use frameless::testing::scenes::{self, Scene, SceneOptions};
 use frameless::testing::{RgbaImage, diff};
 use frameless::variant::{Hole, HoleMode, TemporalFilter};
-use frameless::{Compositor, Grid, Settings, Size, Variant};
+use frameless::{Compositor, Settings, Size, Variant};
 
 #[path = "common/cli.rs"]
 #[allow(dead_code, reason = "shared by the examples, each uses a part")]
@@ -49,9 +49,12 @@ struct Cli {
     /// 480x270 for the others.
     #[arg(long, value_parser = cli::parse_size)]
     size: Option<Size>,
-    /// Grid size n: each tick renders 1/n^2 of the pixels (1 = full redraw).
-    #[arg(long, default_value_t = 2, value_parser = parse_grid)]
-    grid: u32,
+    /// Grid size n: each tick renders 1/n^2 of the pixels (1 = full redraw), or auto: the
+    /// grid that keeps to the budget (needs --budget-ms or --budget-pixels).
+    #[arg(long, default_value = "2", value_parser = cli::parse_grid_arg)]
+    grid: cli::GridArg,
+    #[command(flatten)]
+    budget: cli::BudgetArgs,
     /// Number of ticks to render.
     #[arg(long, default_value_t = 8, value_parser = clap::value_parser!(u32).range(1..=100_000))]
     ticks: u32,
@@ -187,13 +190,6 @@ fn variant(cli: &Cli, size: Size) -> Result<Variant, String> {
     })
 }
 
-fn parse_grid(s: &str) -> Result<u32, String> {
-    let n = s
-        .parse::<u32>()
-        .map_err(|_| format!("'{s}' is not a whole number"))?;
-    Grid::new(n).map(|g| g.n()).map_err(|e| e.to_string())
-}
-
 fn parse_velocity(s: &str) -> Result<(f32, f32), String> {
     let (x, y) = s
         .split_once(',')
@@ -295,13 +291,13 @@ fn run(cli: Cli) -> Result<(), Failure> {
                 .into(),
         ));
     }
-    let grid = Grid::new(cli.grid).map_err(|e| usage(e.to_string()))?;
     let variant = variant(&cli, size).map_err(usage)?;
-    let settings = Settings::new(grid)
+    let settings = Settings::default()
         .with_variant(variant)
         .with_background(scene.background())
         .with_damage_tracking(cli.damage.is_some())
         .with_refinement(!cli.no_refine);
+    let settings = cli.budget.apply(settings, cli.grid).map_err(usage)?;
 
     // Every output is checked before the first tick: a bad path fails now, not after
     // thousands of PNGs.
@@ -365,12 +361,16 @@ fn run(cli: Cli) -> Result<(), Failure> {
         write_gif(&path, file, &frames).map_err(Failure::Run)?;
     }
     println!(
-        "wrote {} tick{} of {}x{} at n = {} to {}",
+        "wrote {} tick{} of {}x{} at n = {}{} to {}",
         cli.ticks,
         if cli.ticks == 1 { "" } else { "s" },
         size.width(),
         size.height(),
-        grid.n(),
+        compositor.settings().grid().n(),
+        match settings.budget() {
+            Some(b) => format!(" (auto: {}) with a budget of {b}", settings.auto_grid()),
+            None => String::new(),
+        },
         cli.out.display()
     );
     if outputs.removed > 0 {

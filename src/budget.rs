@@ -41,6 +41,48 @@ impl Budget {
     }
 }
 
+/// The ticks that paint for which the [automatic grid](crate::Settings::auto_grid) must
+/// want another grid before it switches: half a second at 60 ticks a second.
+pub const AUTO_GRID_PATIENCE: u32 = 30;
+
+/// Painting ticks without a full-resolution render after which a time budget takes one
+/// tile at full resolution anyway, if the rest of its plan fits: a cost once measured too
+/// high (a page fault, another process) would otherwise never be measured again. Each probe
+/// that still does not fit doubles the wait, up to [`PROBE_AFTER_MOST`]: for a painter whose
+/// every full-resolution call is dear (tiny-skia drawing large shapes whole, for any clip)
+/// the probes become rare.
+pub(crate) const PROBE_AFTER: u32 = 16;
+
+/// The longest wait between probes (see [`PROBE_AFTER`]).
+pub(crate) const PROBE_AFTER_MOST: u32 = 1024;
+
+/// The share of its budget that the automatic grid must have to spare at a finer grid
+/// before it goes finer.
+const FINER_SHARE: f64 = 0.75;
+
+/// The grid the [automatic grid](crate::Settings::auto_grid) asks for next, one step from
+/// `grid`: coarser when a phase of the whole display costs more than the budget, finer when
+/// at the finer grid it would cost at most [`FINER_SHARE`] of it. `share(m)` is the cost of
+/// one phase of the whole display at grid size `m`, as a share of the budget (`None`:
+/// unknown yet).
+pub(crate) fn grid_for_budget(n: u32, share: impl Fn(u32) -> Option<f64>) -> u32 {
+    match share(n) {
+        Some(s) if s > 1.0 && n < 4 => n + 1,
+        Some(_) if n > 1 && share(n - 1).is_some_and(|s| s <= FINER_SHARE) => n - 1,
+        _ => n,
+    }
+}
+
+impl std::fmt::Display for Budget {
+    /// `8.3 ms a tick` or `20000 px a tick`.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Budget::Time(t) => write!(f, "{} ms a tick", t.as_secs_f64() * 1e3),
+            Budget::Pixels(p) => write!(f, "{p} px a tick"),
+        }
+    }
+}
+
 /// What a tick's plan paints: its full-resolution bounding box and its phase pixels.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub(crate) struct Cost {
@@ -48,8 +90,9 @@ pub(crate) struct Cost {
     pub(crate) full_pixels: u64,
     /// Phase (and fill) pixels painted.
     pub(crate) phase_pixels: u64,
-    /// Painter calls for the phase regions (tiles in a phase, merged into regions: at most
-    /// `MAX_RECTS`).
+    /// Painter calls for the phase regions: those of the plan without a budget, the one a
+    /// full-resolution box lies in cut into the pieces above, below and either side of it;
+    /// at most `MAX_RECTS`.
     pub(crate) phase_calls: u64,
 }
 
@@ -114,6 +157,14 @@ pub(crate) struct PainterCost {
 }
 
 impl PainterCost {
+    /// The predicted seconds of the phase regions of `cost` alone, as [`predict`] does.
+    ///
+    /// [`predict`]: PainterCost::predict
+    pub(crate) fn predict_phases(&self, cost: &Cost) -> Option<f64> {
+        let phase = self.phase.rates()?;
+        Some(phase.0 * cost.phase_pixels as f64 + phase.1 * cost.phase_calls as f64)
+    }
+
     /// The predicted seconds of painting and resolving `cost`, or `None` before the phase
     /// cost was ever measured. Until a full-resolution render has been measured, a display
     /// pixel is taken to cost what a phase pixel does.
@@ -196,6 +247,39 @@ mod tests {
         assert!(a >= 0.0 && b >= 0.0);
         let predicted = a * 1000.0 + b;
         assert!((predicted - 1e-3).abs() < 1e-9, "{predicted}");
+    }
+
+    #[test]
+    fn the_automatic_grid_steps_to_the_finest_grid_that_keeps_the_budget() {
+        // A phase of everything costs 2.0 budgets at n = 1, a quarter of that at n = 2...
+        let share = |cost_at_1: f64| move |m: u32| Some(cost_at_1 / f64::from(m * m));
+        assert_eq!(grid_for_budget(1, share(2.0)), 2);
+        assert_eq!(
+            grid_for_budget(2, share(2.0)),
+            2,
+            "0.5 at n = 2 fits, 2.0 at n = 1 not"
+        );
+        assert_eq!(
+            grid_for_budget(2, share(0.7)),
+            1,
+            "0.7 at n = 1 leaves a quarter spare"
+        );
+        assert_eq!(
+            grid_for_budget(2, share(0.9)),
+            2,
+            "0.9 at n = 1 is too tight to go finer"
+        );
+        assert_eq!(grid_for_budget(3, share(20.0)), 4);
+        assert_eq!(
+            grid_for_budget(4, share(200.0)),
+            4,
+            "no grid coarser than 4"
+        );
+        assert_eq!(
+            grid_for_budget(3, |_| None),
+            3,
+            "nothing known, nothing changes"
+        );
     }
 
     #[test]

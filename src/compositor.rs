@@ -82,6 +82,16 @@ pub struct Compositor {
     scratch: (Vec<PhaseTarget>, Vec<PhaseTarget>),
     /// What each painter cost per pixel and per call in recent ticks, for a time budget.
     costs: CostModel,
+    /// With the automatic grid: the grid it would pick, and for how many painting ticks in a
+    /// row it has.
+    grid_wanted: (Grid, u32),
+    /// Painting ticks since the last that rendered at full resolution: a time budget that
+    /// has not seen one for [`PROBE_AFTER`](crate::budget::PROBE_AFTER) tries one tile, so
+    /// that a full-resolution cost measured too high once is measured again.
+    since_full: u32,
+    /// How many painting ticks without one make a probe now (doubling after each probe that
+    /// did not fit).
+    probe_after: u32,
 }
 
 impl Compositor {
@@ -111,6 +121,9 @@ impl Compositor {
             recorded: None,
             scratch: (Vec::new(), Vec::new()),
             costs: CostModel::default(),
+            grid_wanted: (settings.grid, 0),
+            since_full: 0,
+            probe_after: crate::budget::PROBE_AFTER,
         };
         c.prepare_full_target();
         c.apply_variant();
@@ -270,10 +283,17 @@ impl Compositor {
     /// [`set_damage_tracking`](Compositor::set_damage_tracking),
     /// [`set_refinement`](Compositor::set_refinement),
     /// [`set_background`](Compositor::set_background) and
-    /// [`set_budget`](Compositor::set_budget). Settings that are the same change nothing.
+    /// [`set_budget`](Compositor::set_budget), and the [automatic
+    /// grid](Settings::auto_grid) is turned on or off. Settings that are the same change
+    /// nothing. While the automatic grid stays on, the grid it picked is kept whatever grid
+    /// `settings` names.
     pub fn set_settings(&mut self, settings: Settings) {
         self.set_budget(settings.budget);
-        self.set_grid(settings.grid);
+        // The automatic grid keeps the grid it picked: the settings' grid is where it starts.
+        if !(settings.auto_grid && self.settings.auto_grid) {
+            self.set_grid(settings.grid);
+        }
+        self.settings.auto_grid = settings.auto_grid;
         self.set_variant(settings.variant);
         self.set_damage_tracking(settings.damage_tracking);
         self.set_refinement(settings.refinement);
@@ -287,6 +307,7 @@ impl Compositor {
             Some(b) => self.settings.with_budget(b),
             None => self.settings.without_budget(),
         };
+        self.prepare_full_target();
     }
 
     /// Switches to another grid. The next tick fills every block of the new grid and starts
@@ -331,11 +352,12 @@ impl Compositor {
         }
     }
 
-    /// With damage tracking at `n > 1`, the full-resolution image is made up front, so that
-    /// no tick pays for making it.
+    /// With damage tracking or a budget at `n > 1`, the full-resolution image is made up
+    /// front, so that no tick pays for making it (and a time budget does not learn that
+    /// cost as the painter's).
     fn prepare_full_target(&mut self) {
         let s = self.settings;
-        if s.damage_tracking && s.grid.n() > 1 && self.full.is_none() {
+        if (s.damage_tracking || s.budget.is_some()) && s.grid.n() > 1 && self.full.is_none() {
             self.full = Some(full_target(self.display.size(), s.background));
         }
     }

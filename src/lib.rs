@@ -115,7 +115,7 @@ pub mod variant;
 #[cfg(feature = "offscreen")]
 pub mod window;
 
-pub use budget::Budget;
+pub use budget::{AUTO_GRID_PATIENCE, Budget};
 pub use compositor::Compositor;
 pub use damage::Damage;
 pub use display::DisplayImage;

@@ -15,6 +15,7 @@ pub struct Settings {
     pub(crate) refinement: bool,
     pub(crate) variant: Variant,
     pub(crate) budget: Option<Budget>,
+    pub(crate) auto_grid: bool,
 }
 
 impl Settings {
@@ -75,6 +76,24 @@ impl Settings {
         self
     }
 
+    /// Whether the compositor picks the grid itself, from 1 x 1 to 4 x 4: the finest grid at
+    /// which one phase of the whole display fits the [budget](Settings::budget) (predicted
+    /// for a time budget, counted for a pixel budget), so that what the budget cannot render
+    /// at full resolution still keeps to it. It changes the grid only after the same choice
+    /// held for [`AUTO_GRID_PATIENCE`](crate::AUTO_GRID_PATIENCE) ticks that painted, and
+    /// goes finer only with a quarter of the budget to spare, so it does not hop between
+    /// grids. The grid set is where it starts. Without a budget it does nothing. Default:
+    /// `false`.
+    pub fn auto_grid(&self) -> bool {
+        self.auto_grid
+    }
+
+    /// Turns the automatic grid on or off; see [`Settings::auto_grid`].
+    pub fn with_auto_grid(mut self, on: bool) -> Settings {
+        self.auto_grid = on;
+        self
+    }
+
     /// Sets the variant; see [`Settings::variant`].
     pub fn with_variant(mut self, variant: Variant) -> Settings {
         self.variant = variant;
@@ -124,6 +143,7 @@ impl Default for Settings {
             refinement: true,
             variant: Variant::Regular,
             budget: None,
+            auto_grid: false,
         }
     }
 }

@@ -379,6 +379,11 @@ impl Tiles {
             )
         });
         let total = sums[(rows + 1) * (cols + 1) - 1];
+        // The calls of the plan without a budget.
+        self.marks.clear();
+        let base = (self.tiles.iter().zip(&self.full)).map(|(t, &f)| !f && phased(t));
+        self.marks.extend(base);
+        let base_calls = self.rects_of_marks().len() as u64;
         let cost_of = |b: (u32, u32, u32, u32)| {
             let (c0, c1, r0, r1) = (b.0 as usize, b.1 as usize, b.2 as usize, b.3 as usize);
             let at = |r: usize, c: usize| sums[r * (cols + 1) + c];
@@ -390,10 +395,22 @@ impl Tiles {
                 .rect_of(b.0, b.2)
                 .union(&self.rect_of(b.1 - 1, b.3 - 1))
                 .area();
+            // The box cuts the phase regions it lies in into the pieces above, below and
+            // either side of it: one region becomes as many as there are pieces.
+            let phase_tiles = total.1 - inside.1;
+            let pieces = u64::from(b.2 > 0)
+                + u64::from(b.3 < self.rows)
+                + u64::from(b.0 > 0)
+                + u64::from(b.1 < self.cols);
+            let calls = match (phase_tiles, inside.1) {
+                (0, _) => 0,
+                (_, 0) => base_calls,
+                _ => (base_calls + pieces).saturating_sub(1).max(1),
+            };
             Cost {
                 full_pixels: pixels,
                 phase_pixels: total.0 - inside.0,
-                phase_calls: (total.1 - inside.1).min(MAX_RECTS as u64),
+                phase_calls: calls.min(MAX_RECTS as u64).min(phase_tiles),
             }
         };
         // Today's plan is kept as it is unless the budget takes something beyond it.

@@ -85,3 +85,90 @@ pub fn speed_ratio(a_ms: f64, b_ms: f64) -> String {
         format!("{:.2}x slower", b_ms / a_ms)
     }
 }
+
+/// `--grid`: a grid size `n` from 1 to 4, or `auto` (the compositor picks it to keep to the
+/// budget; see `Settings::with_auto_grid`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum GridArg {
+    /// This grid, always.
+    Fixed(frameless::Grid),
+    /// The compositor picks the grid, starting at 2 x 2.
+    Auto,
+}
+
+impl GridArg {
+    /// The grid to start with.
+    pub fn grid(self) -> frameless::Grid {
+        match self {
+            GridArg::Fixed(grid) => grid,
+            GridArg::Auto => frameless::Grid::N2,
+        }
+    }
+}
+
+/// Parses `--grid`: `1` to `4` or `auto`.
+pub fn parse_grid_arg(s: &str) -> Result<GridArg, String> {
+    if s == "auto" {
+        return Ok(GridArg::Auto);
+    }
+    let n = s
+        .parse::<u32>()
+        .map_err(|_| format!("'{s}' is neither a whole number nor 'auto'"))?;
+    frameless::Grid::new(n)
+        .map(GridArg::Fixed)
+        .map_err(|e| e.to_string())
+}
+
+/// The budget flags, `--budget-pixels N` and `--budget-ms T` (one of them at most).
+#[derive(clap::Args, Clone, Debug, Default)]
+pub struct BudgetArgs {
+    /// Pixels a tick may paint, the full-resolution tiles counted as their bounding box:
+    /// damaged tiles are rendered at full resolution while it lasts, the rest gets the
+    /// grid's phase. The same choices on every machine (for screenshot tests).
+    #[arg(long, conflicts_with = "budget_ms", value_parser = clap::value_parser!(u64).range(1..))]
+    pub budget_pixels: Option<u64>,
+    /// Milliseconds a tick may spend painting and resolving, predicted from what the painter
+    /// cost in recent ticks: damaged tiles at full resolution while it lasts.
+    #[arg(long, value_parser = parse_millis)]
+    pub budget_ms: Option<f64>,
+}
+
+impl BudgetArgs {
+    /// The budget given, if any.
+    pub fn budget(&self) -> Option<frameless::Budget> {
+        match (self.budget_pixels, self.budget_ms) {
+            (Some(pixels), _) => Some(frameless::Budget::Pixels(pixels)),
+            (_, Some(ms)) => Some(frameless::Budget::Time(std::time::Duration::from_secs_f64(
+                ms / 1000.0,
+            ))),
+            _ => None,
+        }
+    }
+
+    /// `settings` with this budget and `grid`: `--grid auto` needs a budget.
+    pub fn apply(
+        &self,
+        settings: frameless::Settings,
+        grid: GridArg,
+    ) -> Result<frameless::Settings, String> {
+        let settings = settings
+            .with_grid(grid.grid())
+            .with_auto_grid(grid == GridArg::Auto);
+        match (self.budget(), grid) {
+            (Some(budget), _) => Ok(settings.with_budget(budget)),
+            (None, GridArg::Auto) => {
+                Err("--grid auto picks the grid that keeps to a budget: give --budget-ms or --budget-pixels".into())
+            }
+            (None, GridArg::Fixed(_)) => Ok(settings),
+        }
+    }
+}
+
+/// Parses a positive, finite number of milliseconds.
+pub fn parse_millis(s: &str) -> Result<f64, String> {
+    match s.parse::<f64>() {
+        Ok(ms) if ms.is_finite() && ms > 0.0 && ms <= 60_000.0 => Ok(ms),
+        Ok(_) => Err(format!("'{s}' ms is not a time from above 0 to 60000")),
+        Err(_) => Err(format!("'{s}' is not a number of milliseconds")),
+    }
+}

@@ -5,7 +5,9 @@
 use std::time::{Duration, Instant};
 
 use super::{Compositor, full_target};
-use crate::budget::{Budget, Cost};
+use crate::budget::{
+    AUTO_GRID_PATIENCE, Budget, Cost, PROBE_AFTER, PROBE_AFTER_MOST, grid_for_budget,
+};
 use crate::geometry::PixelRect;
 use crate::grid::Grid;
 use crate::paint::regions::{paint_apart, paint_full_in_bands};
@@ -34,10 +36,51 @@ impl Compositor {
             self.target.set_phase(report.tick, report.phase);
             let full = self.paint_full_resolution(painter, shared, &regions, &mut report);
             let phases = self.paint_and_resolve(painter, shared, &regions, &mut report);
-            self.learn_costs(painter_key, &regions, full + phases.0, phases.1);
+            // A fill follows a reset: its first touches of fresh memory are not the painter's.
+            if report.mode != ResolveMode::Fill {
+                self.learn_costs(painter_key, &regions, full + phases.0, phases.1);
+            }
         }
         self.keep_plan(report.tick, report.phase, regions);
+        if !report.is_idle() {
+            self.follow_budget_with_grid(painter_key);
+        }
         report
+    }
+
+    /// The automatic grid: after a tick that painted, the grid the budget asks for (see
+    /// [`Settings::auto_grid`](crate::Settings::auto_grid)), switched to once it has asked
+    /// for it [`AUTO_GRID_PATIENCE`] times in a row.
+    fn follow_budget_with_grid(&mut self, painter: &'static str) {
+        let (Some(budget), true) = (self.settings.budget, self.settings.auto_grid) else {
+            return;
+        };
+        let costs = *self.costs.of(painter);
+        let size = self.display.size();
+        let share = |m: u32| {
+            let phase = size.div_ceil(m).area() as u64;
+            match budget {
+                Budget::Pixels(most) => Some(phase as f64 / most as f64),
+                Budget::Time(most) => {
+                    let cost = Cost {
+                        phase_pixels: phase,
+                        phase_calls: 1,
+                        ..Cost::default()
+                    };
+                    costs.predict(&cost).map(|s| s / most.as_secs_f64())
+                }
+            }
+        };
+        let n = self.settings.grid.n();
+        let wanted = Grid::new(grid_for_budget(n, share)).unwrap_or(self.settings.grid);
+        self.grid_wanted = match self.grid_wanted {
+            (grid, count) if grid == wanted => (grid, count.saturating_add(1)),
+            _ => (wanted, 1),
+        };
+        if wanted != self.settings.grid && self.grid_wanted.1 >= AUTO_GRID_PATIENCE {
+            self.set_grid(wanted);
+            self.grid_wanted = (wanted, 0);
+        }
     }
 
     /// Planning: the next phase, and the regions that the tiles owe this tick, with what the
@@ -65,11 +108,18 @@ impl Compositor {
             };
         let budget = self.settings.budget;
         let costs = *self.costs.of(painter);
+        // A time budget that has seen no full-resolution render for a while takes one tile
+        // (if the phases fit): a cost once measured too high is measured again.
+        let probe = self.since_full >= self.probe_after;
+        let one_tile = u64::from(crate::tiles::TILE_SIDE).pow(2);
         let fits = |cost: &Cost| match budget {
             Some(Budget::Pixels(most)) => cost.full_pixels + cost.phase_pixels <= most,
-            Some(Budget::Time(most)) => costs
-                .predict(cost)
-                .is_some_and(|seconds| seconds <= most.as_secs_f64()),
+            Some(Budget::Time(most)) => {
+                let most = most.as_secs_f64();
+                let fits = |s: Option<f64>| s.is_some_and(|s| s <= most);
+                fits(costs.predict(cost))
+                    || (probe && cost.full_pixels <= one_tile && fits(costs.predict_phases(cost)))
+            }
             None => false,
         };
         let spend = budget.map(|_| &fits as &dyn Fn(&Cost) -> bool);
@@ -238,6 +288,25 @@ impl Compositor {
         costs.phase.observe(pixels, calls, phases.as_secs_f64());
         let bounds = full_bounds(regions);
         costs.full.observe(bounds.area(), 1, full.as_secs_f64());
+        if bounds.is_empty() {
+            self.since_full = self.since_full.saturating_add(1);
+            return;
+        }
+        // A probe that would not fit by the costs now measured makes the next one wait longer.
+        let probed = self.since_full >= self.probe_after;
+        let still_dear = costs.predict(&Cost {
+            full_pixels: bounds.area(),
+            ..Cost::default()
+        });
+        let budget = match self.settings.budget {
+            Some(Budget::Time(t)) => t.as_secs_f64(),
+            _ => f64::INFINITY,
+        };
+        self.probe_after = match probed && still_dear.is_some_and(|s| s > budget) {
+            true => (self.probe_after * 2).min(PROBE_AFTER_MOST),
+            false => PROBE_AFTER,
+        };
+        self.since_full = 0;
     }
 }
 

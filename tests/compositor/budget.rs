@@ -234,3 +234,48 @@ fn a_dragged_egui_demo_within_budget_is_full_redraw_every_tick() {
         "within the budget, no region is left to the phases"
     );
 }
+
+/// The automatic grid picks the finest grid at which a phase of the whole display keeps to
+/// the budget, after the same choice held for AUTO_GRID_PATIENCE painting ticks, one step at
+/// a time, and an idle display changes nothing.
+#[test]
+fn the_automatic_grid_follows_a_pixel_budget() {
+    let size = Size::new(400, 300).unwrap();
+    let mut painter = |_: &mut frameless::PhaseTarget| {};
+    let patience = u64::from(frameless::AUTO_GRID_PATIENCE);
+    // A tenth of the display: a phase of it is 30,000 px at n = 2, 13,400 at n = 3, 7,500 at 4.
+    for (budget, want) in [(12_000, 4), (240_000, 1), (40_000, 2)] {
+        let settings = Settings::new(Grid::N2)
+            .with_auto_grid(true)
+            .with_budget(Budget::Pixels(budget));
+        let mut c = Compositor::new(size, settings);
+        for _ in 0..patience - 1 {
+            c.tick(&mut painter);
+        }
+        assert_eq!(
+            c.settings().grid(),
+            Grid::N2,
+            "{budget}: switched before its patience"
+        );
+        for _ in 0..3 * patience {
+            c.tick(&mut painter);
+        }
+        assert_eq!(c.settings().grid().n(), want, "budget {budget}");
+        // Settings that name the grid it started from keep the grid it picked.
+        c.set_settings(settings);
+        assert_eq!(c.settings().grid().n(), want, "budget {budget}");
+    }
+    // With damage tracking and nothing damaged, no tick paints and nothing is chosen.
+    let settings = Settings::new(Grid::N2)
+        .with_damage_tracking(true)
+        .with_auto_grid(true)
+        .with_budget(Budget::Pixels(1_000));
+    let mut c = Compositor::new(size, settings);
+    while !c.is_settled() {
+        c.tick(&mut painter);
+    }
+    for _ in 0..3 * patience {
+        c.tick(&mut painter);
+    }
+    assert_eq!(c.settings().grid(), Grid::N2);
+}

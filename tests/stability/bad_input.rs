@@ -616,3 +616,57 @@ fn renderer_renders_every_variant() {
         assert!(out.join("tick-0004.png").exists());
     }
 }
+
+#[test]
+fn budget_flags_are_checked_and_a_budget_renders() {
+    let dir = std::env::temp_dir().join(format!("frameless-budget-{}", std::process::id()));
+    let out = dir.to_str().unwrap();
+    for (args, says) in [
+        (&["--grid", "auto"][..], "--grid auto"),
+        (&["--grid", "five"], "'five'"),
+        (&["--budget-ms", "-3"], "-3"),
+        (&["--budget-ms", "NaN"], "NaN"),
+        (&["--budget-pixels", "0"], "0"),
+        (
+            &["--budget-ms", "4", "--budget-pixels", "100"],
+            "cannot be used with",
+        ),
+    ] {
+        let mut all = args.to_vec();
+        all.extend(["--ticks", "1", "--out", out]);
+        let (code, _, stderr) = run_example("render", &all);
+        assert_eq!(code, Some(2), "{args:?}: {stderr}");
+        assert!(stderr.contains(says), "{args:?}: {stderr}");
+    }
+    let (code, _, stderr) = run_example("bench", &["--grid", "3", "--samples", "3"]);
+    assert_eq!(code, Some(1), "--grid without a budget: {stderr}");
+    assert!(stderr.contains("--budget-ms"), "{stderr}");
+    // A pixel budget as large as the display renders full redraw from the first tick, and
+    // the automatic grid with a budget renders too.
+    for grid in ["2", "auto"] {
+        let (code, stdout, stderr) = run_example(
+            "render",
+            &[
+                "--scene",
+                "drag",
+                "--size",
+                "96x64",
+                "--ticks",
+                "3",
+                "--grid",
+                grid,
+                "--budget-pixels",
+                "6144",
+                "--reference",
+                "--out",
+                out,
+            ],
+        );
+        assert_eq!(code, Some(0), "{stderr}");
+        assert_eq!(
+            stdout.matches(": 0 of 6144 pixels differ").count(),
+            3,
+            "--grid {grid}: {stdout}"
+        );
+    }
+}
