@@ -71,6 +71,10 @@ pub enum Error {
     /// (or not finite), or one given to a window, whose monitor decides its own.
     #[cfg(feature = "offscreen")]
     PixelsPerPoint(f32),
+    /// The automatic grid was asked for offscreen without a budget: offscreen there is no
+    /// refresh interval to take one from.
+    #[cfg(feature = "offscreen")]
+    AutoGridNeedsBudget,
 }
 
 impl fmt::Display for Error {
@@ -120,6 +124,11 @@ impl fmt::Display for Error {
                 f,
                 "pixels per point {ppp}: offscreen, the scale must be from 0.25 to 8; a \
                  window takes its monitor's scale factor, so leave pixels_per_point at None"
+            ),
+            #[cfg(feature = "offscreen")]
+            Error::AutoGridNeedsBudget => write!(
+                f,
+                "the automatic grid keeps to a budget, and offscreen there is no refresh                  interval to take one from: set WindowOptions::budget (Budget::Pixels gives the                  same bytes on every machine)"
             ),
         }
     }

@@ -3,6 +3,7 @@
 
 use egui::TexturesDelta;
 
+use crate::budget::Budget;
 use crate::compositor::Compositor;
 use crate::geometry::{PixelRect, Size};
 use crate::grid::Grid;
@@ -37,6 +38,7 @@ use crate::target::PhaseTarget;
 pub struct Renderer {
     rasterizer: EguiRasterizer,
     grid: Option<Grid>,
+    budget: Option<Budget>,
     compositor: Option<Compositor>,
 }
 
@@ -52,6 +54,15 @@ impl Renderer {
             grid: Some(grid),
             ..Renderer::default()
         }
+    }
+
+    /// The same renderer with a [`Budget`] for its ticks (with a grid; see
+    /// [`with_grid`](Renderer::with_grid)): tiles are rendered at full resolution while the
+    /// budget lasts. Use [`Budget::Pixels`], which makes the same choices on every machine,
+    /// so that a snapshot's bytes do not depend on the machine's speed.
+    pub fn with_budget(mut self, budget: Budget) -> Renderer {
+        self.budget = Some(budget);
+        self
     }
 }
 
@@ -80,9 +91,14 @@ impl egui_kittest::TestRenderer for Renderer {
             }
             Some(grid) => {
                 let background = ctx.global_style().visuals.panel_fill.to_array();
-                let compositor = self.compositor.get_or_insert_with(|| {
-                    Compositor::new(size, Settings::new(grid).with_background(background))
-                });
+                let settings = Settings::new(grid).with_background(background);
+                let settings = match self.budget {
+                    Some(budget) => settings.with_budget(budget),
+                    None => settings,
+                };
+                let compositor = self
+                    .compositor
+                    .get_or_insert_with(|| Compositor::new(size, settings));
                 compositor.resize(size);
                 compositor.damage(PixelRect::of_size(size));
                 let rasterizer = &mut self.rasterizer;

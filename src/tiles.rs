@@ -65,6 +65,9 @@ pub(crate) struct Tiles {
     phase_sums: Vec<(u64, u64)>,
     /// The number of the next tick to plan: what damage is stamped with.
     now: u64,
+    /// The bounding box of what the last plan rendered at full resolution before a budget
+    /// took anything (crisp tiles, refinement).
+    planned_full: PixelRect,
 }
 
 impl Tiles {
@@ -83,6 +86,7 @@ impl Tiles {
             candidates: Vec::new(),
             phase_sums: Vec::new(),
             now: 0,
+            planned_full: PixelRect::default(),
         };
         t.reset(size, grid);
         t
@@ -217,6 +221,7 @@ impl Tiles {
         } else {
             Some(self.plan_refinement(tick))
         };
+        self.planned_full = self.bounds_of_full();
         if let Some(fits) = budget {
             self.spend(fill, bit, fits);
         }
@@ -273,6 +278,21 @@ impl Tiles {
                 self.refine_waiting_since = None;
             }
         }
+    }
+
+    /// The bounding box of what the last plan rendered at full resolution without a budget's
+    /// additions (crisp tiles, refinement): what a budget pays before it takes anything.
+    pub(crate) fn planned_full(&self) -> PixelRect {
+        self.planned_full
+    }
+
+    /// The bounding box of the tiles marked in `full`.
+    fn bounds_of_full(&self) -> PixelRect {
+        (self.full.iter().enumerate())
+            .filter(|&(_, &f)| f)
+            .fold(PixelRect::default(), |acc, (i, _)| {
+                acc.union(&self.rect_of(i as u32 % self.cols, i as u32 / self.cols))
+            })
     }
 
     /// Marks in `full` the tiles rendered at full resolution without a budget: the crisp

@@ -37,8 +37,19 @@ pub struct WindowOptions {
     pub title: String,
     /// The inner size in logical points. Default: 1280 x 800.
     pub size: (f64, f64),
-    /// The grid. Default: 2x2.
+    /// The grid (where [`auto_grid`](WindowOptions::auto_grid) is on: the one it starts
+    /// at). Default: 2x2.
     pub grid: Grid,
+    /// What a tick may spend on rendering damaged tiles at full resolution; see
+    /// [`Budget`](crate::Budget). Offscreen, give [`Budget::Pixels`](crate::Budget::Pixels)
+    /// for the same bytes on every machine. Default: `None`, the plain method at the grid.
+    pub budget: Option<crate::Budget>,
+    /// The compositor picks the grid to keep to the budget
+    /// ([`Settings::with_auto_grid`](crate::Settings::with_auto_grid)). In a window with no
+    /// budget of its own, the budget is half the tick interval (8.3 ms at 60 Hz): the other
+    /// half is left to egui's layout and tessellation, mesh preparation and presenting,
+    /// which no grid makes cheaper. Offscreen it needs a budget. Default: `false`.
+    pub auto_grid: bool,
     /// Close the window after this many ticks, ticking continuously even once converged (for
     /// tests, screenshots and timing). Nothing ticks while the window is minimized, so the
     /// count pauses then. Default: `None`.
@@ -61,12 +72,40 @@ pub struct WindowOptions {
     pub decorations: bool,
 }
 
+impl WindowOptions {
+    /// The settings these options start the compositor with (damage tracking on, as the
+    /// window runs every app).
+    pub(crate) fn settings(&self, background: [u8; 4]) -> crate::Settings {
+        let settings = crate::Settings::new(self.grid)
+            .with_background(background)
+            .with_damage_tracking(true)
+            .with_auto_grid(self.auto_grid);
+        match self.budget {
+            Some(budget) => settings.with_budget(budget),
+            None => settings,
+        }
+    }
+
+    /// The budget of a window whose tick interval is `interval`: the one given, or for the
+    /// automatic grid without one, half the interval.
+    #[cfg(feature = "window")]
+    pub(crate) fn budget_for(&self, interval: Option<Duration>) -> Option<crate::Budget> {
+        match (self.budget, self.auto_grid, interval) {
+            (Some(budget), _, _) => Some(budget),
+            (None, true, Some(interval)) => Some(crate::Budget::Time(interval / 2)),
+            _ => None,
+        }
+    }
+}
+
 impl Default for WindowOptions {
     fn default() -> WindowOptions {
         WindowOptions {
             title: "frameless".into(),
             size: (1280.0, 800.0),
             grid: Grid::default(),
+            budget: None,
+            auto_grid: false,
             exit_after_ticks: None,
             exit_after: None,
             tick_rate: TickRate::Display,

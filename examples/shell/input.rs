@@ -50,7 +50,19 @@ impl Shell {
         let before = self.controls;
         let k = &mut self.controls;
         match c {
-            '1'..='4' => k.grid = c as u32 - '0' as u32,
+            '1'..='4' => {
+                k.grid = c as u32 - '0' as u32;
+                k.auto_grid = false;
+            }
+            'a' => {
+                k.auto_grid = !k.auto_grid;
+                if k.auto_grid && k.budget.is_none() {
+                    k.budget = Some(frameless::Budget::Time(std::time::Duration::from_secs_f64(
+                        1.0 / 120.0,
+                    )));
+                }
+            }
+            't' => k.tiles = !k.tiles,
             'v' => k.variant = k.variant.next(),
             'f' => k.filter = (k.filter + 1) % FILTERS.len(),
             'x' => k.random_exact = !k.random_exact,
@@ -79,6 +91,8 @@ impl Shell {
             (egui::Key::Num2, '2'),
             (egui::Key::Num3, '3'),
             (egui::Key::Num4, '4'),
+            (egui::Key::A, 'a'),
+            (egui::Key::T, 't'),
             (egui::Key::V, 'v'),
             (egui::Key::F, 'f'),
             (egui::Key::X, 'x'),

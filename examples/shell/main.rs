@@ -37,16 +37,19 @@ mod cli;
 #[derive(Parser, Debug)]
 #[command(
     long_about = None,
-    after_help = "Keys: 1-4 grid, V variant, F filter, X egui exact or scattered under the \
+    after_help = "Keys: 1-4 grid, A automatic grid (keeps to the budget), T tile overlay, V variant, F filter, X egui exact or scattered under the \
                   randomized grid, H bleeding hole (follows the pointer), D damage tracking, R refinement, C crisp Notes window, P pause the \
                   animations, S split view (full \
                   redraw left, frameless right), F1 or ? help.\n\
                   Exit status: 0 on success, 2 for a usage error, 1 when the window fails."
 )]
 struct Cli {
-    /// Grid size n to start with (1 = full redraw).
-    #[arg(long, default_value_t = 2, value_parser = clap::value_parser!(u32).range(1..=4))]
-    grid: u32,
+    /// Grid size n to start with (1 = full redraw), or auto: the compositor picks the grid
+    /// that keeps to the budget (by default half a 60 Hz tick, 8.3 ms).
+    #[arg(long, default_value = "2", value_parser = cli::parse_grid_arg)]
+    grid: cli::GridArg,
+    #[command(flatten)]
+    budget: cli::BudgetArgs,
     /// Render this many ticks (ticking continuously), then close.
     #[arg(long)]
     ticks: Option<u64>,
@@ -65,7 +68,7 @@ struct Cli {
     #[arg(long)]
     paused: bool,
     /// Replay pointer and key input from FILE, one action a line: `TICK move X Y`,
-    /// `TICK down`, `TICK up` or `TICK key K` (K: 1-4, v, f, x, h, r, d, c, p, s, ?). Lines
+    /// `TICK down`, `TICK up` or `TICK key K` (K: 1-4, a, v, f, x, h, r, d, c, p, s, t, ?). Lines
     /// starting with `#` are comments.
     #[arg(long, value_name = "FILE")]
     script: Option<std::path::PathBuf>,
@@ -79,6 +82,12 @@ struct Cli {
 #[derive(Clone, Copy, Debug, PartialEq)]
 struct Controls {
     grid: u32,
+    /// The compositor picks the grid to keep to the budget (`grid` is where it starts).
+    auto_grid: bool,
+    /// What a tick may spend on full-resolution tiles; `None`: the plain method at the grid.
+    budget: Option<frameless::Budget>,
+    /// Each tile's treatment of the last tick drawn over the display.
+    tiles: bool,
     variant: VariantChoice,
     filter: usize,
     hole_crisp: bool,
@@ -172,6 +181,9 @@ struct Shell {
     /// at n = 1 without damage tracking, and its recent times in ms.
     reference: Option<frameless::Compositor>,
     full_redraw: VecDeque<f32>,
+    /// The last tick's regions and how each was rendered, for the tile overlay, and its grid.
+    plan: Vec<frameless::stages::Region>,
+    grid_now: u32,
     /// The egui window's state.
     volume: f32,
     wifi: bool,
@@ -202,6 +214,8 @@ impl Shell {
             ui_rects: Vec::new(),
             reference: None,
             full_redraw: VecDeque::new(),
+            plan: Vec::new(),
+            grid_now: controls.grid,
             volume: 0.6,
             wifi: true,
             text: "drawn by frameless".into(),
@@ -230,6 +244,8 @@ impl Shell {
         }
     }
 
+    /// Where the split view divides: the middle, down to whole tiles of the compositor, since
+    /// crisp is granted by the tile.
     fn split_x(&self) -> u32 {
         let tile = frameless::TILE_SIDE;
         (self.size.width() / 2 / tile * tile).max(tile)
@@ -331,11 +347,23 @@ impl WindowApp for Shell {
     }
 
     fn settings(&mut self, current: Settings) -> Settings {
-        current
-            .with_grid(Grid::new(self.controls.grid).expect("1..=4"))
+        let c = &self.controls;
+        let settings = current
+            .with_grid(Grid::new(c.grid).expect("1..=4"))
             .with_variant(self.variant())
-            .with_refinement(self.controls.refinement)
-            .with_damage_tracking(self.controls.damage_tracking)
+            .with_refinement(c.refinement)
+            .with_damage_tracking(c.damage_tracking)
+            .with_auto_grid(c.auto_grid);
+        match c.budget {
+            Some(budget) => settings.with_budget(budget),
+            None => settings.without_budget(),
+        }
+    }
+
+    fn planned(&mut self, plan: &frameless::stages::TickPlan) {
+        self.plan.clear();
+        self.plan.extend_from_slice(plan.regions());
+        self.grid_now = plan.grid().n();
     }
 
     fn ticked(&mut self, report: &TickReport, times: &TickTimes) {
@@ -371,8 +399,21 @@ fn main() -> ExitCode {
         Ok(cli) => cli,
         Err(code) => return code,
     };
+    let auto_grid = cli.grid == cli::GridArg::Auto;
+    // The automatic grid without a budget of its own keeps to half a 60 Hz tick.
+    let budget = cli
+        .budget
+        .budget()
+        .or(
+            auto_grid.then_some(frameless::Budget::Time(Duration::from_secs_f64(
+                1.0 / 120.0,
+            ))),
+        );
     let controls = Controls {
-        grid: cli.grid,
+        grid: cli.grid.grid().n(),
+        auto_grid,
+        budget,
+        tiles: false,
         variant: VariantChoice::Regular,
         filter: 1,
         hole_crisp: false,
@@ -400,7 +441,9 @@ fn main() -> ExitCode {
     let options = WindowOptions {
         title: "frameless shell".into(),
         size: (1100.0, 720.0),
-        grid: Grid::new(cli.grid).expect("range checked by the parser"),
+        grid: cli.grid.grid(),
+        budget,
+        auto_grid,
         exit_after_ticks: cli.ticks,
         exit_after: cli.seconds,
         tick_rate: cli.tick_rate.unwrap_or_default(),

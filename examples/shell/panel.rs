@@ -6,6 +6,31 @@ use super::*;
 impl Shell {
     /// A desktop window holding an egui UI, drawn by the frameless egui rasterizer in the
     /// same tick as the tiny-skia desktop under it; egui drags it by its title bar.
+    /// Outlines the last tick's regions over everything: green at full resolution (crisp
+    /// and exact), orange in the grid's phase, blue filled over whole blocks. The outlines
+    /// are egui's, so they damage what they cross, as any UI does.
+    pub(super) fn tile_overlay(&self, ui: &egui::Ui) {
+        use frameless::stages::Treatment;
+        let layer = egui::LayerId::new(egui::Order::Foreground, egui::Id::unique("tiles"));
+        let painter = ui.ctx().layer_painter(layer);
+        let ppp = ui.ctx().pixels_per_point();
+        for region in &self.plan {
+            let r = region.rect;
+            let rect = egui::Rect::from_min_max(
+                egui::pos2(r.x0 as f32, r.y0 as f32) / ppp,
+                egui::pos2(r.x1 as f32, r.y1 as f32) / ppp,
+            )
+            .shrink(1.0);
+            let colour = match region.treatment {
+                Treatment::Full => egui::Color32::from_rgb(60, 220, 90),
+                Treatment::Fill => egui::Color32::from_rgb(80, 140, 255),
+                _ => egui::Color32::from_rgb(255, 160, 40),
+            };
+            let stroke = egui::Stroke::new(2.0, colour);
+            painter.rect_stroke(rect, 0.0, stroke, egui::StrokeKind::Inside);
+        }
+    }
+
     pub(super) fn egui_window(&mut self, ui: &mut egui::Ui) {
         let shown = egui::Window::new("Settings (egui)")
             .default_pos([560.0, 330.0])
@@ -49,8 +74,6 @@ impl Shell {
         }
     }
 
-    /// Where the split view divides: the middle, down to whole tiles of the compositor (64
-    /// display pixels rounded up to whole blocks), since crisp is granted by the tile.
     pub(super) fn panel(&mut self, ui: &mut egui::Ui) {
         let before = self.controls;
         let full_ms = {
@@ -67,9 +90,42 @@ impl Shell {
                 ui.horizontal(|ui| {
                     ui.label("grid");
                     for n in 1..=4 {
-                        ui.selectable_value(&mut c.grid, n, format!("{n}"));
+                        let chosen = !c.auto_grid && c.grid == n;
+                        if ui.selectable_label(chosen, format!("{n}")).clicked() {
+                            (c.grid, c.auto_grid) = (n, false);
+                        }
+                    }
+                    if ui.selectable_label(c.auto_grid, "auto").clicked() {
+                        c.auto_grid = true;
+                    }
+                    if c.auto_grid {
+                        ui.label(format!("now {}", self.grid_now));
                     }
                 });
+                ui.horizontal(|ui| {
+                    // A time budget in ms (0: none); a pixel budget given on the command line
+                    // is shown as it is.
+                    match c.budget {
+                        Some(frameless::Budget::Pixels(p)) => {
+                            ui.label(format!("budget {p} px a tick"));
+                        }
+                        _ => {
+                            let mut ms = match c.budget {
+                                Some(frameless::Budget::Time(t)) => t.as_secs_f32() * 1e3,
+                                _ => 0.0,
+                            };
+                            ui.label("budget");
+                            ui.add(egui::Slider::new(&mut ms, 0.0..=33.0).suffix(" ms"));
+                            c.budget = (ms > 0.0).then(|| {
+                                frameless::Budget::Time(Duration::from_secs_f32(ms / 1e3))
+                            });
+                        }
+                    }
+                });
+                if c.auto_grid && c.budget.is_none() {
+                    c.budget = Some(frameless::Budget::Time(Duration::from_secs_f64(1.0 / 120.0)));
+                }
+                ui.checkbox(&mut c.tiles, "show each tile's treatment (T)");
                 ui.horizontal_wrapped(|ui| {
                     ui.label("variant");
                     for v in VariantChoice::ALL {
@@ -155,7 +211,7 @@ impl Shell {
                 if c.help {
                     ui.separator();
                     ui.label(
-                        "1-4 grid · V variant · F filter · X egui exact or scattered (random) · \
+                        "1-4 grid · A auto grid · T tile overlay · V variant · F filter · X egui exact or scattered (random) · \
                          H hole (follows the pointer) · \
                          D damage tracking · R refinement · C crisp Notes · P pause · S split \
                          view · F1/? this help. Drag the desktop windows by their title bars.",
@@ -167,6 +223,9 @@ impl Shell {
         self.ui_rects.clear();
         self.ui_rects.push(panel.response.rect);
         self.egui_window(ui);
+        if self.controls.tiles {
+            self.tile_overlay(ui);
+        }
         if self.controls != before {
             self.damage.push(PixelRect::of_size(self.size));
         }

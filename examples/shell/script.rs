@@ -10,7 +10,7 @@ pub(crate) enum Action {
 }
 
 /// The keys the shell answers to, as the script names them.
-pub(crate) const KEYS: &str = "1234vfxhrdcps?";
+pub(crate) const KEYS: &str = "1234avfxhrdcpst?";
 
 /// Parses a script: `(tick, action)` in tick order, or a message naming the bad line.
 pub(crate) fn parse_script(text: &str) -> Result<Vec<(u64, Action)>, String> {

@@ -57,15 +57,18 @@ impl Compositor {
         };
         let costs = *self.costs.of(painter);
         let size = self.display.size();
+        // A phase of the whole display, beside what the plan renders at full resolution
+        // whatever the budget (crisp tiles, refinement), which no grid makes cheaper.
+        let full = self.tiles.planned_full().area();
         let share = |m: u32| {
             let phase = size.div_ceil(m).area() as u64;
             match budget {
-                Budget::Pixels(most) => Some(phase as f64 / most as f64),
+                Budget::Pixels(most) => Some((phase + full) as f64 / most as f64),
                 Budget::Time(most) => {
                     let cost = Cost {
+                        full_pixels: full,
                         phase_pixels: phase,
                         phase_calls: 1,
-                        ..Cost::default()
                     };
                     costs.predict(&cost).map(|s| s / most.as_secs_f64())
                 }

@@ -88,6 +88,13 @@ pub trait WindowApp {
     fn ticked(&mut self, report: &crate::TickReport, times: &TickTimes) {
         let _ = (report, times);
     }
+
+    /// Told after every tick, after [`ticked`](WindowApp::ticked), what the tick did where:
+    /// its regions and how each was rendered (phase, fill, full resolution), for showing
+    /// them. Default: nothing.
+    fn planned(&mut self, plan: &crate::plan::TickPlan) {
+        let _ = plan;
+    }
 }
 
 /// How long the parts of one tick took, as [`WindowApp::ticked`] is told.
@@ -142,6 +149,9 @@ impl<A: WindowApp + ?Sized> WindowApp for &mut A {
     }
     fn ticked(&mut self, report: &crate::TickReport, times: &TickTimes) {
         (**self).ticked(report, times)
+    }
+    fn planned(&mut self, plan: &crate::plan::TickPlan) {
+        (**self).planned(plan)
     }
     fn crisp(&self) -> Vec<crate::PixelRect> {
         (**self).crisp()

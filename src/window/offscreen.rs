@@ -41,7 +41,10 @@ pub fn run_offscreen(
     };
     let size = Size::new(side(w), side(h))?;
     let ctx = egui::Context::default();
-    let mut stage = Stage::new(&ctx, size, options.grid);
+    if options.auto_grid && options.budget.is_none() {
+        return Err(Error::AutoGridNeedsBudget);
+    }
+    let mut stage = Stage::new(&ctx, size, options);
     let mut report = RunReport::new();
     let clock = Offscreen {
         ppp,
@@ -116,6 +119,7 @@ impl Offscreen {
             }
             if let Some((tick, times)) = stage.tick(app, self.every_tick) {
                 app.ticked(&tick, &times);
+                app.planned(stage.compositor.last_plan());
                 report.ticks += 1;
                 report.last_tick = Some(Duration::from_secs_f64(clock as f64 / 60.0));
             } else if frame_due.is_none() && !app.animating() {
@@ -171,7 +175,7 @@ mod tests {
                 last: 600,
             };
             let ctx = egui::Context::default();
-            let mut stage = Stage::new(&ctx, physical(from), Grid::new(2).unwrap());
+            let mut stage = Stage::new(&ctx, physical(from), &WindowOptions::default());
             let mut report = RunReport::new();
             let clock = run(from).run(&ctx, &mut stage, &mut Panel, 0, &mut report);
             let before = stage.compositor.display().clone();

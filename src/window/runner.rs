@@ -193,7 +193,7 @@ impl<A: WindowApp> Runner<A> {
         );
         let inner = window.inner_size();
         let size = Size::new(inner.width.max(1), inner.height.max(1))?;
-        let stage = Stage::new(egui.egui_ctx(), size, self.options.grid);
+        let stage = Stage::new(egui.egui_ctx(), size, &self.options);
         let scale = ScaleFollower::new(&window, egui.egui_ctx());
         let mut running = Running {
             window,
@@ -335,6 +335,7 @@ impl<A: WindowApp> Runner<A> {
         times.present = presenting.elapsed();
         times.latency = self.inputs.shown(Instant::now());
         self.app.ticked(&report, &times);
+        self.app.planned(r.stage.compositor.last_plan());
         Ok(())
     }
 }
@@ -354,14 +355,24 @@ fn resize_surface(r: &mut Running, width: u32, height: u32) -> Result<(), Error>
     Ok(())
 }
 
+/// The automatic grid with no budget of its own keeps to half the tick interval, which
+/// follows the window's monitor.
+fn follow_interval(options: &WindowOptions, pacer: &Pacer, running: &mut Running) {
+    if options.budget.is_none() && options.auto_grid {
+        let budget = options.budget_for(pacer.interval());
+        running.stage.compositor.set_budget(budget);
+    }
+}
+
 impl<A: WindowApp> ApplicationHandler for Runner<A> {
     fn resumed(&mut self, event_loop: &ActiveEventLoop) {
         if self.running.is_some() {
             return;
         }
         match self.open(event_loop) {
-            Ok(running) => {
+            Ok(mut running) => {
                 self.pacer.set_monitor(monitor_rate(&running.window));
+                follow_interval(&self.options, &self.pacer, &mut running);
                 self.opened = Some(Instant::now());
                 running.window.request_redraw();
                 self.running = Some(running);
@@ -426,6 +437,7 @@ impl<A: WindowApp> ApplicationHandler for Runner<A> {
             WindowEvent::Moved(_) | WindowEvent::ScaleFactorChanged { .. } => {
                 // Perhaps on another monitor now, refreshing at another rate.
                 self.pacer.set_monitor(monitor_rate(&r.window));
+                follow_interval(&self.options, &self.pacer, r);
                 Ok(())
             }
             WindowEvent::Resized(size) => resize_surface(r, size.width, size.height),

@@ -6,7 +6,6 @@ use std::time::{Duration, Instant};
 use super::app::{TickTimes, WindowApp};
 use crate::compositor::Compositor;
 use crate::geometry::Size;
-use crate::grid::Grid;
 use crate::paint::egui::EguiRasterizer;
 use crate::settings::Settings;
 
@@ -56,13 +55,12 @@ pub(super) struct Stage {
 }
 
 impl Stage {
-    pub(super) fn new(ctx: &egui::Context, size: Size, grid: Grid) -> Stage {
+    /// A stage for a display of `size`, its compositor with `options`' settings.
+    pub(super) fn new(ctx: &egui::Context, size: Size, options: &super::WindowOptions) -> Stage {
         let background = ctx.global_style().visuals.panel_fill.to_array();
         // Only what changed between egui frames is repainted; the rasterizer converges
         // exactly, so nothing needs refining, and a still UI costs nothing.
-        let settings = Settings::new(grid)
-            .with_background(background)
-            .with_damage_tracking(true);
+        let settings = options.settings(background);
         Stage {
             rasterizer: EguiRasterizer::new(),
             compositor: Compositor::new(size, settings),

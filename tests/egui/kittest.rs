@@ -232,6 +232,49 @@ fn with_grid_snapshots_show_the_frameless_display_converging_to_full_resolution(
 }
 
 #[test]
+fn a_pixel_budget_makes_the_first_tick_sharp_and_a_short_one_part_of_it() {
+    let app = |ui: &mut egui::Ui| {
+        egui::CentralPanel::default().show(ui, |ui| {
+            ui.heading("frameless");
+            ui.label("a budget renders tiles at full resolution while it lasts");
+        });
+    };
+    let render = |renderer: Renderer| {
+        let mut harness = Harness::builder()
+            .with_size([240.0, 100.0])
+            .renderer(renderer)
+            .build_ui(app);
+        harness.run();
+        harness.render().unwrap()
+    };
+    let want = render(Renderer::with_grid(frameless::Grid::FULL));
+    let n2 = || Renderer::with_grid(frameless::Grid::N2);
+    // The whole display's worth: the first tick is already full resolution.
+    let whole = render(n2().with_budget(frameless::Budget::Pixels(240 * 100)));
+    assert!(
+        whole.as_raw() == want.as_raw(),
+        "a budget of the display's area is not full redraw"
+    );
+    // Half of that: some tiles sharp, the rest the first tick's blocks; the same bytes
+    // each time, as a screenshot test needs.
+    let part = || render(n2().with_budget(frameless::Budget::Pixels(240 * 100 / 2)));
+    let (a, b) = (part(), part());
+    assert!(
+        a.as_raw() == b.as_raw(),
+        "a pixel budget gave two different snapshots"
+    );
+    let plain = render(n2());
+    let same = |x: &image::RgbaImage, y: &image::RgbaImage| {
+        x.pixels().zip(y.pixels()).filter(|(p, q)| p == q).count()
+    };
+    assert!(a.as_raw() != want.as_raw() && a.as_raw() != plain.as_raw());
+    assert!(
+        same(&a, &want) > same(&plain, &want),
+        "the budget made nothing sharper"
+    );
+}
+
+#[test]
 fn fractional_scale_factors_match_their_snapshots() {
     // egui_software_backend's users saw clipped text at 1.0833 and 1.5; vertices land off
     // the pixel grid at these scales, and glyphs are rasterized at fractional sizes.

@@ -64,6 +64,48 @@ fn once_idle_every_grid_shows_exactly_what_full_redraw_shows() {
 }
 
 #[test]
+fn a_pixel_budget_of_the_display_is_full_redraw_from_the_first_tick() {
+    // Two ticks of egui's app and the circle below it: with the budget, the first one is
+    // already what full redraw shows; without, it is the blocky fill.
+    let two = |options: WindowOptions| {
+        let options = WindowOptions {
+            exit_after_ticks: Some(1),
+            ..options
+        };
+        run_offscreen(&options, App { value: 0.3 }, 10_000)
+            .unwrap()
+            .display
+            .unwrap()
+    };
+    let full = two(options(1));
+    for n in 2..=4 {
+        for auto_grid in [false, true] {
+            let budgeted = WindowOptions {
+                budget: Some(frameless::Budget::Pixels(320 * 240)),
+                auto_grid,
+                ..options(n)
+            };
+            assert_eq!(two(budgeted), full, "n = {n}, auto grid {auto_grid}");
+        }
+        assert_ne!(
+            two(options(n)),
+            full,
+            "n = {n}: the fill was sharp without a budget"
+        );
+    }
+    // The automatic grid offscreen needs a budget: there is no refresh interval to take one.
+    let auto = WindowOptions {
+        auto_grid: true,
+        ..options(2)
+    };
+    let refused = run_offscreen(&auto, App { value: 0.3 }, 10);
+    assert!(
+        matches!(refused, Err(Error::AutoGridNeedsBudget)),
+        "{refused:?}"
+    );
+}
+
+#[test]
 fn a_fixed_tick_count_is_kept() {
     let mut o = options(2);
     o.exit_after_ticks = Some(7);
