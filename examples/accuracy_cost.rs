@@ -146,6 +146,11 @@ fn methods(size: Size) -> Vec<Method> {
         seed: 1,
     });
     let g = |n| Settings::new(Grid::new(n).expect("1..=4"));
+    // A pixel budget of `1/share` of the display's area, with damage tracking at n = 2.
+    let budget = |share: u64| {
+        g(2).with_damage_tracking(true)
+            .with_budget(frameless::Budget::Pixels(size.area() as u64 / share))
+    };
     let m = |name, settings, no_aa| Method {
         name,
         settings,
@@ -184,6 +189,13 @@ fn methods(size: Size) -> Vec<Method> {
         ),
         m("n=2 no AA", g(2), true),
         m("full redraw no AA", g(1), true),
+        // Budgets, counted in pixels so that the rows are the same on every machine: tiles
+        // at full resolution while a share of the display's area lasts, the rest at n = 2 or
+        // at the grid the budget picks.
+        m("budget 1/2 n=2", budget(2), false),
+        m("budget 1/4 n=2", budget(4), false),
+        m("budget 1/4 auto", budget(4).with_auto_grid(true), false),
+        m("budget 1/8 auto", budget(8).with_auto_grid(true), false),
     ]
 }
 
