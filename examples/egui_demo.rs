@@ -7,7 +7,6 @@
 use std::process::ExitCode;
 
 use clap::Parser;
-use frameless::Grid;
 use std::time::Instant;
 
 use frameless::window::{TickTimes, WindowApp, WindowOptions, run};
@@ -23,9 +22,12 @@ mod cli;
 #[derive(Parser, Debug)]
 #[command(long_about = None)]
 struct Cli {
-    /// Grid size n: each tick renders 1/n^2 of the pixels (1 = full redraw).
-    #[arg(long, default_value_t = 2, value_parser = clap::value_parser!(u32).range(1..=4))]
-    grid: u32,
+    /// Grid size n: each tick renders 1/n^2 of the pixels (1 = full redraw), or auto: the grid
+    /// that keeps to the budget (without --budget-ms, half the tick interval).
+    #[arg(long, default_value = "2", value_parser = cli::parse_grid_arg)]
+    grid: cli::GridArg,
+    #[command(flatten)]
+    budget: cli::BudgetArgs,
     /// The window's inner size in logical points, WIDTHxHEIGHT.
     #[arg(long, default_value = "1280x800", value_parser = cli::parse_size)]
     size: frameless::Size,
@@ -56,10 +58,16 @@ fn main() -> ExitCode {
         Ok(cli) => cli,
         Err(code) => return code,
     };
-    let grid = Grid::new(cli.grid).expect("range checked by the parser");
+    let grid = cli.grid.grid();
+    let auto_grid = cli.grid == cli::GridArg::Auto;
     let options = WindowOptions {
-        title: format!("frameless: egui demo, n = {}", grid.n()),
+        title: match auto_grid {
+            true => "frameless: egui demo, automatic grid".to_string(),
+            false => format!("frameless: egui demo, n = {}", grid.n()),
+        },
         grid,
+        budget: cli.budget.budget(),
+        auto_grid,
         exit_after_ticks: cli.exit_after_ticks,
         size: (f64::from(cli.size.width()), f64::from(cli.size.height())),
         exit_after: cli.seconds,

@@ -80,10 +80,13 @@ fn main() -> ExitCode {
         let length = Duration::from_secs_f64(cli.seconds);
         let mut rows = Vec::new();
         if cli.only != "shell" {
-            for n in [1, 2, 4] {
-                let mut args = vec![format!("--grid={n}")];
+            // The fixed grids, then the automatic grid with half the tick interval, then
+            // with a budget below what full redraw takes here.
+            for grid in ["1", "2", "4", "auto", "auto --budget-ms=1"] {
+                let mut args: Vec<String> =
+                    format!("--grid={grid}").split(' ').map(str::to_string).collect();
                 args.extend(cli.app_args.iter().cloned());
-                let run = format!("egui demo, drag, frameless n = {n}");
+                let run = format!("egui demo, drag, frameless --grid {grid}");
                 rows.push(drag(
                     &x11,
                     x_pid,
@@ -106,10 +109,10 @@ fn main() -> ExitCode {
             )?);
         }
         if cli.only != "drag" {
-            for n in [1, 2, 4] {
-                let mut args = vec![format!("--grid={n}")];
+            for grid in ["1", "2", "4", "auto"] {
+                let mut args = vec![format!("--grid={grid}")];
                 args.extend(cli.app_args.iter().cloned());
-                let run = format!("shell, animating, frameless n = {n}");
+                let run = format!("shell, animating, frameless --grid {grid}");
                 rows.push(animate(&x11, x_pid, &run, &args, length)?);
             }
         }

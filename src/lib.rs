@@ -148,6 +148,20 @@ pub mod stages {
     pub use crate::target::PhaseTransform;
 }
 
+/// The README's and the guide's Rust snippets, compiled by `cargo test --doc` (and run, but
+/// those marked `no_run`, which need a window): a snippet that drifts from the API fails.
+#[cfg(all(doctest, feature = "window", feature = "kittest", feature = "scenes"))]
+mod guide {
+    #[doc = include_str!("../README.md")]
+    struct Readme;
+    #[doc = include_str!("../docs/library.md")]
+    struct Library;
+    #[doc = include_str!("../docs/damage.md")]
+    struct Damage;
+    #[doc = include_str!("../docs/screenshots.md")]
+    struct Screenshots;
+}
+
 /// The tiny-skia this crate draws with, re-exported so callers use the same version.
 #[cfg(feature = "tiny-skia")]
 pub use tiny_skia;
