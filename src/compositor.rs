@@ -32,6 +32,11 @@ use crate::variant::{HoleMode, Variant};
 /// display. With an `n x n` grid a still scene reaches full resolution after `n^2` ticks;
 /// anything that moves is shown at `n^2` tick times at once.
 ///
+/// A running app changes its settings with [`set_settings`](Compositor::set_settings), or one
+/// at a time with the setters it calls (`set_grid`, `set_variant`, `set_budget`,
+/// `set_damage_tracking`, `set_refinement`, `set_background`): each keeps the display and
+/// repaints only what the change calls for. Set everything else up front in [`Settings`].
+///
 /// With [damage tracking](Settings::with_damage_tracking), only the tiles of the display that
 /// were [damaged](Compositor::damage) are painted: each owes the `n^2` phases, then one
 /// full-resolution refinement, then costs nothing.

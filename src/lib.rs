@@ -137,8 +137,10 @@ pub use target::PhaseTarget;
 pub use tiles::TILE_SIDE;
 pub use variant::Variant;
 
-/// The stages of a tick and what they produce, for driving them by hand, measuring them one by
-/// one or inspecting a tick: the [`Compositor`] runs them for you.
+/// The stages of a tick and what they produce, for driving and measuring them one by one (the
+/// benchmarks time `resolve` alone) and for inspecting what a tick did
+/// ([`Compositor::last_plan`]). An app does not need them: the [`Compositor`] runs every
+/// stage for you.
 pub mod stages {
     #[cfg(feature = "egui")]
     pub use crate::paint::egui::FrameStats;

@@ -381,10 +381,10 @@ fn bad_pixels_per_point_paints_nothing_and_does_not_panic() {
     )];
     let mut c = Compositor::new(Size::new(16, 16).unwrap(), Settings::new(Grid::FULL));
     for ppp in [0.0, -1.0, f32::NAN, f32::INFINITY] {
-        c.tick(|t| r.paint(t, &prims, ppp));
+        c.tick(|t| r.paint_primitives(t, &prims, ppp));
         assert!(c.display().pixels().iter().all(|&p| p == 0), "ppp {ppp}");
     }
-    c.tick(|t| r.paint(t, &prims, 1.0));
+    c.tick(|t| r.paint_primitives(t, &prims, 1.0));
     assert_eq!(c.display().pixel(5, 5), Some(0x00ff_0000));
 }
 
@@ -417,7 +417,7 @@ fn textures_are_set_patched_and_freed_a_frame_late() {
     );
     let prims = vec![primitive(mesh, screen())];
     let mut c = Compositor::new(Size::new(8, 8).unwrap(), Settings::new(Grid::FULL));
-    c.tick(|t| r.paint(t, &prims, 1.0));
+    c.tick(|t| r.paint_primitives(t, &prims, 1.0));
     assert_eq!(c.display().pixel(4, 4), Some(0x0000_ff00));
     // Freed in this frame's delta: still there for this frame's ticks, gone at the next frame.
     let mut delta = epaint::textures::TexturesDelta::default();
@@ -512,7 +512,7 @@ fn regression_reversed_triangles_keep_their_vertex_colours() {
             };
             let prims = vec![primitive(mesh, egui::Rect::EVERYTHING)];
             let mut c = Compositor::new(Size::new(16, 16).unwrap(), Settings::new(Grid::FULL));
-            c.tick(|t| r.paint(t, &prims, 1.0));
+            c.tick(|t| r.paint_primitives(t, &prims, 1.0));
             RgbaImage::from_display(c.display())
         };
         let forward = render([0, 1, 2]);

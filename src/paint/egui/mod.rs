@@ -143,10 +143,12 @@ impl EguiRasterizer {
 
     /// Paints `primitives` (positions in points) into the target's phase: [`set_frame`]
     /// and [`paint_frame`] in one call. `pixels_per_point` scales points to display pixels.
+    /// (Named apart from [`PhasePainter::paint`](crate::PhasePainter::paint), which paints
+    /// the frame already set.)
     ///
     /// [`set_frame`]: EguiRasterizer::set_frame
     /// [`paint_frame`]: EguiRasterizer::paint_frame
-    pub fn paint(
+    pub fn paint_primitives(
         &mut self,
         target: &mut PhaseTarget,
         primitives: &[ClippedPrimitive],
