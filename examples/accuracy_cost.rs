@@ -268,7 +268,7 @@ fn run(cli: &Cli) -> Result<(), String> {
     std::fs::create_dir_all(&cli.out)
         .map_err(|e| format!("cannot create {}: {e}", cli.out.display()))?;
     let methods = methods(size);
-    let total = SCENES.len() as u64 * methods.len() as u64 * u64::from(ticks);
+    let total = SCENES.len() as u64 * (methods.len() as u64 + 2) * u64::from(ticks);
     let bar = indicatif::ProgressBar::new(total).with_style(
         indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} ticks {msg}")
             .expect("a valid template"),
@@ -289,8 +289,46 @@ fn run(cli: &Cli) -> Result<(), String> {
                 RgbaImage::from_display(&d)
             })
             .collect();
+        // Time budgets, a share of what this scene's full redraw takes here (timed over
+        // its ticks first): at the same time per tick as a fixed grid, which is more exact?
+        let full_ms = {
+            let mut s = scene(scene_name, ticks, true);
+            let settings = Settings::new(Grid::FULL).with_background(s.background());
+            let mut c = Compositor::new(size, settings);
+            let mut ms: Vec<f64> = (0..ticks.min(16))
+                .map(|_| {
+                    let start = Instant::now();
+                    scenes::tick(&mut c, s.as_mut());
+                    start.elapsed().as_secs_f64() * 1e3
+                })
+                .collect();
+            ms.sort_by(f64::total_cmp);
+            ms[ms.len() / 2]
+        };
+        let timed: Vec<Method> = [
+            ("time 1/2 of n=1, auto", 2.0),
+            ("time 1/4 of n=1, auto", 4.0),
+        ]
+        .into_iter()
+        .map(|(name, share)| {
+            let budget = std::time::Duration::from_secs_f64(full_ms / share / 1e3);
+            let settings = Settings::new(Grid::N2)
+                .with_damage_tracking(true)
+                .with_auto_grid(true)
+                .with_budget(frameless::Budget::Time(budget));
+            Method {
+                name,
+                settings,
+                no_aa: false,
+            }
+        })
+        .collect();
         let applies = |m: &Method| !m.no_aa || tiny_skia(scene_name);
-        let chosen: Vec<&Method> = methods.iter().filter(|m| applies(m)).collect();
+        let chosen: Vec<&Method> = methods
+            .iter()
+            .chain(&timed)
+            .filter(|m| applies(m))
+            .collect();
         let mut states: Vec<(Compositor, Box<dyn Scene>)> = chosen
             .iter()
             .map(|m| {

@@ -83,8 +83,10 @@ fn main() -> ExitCode {
             // The fixed grids, then the automatic grid with half the tick interval, then
             // with a budget below what full redraw takes here.
             for grid in ["1", "2", "4", "auto", "auto --budget-ms=1"] {
-                let mut args: Vec<String> =
-                    format!("--grid={grid}").split(' ').map(str::to_string).collect();
+                let mut args: Vec<String> = format!("--grid={grid}")
+                    .split(' ')
+                    .map(str::to_string)
+                    .collect();
                 args.extend(cli.app_args.iter().cloned());
                 let run = format!("egui demo, drag, frameless --grid {grid}");
                 rows.push(drag(
