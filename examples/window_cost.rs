@@ -305,11 +305,14 @@ fn print_table(rows: &[Row]) {
     };
     println!();
     println!("App CPU ratios:");
-    let drag = |n: u32| format!("egui demo, drag, frameless n = {n}");
-    let shell = |n: u32| format!("shell, animating, frameless n = {n}");
+    let drag = |grid: &str| format!("egui demo, drag, frameless --grid {grid}");
+    let shell = |grid: &str| format!("shell, animating, frameless --grid {grid}");
     let peer = "egui 0.34 demo, drag, egui_software_backend's runner";
-    ratio(&drag(2), &drag(1), "drag, n = 2 / n = 1");
-    ratio(&drag(2), peer, "drag, n = 2 / egui_software_backend");
-    ratio(&drag(4), &drag(2), "drag, n = 4 / n = 2");
-    ratio(&shell(2), &shell(1), "shell, n = 2 / n = 1");
+    ratio(&drag("2"), &drag("1"), "drag, n = 2 / n = 1");
+    ratio(&drag("2"), peer, "drag, n = 2 / egui_software_backend");
+    ratio(&drag("4"), &drag("2"), "drag, n = 4 / n = 2");
+    ratio(&drag("auto"), &drag("1"), "drag, auto / n = 1");
+    ratio(&drag("auto --budget-ms=1"), &drag("2"), "drag, auto with 1 ms / n = 2");
+    ratio(&shell("2"), &shell("1"), "shell, n = 2 / n = 1");
+    ratio(&shell("auto"), &shell("1"), "shell, auto / n = 1");
 }
