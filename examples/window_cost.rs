@@ -312,7 +312,11 @@ fn print_table(rows: &[Row]) {
     ratio(&drag("2"), peer, "drag, n = 2 / egui_software_backend");
     ratio(&drag("4"), &drag("2"), "drag, n = 4 / n = 2");
     ratio(&drag("auto"), &drag("1"), "drag, auto / n = 1");
-    ratio(&drag("auto --budget-ms=1"), &drag("2"), "drag, auto with 1 ms / n = 2");
+    ratio(
+        &drag("auto --budget-ms=1"),
+        &drag("2"),
+        "drag, auto with 1 ms / n = 2",
+    );
     ratio(&shell("2"), &shell("1"), "shell, n = 2 / n = 1");
     ratio(&shell("auto"), &shell("1"), "shell, auto / n = 1");
 }

@@ -25,7 +25,8 @@ pub enum Budget {
     /// for tests, use [`Budget::Pixels`].
     Time(Duration),
     /// Pixels painted per tick (display pixels at full resolution, phase pixels in a phase),
-    /// the full-resolution tiles counted as their bounding box, which is what is painted:
+    /// the full-resolution tiles counted as the boxes they are painted in (the budget's own
+    /// box, and the plan's refinement and crisp tiles):
     /// the same choices on every machine and at every thread count, for screenshot tests and
     /// benchmarks. At least the display's area, every tick is a full redraw.
     Pixels(u64),
@@ -83,11 +84,13 @@ impl std::fmt::Display for Budget {
     }
 }
 
-/// What a tick's plan paints: its full-resolution bounding box and its phase pixels.
+/// What a tick's plan paints: its full-resolution boxes and its phase pixels.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub(crate) struct Cost {
-    /// Display pixels of the full-resolution bounding box (0 for none).
+    /// Display pixels of the full-resolution boxes painted (0 for none).
     pub(crate) full_pixels: u64,
+    /// Painter calls for them: one a box.
+    pub(crate) full_calls: u64,
     /// Phase (and fill) pixels painted.
     pub(crate) phase_pixels: u64,
     /// Painter calls for the phase regions: those of the plan without a budget, the one a
@@ -150,7 +153,7 @@ impl LinearFit {
 /// One painter's cost fits, for each treatment.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub(crate) struct PainterCost {
-    /// Regions painted at full resolution (one call over their bounding box).
+    /// Regions painted at full resolution (one call a box of overlapping regions).
     pub(crate) full: LinearFit,
     /// Phase and fill regions.
     pub(crate) phase: LinearFit,
@@ -171,10 +174,9 @@ impl PainterCost {
     pub(crate) fn predict(&self, cost: &Cost) -> Option<f64> {
         let phase = self.phase.rates()?;
         let full = self.full.rates().unwrap_or(phase);
-        let full_calls = u64::from(cost.full_pixels > 0) as f64;
         Some(
             full.0 * cost.full_pixels as f64
-                + full.1 * full_calls
+                + full.1 * cost.full_calls as f64
                 + phase.0 * cost.phase_pixels as f64
                 + phase.1 * cost.phase_calls as f64,
         )

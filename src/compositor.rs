@@ -227,7 +227,8 @@ impl Compositor {
     /// Renders one tick: plans it, and for each planned phase region clears it to the
     /// background, lets `paint` draw into it (with [`PhaseTarget::clip`] set to the region)
     /// and resolves it into the display. The tick's full-resolution regions (refinement,
-    /// crisp tiles) are painted in one more call, over their bounding box, and copied in. An
+    /// crisp tiles) are painted in one more call per cluster of overlapping regions, over the
+    /// cluster's bounding box, and copied in. An
     /// idle tick (nothing owed) calls nothing. Without damage tracking, this is one call that
     /// paints a phase of the whole display.
     pub fn tick(&mut self, mut paint: impl FnMut(&mut PhaseTarget)) -> TickReport {

@@ -13,8 +13,8 @@ pub struct TickReport {
     /// How the phase image was written into the display: [`ResolveMode::Fill`] on the first
     /// tick after a reset, else [`ResolveMode::Scatter`].
     pub mode: ResolveMode,
-    /// Painter calls: one per phase region painted, and one for all of a tick's
-    /// full-resolution regions (painted as their bounding box); 0 for an idle tick.
+    /// Painter calls: one per phase region painted, and one per cluster of overlapping
+    /// full-resolution regions (painted as the cluster's bounding box); 0 for an idle tick.
     pub paint_calls: u32,
     /// Pixels of the images painted into that the regions cover: phase pixels for phase
     /// regions, display pixels for full-resolution ones.

@@ -350,19 +350,21 @@ impl Tiles {
     /// still fits the budget: every tile that owes anything is a candidate, the most recently
     /// damaged first, then those owing the most phases, then those owing only their
     /// refinement (each group in raster order). A candidate that does not fit is passed over
-    /// for the next, which may. The full-resolution tiles are painted as their bounding box,
-    /// so every candidate inside it is taken with it, and its phase pixels are saved.
+    /// for the next, which may. The tiles taken are painted as their bounding box (merged with
+    /// today's full-resolution box if the two overlap, a call of its own if not), so every
+    /// candidate inside it is taken with it, and its phase pixels are saved.
     fn spend(&mut self, fill: bool, bit: u16, fits: &dyn Fn(&Cost) -> bool) {
         let owes = |t: &Tile| fill || t.owed != 0 || t.refine;
         let phased = |t: &Tile| fill || t.owed & bit != 0;
         let lattice = crate::grid::Lattice::new(self.grid, self.grid.phase(0));
         // Prefix sums over the tile grid of the phase pixels and tiles the phase paints
-        // now: the phase work that a bounding box of full-resolution tiles saves, at once.
+        // now: the phase work that a box of full-resolution tiles saves, at once.
         let (cols, rows) = (self.cols as usize, self.rows as usize);
         let mut sums = std::mem::take(&mut self.phase_sums);
         sums.clear();
         sums.resize((cols + 1) * (rows + 1), (0, 0));
-        let mut bounds: Option<(u32, u32, u32, u32)> = None; // tile columns and rows, end excluded
+        // Today's full-resolution tiles' box (tile columns and rows, ends excluded).
+        let mut planned: Option<(u32, u32, u32, u32)> = None;
         for row in 0..rows {
             for col in 0..cols {
                 let i = row * cols + col;
@@ -373,7 +375,7 @@ impl Tiles {
                     (0, 0)
                 };
                 if full {
-                    bounds = Some(grow(bounds, col as u32, row as u32));
+                    planned = Some(grow(planned, col as u32, row as u32));
                 }
                 let at = |r: usize, c: usize| sums[r * (cols + 1) + c];
                 let (up, left, corner) = (at(row, col + 1), at(row + 1, col), at(row, col));
@@ -404,17 +406,24 @@ impl Tiles {
         let base = (self.tiles.iter().zip(&self.full)).map(|(t, &f)| !f && phased(t));
         self.marks.extend(base);
         let base_calls = self.rects_of_marks().len() as u64;
+        let area = |b: (u32, u32, u32, u32)| {
+            let first = self.rect_of(b.0, b.2);
+            first.union(&self.rect_of(b.1 - 1, b.3 - 1)).area()
+        };
+        // The box the budget takes, as the paint stage paints it: with today's box as one
+        // call if the two overlap, as a call of its own if not.
+        let painted = |b: (u32, u32, u32, u32)| match planned {
+            Some(p) if overlap(b, p) => (union(b, p), None),
+            other => (b, other),
+        };
         let cost_of = |b: (u32, u32, u32, u32)| {
+            let (b, apart) = painted(b);
             let (c0, c1, r0, r1) = (b.0 as usize, b.1 as usize, b.2 as usize, b.3 as usize);
             let at = |r: usize, c: usize| sums[r * (cols + 1) + c];
             let inside = (
                 at(r1, c1).0 + at(r0, c0).0 - at(r0, c1).0 - at(r1, c0).0,
                 at(r1, c1).1 + at(r0, c0).1 - at(r0, c1).1 - at(r1, c0).1,
             );
-            let pixels = self
-                .rect_of(b.0, b.2)
-                .union(&self.rect_of(b.1 - 1, b.3 - 1))
-                .area();
             // The box cuts the phase regions it lies in into the pieces above, below and
             // either side of it: one region becomes as many as there are pieces.
             let phase_tiles = total.1 - inside.1;
@@ -428,20 +437,24 @@ impl Tiles {
                 _ => (base_calls + pieces).saturating_sub(1).max(1),
             };
             Cost {
-                full_pixels: pixels,
+                full_pixels: area(b) + apart.map_or(0, area),
+                full_calls: 1 + u64::from(apart.is_some()),
                 phase_pixels: total.0 - inside.0,
                 phase_calls: calls.min(MAX_RECTS as u64).min(phase_tiles),
             }
         };
-        // Today's plan is kept as it is unless the budget takes something beyond it.
-        let planned = bounds;
+        // Grown from the first tile taken, not from today's box: the freshest damage, not
+        // what lies next to a crisp panel, decides where the box is.
+        let mut taken: Option<(u32, u32, u32, u32)> = None;
         for &i in &candidates {
-            let grown = grow(bounds, i % self.cols, i / self.cols);
-            if bounds != Some(grown) && fits(&cost_of(grown)) {
-                bounds = Some(grown);
+            let grown = grow(taken, i % self.cols, i / self.cols);
+            if taken != Some(grown) && fits(&cost_of(grown)) {
+                taken = Some(grown);
             }
         }
-        if let Some((c0, c1, r0, r1)) = bounds.filter(|_| bounds != planned) {
+        // Every owing tile in what is painted comes with it (today's plan as it is when the
+        // budget takes nothing).
+        if let Some((c0, c1, r0, r1)) = taken.map(|b| painted(b).0) {
             for &i in &candidates {
                 let (col, row) = (i % self.cols, i / self.cols);
                 if (c0..c1).contains(&col) && (r0..r1).contains(&row) {
@@ -488,6 +501,16 @@ impl Tiles {
         }
         out
     }
+}
+
+/// Whether two tile rectangles `(col0, col1, row0, row1)` share a tile.
+fn overlap(a: (u32, u32, u32, u32), b: (u32, u32, u32, u32)) -> bool {
+    a.0 < b.1 && b.0 < a.1 && a.2 < b.3 && b.2 < a.3
+}
+
+/// The smallest tile rectangle holding both.
+fn union(a: (u32, u32, u32, u32), b: (u32, u32, u32, u32)) -> (u32, u32, u32, u32) {
+    (a.0.min(b.0), a.1.max(b.1), a.2.min(b.2), a.3.max(b.3))
 }
 
 /// The tile rectangle `(col0, col1, row0, row1)` (ends excluded) grown to hold tile

@@ -122,7 +122,7 @@ pub fn parse_grid_arg(s: &str) -> Result<GridArg, String> {
 /// The budget flags, `--budget-pixels N` and `--budget-ms T` (one of them at most).
 #[derive(clap::Args, Clone, Debug, Default)]
 pub struct BudgetArgs {
-    /// Pixels a tick may paint, the full-resolution tiles counted as their bounding box:
+    /// Pixels a tick may paint, the full-resolution tiles counted as the boxes they are painted in:
     /// damaged tiles are rendered at full resolution while it lasts, the rest gets the
     /// grid's phase. The same choices on every machine (for screenshot tests).
     #[arg(long, conflicts_with = "budget_ms", value_parser = clap::value_parser!(u64).range(1..))]

@@ -38,7 +38,7 @@ impl Compositor {
             let phases = self.paint_and_resolve(painter, shared, &regions, &mut report);
             // A fill follows a reset: its first touches of fresh memory are not the painter's.
             if report.mode != ResolveMode::Fill {
-                self.learn_costs(painter_key, &regions, full + phases.0, phases.1);
+                self.learn_costs(painter_key, &regions, full, phases);
             }
         }
         self.keep_plan(report.tick, report.phase, regions);
@@ -67,6 +67,7 @@ impl Compositor {
                 Budget::Time(most) => {
                     let cost = Cost {
                         full_pixels: full,
+                        full_calls: u64::from(full > 0),
                         phase_pixels: phase,
                         phase_calls: 1,
                     };
@@ -171,10 +172,9 @@ impl Compositor {
         report.painted_pixels = whole.area();
     }
 
-    /// The full-resolution regions (refinement, crisp tiles), painted in one call over their
-    /// bounding box into the full-resolution image: one painting of the scene, never more
-    /// than a full redraw. Only the regions themselves are copied, by
-    /// [`paint_and_resolve`](Compositor::paint_and_resolve).
+    /// The full-resolution regions (refinement, crisp tiles, what a budget takes), painted
+    /// into the full-resolution image in one call a cluster of overlapping regions, over the
+    /// cluster's bounding box, and each cluster's regions (only they) copied into the display.
     ///
     /// Returns the time it took.
     fn paint_full_resolution<P: PhasePainter + ?Sized>(
@@ -184,8 +184,8 @@ impl Compositor {
         regions: &[Region],
         report: &mut TickReport,
     ) -> Duration {
-        let bounds = full_bounds(regions);
-        if bounds.is_empty() {
+        let clusters = full_clusters(regions);
+        if clusters.is_empty() {
             return Duration::ZERO;
         }
         let start = Instant::now();
@@ -194,33 +194,41 @@ impl Compositor {
             .full
             .get_or_insert_with(|| full_target(size, background));
         full.set_phase(report.tick, Grid::FULL.phase(0));
-        full.clear_region(bounds, background);
-        full.set_clip(bounds);
-        match shared {
-            Some(paint) if crate::bands::threads() > 1 => {
-                paint_full_in_bands(paint, full, &mut self.scratch.1, bounds, background);
+        for bounds in clusters {
+            full.clear_region(bounds, background);
+            full.set_clip(bounds);
+            match shared {
+                Some(paint) if crate::bands::threads() > 1 => {
+                    paint_full_in_bands(paint, full, &mut self.scratch.1, bounds, background);
+                }
+                _ => painter.paint(full),
             }
-            _ => painter.paint(full),
+            report.paint_calls += 1;
+            report.painted_pixels += bounds.area();
+            // Copied before the next cluster is painted: a painter draws what reaches its
+            // clip whole, so the next paint may draw over this cluster's pixels again.
+            let inside = |r: &&Region| r.treatment == Treatment::Full && bounds.contains(&r.rect);
+            for region in regions.iter().filter(inside) {
+                report.resolved_pixels += copy_full(full, &mut self.display, region.rect);
+                self.presents.record(region.rect, None);
+            }
         }
-        report.paint_calls += 1;
-        report.painted_pixels += bounds.area();
         report.refined = true;
         start.elapsed()
     }
 
-    /// Each region in turn: a phase region is painted (a shared painter's all at once,
-    /// beforehand) and resolved into the display; a full-resolution one is copied in.
+    /// Each phase region in turn, painted (a shared painter's all at once, beforehand) and
+    /// resolved into the display.
     ///
-    /// Returns the time the full-resolution copies took and the time the phase regions took.
+    /// Returns the time it took.
     fn paint_and_resolve<P: PhasePainter + ?Sized>(
         &mut self,
         painter: &mut P,
         shared: Option<Shared<'_>>,
         regions: &[Region],
         report: &mut TickReport,
-    ) -> (Duration, Duration) {
+    ) -> Duration {
         let start = Instant::now();
-        let mut copying = Duration::ZERO;
         let background = self.settings.background;
         let phased: Vec<PixelRect> = match shared {
             Some(_) if crate::bands::threads() > 1 => regions
@@ -244,15 +252,8 @@ impl Compositor {
         let lattice = self.target.lattice();
         for region in regions {
             let rect = region.rect;
+            // Full-resolution regions were copied as they were painted.
             let Some(mode) = ResolveMode::of(region.treatment) else {
-                let copy = Instant::now();
-                let full = self
-                    .full
-                    .as_ref()
-                    .expect("painted by paint_full_resolution");
-                report.resolved_pixels += copy_full(full, &mut self.display, rect);
-                self.presents.record(rect, None);
-                copying += copy.elapsed();
                 continue;
             };
             match painted_apart.next() {
@@ -270,7 +271,7 @@ impl Compositor {
             report.resolved_pixels += written;
             self.presents.record(rect, as_phase.then_some(report.phase));
         }
-        (copying, start.elapsed().saturating_sub(copying))
+        start.elapsed()
     }
 
     /// Takes what this tick's full-resolution and phase work cost into `painter`'s cost fits.
@@ -289,16 +290,20 @@ impl Compositor {
         }
         let costs = self.costs.of(painter);
         costs.phase.observe(pixels, calls, phases.as_secs_f64());
-        let bounds = full_bounds(regions);
-        costs.full.observe(bounds.area(), 1, full.as_secs_f64());
-        if bounds.is_empty() {
+        let clusters = full_clusters(regions);
+        let pixels_full: u64 = clusters.iter().map(PixelRect::area).sum();
+        let boxes = clusters.len() as u64;
+        costs.full.observe(pixels_full, boxes, full.as_secs_f64());
+        let costs = *costs;
+        if clusters.is_empty() {
             self.since_full = self.since_full.saturating_add(1);
             return;
         }
         // A probe that would not fit by the costs now measured makes the next one wait longer.
         let probed = self.since_full >= self.probe_after;
         let still_dear = costs.predict(&Cost {
-            full_pixels: bounds.area(),
+            full_pixels: pixels_full,
+            full_calls: boxes,
             ..Cost::default()
         });
         let budget = match self.settings.budget {
@@ -313,10 +318,27 @@ impl Compositor {
     }
 }
 
-/// The bounding box of the full-resolution regions: what is painted for them.
-fn full_bounds(regions: &[Region]) -> PixelRect {
-    regions
-        .iter()
+/// The boxes the full-resolution regions are painted in, a painter call each: the regions
+/// whose bounding boxes overlap share one (the plan's refinement and crisp tiles and what a
+/// budget takes elsewhere are two calls, not one box over both and what lies between).
+fn full_clusters(regions: &[Region]) -> Vec<PixelRect> {
+    let mut boxes: Vec<PixelRect> = (regions.iter())
         .filter(|r| r.treatment == Treatment::Full)
-        .fold(PixelRect::default(), |acc, r| acc.union(&r.rect))
+        .map(|r| r.rect)
+        .collect();
+    let mut merged = true;
+    while merged {
+        merged = false;
+        'pairs: for i in 0..boxes.len() {
+            for j in i + 1..boxes.len() {
+                if !boxes[i].intersect(&boxes[j]).is_empty() {
+                    boxes[i] = boxes[i].union(&boxes[j]);
+                    boxes.swap_remove(j);
+                    merged = true;
+                    break 'pairs;
+                }
+            }
+        }
+    }
+    boxes
 }
