@@ -306,8 +306,8 @@ fn run(cli: &Cli) -> Result<(), String> {
             ms[ms.len() / 2]
         };
         let timed: Vec<Method> = [
-            ("time 1/2 of n=1, auto", 2.0),
-            ("time 1/4 of n=1, auto", 4.0),
+            ("time 1/2 of n=1 auto", 2.0),
+            ("time 1/4 of n=1 auto", 4.0),
         ]
         .into_iter()
         .map(|(name, share)| {
@@ -323,6 +323,8 @@ fn run(cli: &Cli) -> Result<(), String> {
             }
         })
         .collect();
+        // The CSV has no quoting: no method name may hold a comma.
+        debug_assert!(methods.iter().chain(&timed).all(|m| !m.name.contains(',')));
         let applies = |m: &Method| !m.no_aa || tiny_skia(scene_name);
         let chosen: Vec<&Method> = methods
             .iter()
