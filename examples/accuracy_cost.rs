@@ -305,24 +305,21 @@ fn run(cli: &Cli) -> Result<(), String> {
             ms.sort_by(f64::total_cmp);
             ms[ms.len() / 2]
         };
-        let timed: Vec<Method> = [
-            ("time 1/2 of n=1 auto", 2.0),
-            ("time 1/4 of n=1 auto", 4.0),
-        ]
-        .into_iter()
-        .map(|(name, share)| {
-            let budget = std::time::Duration::from_secs_f64(full_ms / share / 1e3);
-            let settings = Settings::new(Grid::N2)
-                .with_damage_tracking(true)
-                .with_auto_grid(true)
-                .with_budget(frameless::Budget::Time(budget));
-            Method {
-                name,
-                settings,
-                no_aa: false,
-            }
-        })
-        .collect();
+        let timed: Vec<Method> = [("time 1/2 of n=1 auto", 2.0), ("time 1/4 of n=1 auto", 4.0)]
+            .into_iter()
+            .map(|(name, share)| {
+                let budget = std::time::Duration::from_secs_f64(full_ms / share / 1e3);
+                let settings = Settings::new(Grid::N2)
+                    .with_damage_tracking(true)
+                    .with_auto_grid(true)
+                    .with_budget(frameless::Budget::Time(budget));
+                Method {
+                    name,
+                    settings,
+                    no_aa: false,
+                }
+            })
+            .collect();
         // The CSV has no quoting: no method name may hold a comma.
         debug_assert!(methods.iter().chain(&timed).all(|m| !m.name.contains(',')));
         let applies = |m: &Method| !m.no_aa || tiny_skia(scene_name);
