@@ -18,21 +18,24 @@ use frameless::testing::{RgbaImage, diff};
 use frameless::variant::{Hole, HoleMode, TemporalFilter};
 use frameless::{Compositor, Grid, Settings, Size, Variant};
 
-#[path = "common/cli.rs"]
+#[path = "../common/cli.rs"]
 #[allow(dead_code, reason = "shared by the examples, each uses a part")]
 mod cli;
-#[path = "common/egui_scene.rs"]
+#[path = "../common/egui_scene.rs"]
 #[allow(
     dead_code,
     reason = "shared by the examples and tests, each uses a part"
 )]
 mod egui_scene;
-#[path = "common/svg.rs"]
+#[path = "../common/svg.rs"]
 #[allow(
     dead_code,
     reason = "shared by the examples and tests, each uses a part"
 )]
 mod svg;
+
+mod plots;
+use plots::plots;
 
 /// Run every method on every scene; print the table, write the CSV and the plots.
 #[derive(Parser, Debug)]
@@ -480,141 +483,6 @@ fn run(cli: &Cli) -> Result<(), String> {
         "wrote {} and the plots (pareto-*.svg/png, drag-stops-over-time.svg/png)",
         cli.out.join("accuracy_cost.csv").display()
     );
-    Ok(())
-}
-
-/// Per scene, FLIP error against R(t) over cost (the Pareto front of the methods); and the
-/// error of every method over the ticks of the scene that stops halfway.
-fn plots(
-    out: &Path,
-    summary: &[(String, String, f64, f64, f64)],
-    stop_curves: &[(String, Vec<f32>)],
-) -> Result<(), String> {
-    use plotters::prelude::*;
-    static FONT: &[u8] = epaint_default_fonts::UBUNTU_LIGHT;
-    // Registering twice (a second run in one process) is harmless.
-    let _ = plotters::style::register_font("sans-serif", FontStyle::Normal, FONT);
-    let err = |e: &dyn std::fmt::Display| format!("plot: {e}");
-    for scene in SCENES {
-        let points: Vec<_> = summary.iter().filter(|s| s.0 == scene).collect();
-        let max_x = points.iter().map(|p| p.2).fold(1.0, f64::max) * 1.1;
-        let max_y = points.iter().map(|p| p.3).fold(0.01, f64::max) * 1.15;
-        for svg in [true, false] {
-            let path = out.join(format!(
-                "pareto-{scene}.{}",
-                if svg { "svg" } else { "png" }
-            ));
-            macro_rules! draw {
-                ($root:expr) => {{
-                    let root = $root.into_drawing_area();
-                    root.fill(&WHITE).map_err(|e| err(&e))?;
-                    let mut chart = ChartBuilder::on(&root)
-                        .caption(
-                            format!("{scene}: error against time per tick"),
-                            ("sans-serif", 20),
-                        )
-                        .margin(12)
-                        .x_label_area_size(36)
-                        .y_label_area_size(56)
-                        .build_cartesian_2d(0.0..max_x, 0.0..max_y)
-                        .map_err(|e| err(&e))?;
-                    chart
-                        .configure_mesh()
-                        .x_desc("time per tick / full redraw")
-                        .y_desc("mean FLIP against R(t)")
-                        .label_style(("sans-serif", 13))
-                        .draw()
-                        .map_err(|e| err(&e))?;
-                    for (k, p) in points.iter().enumerate() {
-                        let colour = Palette99::pick(k).to_rgba();
-                        chart
-                            .draw_series(std::iter::once(Circle::new(
-                                (p.2, p.3),
-                                5,
-                                colour.filled(),
-                            )))
-                            .map_err(|e| err(&e))?
-                            .label(p.1.clone())
-                            .legend(move |(x, y)| Circle::new((x, y), 4, colour.filled()));
-                    }
-                    chart
-                        .configure_series_labels()
-                        .background_style(WHITE.mix(0.85))
-                        .border_style(BLACK)
-                        .label_font(("sans-serif", 12))
-                        .draw()
-                        .map_err(|e| err(&e))?;
-                    root.present().map_err(|e| err(&e))?;
-                }};
-            }
-            if svg {
-                draw!(SVGBackend::new(&path, (760, 480)));
-            } else {
-                draw!(BitMapBackend::new(&path, (760, 480)));
-            }
-        }
-    }
-    let ticks = stop_curves.first().map_or(1, |c| c.1.len());
-    let max_y = stop_curves
-        .iter()
-        .flat_map(|c| c.1.iter().copied())
-        .fold(0.01f32, f32::max)
-        * 1.1;
-    for svg in [true, false] {
-        let path = out.join(format!(
-            "drag-stops-over-time.{}",
-            if svg { "svg" } else { "png" }
-        ));
-        macro_rules! draw {
-            ($root:expr) => {{
-                let root = $root.into_drawing_area();
-                root.fill(&WHITE).map_err(|e| err(&e))?;
-                let mut chart = ChartBuilder::on(&root)
-                    .caption(
-                        "drag-stops: error against R(t) over the ticks (motion stops halfway)",
-                        ("sans-serif", 18),
-                    )
-                    .margin(12)
-                    .x_label_area_size(36)
-                    .y_label_area_size(56)
-                    .build_cartesian_2d(0..ticks, 0.0f32..max_y)
-                    .map_err(|e| err(&e))?;
-                chart
-                    .configure_mesh()
-                    .x_desc("tick")
-                    .y_desc("mean FLIP against R(t)")
-                    .label_style(("sans-serif", 13))
-                    .draw()
-                    .map_err(|e| err(&e))?;
-                for (k, (name, curve)) in stop_curves.iter().enumerate() {
-                    let colour = Palette99::pick(k).to_rgba();
-                    chart
-                        .draw_series(LineSeries::new(
-                            curve.iter().enumerate().map(|(t, &v)| (t, v)),
-                            colour.stroke_width(2),
-                        ))
-                        .map_err(|e| err(&e))?
-                        .label(name.clone())
-                        .legend(move |(x, y)| {
-                            PathElement::new(vec![(x, y), (x + 16, y)], colour.stroke_width(2))
-                        });
-                }
-                chart
-                    .configure_series_labels()
-                    .background_style(WHITE.mix(0.85))
-                    .border_style(BLACK)
-                    .label_font(("sans-serif", 12))
-                    .draw()
-                    .map_err(|e| err(&e))?;
-                root.present().map_err(|e| err(&e))?;
-            }};
-        }
-        if svg {
-            draw!(SVGBackend::new(&path, (900, 500)));
-        } else {
-            draw!(BitMapBackend::new(&path, (900, 500)));
-        }
-    }
     Ok(())
 }
 
