@@ -221,8 +221,8 @@ impl Tiles {
         } else {
             Some(self.plan_refinement(tick))
         };
-        self.planned_full = self.bounds_of_full();
         if let Some(fits) = budget {
+            self.planned_full = self.bounds_of_full();
             self.spend(fill, bit, fits);
         }
         let rest = if fill {
@@ -280,8 +280,9 @@ impl Tiles {
         }
     }
 
-    /// The bounding box of what the last plan rendered at full resolution without a budget's
-    /// additions (crisp tiles, refinement): what a budget pays before it takes anything.
+    /// The bounding box of what the last plan with a budget rendered at full resolution
+    /// without the budget's additions (crisp tiles, refinement): what a budget pays before it
+    /// takes anything.
     pub(crate) fn planned_full(&self) -> PixelRect {
         self.planned_full
     }

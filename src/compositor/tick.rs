@@ -6,7 +6,7 @@ use std::time::{Duration, Instant};
 
 use super::{Compositor, full_target};
 use crate::budget::{
-    AUTO_GRID_PATIENCE, Budget, Cost, PROBE_AFTER, PROBE_AFTER_MOST, grid_for_budget,
+    AUTO_GRID_PATIENCE, Budget, Cost, PROBE_AFTER, PROBE_AFTER_MOST, PainterCost, grid_for_budget,
 };
 use crate::geometry::PixelRect;
 use crate::grid::Grid;
@@ -36,8 +36,10 @@ impl Compositor {
             self.target.set_phase(report.tick, report.phase);
             let full = self.paint_full_resolution(painter, shared, &regions, &mut report);
             let phases = self.paint_and_resolve(painter, shared, &regions, &mut report);
-            // A fill follows a reset: its first touches of fresh memory are not the painter's.
-            if report.mode != ResolveMode::Fill {
+            // Only a time budget predicts from costs. A fill follows a reset: its first
+            // touches of fresh memory are not the painter's.
+            let timed = matches!(self.settings.budget, Some(Budget::Time(_)));
+            if timed && report.mode != ResolveMode::Fill {
                 self.learn_costs(painter_key, &regions, full, phases);
             }
         }
@@ -111,7 +113,10 @@ impl Compositor {
                 _ => false,
             };
         let budget = self.settings.budget;
-        let costs = *self.costs.of(painter);
+        let costs = match budget {
+            Some(Budget::Time(_)) => *self.costs.of(painter),
+            _ => PainterCost::default(),
+        };
         // A time budget that has seen no full-resolution render for a while takes one tile
         // (if the phases fit): a cost once measured too high is measured again.
         let probe = self.since_full >= self.probe_after;
@@ -176,17 +181,17 @@ impl Compositor {
     /// into the full-resolution image in one call a cluster of overlapping regions, over the
     /// cluster's bounding box, and each cluster's regions (only they) copied into the display.
     ///
-    /// Returns the time it took.
+    /// Returns what it painted, for the cost fits.
     fn paint_full_resolution<P: PhasePainter + ?Sized>(
         &mut self,
         painter: &mut P,
         shared: Option<Shared<'_>>,
         regions: &[Region],
         report: &mut TickReport,
-    ) -> Duration {
+    ) -> FullWork {
         let clusters = full_clusters(regions);
         if clusters.is_empty() {
-            return Duration::ZERO;
+            return FullWork::default();
         }
         let start = Instant::now();
         let (size, background) = (self.display.size(), self.settings.background);
@@ -194,7 +199,7 @@ impl Compositor {
             .full
             .get_or_insert_with(|| full_target(size, background));
         full.set_phase(report.tick, Grid::FULL.phase(0));
-        for bounds in clusters {
+        for &bounds in &clusters {
             full.clear_region(bounds, background);
             full.set_clip(bounds);
             match shared {
@@ -214,7 +219,11 @@ impl Compositor {
             }
         }
         report.refined = true;
-        start.elapsed()
+        FullWork {
+            pixels: clusters.iter().map(PixelRect::area).sum(),
+            boxes: clusters.len() as u64,
+            time: start.elapsed(),
+        }
     }
 
     /// Each phase region in turn, painted (a shared painter's all at once, beforehand) and
@@ -279,7 +288,7 @@ impl Compositor {
         &mut self,
         painter: &'static str,
         regions: &[Region],
-        full: Duration,
+        full: FullWork,
         phases: Duration,
     ) {
         let lattice = self.target.lattice();
@@ -290,12 +299,12 @@ impl Compositor {
         }
         let costs = self.costs.of(painter);
         costs.phase.observe(pixels, calls, phases.as_secs_f64());
-        let clusters = full_clusters(regions);
-        let pixels_full: u64 = clusters.iter().map(PixelRect::area).sum();
-        let boxes = clusters.len() as u64;
-        costs.full.observe(pixels_full, boxes, full.as_secs_f64());
+        let (pixels_full, boxes) = (full.pixels, full.boxes);
+        costs
+            .full
+            .observe(pixels_full, boxes, full.time.as_secs_f64());
         let costs = *costs;
-        if clusters.is_empty() {
+        if boxes == 0 {
             self.since_full = self.since_full.saturating_add(1);
             return;
         }
@@ -316,6 +325,14 @@ impl Compositor {
         };
         self.since_full = 0;
     }
+}
+
+/// What a tick painted at full resolution: display pixels, boxes (a painter call each), time.
+#[derive(Clone, Copy, Debug, Default)]
+struct FullWork {
+    pixels: u64,
+    boxes: u64,
+    time: Duration,
 }
 
 /// The boxes the full-resolution regions are painted in, a painter call each: the regions

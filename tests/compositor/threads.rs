@@ -214,3 +214,38 @@ fn a_shared_tiny_skia_painter_shows_what_the_serial_one_shows_at_every_thread_co
         }
     }
 }
+
+#[test]
+fn a_pixel_budget_gives_the_same_bytes_at_every_thread_count() {
+    // The budget's choices are counted, not timed: the same tiles at full resolution on any
+    // pool, for egui's dragged demo and a tiny-skia scene painted by a shared painter.
+    let size = Size::new(640, 400).unwrap();
+    let settings = Settings::new(Grid::N2)
+        .with_damage_tracking(true)
+        .with_budget(frameless::Budget::Pixels(size.area() as u64 / 3));
+    let egui = || {
+        let mut demo = egui_scene::EguiScene::new(egui_scene::EguiUi::Drag);
+        run(&mut demo, size, settings, 16)
+    };
+    let drag = || {
+        let mut scene = scenes::builtin("drag", scenes::SceneOptions::default()).unwrap();
+        run(scene.as_mut(), size, settings, 16)
+    };
+    let (want_egui, want_drag) = (in_pool(1, egui), in_pool(1, drag));
+    // The budget took tiles: without it the drag shows otherwise.
+    let plain = {
+        let mut demo = egui_scene::EguiScene::new(egui_scene::EguiUi::Drag);
+        run(&mut demo, size, settings.without_budget(), 16)
+    };
+    assert!(plain != want_egui, "the budget changed nothing");
+    for threads in THREADS {
+        assert!(
+            in_pool(threads, egui) == want_egui,
+            "egui, {threads} threads"
+        );
+        assert!(
+            in_pool(threads, drag) == want_drag,
+            "drag, {threads} threads"
+        );
+    }
+}
