@@ -126,6 +126,18 @@ impl EguiScene {
         self
     }
 
+    /// The same scene with every mesh prepared anew each frame
+    /// ([`EguiRasterizer::set_reuse`]`(false)`): for checking that reuse changes nothing.
+    pub fn preparing_anew(mut self) -> EguiScene {
+        self.rasterizer.set_reuse(false);
+        self
+    }
+
+    /// How the current frame was prepared (after at least one paint).
+    pub fn frame_stats(&self) -> frameless::stages::FrameStats {
+        self.rasterizer.frame_stats()
+    }
+
     /// The primitives of the current frame (after at least one paint).
     pub fn primitives(&self) -> &[egui::ClippedPrimitive] {
         self.frame.as_ref().map_or(&[], |f| &f.primitives)

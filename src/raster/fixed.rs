@@ -17,6 +17,14 @@ pub(crate) struct Fixed {
 }
 
 impl Fixed {
+    /// The same position moved by whole pixels `(dx, dy)`.
+    pub(crate) fn translated(self, dx: i64, dy: i64) -> Fixed {
+        Fixed {
+            x: self.x + dx * ONE,
+            y: self.y + dy * ONE,
+        }
+    }
+
     /// Snaps a display-space position, or `None` if it is not finite or too far out.
     pub(crate) fn snap(x: f32, y: f32) -> Option<Fixed> {
         let ok = |v: f32| v.is_finite() && v.abs() <= MAX_COORDINATE;
@@ -37,6 +45,16 @@ pub(crate) struct PixelBox {
 }
 
 impl PixelBox {
+    /// The same box moved by whole pixels `(dx, dy)`.
+    pub(crate) fn translated(self, dx: i64, dy: i64) -> PixelBox {
+        PixelBox {
+            x0: self.x0 + dx,
+            y0: self.y0 + dy,
+            x1: self.x1 + dx,
+            y1: self.y1 + dy,
+        }
+    }
+
     /// The pixels in both (empty if they do not meet), as
     /// [`PixelRect::intersect`](crate::PixelRect::intersect) is for display rectangles.
     pub(crate) fn intersect(self, other: PixelBox) -> PixelBox {

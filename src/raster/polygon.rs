@@ -180,6 +180,21 @@ impl ConvexPolygon {
         room
     }
 
+    /// The same polygon moved by whole pixels `(dx, dy)`: exactly what
+    /// [`ConvexPolygon::new`] makes of the moved vertices, with nothing hidden.
+    pub(crate) fn translate(&mut self, dx: i64, dy: i64) {
+        for chain in self.left.iter_mut().chain(&mut self.right) {
+            chain.edge.translate(dx, dy);
+            chain.y0 += dy * ONE;
+            chain.y1 += dy * ONE;
+        }
+        for edge in &mut self.level {
+            edge.translate(dx, dy);
+        }
+        self.bounds = self.bounds.translated(dx, dy);
+        self.hidden.clear();
+    }
+
     /// Forgets the hidden rectangles: before they are worked out again for a new frame, or
     /// to compare against drawing everything.
     pub(crate) fn unhide(&mut self) {

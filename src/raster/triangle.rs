@@ -32,7 +32,24 @@ pub(crate) struct Triangle {
     swapped: bool,
 }
 
+impl Edge {
+    /// The edge of the same two points moved by whole pixels `(dx, dy)`: exactly
+    /// [`edge_of`] of the moved points (its steps and bias depend on their difference only).
+    pub(super) fn translate(&mut self, dx: i64, dy: i64) {
+        self.origin -= (self.step_x * dx + self.step_y * dy) * ONE;
+    }
+}
+
 impl Triangle {
+    /// The same triangle moved by whole pixels `(dx, dy)`: exactly what [`Triangle::new`]
+    /// makes of the moved vertices.
+    pub(crate) fn translate(&mut self, dx: i64, dy: i64) {
+        for edge in &mut self.edges {
+            edge.translate(dx, dy);
+        }
+        self.bounds = self.bounds.translated(dx, dy);
+    }
+
     /// The display pixels whose centres may be inside, end exclusive (not clipped).
     pub(crate) fn bounds(&self) -> PixelBox {
         self.bounds

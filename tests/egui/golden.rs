@@ -731,7 +731,7 @@ fn reused_meshes_paint_what_preparing_them_anew_paints() {
 
 #[test]
 fn the_reused_demo_paints_every_frame_as_a_fresh_preparation_would() {
-    // egui's demo with a window dragged: most meshes come again, the dragged one's do not.
+    // egui's demo with the pointer pressed and moved: most meshes come again.
     let size = Size::new(800, 500).unwrap();
     let (mut reusing, mut fresh) = (EguiRasterizer::new(), EguiRasterizer::new());
     fresh.set_reuse(false);
@@ -776,6 +776,13 @@ fn the_reused_demo_paints_every_frame_as_a_fresh_preparation_would() {
         let fresh_stats = fresh.frame_stats();
         assert_eq!((fresh_stats.meshes_reused, fresh_stats.meshes), (0, meshes));
         reused_frames += usize::from(reused > 0);
+        // Every mesh but at most one (one that changes) is kept.
+        if frame > 9 {
+            assert!(
+                reused + 1 >= meshes,
+                "frame {frame}: {reused} of {meshes} kept"
+            );
+        }
     }
     assert!(
         reused_frames > 12,

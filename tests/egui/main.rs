@@ -17,4 +17,5 @@ mod egui_scene;
 mod golden;
 mod index_order;
 mod kittest;
+mod moved;
 mod offscreen;

@@ -82,8 +82,10 @@ pub struct EguiRasterizer {
     /// Every mesh is prepared anew, and no copy of the last frame's meshes is kept (see
     /// `reuse`).
     always_prepare: bool,
-    /// How many batches of the prepared frame came from the frame before.
+    /// How many batches of the prepared frame came from the frame before, and how many of
+    /// those came moved.
     reused: usize,
+    moved: usize,
     /// Under the randomized grid, the regular phase is sampled and scattered (see
     /// `set_exact_random_grid`).
     scattered_random_grid: bool,
@@ -105,7 +107,10 @@ impl EguiRasterizer {
     /// Whether [`set_frame`](EguiRasterizer::set_frame) reuses the preparation of a mesh
     /// that came, the same, in the frame before (its vertices, indices, texture contents and
     /// scale all unchanged; egui emits a mesh per layer and clip, so the windows and panels
-    /// that did not change): on by default. The image is the same either way. Off, every
+    /// that did not change), or moved by whole display pixels (the same indices, colours,
+    /// texture coordinates and texture, every position moved by one offset that is whole
+    /// display pixels at this scale: a dragged window, a scrolled list; its preparation is
+    /// moved with it): on by default. The image is the same either way. Off, every
     /// mesh is prepared anew, and no copy of the last frame's meshes (24 bytes a vertex and
     /// 4 an index) is kept to compare against.
     pub fn set_reuse(&mut self, on: bool) {
@@ -178,7 +183,7 @@ impl EguiRasterizer {
         });
         self.previous_cells = std::mem::replace(&mut self.cells, cells);
         let mut previous = Previous::new(std::mem::take(&mut self.batches));
-        self.reused = 0;
+        (self.reused, self.moved) = (0, 0);
         if !(pixels_per_point.is_finite() && pixels_per_point > 0.0) {
             self.warn(format!(
                 "pixels_per_point {pixels_per_point} is not a positive number; nothing painted"
@@ -228,7 +233,10 @@ impl EguiRasterizer {
         let mut jobs: Vec<(&epaint::Mesh, PixelBox, u64, Batch, bool)> = plans
             .into_iter()
             .map(|(m, clip, version, reused)| match reused {
-                Some(batch) => (m, clip, version, batch, false),
+                Some(Taken { batch, moved }) => {
+                    self.moved += usize::from(moved.is_some());
+                    (m, clip, version, batch, false)
+                }
                 None => {
                     let spare = spares.pop().unwrap_or_else(|| Batch::new(m.texture_id));
                     (m, clip, version, spare, true)
@@ -293,6 +301,7 @@ impl EguiRasterizer {
         let mut stats = FrameStats {
             meshes: self.batches.len(),
             meshes_reused: self.reused,
+            meshes_moved: self.moved,
             ..FrameStats::default()
         };
         for item in self.batches.iter().flat_map(|b| &b.items) {
@@ -334,9 +343,12 @@ pub struct FrameStats {
     pub quads: usize,
     /// The frame's meshes.
     pub meshes: usize,
-    /// The meshes that were the same as one of the frame before's and kept its preparation
-    /// (see [`set_reuse`](EguiRasterizer::set_reuse)).
+    /// The meshes that were the same as one of the frame before's, or the same moved by
+    /// whole display pixels, and kept its preparation (see
+    /// [`set_reuse`](EguiRasterizer::set_reuse)).
     pub meshes_reused: usize,
+    /// Of those, the meshes that came moved (their preparation moved with them).
+    pub meshes_moved: usize,
 }
 
 /// The rasterizer paints the frame given to [`set_frame`](EguiRasterizer::set_frame), and

@@ -6,7 +6,7 @@ use super::*;
 /// A vertex in display space.
 #[derive(Clone, Copy, Debug)]
 pub(super) struct Corner {
-    at: Fixed,
+    pub(super) at: Fixed,
     colour: [f32; 4],
     uv: [f32; 2],
 }
@@ -96,6 +96,42 @@ pub(super) enum Item {
     Quad(Fixed, Fixed, QuadShading),
 }
 
+impl Item {
+    /// The display pixels whose centres it may cover, end exclusive (not clipped).
+    fn bounds(&self) -> PixelBox {
+        match self {
+            Item::Triangle(t, _) => t.bounds(),
+            Item::Polygon(p, _) => p.bounds(),
+            Item::Quad(lo, hi, _) => crate::raster::quad_bounds(*lo, *hi),
+        }
+    }
+
+    /// Moves the item by whole display pixels `(dx, dy)`. Everything that depends on
+    /// where it is moves with it (its corners, edges and bounds, a colour plane's origin,
+    /// which texel a display pixel reads); shading that depends on its shape alone stays.
+    fn translate(&mut self, dx: i64, dy: i64) {
+        match self {
+            Item::Triangle(t, shading) => {
+                t.translate(dx, dy);
+                if let Some(plane) = &mut shading.plane {
+                    // Exact: the origin is a corner's fixed-point position, far inside f32.
+                    plane.origin[0] += dx as f32;
+                    plane.origin[1] += dy as f32;
+                }
+            }
+            Item::Polygon(p, _) => p.translate(dx, dy),
+            Item::Quad(lo, hi, shading) => {
+                *lo = lo.translated(dx, dy);
+                *hi = hi.translated(dx, dy);
+                if let Some((ox, oy)) = &mut shading.aligned {
+                    *ox -= dx;
+                    *oy -= dy;
+                }
+            }
+        }
+    }
+}
+
 /// One mesh prepared: items that share a texture and a clip rectangle.
 #[derive(Clone, Debug)]
 pub(super) struct Batch {
@@ -107,6 +143,9 @@ pub(super) struct Batch {
     /// rows: an item that misses a band is skipped at the cost of one comparison.
     pub(super) rows: Vec<[i32; 2]>,
     pub(super) all_rows: [i32; 2],
+    /// The display pixels the items may cover, all of them together (not clipped; empty
+    /// when there are none).
+    pub(super) bounds: PixelBox,
     /// What the items were prepared from, for reuse by the same mesh in the next frame.
     pub(super) source: Source,
 }
@@ -120,25 +159,48 @@ impl Batch {
             items: Vec::new(),
             rows: Vec::new(),
             all_rows: [0, 0],
+            bounds: PixelBox::default(),
             source: Source::default(),
         }
     }
 
-    /// Works out [`rows`](Batch::rows) for the items as they are now.
+    /// Works out [`rows`](Batch::rows) and [`bounds`](Batch::bounds) for the items as they
+    /// are now.
     pub(super) fn find_rows(&mut self) {
         let clamp = |v: i64| v.clamp(i64::from(i32::MIN), i64::from(i32::MAX)) as i32;
         self.rows.clear();
-        self.rows.extend(self.items.iter().map(|item| {
-            let b = match item {
-                Item::Triangle(t, _) => t.bounds(),
-                Item::Polygon(p, _) => p.bounds(),
-                Item::Quad(lo, hi, _) => crate::raster::quad_bounds(*lo, *hi),
+        let mut bounds = PixelBox {
+            x0: i64::MAX,
+            y0: i64::MAX,
+            x1: i64::MIN,
+            y1: i64::MIN,
+        };
+        for item in &self.items {
+            let b = item.bounds();
+            bounds = PixelBox {
+                x0: bounds.x0.min(b.x0),
+                y0: bounds.y0.min(b.y0),
+                x1: bounds.x1.max(b.x1),
+                y1: bounds.y1.max(b.y1),
             };
-            [clamp(b.y0), clamp(b.y1)]
-        }));
+            self.rows.push([clamp(b.y0), clamp(b.y1)]);
+        }
+        self.bounds = bounds;
         self.all_rows = self.rows.iter().fold([i32::MAX, i32::MIN], |[lo, hi], r| {
             [lo.min(r[0]), hi.max(r[1])]
         });
+    }
+
+    /// Moves the prepared items by whole display pixels `(dx, dy)`: exactly what preparing
+    /// the moved mesh gives (see [`reuse`](super::reuse)), without preparing it. The clip is
+    /// the new frame's, set by the caller.
+    pub(super) fn translate(&mut self, dx: i64, dy: i64) {
+        for item in &mut self.items {
+            item.translate(dx, dy);
+        }
+        self.bounds = self.bounds.translated(dx, dy);
+        // The rows are worked out again: they are clamped to `i32`, which a move can change.
+        self.find_rows();
     }
 
     /// Prepares `mesh`, drawn with `texture`, into this batch's items (in place of what it
@@ -159,7 +221,6 @@ impl Batch {
             &mesh.vertices,
             corners,
             &mesh.indices,
-            ppp,
             &mut self.items,
         );
         source.problem = result.err();
@@ -214,9 +275,6 @@ pub(super) fn filter_for(texture: &Texture, c: &[Corner; 3]) -> TextureFilter {
     }
 }
 
-/// If triangles `t` and `u` form an axis-aligned rectangle whose texture coordinates follow
-/// the axes and whose colour is constant or varies along one axis, returns its low and high
-/// corners and its colour.
 /// A fan of at least three triangles starting at triangle `k`: the vertex they all share
 /// (the apex) and the rim, each triangle adding one rim vertex next to the last, whatever the
 /// order of indices inside each triangle and whichever winding (so that the same fills in
@@ -267,11 +325,15 @@ pub(super) fn fan_at(
     (end - k >= 3).then_some(end)
 }
 
+/// If triangles `t` and `u` form an axis-aligned rectangle whose texture coordinates follow
+/// the axes and whose colour is constant or varies along one axis, returns its low and high
+/// corners and its colour. The geometry is judged on the snapped positions alone (as
+/// everything else preparing does), so a mesh moved by whole pixels takes the same path.
 pub(super) fn as_quad(
     vs: &[Vertex],
+    corners: &[Option<Corner>],
     t: [usize; 3],
     u: [usize; 3],
-    ppp: f32,
 ) -> Option<(Corner, Corner, QuadColour)> {
     let mut idx = [t[0], t[1], t[2], 0];
     let mut extra = u.iter().copied().filter(|i| !t.contains(i));
@@ -279,16 +341,22 @@ pub(super) fn as_quad(
         return None;
     };
     idx[3] = fourth;
-    let v = idx.map(|i| vs[i]);
-    let xs = v.map(|x| x.pos.x);
-    let ys = v.map(|x| x.pos.y);
+    let c = [
+        corners[idx[0]]?,
+        corners[idx[1]]?,
+        corners[idx[2]]?,
+        corners[idx[3]]?,
+    ];
+    let colours = idx.map(|i| vs[i].color);
+    let xs = c.map(|k| k.at.x);
+    let ys = c.map(|k| k.at.y);
     let (x0, x1) = (
-        xs.iter().copied().fold(f32::INFINITY, f32::min),
-        xs.iter().copied().fold(f32::NEG_INFINITY, f32::max),
+        *xs.iter().min().expect("four"),
+        *xs.iter().max().expect("four"),
     );
     let (y0, y1) = (
-        ys.iter().copied().fold(f32::INFINITY, f32::min),
-        ys.iter().copied().fold(f32::NEG_INFINITY, f32::max),
+        *ys.iter().min().expect("four"),
+        *ys.iter().max().expect("four"),
     );
     if !(x0 < x1 && y0 < y1) {
         return None;
@@ -302,24 +370,24 @@ pub(super) fn as_quad(
     let mut v_at = [f32::NAN; 2];
     let (mut along_x, mut along_y) = (true, true);
     let mut colour_at = [[None::<Color32>; 2]; 2];
-    for x in &v {
-        let cx = if x.pos.x == x0 {
+    for (x, colour) in c.iter().zip(colours) {
+        let cx = if x.at.x == x0 {
             0
-        } else if x.pos.x == x1 {
+        } else if x.at.x == x1 {
             1
         } else {
             return None;
         };
-        let cy = if x.pos.y == y0 {
+        let cy = if x.at.y == y0 {
             0
-        } else if x.pos.y == y1 {
+        } else if x.at.y == y1 {
             1
         } else {
             return None;
         };
         seen |= 1 << (cx + 2 * cy);
-        colour_at[cx][cy] = Some(x.color);
-        for (slot, value) in [(&mut u_at[cx], x.uv.x), (&mut v_at[cy], x.uv.y)] {
+        colour_at[cx][cy] = Some(colour);
+        for (slot, value) in [(&mut u_at[cx], x.uv[0]), (&mut v_at[cy], x.uv[1])] {
             if slot.is_nan() {
                 *slot = value;
             } else if *slot != value {
@@ -352,14 +420,14 @@ pub(super) fn as_quad(
     };
     // The two triangles must split the rectangle along a diagonal: the vertices they share
     // are opposite corners. (Sharing a side, they would overlap.)
-    let mut shared = u.iter().filter(|i| t.contains(i)).map(|&i| vs[i].pos);
-    let (Some(p), Some(q)) = (shared.next(), shared.next()) else {
+    let mut shared = u.iter().filter(|i| t.contains(i)).map(|&i| corners[i]);
+    let (Some(Some(p)), Some(Some(q))) = (shared.next(), shared.next()) else {
         return None;
     };
-    if p.x == q.x || p.y == q.y {
+    if p.at.x == q.at.x || p.at.y == q.at.y {
         return None;
     }
-    Some((corner(&lo?, ppp)?, corner(&hi?, ppp)?, colour))
+    Some((lo?, hi?, colour))
 }
 
 /// A quad's colour: constant, or linear along one axis.
@@ -406,7 +474,6 @@ pub(super) fn prepare_mesh(
     vs: &[Vertex],
     corners: &[Option<Corner>],
     indices: &[u32],
-    ppp: f32,
     out: &mut Vec<Item>,
 ) -> Result<(), String> {
     if !indices.len().is_multiple_of(3) {
@@ -446,7 +513,7 @@ pub(super) fn prepare_mesh(
         // Fast path: two triangles that make an axis-aligned rectangle.
         if k + 1 < count
             && let Some(u) = tri_at(k + 1)
-            && let Some((lo, hi, colour)) = as_quad(vs, t, u, ppp)
+            && let Some((lo, hi, colour)) = as_quad(vs, corners, t, u)
         {
             let filter = filter_for(
                 texture,

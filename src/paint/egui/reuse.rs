@@ -1,10 +1,28 @@
-//! Reuse: a mesh that comes again unchanged in the next frame keeps its prepared items.
+//! Reuse: a mesh that comes again in the next frame, unchanged or moved by whole display
+//! pixels, keeps its prepared items.
 //!
 //! egui emits one mesh per layer and clip rectangle, and from one frame to the next most of
 //! them are the same (the windows that did not move, the panels). Preparing such a mesh
 //! again would give the same items, since they depend only on its vertices and indices, its
 //! texture's contents and the scale; so they are kept, with an exact copy of what they were
 //! made from (compared byte for byte, not by a hash that could collide).
+//!
+//! A dragged window, a scrolled list or a sliding panel comes again *moved*: the same
+//! indices, colours, texture coordinates and texture, every position the last frame's plus
+//! one offset. Its items are then moved instead of made anew, which gives exactly the items
+//! preparing would (tested over random meshes, offsets, scales and index orders), provided
+//! that
+//! - every vertex snaps (to 1/256 of a display pixel, as preparing does) to its old
+//!   position plus one whole number of display pixels, the same for all: preparing judges
+//!   geometry on the snapped positions alone, so every comparison comes out the same, and
+//!   every edge, bound, colour plane and texel offset moves by that number exactly (egui's
+//!   own positions of a moved window differ from the old ones plus the offset by float noise
+//!   far below that);
+//! - every position is within 32,768 display pixels of the origin (so the fixed-point
+//!   positions preparing converts to `f32` stay exact).
+//!
+//! A mesh moved by a fraction of a display pixel (a scale at which the offset in points is
+//! not whole pixels) is prepared anew.
 
 use super::*;
 
@@ -52,6 +70,49 @@ impl Source {
     }
 }
 
+impl Source {
+    /// The whole display pixels `(dx, dy)` by which `mesh` (at `pixels_per_point`, its
+    /// texture at `version`) is the mesh of `self` moved, if it is, by the rules of the
+    /// [module](self); `None` if it is not or if they do not hold.
+    fn moved_to(&self, mesh: &Mesh, version: u64, pixels_per_point: f32) -> Option<(i64, i64)> {
+        /// Fixed-point positions at most this far out convert to `f32` exactly.
+        const FAR: i64 = (1 << 15) * 256;
+        if self.version != version
+            || self.pixels_per_point.to_bits() != pixels_per_point.to_bits()
+            || self.vertices.len() != mesh.vertices.len()
+            || self.indices != mesh.indices
+        {
+            return None;
+        }
+        let (first_old, first_new) = (self.vertices.first()?, mesh.vertices.first()?);
+        let snap = |v: &Vertex| {
+            let at = corner(v, pixels_per_point)?.at;
+            (at.x.abs() <= FAR && at.y.abs() <= FAR).then_some(at)
+        };
+        let (a, b) = (snap(first_old)?, snap(first_new)?);
+        let one = 256;
+        let (dx, dy) = (b.x - a.x, b.y - a.y);
+        if dx % one != 0 || dy % one != 0 {
+            return None;
+        }
+        let (dx, dy) = (dx / one, dy / one);
+        let moves = self.vertices.iter().zip(&mesh.vertices).all(|(old, new)| {
+            old.color == new.color
+                && old.uv.x.to_bits() == new.uv.x.to_bits()
+                && old.uv.y.to_bits() == new.uv.y.to_bits()
+                && matches!((snap(old), snap(new)), (Some(o), Some(n)) if o.translated(dx, dy) == n)
+        });
+        moves.then_some((dx, dy))
+    }
+}
+
+/// A batch of the last frame's taken by a mesh of the new one.
+pub(super) struct Taken {
+    pub(super) batch: Batch,
+    /// The display pixels it was moved by, if it came moved.
+    pub(super) moved: Option<(i64, i64)>,
+}
+
 /// The last frame's batches, to be taken by the meshes of the new one that match them.
 pub(super) struct Previous {
     batches: Vec<Option<Batch>>,
@@ -72,21 +133,34 @@ impl Previous {
         }
     }
 
-    /// The batch prepared last frame from the same mesh, if there is one left.
+    /// The batch prepared last frame from the same mesh, if there is one left, or else from
+    /// the same mesh moved by whole display pixels (then moved to where the mesh is now).
     pub(super) fn take(
         &mut self,
         mesh: &Mesh,
         version: u64,
         pixels_per_point: f32,
-    ) -> Option<Batch> {
+    ) -> Option<Taken> {
         let shape = (mesh.texture_id, mesh.vertices.len(), mesh.indices.len());
         let candidates = self.by_shape.get_mut(&shape)?;
-        let at = candidates.iter().position(|&i| {
-            self.batches[i]
-                .as_ref()
-                .is_some_and(|b| b.source.prepares_like(mesh, version, pixels_per_point))
+        let batch = |i: usize| self.batches[i].as_ref();
+        if let Some(at) = candidates.iter().position(|&i| {
+            batch(i).is_some_and(|b| b.source.prepares_like(mesh, version, pixels_per_point))
+        }) {
+            let batch = self.batches[candidates.swap_remove(at)].take()?;
+            return Some(Taken { batch, moved: None });
+        }
+        let (at, offset) = candidates.iter().enumerate().find_map(|(at, &i)| {
+            let offset = batch(i)?.source.moved_to(mesh, version, pixels_per_point)?;
+            Some((at, offset))
         })?;
-        self.batches[candidates.swap_remove(at)].take()
+        let mut batch = self.batches[candidates.swap_remove(at)].take()?;
+        batch.translate(offset.0, offset.1);
+        batch.source.vertices.clone_from(&mesh.vertices);
+        Some(Taken {
+            batch,
+            moved: Some(offset),
+        })
     }
 
     /// The batches no mesh took, the last frame's last first: their allocations serve the
