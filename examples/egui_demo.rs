@@ -79,13 +79,15 @@ fn main() -> ExitCode {
         demo: (cli.app == "demo").then(egui_demo_lib::DemoWindows::default),
         first_press: None,
         ticks: 0,
+        settled: 0,
         frames: 0,
     };
     let result = run(options, &mut demo);
     if let Some(at) = demo.first_press {
         println!(
-            "since the first press: {} ticks, {} egui frames in {:.3} s",
+            "since the first press: {} ticks, {} settled, {} egui frames in {:.3} s",
             demo.ticks,
+            demo.settled,
             demo.frames,
             at.elapsed().as_secs_f64()
         );
@@ -100,6 +102,9 @@ struct Demo {
     demo: Option<egui_demo_lib::DemoWindows>,
     first_press: Option<Instant>,
     ticks: u64,
+    /// Of those ticks, the ones after which the display showed exactly what full redraw
+    /// shows (nothing owed: [`TickReport::settled`](frameless::TickReport::settled)).
+    settled: u64,
     frames: u64,
 }
 
@@ -127,7 +132,9 @@ impl WindowApp for Demo {
         }
     }
 
-    fn ticked(&mut self, _report: &frameless::TickReport, _times: &TickTimes) {
-        self.ticks += u64::from(self.first_press.is_some());
+    fn ticked(&mut self, report: &frameless::TickReport, _times: &TickTimes) {
+        let counting = self.first_press.is_some();
+        self.ticks += u64::from(counting);
+        self.settled += u64::from(counting && report.settled);
     }
 }

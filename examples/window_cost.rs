@@ -1,7 +1,10 @@
 //! What frameless costs in a real window, as a person meets it: process CPU time per second
 //! (the app's and the X server's), ticks and egui frames per second, and input latency, for
-//! a scripted drag in egui's demo (frameless at n = 1, 2, 4, and egui_software_backend's own
-//! runner) and for the shell's animations (n = 1, 2, 4). One run per row, all in one sitting.
+//! a scripted drag in egui's demo (frameless at n = 1, 2, 4 and the automatic grid, against
+//! egui_software_backend's own runner and eframe with glow on Mesa's llvmpipe) and for the
+//! shell's animations (n = 1, 2, 4, auto). One run per row, all in one sitting. "ticks
+//! settled" is the share of the drag's ticks after which the window showed exactly what full
+//! redraw shows.
 //!
 //! cargo build --release --all-features --examples
 //! env -u WAYLAND_DISPLAY xvfb-run -a -s "-screen 0 1280x1024x24" cargo run --release --all-features --example window_cost
@@ -57,6 +60,8 @@ struct Row {
     app_cpu: f64,
     x_cpu: Option<f64>,
     ticks: Option<f64>,
+    /// The share of ticks after which the screen showed full redraw's pixels (nothing owed).
+    settled: Option<f64>,
     frames: Option<f64>,
     latency: Option<String>,
 }
@@ -109,6 +114,25 @@ fn main() -> ExitCode {
                 length,
                 cli.rate,
             )?);
+            // What an egui user without a GPU runs: eframe with glow on Mesa's llvmpipe, a
+            // crate of its own (peers/eframe_glow), built beside the examples' directory.
+            if program(EFRAME).is_ok() {
+                rows.push(drag(
+                    &x11,
+                    x_pid,
+                    EFRAME_RUN,
+                    EFRAME,
+                    &[],
+                    length,
+                    cli.rate,
+                )?);
+            } else {
+                eprintln!(
+                    "note: {EFRAME} is not built, so eframe's row is left out; build it with \
+                     `cargo build --release --manifest-path peers/eframe_glow/Cargo.toml \
+                     --target-dir target`"
+                );
+            }
         }
         if cli.only != "drag" {
             for grid in ["1", "2", "4", "auto"] {
@@ -123,25 +147,33 @@ fn main() -> ExitCode {
     })
 }
 
-/// The example `name`, built beside this one.
-fn example(name: &str) -> Result<std::path::PathBuf, String> {
-    let path = std::env::current_exe()
-        .map_err(|e| e.to_string())?
-        .with_file_name(format!("{name}{}", std::env::consts::EXE_SUFFIX));
-    if path.exists() {
-        Ok(path)
-    } else {
-        Err(format!(
-            "{} is not built; run `cargo build --release --all-features --examples` first",
-            path.display()
-        ))
-    }
+/// The eframe peer's program, and its row's name.
+const EFRAME: &str = "eframe_glow_peer";
+const EFRAME_RUN: &str = "egui demo, drag, eframe 0.37 (glow on llvmpipe)";
+
+/// The program `name`: an example built beside this one, or a binary in the directory above
+/// (the peers' crates, built with `--target-dir target`).
+fn program(name: &str) -> Result<std::path::PathBuf, String> {
+    let exe = std::env::current_exe().map_err(|e| e.to_string())?;
+    let file = format!("{name}{}", std::env::consts::EXE_SUFFIX);
+    let beside = exe.with_file_name(&file);
+    let above = exe.parent().and_then(|d| d.parent()).map(|d| d.join(&file));
+    [Some(beside.clone()), above]
+        .into_iter()
+        .flatten()
+        .find(|p| p.exists())
+        .ok_or_else(|| {
+            format!(
+                "{} is not built; run `cargo build --release --all-features --examples` first",
+                beside.display()
+            )
+        })
 }
 
 /// Starts example `name` and waits for its window.
 fn open(x11: &X11, name: &str, args: &[String]) -> Result<(Child, u32), String> {
     let args: Vec<&str> = args.iter().map(String::as_str).collect();
-    x11.start(&example(name)?, &args, &[])
+    x11.start(&program(name)?, &args, &[])
 }
 
 /// Closes the window and returns what the app printed.
@@ -193,7 +225,8 @@ fn drag(
     let wall = began.elapsed().as_secs_f64();
     let (app1, x1) = cpu(child.id(), x_pid)?;
     let out = close(x11, child, window, name)?;
-    // "since the first press: T ticks, F egui frames in S s" (the peer: "F egui frames in S s").
+    // "since the first press: T ticks, E settled, F egui frames in S s" (the peers: "F egui
+    // frames in S s").
     let since = out
         .lines()
         .find_map(|l| l.strip_prefix("since the first press: "))
@@ -217,6 +250,9 @@ fn drag(
         app_cpu: (app1 - app0).as_secs_f64() / wall,
         x_cpu: x0.zip(x1).map(|(a, b)| (b - a).as_secs_f64() / wall),
         ticks: number("ticks").map(|t| t / seconds),
+        settled: number("ticks")
+            .zip(number("settled"))
+            .map(|(t, e)| e / t.max(1.0)),
         frames: number("egui").map(|f| f / seconds),
         latency: latency(&out),
     })
@@ -257,6 +293,7 @@ fn animate(
         app_cpu: (app1 - app0).as_secs_f64() / wall,
         x_cpu: x0.zip(x1).map(|(a, b)| (b - a).as_secs_f64() / wall),
         ticks: rate_of("ticks/s"),
+        settled: None,
         frames: rate_of("frames/s"),
         latency: None,
     })
@@ -281,42 +318,62 @@ fn print_table(rows: &[Row]) {
     let pct = |v: f64| format!("{:.0}%", v * 100.0);
     let opt = |v: Option<f64>, f: &dyn Fn(f64) -> String| v.map_or("-".to_string(), f);
     println!(
-        "| run | app CPU (of one core) | X server CPU | ticks/s | egui frames/s | input latency p50 / p99 / max, ms |"
+        "| run | app CPU (of one core) | X server CPU | ticks/s | ticks settled | egui frames/s | input latency p50 / p99 / max, ms |"
     );
-    println!("|---|---|---|---|---|---|");
+    println!("|---|---|---|---|---|---|---|");
     for r in rows {
         println!(
-            "| {} | {} | {} | {} | {} | {} |",
+            "| {} | {} | {} | {} | {} | {} | {} |",
             r.run,
             pct(r.app_cpu),
             opt(r.x_cpu, &pct),
             opt(r.ticks, &|v| format!("{v:.0}")),
+            opt(r.settled, &pct),
             opt(r.frames, &|v| format!("{v:.0}")),
             r.latency.as_deref().unwrap_or("-"),
         );
     }
-    let cpu_of = |run: &str| rows.iter().find(|r| r.run == run).map(|r| r.app_cpu);
-    let ratio = |a: &str, b: &str, label: &str| {
-        if let (Some(a), Some(b)) = (cpu_of(a), cpu_of(b))
-            && b > 0.0
+    let find = |run: &str| rows.iter().find(|r| r.run == run);
+    let ratio = |a: &str, b: &str, label: &str, with_x: bool| {
+        let cpu = |r: &Row| r.app_cpu + if with_x { r.x_cpu.unwrap_or(0.0) } else { 0.0 };
+        if let (Some(a), Some(b)) = (find(a), find(b))
+            && cpu(b) > 0.0
         {
-            println!("- {label}: {:.2}", a / b);
+            println!("- {label}: {:.2}", cpu(a) / cpu(b));
         }
     };
     println!();
-    println!("App CPU ratios:");
+    println!("CPU ratios (the app's; against the peers, the app's and the X server's):");
     let drag = |grid: &str| format!("egui demo, drag, frameless --grid {grid}");
     let shell = |grid: &str| format!("shell, animating, frameless --grid {grid}");
     let peer = "egui 0.34 demo, drag, egui_software_backend's runner";
-    ratio(&drag("2"), &drag("1"), "drag, n = 2 / n = 1");
-    ratio(&drag("2"), peer, "drag, n = 2 / egui_software_backend");
-    ratio(&drag("4"), &drag("2"), "drag, n = 4 / n = 2");
-    ratio(&drag("auto"), &drag("1"), "drag, auto / n = 1");
+    ratio(&drag("2"), &drag("1"), "drag, n = 2 / n = 1", false);
+    ratio(&drag("4"), &drag("2"), "drag, n = 4 / n = 2", false);
+    ratio(
+        &drag("2"),
+        peer,
+        "drag, n = 2 / egui_software_backend (app + X)",
+        true,
+    );
+    ratio(
+        &drag("2"),
+        EFRAME_RUN,
+        "drag, n = 2 / eframe on llvmpipe (app + X)",
+        true,
+    );
+    ratio(
+        &drag("1"),
+        EFRAME_RUN,
+        "drag, n = 1 / eframe on llvmpipe (app + X)",
+        true,
+    );
+    ratio(&drag("auto"), &drag("1"), "drag, auto / n = 1", false);
     ratio(
         &drag("auto --budget-ms=1"),
         &drag("2"),
         "drag, auto with 1 ms / n = 2",
+        false,
     );
-    ratio(&shell("2"), &shell("1"), "shell, n = 2 / n = 1");
-    ratio(&shell("auto"), &shell("1"), "shell, auto / n = 1");
+    ratio(&shell("2"), &shell("1"), "shell, n = 2 / n = 1", false);
+    ratio(&shell("auto"), &shell("1"), "shell, auto / n = 1", false);
 }

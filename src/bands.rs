@@ -9,7 +9,11 @@
 //!   ([`for_each_costliest_first`]).
 //! - independent jobs of known cost ([`for_each_costliest_first`]): the meshes of a frame.
 //! - independent jobs of unknown cost that each need a scratch value
-//!   ([`map_with_scratch`]): a shared painter's regions, taken by whichever thread is free.
+//!   ([`for_each_with_scratch`]): a shared painter's regions, taken by whichever thread is
+//!   free.
+//!
+//! None of them allocates for a tick's worth of jobs: jobs are held on the stack and threads
+//! started with `rayon::join`.
 
 use std::ops::Range;
 
@@ -123,10 +127,9 @@ pub(crate) fn run<T: Send>(
         return work(cut.rows.clone(), rows);
     }
     let chunk = (row_len * cut.per_band).max(1);
-    let bands: Vec<(Range<usize>, &mut [T])> = cut.bands().zip(rows.chunks_mut(chunk)).collect();
     let sum = AtomicU64::new(0);
     for_each_costliest_first(
-        bands,
+        cut.bands().zip(rows.chunks_mut(chunk)),
         |(rows, _)| cost(rows),
         |(rows, band)| {
             sum.fetch_add(work(rows, band), Ordering::Relaxed);
@@ -140,6 +143,12 @@ pub(crate) fn alike(_: &Range<usize>) -> u64 {
     0
 }
 
+/// Jobs, their costs and the order they are dealt in are held on the stack up to this many
+/// (a tick's bands and a frame's meshes, as a rule), so that handing them out allocates
+/// nothing; more spill to the heap.
+#[cfg(feature = "parallel")]
+const INLINE: usize = 64;
+
 /// Calls `work` on each of `jobs` at once on the pool's threads, the ones `cost` estimates
 /// dearest first (longest-processing-time-first: the cheap ones, done last, even out the
 /// threads' ends); one after another, in order, on one thread.
@@ -150,20 +159,38 @@ pub(crate) fn alike(_: &Range<usize>) -> u64 {
 /// ones left of the others'. So work on the same rows or meshes tick after tick stays with
 /// one core and its caches: on a 2-core VM a cache line written by one core took about
 /// 240 ns to reach the other.
+///
+/// Nothing is allocated for up to [`INLINE`] jobs: they are held on the stack, and the
+/// threads are started with `rayon::join` (a scope's `spawn` boxes each job).
 pub(crate) fn for_each_costliest_first<T: Send>(
-    jobs: Vec<T>,
+    jobs: impl IntoIterator<Item = T>,
     cost: impl Fn(&T) -> u64,
     work: impl Fn(T) + Sync + Send,
 ) {
     let threads = threads();
-    if threads <= 1 || jobs.len() <= 1 {
+    if threads <= 1 {
         jobs.into_iter().for_each(work);
         return;
     }
     #[cfg(feature = "parallel")]
     {
-        let homes = deal(&jobs.iter().map(&cost).collect::<Vec<u64>>(), threads);
-        run_at_home(jobs, &homes, work);
+        use smallvec::SmallVec;
+        use std::sync::Mutex;
+        let mut slots: SmallVec<[Mutex<Option<T>>; INLINE]> = SmallVec::new();
+        let mut costs: SmallVec<[u64; INLINE]> = SmallVec::new();
+        for job in jobs {
+            costs.push(cost(&job));
+            slots.push(Mutex::new(Some(job)));
+        }
+        if slots.len() <= 1 {
+            slots
+                .into_iter()
+                .filter_map(|slot| slot.into_inner().unwrap_or_else(PoisonError::into_inner))
+                .for_each(work);
+            return;
+        }
+        let (order, starts) = deal(&costs, threads);
+        run_at_home(&slots, &order, &starts, work);
     }
     #[cfg(not(feature = "parallel"))]
     {
@@ -172,43 +199,74 @@ pub(crate) fn for_each_costliest_first<T: Send>(
     }
 }
 
-/// The jobs each of `threads` threads starts with, by index: dearest first, each to the
+#[cfg(feature = "parallel")]
+use std::sync::PoisonError;
+
+/// The order `threads` threads start the jobs in: the indices of thread `t`'s jobs are
+/// `order[starts[t]..starts[t + 1]]`, dearest first. Each job is dealt, dearest first, to the
 /// first of the least loaded threads; with no estimates (all zero), in consecutive runs.
 #[cfg(feature = "parallel")]
-fn deal(costs: &[u64], threads: usize) -> Vec<Vec<usize>> {
+fn deal(
+    costs: &[u64],
+    threads: usize,
+) -> (
+    smallvec::SmallVec<[u32; INLINE]>,
+    smallvec::SmallVec<[u32; 17]>,
+) {
+    use smallvec::{SmallVec, smallvec};
     let count = costs.len();
-    let mut homes: Vec<Vec<usize>> = vec![Vec::new(); threads];
+    // The jobs in the order they are dealt, and each one's thread.
+    let mut dealt: SmallVec<[u32; INLINE]> = (0..count as u32).collect();
+    let mut home: SmallVec<[u32; INLINE]> = smallvec![0; count];
     if costs.iter().all(|&c| c == 0) {
-        for j in 0..count {
-            homes[j * threads / count].push(j);
+        for (j, h) in home.iter_mut().enumerate() {
+            *h = (j * threads / count) as u32;
         }
-        return homes;
+    } else {
+        // Equal estimates keep their order (an unstable sort on a unique key sorts in place).
+        dealt.sort_unstable_by_key(|&j| (std::cmp::Reverse(costs[j as usize]), j));
+        let mut load: SmallVec<[u64; 16]> = smallvec![0; threads];
+        for &j in &dealt {
+            let (least, _) = load
+                .iter()
+                .enumerate()
+                .min_by_key(|&(_, &l)| l)
+                .expect("at least one thread");
+            load[least] += costs[j as usize];
+            home[j as usize] = least as u32;
+        }
     }
-    // A stable sort: equal estimates keep their order.
-    let mut order: Vec<usize> = (0..count).collect();
-    order.sort_by_key(|&j| std::cmp::Reverse(costs[j]));
-    let mut load = vec![0u64; threads];
-    for &j in &order {
-        let (least, _) = load
-            .iter()
-            .enumerate()
-            .min_by_key(|&(_, &l)| l)
-            .expect("at least one thread");
-        load[least] += costs[j];
-        homes[least].push(j);
+    // Grouped by thread, each thread's in the order dealt.
+    let mut starts: SmallVec<[u32; 17]> = smallvec![0; threads + 1];
+    for &h in &home {
+        starts[h as usize + 1] += 1;
     }
-    homes
+    for t in 0..threads {
+        starts[t + 1] += starts[t];
+    }
+    let mut next = starts.clone();
+    let mut order: SmallVec<[u32; INLINE]> = smallvec![0; count];
+    for &j in &dealt {
+        let h = home[j as usize] as usize;
+        order[next[h] as usize] = j;
+        next[h] += 1;
+    }
+    (order, starts)
 }
 
-/// Runs each job once: every thread its `homes` first, then the others' from their cheap end.
+/// Runs each job of `slots` once: every thread the jobs [`deal`] gave it first, then the
+/// others' from their cheap end.
 #[cfg(feature = "parallel")]
-fn run_at_home<T: Send>(jobs: Vec<T>, homes: &[Vec<usize>], work: impl Fn(T) + Sync + Send) {
-    use std::sync::{Mutex, PoisonError};
-    let threads = homes.len();
-    let count = jobs.len();
-    let slots: Vec<Mutex<Option<T>>> = jobs.into_iter().map(|j| Mutex::new(Some(j))).collect();
-    let run = |j: usize| {
-        let job = slots[j]
+fn run_at_home<T: Send>(
+    slots: &[std::sync::Mutex<Option<T>>],
+    order: &[u32],
+    starts: &[u32],
+    work: impl Fn(T) + Sync + Send,
+) {
+    let threads = starts.len() - 1;
+    let home = |t: usize| &order[starts[t] as usize..starts[t + 1] as usize];
+    let run = |j: u32| {
+        let job = slots[j as usize]
             .lock()
             .unwrap_or_else(PoisonError::into_inner)
             .take();
@@ -216,59 +274,80 @@ fn run_at_home<T: Send>(jobs: Vec<T>, homes: &[Vec<usize>], work: impl Fn(T) + S
             work(job);
         }
     };
-    rayon::scope(|scope| {
-        for _ in 0..threads.min(count) {
-            scope.spawn(|_| {
-                let me = rayon::current_thread_index().unwrap_or(0) % threads;
-                homes[me].iter().for_each(|&j| run(j));
-                for other in (1..threads).map(|k| (me + k) % threads) {
-                    homes[other].iter().rev().for_each(|&j| run(j));
-                }
-            });
+    spread(threads.min(slots.len()), &|| {
+        let me = rayon::current_thread_index().unwrap_or(0) % threads;
+        home(me).iter().for_each(|&j| run(j));
+        for other in (1..threads).map(|k| (me + k) % threads) {
+            home(other).iter().rev().for_each(|&j| run(j));
         }
     });
 }
 
+/// Runs `worker` `count` times at once on the pool's threads, by halves with `rayon::join`,
+/// which keeps its jobs on the stack.
+#[cfg(feature = "parallel")]
+fn spread(count: usize, worker: &(impl Fn() + Sync)) {
+    if count <= 1 {
+        worker();
+        return;
+    }
+    let half = count / 2;
+    rayon::join(|| spread(half, worker), || spread(count - half, worker));
+}
+
 /// `work(job, scratch)` for each of `jobs`, at once on the pool's threads, each job taken by
-/// whichever thread is free (rayon's work stealing); returns the results in the jobs' order.
-/// Each running job has a scratch value of its own, taken from `spare` (made by `make` when
-/// none is left) and put back after, so that `spare` keeps as many as ever ran at once.
+/// whichever thread is free, in order. Each running job has a scratch value of its own, taken
+/// from `spare` (made by `make` when none is left) and put back after, so that `spare` keeps
+/// as many as ever ran at once. Nothing is allocated for up to [`INLINE`] jobs once `spare`
+/// holds enough.
 ///
 /// For jobs whose cost is not known beforehand (a shared painter's regions: what a region
 /// costs depends on the content that reaches it). Handing each thread an equal share left
 /// one thread painting the costly ones alone (the last rows of a display are often a narrow
 /// remainder).
-pub(crate) fn map_with_scratch<J: Sync, S: Send, R: Send>(
-    jobs: &[J],
+pub(crate) fn for_each_with_scratch<J: Send, S: Send>(
+    jobs: impl IntoIterator<Item = J>,
     spare: &mut Vec<S>,
     make: impl Fn() -> S + Sync,
-    work: impl Fn(&J, &mut S) -> R + Sync,
-) -> Vec<R> {
+    work: impl Fn(J, &mut S) + Sync,
+) {
     #[cfg(feature = "parallel")]
-    if threads() > 1 && jobs.len() > 1 {
-        use rayon::prelude::*;
-        use std::sync::{Mutex, PoisonError};
+    if threads() > 1 {
+        use smallvec::SmallVec;
+        use std::sync::Mutex;
+        use std::sync::atomic::{AtomicUsize, Ordering};
+        let slots: SmallVec<[Mutex<Option<J>>; INLINE]> =
+            jobs.into_iter().map(|j| Mutex::new(Some(j))).collect();
+        // Room for every thread's scratch, so that putting one back never allocates.
+        spare.reserve(threads().min(slots.len()));
         let pool = Mutex::new(std::mem::take(spare));
-        let out = jobs
-            .par_iter()
-            .with_max_len(1)
-            .map(|job| {
-                let taken = pool.lock().unwrap_or_else(PoisonError::into_inner).pop();
-                let mut scratch = taken.unwrap_or_else(&make);
-                let result = work(job, &mut scratch);
+        let next = AtomicUsize::new(0);
+        spread(threads().min(slots.len()), &|| {
+            let mut scratch = None;
+            loop {
+                let j = next.fetch_add(1, Ordering::Relaxed);
+                let Some(slot) = slots.get(j) else { break };
+                let Some(job) = slot.lock().unwrap_or_else(PoisonError::into_inner).take() else {
+                    continue;
+                };
+                let scratch = scratch.get_or_insert_with(|| {
+                    let taken = pool.lock().unwrap_or_else(PoisonError::into_inner).pop();
+                    taken.unwrap_or_else(&make)
+                });
+                work(job, scratch);
+            }
+            if let Some(scratch) = scratch {
                 pool.lock()
                     .unwrap_or_else(PoisonError::into_inner)
                     .push(scratch);
-                result
-            })
-            .collect();
+            }
+        });
         *spare = pool.into_inner().unwrap_or_else(PoisonError::into_inner);
-        return out;
+        return;
     }
     let mut scratch = spare.pop().unwrap_or_else(&make);
-    let out = jobs.iter().map(|job| work(job, &mut scratch)).collect();
+    jobs.into_iter().for_each(|job| work(job, &mut scratch));
     spare.push(scratch);
-    out
 }
 
 #[cfg(test)]
@@ -297,7 +376,7 @@ mod tests {
                 for costly in [false, true] {
                     let runs: Vec<AtomicUsize> = (0..count).map(|_| AtomicUsize::new(0)).collect();
                     let cost = |&j: &usize| if costly { (j * 7919 % 13) as u64 } else { 0 };
-                    for_each_costliest_first((0..count).collect(), cost, |j| {
+                    for_each_costliest_first(0..count, cost, |j| {
                         runs[j].fetch_add(1, Ordering::Relaxed);
                     });
                     let counts: Vec<usize> =
@@ -361,22 +440,22 @@ mod tests {
     }
 
     #[test]
-    fn scratch_jobs_return_in_order_and_keep_their_scratch() {
+    fn scratch_jobs_each_run_once_and_keep_their_scratch() {
         in_pools(|threads| {
             let mut spare: Vec<Vec<u8>> = Vec::new();
             let made = AtomicUsize::new(0);
             for _ in 0..3 {
-                let jobs: Vec<usize> = (0..20).collect();
-                let out = map_with_scratch(
-                    &jobs,
+                let mut out = vec![0usize; 20];
+                for_each_with_scratch(
+                    out.iter_mut().enumerate(),
                     &mut spare,
                     || {
                         made.fetch_add(1, Ordering::Relaxed);
                         Vec::new()
                     },
-                    |&j, scratch| {
+                    |(j, out), scratch| {
                         scratch.push(1);
-                        j * 2
+                        *out += j * 2;
                     },
                 );
                 assert_eq!(out, (0..20).map(|j| j * 2).collect::<Vec<_>>());

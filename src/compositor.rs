@@ -11,8 +11,6 @@ use crate::error::Error;
 use crate::geometry::{PixelRect, Size};
 use crate::grid::{Grid, Phase};
 use crate::paint::PhasePainter;
-#[cfg(feature = "tiny-skia")]
-use crate::paint::recording::Signature;
 use crate::permutations::Permutations;
 use crate::pixel::{Rgba, rgba_to_xrgb};
 use crate::plan::{Region, TickPlan};
@@ -81,10 +79,9 @@ pub struct Compositor {
     /// What the last recording given to [`Compositor::damage_recording`] drew, for the next
     /// to be compared with.
     #[cfg(feature = "tiny-skia")]
-    recorded: Option<Vec<Signature>>,
-    /// Phase images and full-resolution images that a shared painter paints into at once,
-    /// one a thread.
-    scratch: (Vec<PhaseTarget>, Vec<PhaseTarget>),
+    recorded: recorded::Recorded,
+    /// What a tick works with, kept from tick to tick so that a warm tick allocates nothing.
+    scratch: tick::TickScratch,
     /// What each painter cost per pixel and per call in recent ticks, for a time budget.
     costs: CostModel,
     /// With the automatic grid: the grid it would pick, and for how many painting ticks in a
@@ -123,8 +120,8 @@ impl Compositor {
             permutations: None,
             crisp: Vec::new(),
             #[cfg(feature = "tiny-skia")]
-            recorded: None,
-            scratch: (Vec::new(), Vec::new()),
+            recorded: recorded::Recorded::default(),
+            scratch: tick::TickScratch::default(),
             costs: CostModel::default(),
             grid_wanted: (settings.grid, 0),
             since_full: 0,
@@ -388,7 +385,7 @@ impl Compositor {
     /// # Errors
     /// [`Error::BufferSize`] if `buffer` does not hold exactly `width * height` pixels; the
     /// buffer is then left untouched.
-    pub fn present_into(&mut self, buffer: &mut [u32], age: u8) -> Result<PresentStats, Error> {
+    pub fn present_into(&mut self, buffer: &mut [u32], age: u8) -> Result<PresentStats<'_>, Error> {
         self.presents
             .present(&self.display, self.settings.grid, buffer, age)
     }

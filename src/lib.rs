@@ -69,7 +69,7 @@
 //! - `window` (includes `offscreen`): `window::run_egui` and `window::run`, a winit +
 //!   softbuffer window for unmodified egui apps.
 //! - `kittest`: `kittest::Renderer`, CPU snapshots for egui_kittest test suites.
-
+#![forbid(unsafe_code)]
 // A link to an item behind a feature resolves only with that feature on: every link is
 // checked in the build with all of them (what docs.rs shows, and CI's `cargo doc
 // --all-features`), and a build with fewer lets those links fall back to plain text.

@@ -7,9 +7,11 @@ use crate::geometry::PixelRect;
 use crate::grid::{Grid, Lattice, Phase};
 use crate::pixel::OPAQUE;
 
-/// What one [`Compositor::present_into`](crate::Compositor::present_into) call wrote.
+/// What one [`Compositor::present_into`](crate::Compositor::present_into) call wrote. Its
+/// damage is borrowed from the compositor (so a present allocates nothing): copy it with
+/// `to_vec()` to keep it past the next call.
 #[derive(Clone, Debug, PartialEq, Eq)]
-pub struct PresentStats {
+pub struct PresentStats<'a> {
     /// Pixels written into the buffer.
     pub pixels_written: usize,
     /// True when the whole display was copied (unknown buffer contents, a resize, or more
@@ -17,7 +19,7 @@ pub struct PresentStats {
     pub full_copy: bool,
     /// The rectangles of the buffer that were written, for the window system's damage
     /// (softbuffer's `present_with_damage`). Empty when nothing changed.
-    pub damage: Vec<PixelRect>,
+    pub damage: &'a [PixelRect],
 }
 
 /// One change to the display: a rectangle, and the phase written in it (`None`: every pixel).
@@ -38,6 +40,8 @@ pub(crate) struct PresentTracker {
     /// The display was reset since the last present: everything must be copied.
     reset: bool,
     reset_history: [bool; PresentTracker::DEPTH],
+    /// The rectangles the last present wrote.
+    damage: Vec<PixelRect>,
 }
 
 impl PresentTracker {
@@ -47,10 +51,16 @@ impl PresentTracker {
     const MAX_CHANGES: usize = 64;
 
     /// Records that `phase` of `rect` was written (or, with `None`, all of `rect`).
+    /// Past [`MAX_CHANGES`](Self::MAX_CHANGES) changes a present copies everything, so one
+    /// more is kept and the rest are not: the vectors never grow past their first size.
     pub(crate) fn record(&mut self, rect: PixelRect, phase: Option<Phase>) {
-        if !rect.is_empty() {
-            self.pending.push(Change { rect, phase });
+        if rect.is_empty() || self.pending.len() > Self::MAX_CHANGES {
+            return;
         }
+        if self.pending.capacity() == 0 {
+            self.pending.reserve_exact(Self::MAX_CHANGES + 1);
+        }
+        self.pending.push(Change { rect, phase });
     }
 
     pub(crate) fn record_reset(&mut self) {
@@ -63,7 +73,7 @@ impl PresentTracker {
         grid: Grid,
         buffer: &mut [u32],
         age: u8,
-    ) -> Result<PresentStats, Error> {
+    ) -> Result<PresentStats<'_>, Error> {
         let size = display.size();
         if buffer.len() != size.area() {
             return Err(Error::BufferSize {
@@ -81,7 +91,8 @@ impl PresentTracker {
         };
         let full_copy = reset || missed().count() > Self::MAX_CHANGES;
         let whole = PixelRect::of_size(size);
-        let mut damage = Vec::new();
+        let mut damage = std::mem::take(&mut self.damage);
+        damage.clear();
         let pixels_written = if full_copy {
             copy_rect(display, whole, buffer);
             damage.push(whole);
@@ -106,10 +117,11 @@ impl PresentTracker {
         self.pending.clear();
         self.reset_history.rotate_right(1);
         self.reset_history[0] = std::mem::take(&mut self.reset);
+        self.damage = damage;
         Ok(PresentStats {
             pixels_written,
             full_copy,
-            damage,
+            damage: &self.damage,
         })
     }
 }

@@ -23,6 +23,11 @@ pub struct TickReport {
     pub resolved_pixels: u64,
     /// True when some region was rendered at full resolution (refinement or a crisp region).
     pub refined: bool,
+    /// True when, after this tick, no tile owes anything: the display is as converged as the
+    /// settings make it. With a painter that converges exactly (the egui rasterizer), or with
+    /// refinement, that is exactly what full redraw of the same content shows. Under a budget
+    /// it is how often the budget let a tick show full redraw's pixels.
+    pub settled: bool,
 }
 
 impl TickReport {

@@ -147,18 +147,25 @@ impl PhaseTarget {
     }
 
     /// The bytes of the phase pixels of `rect`'s blocks, row after row.
+    #[cfg(test)]
     pub(crate) fn region_bytes(&self, rect: PixelRect) -> Vec<u8> {
-        let (px0, px1, py0, py1) = self.blocks_of(rect);
-        let stride = self.size.width() as usize * 4;
-        let mut out =
-            Vec::with_capacity((px1.saturating_sub(px0)) * 4 * (py1.saturating_sub(py0)) as usize);
-        for py in py0..py1 {
-            out.extend_from_slice(&self.data[py as usize * stride..][px0 * 4..px1 * 4]);
-        }
+        let mut out = Vec::new();
+        self.region_bytes_into(rect, &mut out);
         out
     }
 
-    /// Writes back what [`region_bytes`](PhaseTarget::region_bytes) took from a target of the
+    /// Leaves in `out` (in its allocation) the bytes of the phase pixels of `rect`'s blocks,
+    /// row after row.
+    pub(crate) fn region_bytes_into(&self, rect: PixelRect, out: &mut Vec<u8>) {
+        let (px0, px1, py0, py1) = self.blocks_of(rect);
+        let stride = self.size.width() as usize * 4;
+        out.clear();
+        for py in py0..py1 {
+            out.extend_from_slice(&self.data[py as usize * stride..][px0 * 4..px1 * 4]);
+        }
+    }
+
+    /// Writes back what [`region_bytes_into`](PhaseTarget::region_bytes_into) took from a target of the
     /// same geometry.
     pub(crate) fn set_region_bytes(&mut self, rect: PixelRect, bytes: &[u8]) {
         let (px0, px1, py0, py1) = self.blocks_of(rect);

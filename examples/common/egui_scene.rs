@@ -285,7 +285,7 @@ impl EguiScene {
             return None;
         }
         self.run(to, dims);
-        let rects = self.rasterizer.frame_damage(size);
+        let rects = self.rasterizer.frame_damage(size).to_vec();
         self.last_damage = Some((from, to, rects.clone()));
         Some(rects)
     }

@@ -304,7 +304,7 @@ fn dragged_frame(
     r.update_textures(f.textures37.clone());
     r.set_frame(&f.primitives37, 1.0);
     for rect in r.frame_damage(size) {
-        c.damage(rect);
+        c.damage(*rect);
     }
     c.tick_with(r);
     c.present_into(shown, 1).map_err(|e| e.to_string())?;

@@ -3,8 +3,18 @@
 
 use super::Compositor;
 use crate::geometry::PixelRect;
-use crate::paint::recording::{Bounds, Recording, Signature, diff};
+use crate::paint::recording::{Bounds, DiffScratch, Recording, Signature, diff};
 use crate::report::TickReport;
+
+/// What the last recording given to [`Compositor::damage_recording`] drew, for the next to
+/// be compared with, and the vectors a comparison works in (kept, so that a warm tick
+/// allocates nothing).
+#[derive(Debug, Default)]
+pub(super) struct Recorded {
+    last: Option<Vec<Signature>>,
+    spare: Vec<Signature>,
+    scratch: DiffScratch,
+}
 
 impl Compositor {
     /// Finds the damage of `recording` by itself: compares it with the recording given here
@@ -13,32 +23,44 @@ impl Compositor {
     /// [`damage`](Compositor::damage) can be reported beside it, for drawing the recording
     /// does not hold.
     pub fn damage_recording(&mut self, recording: &Recording) {
-        let current: Vec<Signature> = recording.signatures().collect();
-        let Some(previous) = self.recorded.replace(current) else {
+        // The last recording's calls and this one's, in the vectors of the two before.
+        let mut recorded = std::mem::take(&mut self.recorded);
+        let mut current = std::mem::take(&mut recorded.spare);
+        current.clear();
+        current.extend(recording.signatures());
+        let Some(previous) = recorded.last.replace(current) else {
+            self.recorded = recorded;
             self.damage_all();
             return;
         };
-        let current = self.recorded.as_deref().expect("just stored");
+        let current = recorded.last.as_deref().expect("just stored");
         // A phase pixel's footprint reaches `n` display pixels, anti-aliasing one more.
         let margin = self.settings.grid.n() as f32 + 2.0;
         let size = self.display.size();
         let refine = self.settings.refinement;
         let mut all = false;
-        diff(&previous, current, |bounds| match bounds {
-            Bounds::Nothing => {}
-            Bounds::Everywhere => all = true,
-            Bounds::Rect(r) if !all => {
-                let rect = PixelRect::covering(
-                    r.left() - margin,
-                    r.top() - margin,
-                    r.right() + margin,
-                    r.bottom() + margin,
-                    size,
-                );
-                self.tiles.damage(&rect, refine);
-            }
-            Bounds::Rect(_) => {}
-        });
+        diff(
+            &previous,
+            current,
+            &mut recorded.scratch,
+            |bounds| match bounds {
+                Bounds::Nothing => {}
+                Bounds::Everywhere => all = true,
+                Bounds::Rect(r) if !all => {
+                    let rect = PixelRect::covering(
+                        r.left() - margin,
+                        r.top() - margin,
+                        r.right() + margin,
+                        r.bottom() + margin,
+                        size,
+                    );
+                    self.tiles.damage(&rect, refine);
+                }
+                Bounds::Rect(_) => {}
+            },
+        );
+        recorded.spare = previous;
+        self.recorded = recorded;
         if all {
             self.damage_all();
         }

@@ -18,6 +18,21 @@ use crate::resolve::{ResolveMode, copy_full, resolve_into};
 use crate::target::Shared;
 use crate::variant::Variant;
 
+/// What a tick works with, kept from tick to tick so that a warm tick allocates nothing.
+#[derive(Debug, Default)]
+pub(super) struct TickScratch {
+    /// Phase images a shared painter paints separate regions into at once, one a thread.
+    apart: Vec<crate::target::PhaseTarget>,
+    /// Full-resolution images it paints bands of rows into at once, one a thread.
+    full_bands: Vec<crate::target::PhaseTarget>,
+    /// The bytes of each region or band painted apart, to be copied in.
+    bytes: Vec<Vec<u8>>,
+    /// The tick's phase regions, for a shared painter.
+    phased: Vec<PixelRect>,
+    /// The bounding boxes of the clusters of overlapping full-resolution regions.
+    clusters: Vec<PixelRect>,
+}
+
 impl Compositor {
     /// One tick: `painter` draws, or `shared` (the same painter, callable from several
     /// threads) where the pool has more than one thread.
@@ -44,6 +59,7 @@ impl Compositor {
             }
         }
         self.keep_plan(report.tick, report.phase, regions);
+        report.settled = !self.needs_fill && self.tiles.is_settled();
         if !report.is_idle() {
             self.follow_budget_with_grid(painter_key);
         }
@@ -147,6 +163,7 @@ impl Compositor {
             painted_pixels: 0,
             resolved_pixels: 0,
             refined: false,
+            settled: false,
         };
         (report, regions)
     }
@@ -189,8 +206,10 @@ impl Compositor {
         regions: &[Region],
         report: &mut TickReport,
     ) -> FullWork {
-        let clusters = full_clusters(regions);
+        let mut clusters = std::mem::take(&mut self.scratch.clusters);
+        full_clusters(regions, &mut clusters);
         if clusters.is_empty() {
+            self.scratch.clusters = clusters;
             return FullWork::default();
         }
         let start = Instant::now();
@@ -204,7 +223,9 @@ impl Compositor {
             full.set_clip(bounds);
             match shared {
                 Some(paint) if crate::bands::threads() > 1 => {
-                    paint_full_in_bands(paint, full, &mut self.scratch.1, bounds, background);
+                    let scratch = &mut self.scratch;
+                    let (targets, bytes) = (&mut scratch.full_bands, &mut scratch.bytes);
+                    paint_full_in_bands(paint, full, targets, bounds, background, bytes);
                 }
                 _ => painter.paint(full),
             }
@@ -219,11 +240,13 @@ impl Compositor {
             }
         }
         report.refined = true;
-        FullWork {
+        let work = FullWork {
             pixels: clusters.iter().map(PixelRect::area).sum(),
             boxes: clusters.len() as u64,
             time: start.elapsed(),
-        }
+        };
+        self.scratch.clusters = clusters;
+        work
     }
 
     /// Each phase region in turn, painted (a shared painter's all at once, beforehand) and
@@ -239,25 +262,23 @@ impl Compositor {
     ) -> Duration {
         let start = Instant::now();
         let background = self.settings.background;
-        let phased: Vec<PixelRect> = match shared {
-            Some(_) if crate::bands::threads() > 1 => regions
-                .iter()
-                .filter(|r| r.treatment != Treatment::Full)
-                .map(|r| r.rect)
-                .collect(),
-            _ => Vec::new(),
-        };
-        let mut painted_apart = match shared {
-            Some(paint) if phased.len() > 1 => paint_apart(
-                paint,
-                &self.target,
-                &mut self.scratch.0,
-                &phased,
-                background,
-            ),
-            _ => Vec::new(),
+        // A shared painter paints the phase regions apart, all at once, beforehand.
+        let mut phased = std::mem::take(&mut self.scratch.phased);
+        phased.clear();
+        if let Some(paint) = shared
+            && crate::bands::threads() > 1
+        {
+            let phase_regions = regions.iter().filter(|r| r.treatment != Treatment::Full);
+            phased.extend(phase_regions.map(|r| r.rect));
+            if phased.len() > 1 {
+                let scratch = &mut self.scratch;
+                let (targets, bytes) = (&mut scratch.apart, &mut scratch.bytes);
+                paint_apart(paint, &self.target, targets, &phased, background, bytes);
+            } else {
+                phased.clear();
+            }
         }
-        .into_iter();
+        let mut painted_apart = self.scratch.bytes[..phased.len()].iter();
         let lattice = self.target.lattice();
         for region in regions {
             let rect = region.rect;
@@ -266,7 +287,7 @@ impl Compositor {
                 continue;
             };
             match painted_apart.next() {
-                Some(bytes) => self.target.set_region_bytes(rect, &bytes),
+                Some(bytes) => self.target.set_region_bytes(rect, bytes),
                 None => {
                     self.target.set_clip(rect);
                     painter.paint_over(&mut self.target, background);
@@ -280,6 +301,7 @@ impl Compositor {
             report.resolved_pixels += written;
             self.presents.record(rect, as_phase.then_some(report.phase));
         }
+        self.scratch.phased = phased;
         start.elapsed()
     }
 
@@ -335,14 +357,17 @@ struct FullWork {
     time: Duration,
 }
 
-/// The boxes the full-resolution regions are painted in, a painter call each: the regions
-/// whose bounding boxes overlap share one (the plan's refinement and crisp tiles and what a
-/// budget takes elsewhere are two calls, not one box over both and what lies between).
-fn full_clusters(regions: &[Region]) -> Vec<PixelRect> {
-    let mut boxes: Vec<PixelRect> = (regions.iter())
-        .filter(|r| r.treatment == Treatment::Full)
-        .map(|r| r.rect)
-        .collect();
+/// Leaves in `boxes` the boxes the full-resolution regions are painted in, a painter call
+/// each: the regions whose bounding boxes overlap share one (the plan's refinement and crisp
+/// tiles and what a budget takes elsewhere are two calls, not one box over both and what lies
+/// between).
+fn full_clusters(regions: &[Region], boxes: &mut Vec<PixelRect>) {
+    boxes.clear();
+    boxes.extend(
+        (regions.iter())
+            .filter(|r| r.treatment == Treatment::Full)
+            .map(|r| r.rect),
+    );
     let mut merged = true;
     while merged {
         merged = false;
@@ -357,5 +382,4 @@ fn full_clusters(regions: &[Region]) -> Vec<PixelRect> {
             }
         }
     }
-    boxes
 }

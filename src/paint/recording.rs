@@ -18,7 +18,7 @@ use crate::Canvas;
 mod compare;
 mod fingerprint;
 
-pub(crate) use compare::diff;
+pub(crate) use compare::{DiffScratch, diff};
 use fingerprint::Fingerprint;
 
 /// Drawing calls recorded for one tick, to be compared with the previous tick's and played

@@ -37,7 +37,16 @@ pub(crate) struct ConvexPolygon {
 impl ConvexPolygon {
     /// The polygon through `v` (a fan's apex first, then its rim), or `None` unless it is
     /// strictly convex with one winding (then the caller draws the triangles instead).
+    #[cfg(test)]
     pub(crate) fn new(v: &[Fixed]) -> Option<ConvexPolygon> {
+        ConvexPolygon::new_in(v, None).map(|p| *p)
+    }
+
+    /// [`ConvexPolygon::new`] in the allocations of `reuse` (its edges' vectors), if given.
+    pub(crate) fn new_in(
+        v: &[Fixed],
+        reuse: Option<Box<ConvexPolygon>>,
+    ) -> Option<Box<ConvexPolygon>> {
         let k = v.len();
         if k < 3 {
             return None;
@@ -67,18 +76,19 @@ impl ConvexPolygon {
         if changes + usize::from(last != first) != 2 {
             return None;
         }
-        let mut polygon = ConvexPolygon {
-            left: Vec::new(),
-            right: Vec::new(),
-            level: Vec::new(),
-            bounds: PixelBox {
-                x0: 0,
-                y0: 0,
-                x1: 0,
-                y1: 0,
-            },
-            hidden: Vec::new(),
-        };
+        let mut polygon = reuse.unwrap_or_else(|| {
+            Box::new(ConvexPolygon {
+                left: Vec::new(),
+                right: Vec::new(),
+                level: Vec::new(),
+                bounds: PixelBox::default(),
+                hidden: Vec::new(),
+            })
+        });
+        polygon.left.clear();
+        polygon.right.clear();
+        polygon.level.clear();
+        polygon.hidden.clear();
         let (mut min_x, mut max_x, mut min_y, mut max_y) = (i64::MAX, i64::MIN, i64::MAX, i64::MIN);
         for i in 0..k {
             // Walk so that the area is positive, as Triangle does.

@@ -65,6 +65,8 @@ pub(super) struct Running {
     pub(super) hidden: bool,
     /// What egui knows of the window, and the events its viewport commands raised.
     pub(super) viewport: egui::ViewportInfo,
+    /// The rectangles of the last present, for softbuffer (kept: a present allocates nothing).
+    pub(super) damage: Vec<softbuffer::Rect>,
     /// The window's state may have changed since `viewport` was read (it opened, moved,
     /// resized, changed focus or scale). Reading it costs several round trips to the X
     /// server, so it is read again only then, not every egui frame.
@@ -205,6 +207,7 @@ impl<A: WindowApp> Runner<A> {
             repaint_at: None,
             hidden: inner.width == 0 || inner.height == 0,
             viewport: egui::ViewportInfo::default(),
+            damage: Vec::new(),
             viewport_stale: true,
             theme: egui::SystemTheme::SystemDefault,
             scale,
@@ -312,25 +315,22 @@ impl<A: WindowApp> Runner<A> {
         let age = buffer.age();
         let stats = r.stage.compositor.present_into(&mut buffer, age)?;
         self.report.pixels_presented += stats.pixels_written as u64;
-        let damage: Vec<softbuffer::Rect> = stats
-            .damage
-            .iter()
-            .filter_map(|d| {
-                Some(softbuffer::Rect {
-                    x: d.x0,
-                    y: d.y0,
-                    width: NonZeroU32::new(d.width())?,
-                    height: NonZeroU32::new(d.height())?,
-                })
+        r.damage.clear();
+        r.damage.extend(stats.damage.iter().filter_map(|d| {
+            Some(softbuffer::Rect {
+                x: d.x0,
+                y: d.y0,
+                width: NonZeroU32::new(d.width())?,
+                height: NonZeroU32::new(d.height())?,
             })
-            .collect();
+        }));
         // On Wayland this asks the compositor for a frame callback with the commit, and
         // winit holds the next `RedrawRequested` until it comes: a window the compositor
         // does not show (hidden, on another workspace) gets no callback and runs no tick.
         // Elsewhere it does nothing.
         r.window.pre_present_notify();
         buffer
-            .present_with_damage(&damage)
+            .present_with_damage(&r.damage)
             .map_err(softbuffer_error)?;
         times.present = presenting.elapsed();
         times.latency = self.inputs.shown(Instant::now());

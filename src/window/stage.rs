@@ -99,7 +99,7 @@ impl Stage {
         let panel = ctx.global_style().visuals.panel_fill;
         self.compositor.set_background(panel.to_array());
         for rect in self.rasterizer.frame_damage(self.compositor.size()) {
-            self.compositor.damage(rect);
+            self.compositor.damage(*rect);
         }
         (output.platform_output, requests)
     }

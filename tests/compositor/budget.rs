@@ -228,11 +228,20 @@ fn a_dragged_egui_demo_within_budget_is_full_redraw_every_tick() {
             .filter(|r| r.treatment != frameless::stages::Treatment::Full)
             .count();
         assert!(report.tick == tick);
+        // Shown as full redraw shows it, and said so.
+        assert!(report.settled, "tick {tick} is full redraw but not settled");
     }
     assert_eq!(
         phased, 0,
         "within the budget, no region is left to the phases"
     );
+    // Without a budget, a drag owes phases: the ticks that move a window are not settled.
+    let mut plain = Compositor::new(size, settings);
+    let mut scene = EguiScene::new(EguiUi::Drag);
+    let settled = (0..40)
+        .filter(|_| scenes::tick(&mut plain, &mut scene).settled)
+        .count();
+    assert!(settled < 10, "{settled} of 40 drag ticks settled at n = 2");
 }
 
 /// The automatic grid picks the finest grid at which a phase of the whole display keeps to

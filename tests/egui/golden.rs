@@ -553,26 +553,26 @@ fn frame_damage_is_the_cells_that_changed_once_asked_for() {
     // the next (its frame was prepared before anyone asked).
     r.set_frame(&frame(140.0, 80.0), 1.0);
     r.set_frame(&frame(140.0, 80.0), 1.0);
-    assert_eq!(r.frame_damage(size), whole);
+    assert_eq!(r.frame_damage(size).to_vec(), whole);
     r.set_frame(&frame(140.0, 80.0), 1.0);
-    assert_eq!(r.frame_damage(size), whole);
+    assert_eq!(r.frame_damage(size).to_vec(), whole);
     // From then on, exact: the same frame again changes nothing.
     r.set_frame(&frame(140.0, 80.0), 1.0);
-    assert_eq!(r.frame_damage(size), vec![]);
+    assert_eq!(r.frame_damage(size).to_vec(), vec![]);
     // A move damages the cells the square left and the ones it entered (one pixel of slack),
     // nothing else.
     r.set_frame(&frame(200.0, 140.0), 1.0);
     // A damage cell is one of the compositor's tiles.
     let side = frameless::TILE_SIDE;
     let cell = |c: u32, row: u32| frameless::PixelRect::from_xywh(c * side, row * side, side, side);
-    assert_eq!(r.frame_damage(size), vec![cell(2, 1), cell(3, 2)]);
+    assert_eq!(r.frame_damage(size).to_vec(), vec![cell(2, 1), cell(3, 2)]);
     // A texture's new contents damage every cell that samples it.
     r.update_textures(texture(
         vec![Color32::GRAY; 4],
         epaint::textures::TextureOptions::LINEAR,
     ));
     r.set_frame(&frame(200.0, 140.0), 1.0);
-    assert_eq!(r.frame_damage(size), vec![cell(0, 0), cell(3, 2)]);
+    assert_eq!(r.frame_damage(size).to_vec(), vec![cell(0, 0), cell(3, 2)]);
 }
 
 #[test]
@@ -596,13 +596,13 @@ fn egui_damage_cells_are_the_compositors_tiles_at_every_grid() {
         let _ = r.frame_damage(size);
         for x in [130.0, 130.0, 130.0] {
             r.set_frame(&frame(x), 1.0);
-            c.add_damage(&frameless::Damage::Rects(r.frame_damage(size)));
+            c.add_damage(&frameless::Damage::Rects(r.frame_damage(size).to_vec()));
             while !c.is_settled() {
                 c.tick_with(&mut r);
             }
         }
         r.set_frame(&frame(250.0), 1.0);
-        let damage = r.frame_damage(size);
+        let damage = r.frame_damage(size).to_vec();
         assert_eq!(damage.len(), 2, "n = {n}: {damage:?}");
         c.add_damage(&frameless::Damage::Rects(damage.clone()));
         c.tick_with(&mut r);

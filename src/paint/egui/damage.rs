@@ -41,13 +41,16 @@ fn texture_key(id: TextureId) -> u64 {
 }
 
 impl CellHashes {
-    /// The cell hashes of `primitives` at `pixels_per_point`, with `version(id)` the version
-    /// of each texture's contents.
-    pub(crate) fn of_frame(
+    /// Makes these the cell hashes of `primitives` at `pixels_per_point`, with `version(id)`
+    /// the version of each texture's contents, in the allocation of the hashes they were
+    /// (`vertices` is scratch).
+    pub(crate) fn hash_frame(
+        &mut self,
         primitives: &[ClippedPrimitive],
         pixels_per_point: f32,
         version: impl Fn(TextureId) -> u64,
-    ) -> CellHashes {
+        vertices: &mut Vec<(u64, f32, f32)>,
+    ) {
         let to_px = |v: f32| (v * pixels_per_point).clamp(-1e7, 1e7);
         let clip_of = |p: &ClippedPrimitive| {
             let r = p.clip_rect;
@@ -66,9 +69,10 @@ impl CellHashes {
             columns = columns.max(cell_of(clip[2] + 1.0) + 1);
             rows = rows.max(cell_of(clip[3] + 1.0) + 1);
         }
-        let mut hashes = vec![UNTOUCHED; columns as usize * rows as usize];
+        let mut hashes = std::mem::take(&mut self.hashes);
+        hashes.clear();
+        hashes.resize(columns as usize * rows as usize, UNTOUCHED);
         // Each vertex hashed and placed once (triangles share them).
-        let mut vertices: Vec<(u64, f32, f32)> = Vec::new();
         for primitive in primitives {
             let Some(clip) = clip_of(primitive) else {
                 continue;
@@ -119,11 +123,11 @@ impl CellHashes {
                 }
             }
         }
-        CellHashes {
+        *self = CellHashes {
             columns,
             rows,
             hashes,
-        }
+        };
     }
 
     /// The hash of cell `(column, row)`, [`UNTOUCHED`] beyond the cells this frame reaches.
@@ -135,13 +139,17 @@ impl CellHashes {
         }
     }
 
-    /// The display rectangles (cells, clipped to `size`), in row order, whose contents differ
-    /// between `self` and `previous`.
-    pub(crate) fn changed_since(&self, previous: &CellHashes, size: Size) -> Vec<PixelRect> {
+    /// Appends to `out` the display rectangles (cells, clipped to `size`), in row order,
+    /// whose contents differ between `self` and `previous`.
+    pub(crate) fn changed_since(
+        &self,
+        previous: &CellHashes,
+        size: Size,
+        out: &mut Vec<PixelRect>,
+    ) {
         let whole = PixelRect::of_size(size);
         let columns = self.columns.max(previous.columns);
         let rows = self.rows.max(previous.rows);
-        let mut out = Vec::new();
         for row in 0..rows {
             for column in 0..columns {
                 if self.get(column, row) != previous.get(column, row) {
@@ -153,6 +161,5 @@ impl CellHashes {
                 }
             }
         }
-        out
     }
 }

@@ -202,38 +202,25 @@ impl EguiRasterizer {
     fn clear_uncovered(&self, band: &mut [u32], width: usize, first_row: usize, word: u32) {
         let (y0, y1) = (first_row as i64, (first_row + band.len() / width) as i64);
         let w = width as i64;
-        let covers: Vec<PixelBox> = self
-            .opaque
-            .iter()
-            .map(|r| PixelBox {
-                x0: r.x0.clamp(0, w),
-                x1: r.x1.clamp(0, w),
-                ..*r
-            })
-            .filter(|r| r.y0 < y1 && r.y1 > y0 && r.x0 < r.x1)
-            .collect();
-        let mut spans = Vec::with_capacity(covers.len());
-        for (k, row) in band.chunks_exact_mut(width).enumerate() {
-            let y = y0 + k as i64;
-            spans.clear();
-            spans.extend(
-                covers
-                    .iter()
-                    .filter(|r| r.y0 <= y && y < r.y1)
-                    .map(|r| (r.x0 as usize, r.x1 as usize)),
-            );
-            spans.sort_unstable();
-            let mut x = 0;
-            for &(a, b) in &spans {
-                if a > x {
-                    row[x..a].fill(word);
-                }
-                x = x.max(b);
-            }
-            if x < width {
-                row[x..].fill(word);
-            }
+        thread_local! {
+            /// A thread's opaque fills that reach its band, and one row's spans of them.
+            static SCRATCH: std::cell::RefCell<CoverScratch> =
+                const { std::cell::RefCell::new((Vec::new(), Vec::new())) };
         }
+        SCRATCH.with_borrow_mut(|(covers, spans)| {
+            covers.clear();
+            covers.extend(
+                self.opaque
+                    .iter()
+                    .map(|r| PixelBox {
+                        x0: r.x0.clamp(0, w),
+                        x1: r.x1.clamp(0, w),
+                        ..*r
+                    })
+                    .filter(|r| r.y0 < y1 && r.y1 > y0 && r.x0 < r.x1),
+            );
+            fill_uncovered(band, width, y0, word, covers, spans);
+        });
     }
 
     /// What drawing each display row of the frame costs, roughly, for handing out the
@@ -248,28 +235,35 @@ impl EguiRasterizer {
             .row_costs
             .lock()
             .unwrap_or_else(std::sync::PoisonError::into_inner);
-        match &*cached {
-            Some((size, sums)) if *size == display => RowCosts(Some(sums.clone())),
-            _ => {
-                let sums: std::sync::Arc<[i64]> = self.estimate_row_costs(display).into();
-                *cached = Some((display, sums.clone()));
-                RowCosts(Some(sums))
+        let (size, sums) = &mut *cached;
+        if *size != Some(display) {
+            // Worked out again in the last frame's allocation, which no tick holds by now.
+            match std::sync::Arc::get_mut(sums) {
+                Some(sums) => self.estimate_row_costs(display, sums),
+                None => {
+                    let mut fresh = Vec::new();
+                    self.estimate_row_costs(display, &mut fresh);
+                    *sums = std::sync::Arc::new(fresh);
+                }
             }
+            *size = Some(display);
         }
+        RowCosts(Some(sums.clone()))
     }
 
     /// The costs of the rows before each display row: each item costs a row what it may
     /// cover of it plus a fixed setup share, in one pass over the items. (At 1920x1080, with
     /// every band a job of its own in row order, egui's demo had one thread busy 1.28 ms and
     /// the other 1.05.)
-    fn estimate_row_costs(&self, display: Size) -> Vec<i64> {
+    fn estimate_row_costs(&self, display: Size, sums: &mut Vec<i64>) {
         /// The setup of an item, in pixels' worth of drawing.
         const SETUP: i64 = 16;
         let rows = display.height() as usize;
         let (w, h) = (i64::from(display.width()), rows as i64);
         // Differences first: each item adds its per-row cost at its first row and takes it
         // away after its last.
-        let mut sums = vec![0i64; rows + 1];
+        sums.clear();
+        sums.resize(rows + 1, 0);
         for batch in &self.batches {
             let clip = batch.clip;
             for (item, &[y0, y1]) in batch.items.iter().zip(&batch.rows) {
@@ -292,12 +286,11 @@ impl EguiRasterizer {
         // Then each row's cost, then the costs of all rows before each.
         let mut row = 0;
         let mut total = 0;
-        for v in &mut sums {
+        for v in sums.iter_mut() {
             row += *v;
             *v = total;
             total += row;
         }
-        sums
     }
 
     /// Only the pixels of `region` are drawn: the same samples as a whole frame, fewer of them.
@@ -352,7 +345,7 @@ impl EguiRasterizer {
 
 /// The estimated cost of the rows before each display row (see `estimate_row_costs`), or
 /// nothing.
-struct RowCosts(Option<std::sync::Arc<[i64]>>);
+struct RowCosts(Option<std::sync::Arc<Vec<i64>>>);
 
 impl RowCosts {
     /// The estimate for display rows `y0..y1` (clamped to the display); 0 without estimates.
@@ -399,5 +392,42 @@ impl<P: Pixels + ?Sized> Samples for Permuted<'_, P> {
 
     fn quad<S: Shade>(&mut self, lo: Fixed, hi: Fixed, clip: PixelBox, shade: &S) {
         mesh::quad_permuted(self, lo, hi, clip, shade);
+    }
+}
+
+/// A thread's scratch for [`fill_uncovered`]: the opaque fills that reach a band, and one
+/// row's spans of them.
+type CoverScratch = (Vec<PixelBox>, Vec<(usize, usize)>);
+
+/// Fills the rows of `band` (display rows from `y0`, `width` words each) with `word` where
+/// none of `covers` covers them (`spans` is scratch).
+fn fill_uncovered(
+    band: &mut [u32],
+    width: usize,
+    y0: i64,
+    word: u32,
+    covers: &[PixelBox],
+    spans: &mut Vec<(usize, usize)>,
+) {
+    for (k, row) in band.chunks_exact_mut(width).enumerate() {
+        let y = y0 + k as i64;
+        spans.clear();
+        spans.extend(
+            covers
+                .iter()
+                .filter(|r| r.y0 <= y && y < r.y1)
+                .map(|r| (r.x0 as usize, r.x1 as usize)),
+        );
+        spans.sort_unstable();
+        let mut x = 0;
+        for &(a, b) in spans.iter() {
+            if a > x {
+                row[x..a].fill(word);
+            }
+            x = x.max(b);
+        }
+        if x < width {
+            row[x..].fill(word);
+        }
     }
 }

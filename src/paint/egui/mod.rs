@@ -76,9 +76,9 @@ pub struct EguiRasterizer {
     /// Display pixels that an opaque flat fill of the prepared frame surely covers (within
     /// its clip): what was under them is never shown (see `hide_occluded`).
     opaque: Vec<PixelBox>,
-    /// The prepared frame's estimated row costs for a display size (see `row_costs`),
-    /// worked out by the first paint in bands that needs them.
-    row_costs: std::sync::Mutex<Option<(Size, std::sync::Arc<[i64]>)>>,
+    /// The prepared frame's estimated row costs (see `row_costs`), worked out by the first
+    /// paint in bands that needs them, for the display size held (`None` until then).
+    row_costs: std::sync::Mutex<(Option<Size>, std::sync::Arc<Vec<i64>>)>,
     /// Every mesh is prepared anew, and no copy of the last frame's meshes is kept (see
     /// `reuse`).
     always_prepare: bool,
@@ -96,6 +96,45 @@ pub struct EguiRasterizer {
     previous_cells: Option<CellHashes>,
     /// `frame_damage` has been called: `set_frame` works out the cells.
     damage_wanted: bool,
+    /// What a frame works with, kept from frame to frame so that a warm frame allocates
+    /// nothing.
+    scratch: Scratch,
+}
+
+/// The mesh of a primitive that [`EguiRasterizer::set_frame`] took as one.
+fn mesh_of(primitive: &ClippedPrimitive) -> &Mesh {
+    match &primitive.primitive {
+        Primitive::Mesh(m) => m,
+        Primitive::Callback(_) => unreachable!("only meshes become jobs"),
+    }
+}
+
+/// A mesh of the frame being set: its primitive, its clip in display pixels, its texture's
+/// version, and the batch it is prepared into (`fresh`) or kept from the last frame.
+#[derive(Debug)]
+struct Job {
+    primitive: usize,
+    clip: PixelBox,
+    version: u64,
+    fresh: bool,
+    batch: Option<Batch>,
+}
+
+/// The rasterizer's scratch, kept from frame to frame.
+#[derive(Debug, Default)]
+struct Scratch {
+    /// The last frame's batches, while the new frame's meshes take them.
+    previous: Previous,
+    /// The new frame's meshes, while they are prepared.
+    jobs: Vec<Job>,
+    /// Opaque fills that hide what is drawn before them (see `hide_occluded`), with their
+    /// items' places, and one item's overlaps with them.
+    occluders: Vec<(usize, PixelBox)>,
+    overlaps: Vec<(i64, PixelBox)>,
+    /// Each vertex's damage hash and display position, for the mesh being hashed.
+    vertex_hashes: Vec<(u64, f32, f32)>,
+    /// The last damage `frame_damage` gave.
+    damage: Vec<crate::PixelRect>,
 }
 
 impl EguiRasterizer {
@@ -139,9 +178,10 @@ impl EguiRasterizer {
         self.textures.len()
     }
 
-    fn warn(&mut self, message: String) {
+    fn warn(&mut self, message: &str) {
         // Once per distinct message: a bad mesh repeats every tick.
-        if self.warned.len() < 1024 && self.warned.insert(message.clone()) {
+        if self.warned.len() < 1024 && !self.warned.contains(message) {
+            self.warned.insert(message.to_string());
             log::warn!("{message}");
         }
     }
@@ -170,30 +210,43 @@ impl EguiRasterizer {
     ///
     /// [`update_textures`]: EguiRasterizer::update_textures
     pub fn set_frame(&mut self, primitives: &[ClippedPrimitive], pixels_per_point: f32) {
-        *self
-            .row_costs
+        self.row_costs
             .get_mut()
-            .unwrap_or_else(std::sync::PoisonError::into_inner) = None;
+            .unwrap_or_else(std::sync::PoisonError::into_inner)
+            .0 = None;
         // Damage costs about a sixth of preparing a frame: only once someone asks for it.
-        let cells = self.damage_wanted.then(|| {
+        // The last frame's hashes become the previous ones, and the new ones are worked out
+        // in the allocation of the ones before.
+        if self.damage_wanted {
+            std::mem::swap(&mut self.cells, &mut self.previous_cells);
             let versions = &self.versions;
-            CellHashes::of_frame(primitives, pixels_per_point, |id| {
-                versions.get(&id).copied().unwrap_or(0)
-            })
-        });
-        self.previous_cells = std::mem::replace(&mut self.cells, cells);
-        let mut previous = Previous::new(std::mem::take(&mut self.batches));
+            self.cells
+                .get_or_insert_with(CellHashes::default)
+                .hash_frame(
+                    primitives,
+                    pixels_per_point,
+                    |id| versions.get(&id).copied().unwrap_or(0),
+                    &mut self.scratch.vertex_hashes,
+                );
+        } else {
+            self.previous_cells = self.cells.take();
+        }
+        // The last frame's batches, for the meshes of this one to take (the vectors are
+        // kept from frame to frame, so a warm frame allocates nothing).
+        let previous = &mut self.scratch.previous;
+        previous.refill(&mut self.batches);
         (self.reused, self.moved) = (0, 0);
         if !(pixels_per_point.is_finite() && pixels_per_point > 0.0) {
-            self.warn(format!(
+            self.warn(&format!(
                 "pixels_per_point {pixels_per_point} is not a positive number; nothing painted"
             ));
             return;
         }
         // First what each primitive needs (a batch of the last frame's, or preparing), so
         // that the batches no mesh takes are known before any is prepared anew.
-        let mut plans = Vec::with_capacity(primitives.len());
-        for primitive in primitives {
+        let mut jobs = std::mem::take(&mut self.scratch.jobs);
+        jobs.clear();
+        for (at, primitive) in primitives.iter().enumerate() {
             let r = primitive.clip_rect;
             // As egui's GPU backends do: scale and round (clamped to the display when painting).
             let edge = |v: f32| {
@@ -213,75 +266,78 @@ impl EguiRasterizer {
                 Primitive::Mesh(m) => {
                     if !self.textures.contains_key(&m.texture_id) {
                         let id = m.texture_id;
-                        self.warn(format!("mesh uses unknown texture {id:?}; skipped"));
+                        self.warn(&format!("mesh uses unknown texture {id:?}; skipped"));
                         continue;
                     }
                     let version = self.versions.get(&m.texture_id).copied().unwrap_or(0);
-                    let reused = (!self.always_prepare)
-                        .then(|| previous.take(m, version, pixels_per_point))
+                    let taken = (!self.always_prepare)
+                        .then(|| self.scratch.previous.take(m, version, pixels_per_point))
                         .flatten();
-                    plans.push((m, clip, version, reused));
+                    self.moved += usize::from(taken.as_ref().is_some_and(|t| t.moved.is_some()));
+                    jobs.push(Job {
+                        primitive: at,
+                        clip,
+                        version,
+                        fresh: taken.is_none(),
+                        batch: taken.map(|t| t.batch),
+                    });
                 }
                 Primitive::Callback(_) => {
-                    self.warn("paint callbacks need a GPU backend; skipped".to_string());
+                    self.warn("paint callbacks need a GPU backend; skipped");
                 }
             }
         }
         // Every mesh not reused gets a batch to be prepared into (a spare one, for its
-        // allocation), and then all of them are prepared at once: each on its own.
-        let mut spares = previous.into_spares();
-        let mut jobs: Vec<(&epaint::Mesh, PixelBox, u64, Batch, bool)> = plans
-            .into_iter()
-            .map(|(m, clip, version, reused)| match reused {
-                Some(Taken { batch, moved }) => {
-                    self.moved += usize::from(moved.is_some());
-                    (m, clip, version, batch, false)
-                }
-                None => {
-                    let spare = spares.pop().unwrap_or_else(|| Batch::new(m.texture_id));
-                    (m, clip, version, spare, true)
-                }
-            })
-            .collect();
+        // allocation: the first left of the last frame's, so that a frame like the last one
+        // gets each mesh the batch its place held), and then all of them are prepared at
+        // once: each on its own.
+        for job in jobs.iter_mut().filter(|job| job.batch.is_none()) {
+            let texture = mesh_of(&primitives[job.primitive]).texture_id;
+            job.batch = Some(
+                self.scratch
+                    .previous
+                    .spare()
+                    .unwrap_or_else(|| Batch::new(texture)),
+            );
+        }
         let (textures, keep) = (&self.textures, !self.always_prepare);
-        let prepare = |corners: &mut Vec<Option<prepare::Corner>>,
-                       (m, _, version, batch, fresh): &mut (
-            &epaint::Mesh,
-            PixelBox,
-            u64,
-            Batch,
-            bool,
-        )| {
-            if *fresh {
-                let source = Source::of(m, *version, pixels_per_point, keep);
-                batch.prepare(&textures[&m.texture_id], m, source, corners);
-                // The rows of its items (a reused batch keeps its own: they depend on
-                // the items alone, not on the clip or on what occlusion hides).
-                batch.find_rows();
-            }
-        };
         // The meshes to prepare, the dearest first, each on the thread that prepared it the
-        // frame before (the same place's batch, see `into_spares`), with each thread's own
-        // scratch.
+        // frame before (the same place's batch), with each thread's own scratch.
         crate::bands::for_each_costliest_first(
-            jobs.iter_mut().filter(|job| job.4).collect(),
-            |job| job.0.indices.len() as u64,
+            jobs.iter_mut().filter(|job| job.fresh),
+            |job| mesh_of(&primitives[job.primitive]).indices.len() as u64,
             |job| {
                 thread_local! {
-                    /// A thread's scratch for a mesh's corners, kept from mesh to mesh.
-                    static CORNERS: std::cell::RefCell<Vec<Option<prepare::Corner>>> =
-                        const { std::cell::RefCell::new(Vec::new()) };
+                    /// A thread's scratch for preparing meshes, kept from mesh to mesh.
+                    static SCRATCH: std::cell::RefCell<prepare::MeshScratch> =
+                        std::cell::RefCell::new(prepare::MeshScratch::default());
                 }
-                CORNERS.with_borrow_mut(|corners| prepare(corners, job));
+                let m = mesh_of(&primitives[job.primitive]);
+                let batch = job.batch.as_mut().expect("every job has a batch");
+                SCRATCH.with_borrow_mut(|scratch| {
+                    batch.prepare(
+                        &textures[&m.texture_id],
+                        m,
+                        (job.version, pixels_per_point, keep),
+                        scratch,
+                    );
+                });
+                // The rows of its items (a reused batch keeps its own: they depend on the
+                // items alone, not on the clip or on what occlusion hides).
+                batch.find_rows();
             },
         );
-        for (_, clip, _, batch, fresh) in jobs {
-            self.reused += usize::from(!fresh);
-            if let Some(problem) = &batch.source.problem {
-                self.warn(problem.clone());
+        for job in jobs.drain(..) {
+            self.reused += usize::from(!job.fresh);
+            let mut batch = job.batch.expect("every job has a batch");
+            if let Some(problem) = batch.source.problem.take() {
+                self.warn(&problem);
+                batch.source.problem = Some(problem);
             }
-            self.batches.push(Batch { clip, ..batch });
+            batch.clip = job.clip;
+            self.batches.push(batch);
         }
+        self.scratch.jobs = jobs;
         self.hide_occluded();
     }
 
@@ -323,12 +379,15 @@ impl EguiRasterizer {
     /// The cells are worked out in [`set_frame`](EguiRasterizer::set_frame) only once this
     /// has been called (a renderer that never asks does not pay for it), so the first two
     /// frames after the first call are the whole display too.
-    pub fn frame_damage(&mut self, size: Size) -> Vec<crate::PixelRect> {
+    pub fn frame_damage(&mut self, size: Size) -> &[crate::PixelRect] {
         self.damage_wanted = true;
+        let out = &mut self.scratch.damage;
+        out.clear();
         match (&self.cells, &self.previous_cells) {
-            (Some(cells), Some(previous)) => cells.changed_since(previous, size),
-            _ => vec![crate::PixelRect::of_size(size)],
+            (Some(cells), Some(previous)) => cells.changed_since(previous, size, out),
+            _ => out.push(crate::PixelRect::of_size(size)),
         }
+        out
     }
 }
 
@@ -552,6 +611,7 @@ mod tests {
             #[cfg(not(feature = "parallel"))]
             {
                 let _ = threads;
+                let mut paint = paint;
                 paint();
             }
             prop_assert!(over.data() == first.data(), "{}x{} n = {} clip {:?}", w, h, n, rect);

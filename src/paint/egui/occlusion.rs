@@ -12,7 +12,8 @@ impl EguiRasterizer {
         const MIN_AREA: i64 = 1024;
         // Items in drawing order, each with its batch's clip. (A batch reused from the last
         // frame comes with last frame's hidden parts: they are worked out again.)
-        let mut occluders = Vec::new();
+        let mut occluders = std::mem::take(&mut self.scratch.occluders);
+        occluders.clear();
         let items = self.batches.iter_mut().flat_map(|b| {
             let clip = b.clip;
             b.items.iter_mut().map(move |item| (clip, item))
@@ -31,27 +32,33 @@ impl EguiRasterizer {
         self.opaque.clear();
         self.opaque.extend(occluders.iter().map(|&(_, r)| r));
         if occluders.is_empty() {
+            self.scratch.occluders = occluders;
             return;
         }
+        let mut overlaps = std::mem::take(&mut self.scratch.overlaps);
         let items = self.batches.iter_mut().flat_map(|b| &mut b.items);
         for (i, item) in items.enumerate() {
             let Item::Polygon(p, _) = item else {
                 continue;
             };
             let bounds = p.bounds();
-            let mut overlaps: Vec<(i64, PixelBox)> = occluders
-                .iter()
-                .filter(|(j, _)| *j > i)
-                .map(|&(_, r)| (r.intersect(bounds).area(), r))
-                .filter(|&(a, _)| a >= MIN_AREA)
-                .collect();
-            // The largest overlaps first.
+            overlaps.clear();
+            overlaps.extend(
+                occluders
+                    .iter()
+                    .filter(|(j, _)| *j > i)
+                    .map(|&(_, r)| (r.intersect(bounds).area(), r))
+                    .filter(|&(a, _)| a >= MIN_AREA),
+            );
+            // The largest overlaps first. (A stable sort of a few elements sorts on the stack.)
             overlaps.sort_by_key(|&(a, _)| std::cmp::Reverse(a));
-            for (_, r) in overlaps {
+            for &(_, r) in overlaps.iter() {
                 if !p.hide(r) {
                     break;
                 }
             }
         }
+        self.scratch.occluders = occluders;
+        self.scratch.overlaps = overlaps;
     }
 }

@@ -204,29 +204,50 @@ impl Batch {
     }
 
     /// Prepares `mesh`, drawn with `texture`, into this batch's items (in place of what it
-    /// held, in its allocation), with what it is prepared from. `corners` is scratch.
+    /// held, in its allocation), with what it is prepared from: its texture's version, the
+    /// scale, and whether to keep a copy of the mesh for reuse.
     pub(super) fn prepare(
         &mut self,
         texture: &Texture,
         mesh: &Mesh,
-        mut source: Source,
-        corners: &mut Vec<Option<Corner>>,
+        (version, ppp, keep): (u64, f32, bool),
+        scratch: &mut MeshScratch,
     ) {
-        let ppp = source.pixels_per_point;
-        corners.clear();
-        corners.extend(mesh.vertices.iter().map(|v| corner(v, ppp)));
-        self.items.clear();
+        scratch.corners.clear();
+        scratch
+            .corners
+            .extend(mesh.vertices.iter().map(|v| corner(v, ppp)));
+        // The polygons the items held are kept for the new ones.
+        scratch
+            .polygons
+            .extend(self.items.drain(..).filter_map(|item| match item {
+                Item::Polygon(p, _) => Some(p),
+                _ => None,
+            }));
         let result = prepare_mesh(
             texture,
             &mesh.vertices,
-            corners,
             &mesh.indices,
             &mut self.items,
+            scratch,
         );
-        source.problem = result.err();
+        self.source.set_to(mesh, version, ppp, keep);
+        self.source.problem = result.err();
         self.texture = mesh.texture_id;
-        self.source = source;
     }
+}
+
+/// What preparing a mesh works with, a thread's own, kept from mesh to mesh.
+#[derive(Debug, Default)]
+pub(super) struct MeshScratch {
+    /// The mesh's vertices snapped.
+    corners: Vec<Option<Corner>>,
+    /// A fan's rim, and its corners.
+    rim: Vec<usize>,
+    points: Vec<Fixed>,
+    /// Polygons of items prepared before, to be made into new ones in their allocations.
+    #[allow(clippy::vec_box, reason = "the boxes go back into items as they are")]
+    polygons: Vec<Box<mesh::ConvexPolygon>>,
 }
 
 pub(super) fn corner(v: &Vertex, ppp: f32) -> Option<Corner> {
@@ -472,10 +493,17 @@ pub(super) fn aligned_texels(texture: &Texture, lo: &Corner, hi: &Corner) -> Opt
 pub(super) fn prepare_mesh(
     texture: &Texture,
     vs: &[Vertex],
-    corners: &[Option<Corner>],
     indices: &[u32],
     out: &mut Vec<Item>,
+    scratch: &mut MeshScratch,
 ) -> Result<(), String> {
+    let MeshScratch {
+        corners,
+        rim,
+        points,
+        polygons,
+    } = scratch;
+    let corners = &corners[..];
     if !indices.len().is_multiple_of(3) {
         return Err(format!(
             "mesh has {} indices, not a multiple of 3; the rest skipped",
@@ -498,8 +526,6 @@ pub(super) fn prepare_mesh(
         }
     };
     let count = indices.len() / 3;
-    // A fan's rim and its corners, reused from fan to fan.
-    let (mut rim, mut points) = (Vec::new(), Vec::new());
     let mut k = 0;
     while k < count {
         let Some(t) = tri_at(k) else {
@@ -564,17 +590,17 @@ pub(super) fn prepare_mesh(
         let uv = |i: usize| [vs[i].uv.x, vs[i].uv.y];
         let flat_vertex = |i: usize| vs[i].color == vs[t[0]].color && uv(i) == uv(t[0]);
         if t.iter().all(|&i| flat_vertex(i))
-            && let Some(end) = fan_at(&tri_at, k, count, &flat_vertex, &mut rim)
+            && let Some(end) = fan_at(&tri_at, k, count, &flat_vertex, rim)
             && {
                 points.clear();
                 points.extend(rim.iter().map_while(|&i| corners[i].map(|c| c.at)));
                 points.len() == rim.len()
             }
-            && let Some(polygon) = mesh::ConvexPolygon::new(&points)
+            && let Some(polygon) = mesh::ConvexPolygon::new_in(points, polygons.pop())
         {
             let uv = [vs[rim[0]].uv.x, vs[rim[0]].uv.y];
             let colour = modulate(vs[rim[0]].color, sample(uv, texture.options.magnification));
-            out.push(Item::Polygon(Box::new(polygon), colour));
+            out.push(Item::Polygon(polygon, colour));
             k = end;
             continue;
         }

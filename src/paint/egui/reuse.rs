@@ -39,24 +39,19 @@ pub(super) struct Source {
 }
 
 impl Source {
-    /// The source of `mesh` at `pixels_per_point` with its texture at `version`, with a copy
-    /// of the mesh if `keep` (without one, nothing is reused).
-    pub(super) fn of(mesh: &Mesh, version: u64, pixels_per_point: f32, keep: bool) -> Source {
-        Source {
-            version,
-            pixels_per_point,
-            vertices: if keep {
-                mesh.vertices.clone()
-            } else {
-                Vec::new()
-            },
-            indices: if keep {
-                mesh.indices.clone()
-            } else {
-                Vec::new()
-            },
-            problem: None,
+    /// Makes this the source of `mesh` at `pixels_per_point` with its texture at `version`,
+    /// with a copy of the mesh (in the allocation of the last) if `keep` (without one,
+    /// nothing is reused).
+    pub(super) fn set_to(&mut self, mesh: &Mesh, version: u64, pixels_per_point: f32, keep: bool) {
+        (self.version, self.pixels_per_point) = (version, pixels_per_point);
+        if keep {
+            self.vertices.clone_from(&mesh.vertices);
+            self.indices.clone_from(&mesh.indices);
+        } else {
+            self.vertices = Vec::new();
+            self.indices = Vec::new();
         }
+        self.problem = None;
     }
 
     /// Whether `mesh` at `pixels_per_point`, with its texture at `version`, prepares into
@@ -113,24 +108,47 @@ pub(super) struct Taken {
     pub(super) moved: Option<(i64, i64)>,
 }
 
-/// The last frame's batches, to be taken by the meshes of the new one that match them.
+/// The last frame's batches, to be taken by the meshes of the new one that match them. Its
+/// vectors are kept from frame to frame.
+#[derive(Debug, Default)]
 pub(super) struct Previous {
     batches: Vec<Option<Batch>>,
     /// The batches by texture, vertex count and index count: the candidates of a mesh.
     by_shape: HashMap<(TextureId, usize, usize), Vec<usize>>,
+    /// The first batch that may be left for [`spare`](Previous::spare).
+    next_spare: usize,
 }
 
 impl Previous {
-    pub(super) fn new(batches: Vec<Batch>) -> Previous {
-        let mut by_shape: HashMap<_, Vec<usize>> = HashMap::new();
-        for (i, b) in batches.iter().enumerate() {
+    /// Makes these the last frame's batches, moved out of `batches` (which is left empty,
+    /// with its allocation); what was left of the frame before is dropped.
+    pub(super) fn refill(&mut self, batches: &mut Vec<Batch>) {
+        self.batches.clear();
+        self.batches.extend(batches.drain(..).map(Some));
+        // Shapes no longer seen are forgotten now and then, not every frame (their vectors
+        // are what a warm frame reuses).
+        if self.by_shape.len() > 4 * self.batches.len() + 64 {
+            self.by_shape.clear();
+        }
+        self.by_shape.values_mut().for_each(Vec::clear);
+        for (i, b) in self.batches.iter().enumerate() {
+            let b = b.as_ref().expect("just filled");
             let shape = (b.texture, b.source.vertices.len(), b.source.indices.len());
-            by_shape.entry(shape).or_default().push(i);
+            self.by_shape.entry(shape).or_default().push(i);
         }
-        Previous {
-            batches: batches.into_iter().map(Some).collect(),
-            by_shape,
+        self.next_spare = 0;
+    }
+
+    /// The first of the batches no mesh took, for its allocations to serve a mesh prepared
+    /// anew (so a frame like the last one gets each mesh the batch its place held).
+    pub(super) fn spare(&mut self) -> Option<Batch> {
+        while let Some(slot) = self.batches.get_mut(self.next_spare) {
+            self.next_spare += 1;
+            if let Some(batch) = slot.take() {
+                return Some(batch);
+            }
         }
+        None
     }
 
     /// The batch prepared last frame from the same mesh, if there is one left, or else from
@@ -161,12 +179,5 @@ impl Previous {
             batch,
             moved: Some(offset),
         })
-    }
-
-    /// The batches no mesh took, the last frame's last first: their allocations serve the
-    /// meshes prepared anew, taken from the end (so a frame like the last one gets each mesh
-    /// the batch its place held).
-    pub(super) fn into_spares(self) -> Vec<Batch> {
-        self.batches.into_iter().rev().flatten().collect()
     }
 }

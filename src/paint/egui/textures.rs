@@ -95,7 +95,7 @@ impl EguiRasterizer {
                 let [w, h] = image.size;
                 let texels: Vec<[u8; 4]> = image.pixels.iter().map(|c| c.to_array()).collect();
                 if texels.len() != w * h || w == 0 || h == 0 {
-                    self.warn(format!(
+                    self.warn(&format!(
                         "texture {id:?} has {} texels for {w}x{h}; skipped",
                         texels.len()
                     ));
@@ -131,14 +131,14 @@ impl EguiRasterizer {
         options: TextureOptions,
     ) {
         let Some(tex) = self.textures.get_mut(&id) else {
-            self.warn(format!("patch for unknown texture {id:?}; skipped"));
+            self.warn(&format!("patch for unknown texture {id:?}; skipped"));
             return;
         };
         if x.checked_add(w).is_none_or(|r| r > tex.width)
             || y.checked_add(h).is_none_or(|b| b > tex.height)
         {
             let (tw, th) = (tex.width, tex.height);
-            self.warn(format!(
+            self.warn(&format!(
                 "patch {w}x{h} at ({x},{y}) lies outside texture {id:?} of {tw}x{th}; skipped"
             ));
             return;

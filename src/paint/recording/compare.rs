@@ -2,35 +2,25 @@
 //! whose unmatched calls' bounds are the damage (the argument is in the parent module's
 //! documentation).
 
-use std::collections::HashMap;
-use std::hash::{BuildHasherDefault, Hasher};
-
 use super::{Bounds, Signature};
 
-/// Keys are fingerprints already: the map uses them as they are.
-#[derive(Default)]
-struct KeyHasher(u64);
-
-impl Hasher for KeyHasher {
-    fn finish(&self) -> u64 {
-        self.0
-    }
-    fn write(&mut self, bytes: &[u8]) {
-        for b in bytes {
-            self.0 = (self.0 << 8) | u64::from(*b);
-        }
-    }
-    fn write_u64(&mut self, v: u64) {
-        self.0 = v;
-    }
+/// What [`diff`] works with, kept from comparison to comparison: each side's calls that can
+/// match, as `(fingerprint, index)` sorted, to find a call's next identical one.
+#[derive(Debug, Default)]
+pub(crate) struct DiffScratch {
+    in_prev: Vec<(u64, u32)>,
+    in_cur: Vec<(u64, u32)>,
 }
-
-type Positions = HashMap<u64, Vec<usize>, BuildHasherDefault<KeyHasher>>;
 
 /// Calls `damage` with the bounds of every call of `previous` and `current` that is not
 /// matched by an identical call of the other, in an order-preserving matching (see the
 /// module's documentation). Returns early with [`Bounds::Everywhere`] when one is.
-pub(crate) fn diff(previous: &[Signature], current: &[Signature], mut damage: impl FnMut(Bounds)) {
+pub(crate) fn diff(
+    previous: &[Signature],
+    current: &[Signature],
+    scratch: &mut DiffScratch,
+    mut damage: impl FnMut(Bounds),
+) {
     let mut start = 0;
     while start < previous.len().min(current.len()) && previous[start].matches(&current[start]) {
         start += 1;
@@ -45,21 +35,24 @@ pub(crate) fn diff(previous: &[Signature], current: &[Signature], mut damage: im
         prev.iter().chain(cur).for_each(|s| damage(s.bounds));
         return;
     }
-    let positions = |list: &[Signature]| {
-        let mut map = Positions::default();
-        for (i, s) in list.iter().enumerate().filter(|(_, s)| s.seen) {
-            map.entry(s.key).or_default().push(i);
-        }
-        map
+    let positions = |list: &[Signature], out: &mut Vec<(u64, u32)>| {
+        out.clear();
+        let seen = list.iter().enumerate().filter(|(_, s)| s.seen);
+        out.extend(seen.map(|(i, s)| (s.key, i as u32)));
+        // Unique pairs: the order does not depend on the sort.
+        out.sort_unstable();
     };
-    let (in_prev, in_cur) = (positions(prev), positions(cur));
+    positions(prev, &mut scratch.in_prev);
+    positions(cur, &mut scratch.in_cur);
+    let (in_prev, in_cur) = (&scratch.in_prev[..], &scratch.in_cur[..]);
     // The distance from `from` to the next identical call in `list`, if any.
-    let next = |map: &Positions, list: &[Signature], s: &Signature, from: usize| {
-        let at = map.get(&s.key)?;
-        at[at.partition_point(|&i| i < from)..]
+    let next = |map: &[(u64, u32)], list: &[Signature], s: &Signature, from: usize| {
+        let first = map.partition_point(|&(k, i)| (k, i as usize) < (s.key, from));
+        map[first..]
             .iter()
-            .find(|&&i| list[i].matches(s))
-            .map(|&i| i - from)
+            .take_while(|&&(k, _)| k == s.key)
+            .find(|&&(_, i)| list[i as usize].matches(s))
+            .map(|&(_, i)| i as usize - from)
     };
     let (mut i, mut j) = (0, 0);
     while i < prev.len() && j < cur.len() {
@@ -70,8 +63,8 @@ pub(crate) fn diff(previous: &[Signature], current: &[Signature], mut damage: im
         }
         // Skip whichever side reaches a match sooner: the calls skipped are unmatched.
         match (
-            next(&in_prev, prev, &cur[j], i),
-            next(&in_cur, cur, &prev[i], j),
+            next(in_prev, prev, &cur[j], i),
+            next(in_cur, cur, &prev[i], j),
         ) {
             (None, None) => {
                 damage(prev[i].bounds);
@@ -116,7 +109,7 @@ mod tests {
             cur.iter().map(|&k| sig(k)).collect(),
         );
         let mut out = Vec::new();
-        diff(&p, &c, |b| match b {
+        diff(&p, &c, &mut DiffScratch::default(), |b| match b {
             Bounds::Rect(r) => out.push(r.left() as u64),
             other => panic!("{other:?}"),
         });
@@ -147,9 +140,12 @@ mod tests {
         let mut unseen = sig(4);
         unseen.seen = false;
         let mut out = Vec::new();
-        diff(&[sig(1), unseen, sig(3)], &[sig(1), unseen, sig(3)], |b| {
-            out.push(b)
-        });
+        diff(
+            &[sig(1), unseen, sig(3)],
+            &[sig(1), unseen, sig(3)],
+            &mut DiffScratch::default(),
+            |b| out.push(b),
+        );
         assert_eq!(out, vec![unseen.bounds, unseen.bounds]);
     }
 }
