@@ -17,10 +17,15 @@
 
 use std::ops::Range;
 
-/// Bands hold at least this many pixels of work: below it a band costs more to hand out (a
-/// wake-up of the pool's threads) than to do, and a small display or region is done in one
-/// band on the calling thread.
-const MIN_PIXELS: usize = 16 * 1024;
+/// Bands of painting hold at least this many pixels of work: below it a band costs more to
+/// hand out (a wake-up of the pool's threads, which then spin a while before they sleep
+/// again: in a window that spinning was a quarter of the app's CPU) than to do, and a small
+/// display or region is done in one band on the calling thread.
+const MIN_PIXELS: usize = 64 * 1024;
+
+/// Bands of copying (resolve, present, clear) hold at least this many pixels: a pixel copied
+/// costs a fraction of a nanosecond, a tenth of one painted.
+const MIN_COPY_PIXELS: usize = 512 * 1024;
 
 /// Bands are at most this many rows, so that a thread done early takes another band.
 /// Each band of the egui rasterizer walks the frame's batches once, so bands are not made
@@ -54,24 +59,33 @@ impl Cut {
     /// bands a thread, at most [`MAX_ROWS`] rows and at least [`MIN_PIXELS`] pixels each; all
     /// of them in one band on one thread.
     pub(crate) fn for_pool(rows: Range<usize>, row_pixels: usize) -> Cut {
+        Cut::with_least(rows, row_pixels, MIN_PIXELS)
+    }
+
+    /// [`Cut::for_pool`] for copying, whose bands hold at least [`MIN_COPY_PIXELS`].
+    pub(crate) fn for_copy(rows: Range<usize>, row_pixels: usize) -> Cut {
+        Cut::with_least(rows, row_pixels, MIN_COPY_PIXELS)
+    }
+
+    fn with_least(rows: Range<usize>, row_pixels: usize, least_pixels: usize) -> Cut {
         let count = rows.len();
         let threads = threads();
         let per_band = if threads <= 1 {
             count.max(1)
         } else {
-            let least = MIN_PIXELS.div_ceil(row_pixels.max(1));
+            let least = least_pixels.div_ceil(row_pixels.max(1));
             count.div_ceil(2 * threads).min(MAX_ROWS).max(least)
         };
         Cut { rows, per_band }
     }
 
-    /// [`Cut::for_pool`] with every band whole runs of `align` rows counted from row 0 (the
+    /// [`Cut::for_copy`] with every band whole runs of `align` rows counted from row 0 (the
     /// rows of one block of an `align x align` grid are never split): the first band starts
     /// at the aligned row at or before `rows.start`.
     pub(crate) fn aligned(rows: Range<usize>, row_pixels: usize, align: usize) -> Cut {
         let align = align.max(1);
         let start = rows.start / align * align;
-        let cut = Cut::for_pool(start..rows.end.max(start), row_pixels);
+        let cut = Cut::for_copy(start..rows.end.max(start), row_pixels);
         Cut {
             per_band: cut.per_band.next_multiple_of(align),
             ..cut

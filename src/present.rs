@@ -130,7 +130,7 @@ fn copy_rect(display: &DisplayImage, rect: PixelRect, buffer: &mut [u32]) -> usi
     let width = display.size().width() as usize;
     let rect = rect.intersect(&PixelRect::of_size(display.size()));
     let (x0, x1) = (rect.x0 as usize, rect.x1 as usize);
-    let cut = Cut::for_pool(rect.y0 as usize..rect.y1 as usize, x1 - x0);
+    let cut = Cut::for_copy(rect.y0 as usize..rect.y1 as usize, x1 - x0);
     bands::run(buffer, width, &cut, bands::alike, |rows, band| {
         for (dst, row) in band.chunks_exact_mut(width).zip(rows.clone()) {
             let src = &display.pixels()[row * width..][..width];
@@ -155,7 +155,7 @@ fn copy_phase(
     if columns.is_empty() {
         return 0;
     }
-    let cut = Cut::for_pool(rect.y0 as usize..rect.y1 as usize, width);
+    let cut = Cut::for_copy(rect.y0 as usize..rect.y1 as usize, width);
     bands::run(buffer, width, &cut, bands::alike, |rows, band| {
         let mut written = 0;
         for k in lattice.rows(rows.start as u32, rows.end as u32) {

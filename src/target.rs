@@ -184,7 +184,7 @@ impl PhaseTarget {
             return;
         }
         let stride = self.size.width() as usize * 4;
-        let cut = Cut::for_pool(py0 as usize..py1 as usize, px1 - px0);
+        let cut = Cut::for_copy(py0 as usize..py1 as usize, px1 - px0);
         bands::run(&mut self.data, stride, &cut, bands::alike, |_, band| {
             for row in band.chunks_exact_mut(stride) {
                 crate::pixel::fill_rgba(&mut row[px0 * 4..px1 * 4], premultiplied_rgba);
