@@ -21,6 +21,7 @@ use std::ops::Range;
 /// hand out (a wake-up of the pool's threads, which then spin a while before they sleep
 /// again: in a window that spinning was a quarter of the app's CPU) than to do, and a small
 /// display or region is done in one band on the calling thread.
+#[cfg_attr(not(feature = "egui"), allow(dead_code))]
 const MIN_PIXELS: usize = 64 * 1024;
 
 /// Bands of copying (resolve, present, clear) hold at least this many pixels: a pixel copied
@@ -58,6 +59,7 @@ impl Cut {
     /// Bands for the current pool over `rows`, each row `row_pixels` pixels of work: two
     /// bands a thread, at most [`MAX_ROWS`] rows and at least [`MIN_PIXELS`] pixels each; all
     /// of them in one band on one thread.
+    #[cfg_attr(not(feature = "egui"), allow(dead_code))]
     pub(crate) fn for_pool(rows: Range<usize>, row_pixels: usize) -> Cut {
         Cut::with_least(rows, row_pixels, MIN_PIXELS)
     }
