@@ -1,8 +1,9 @@
 //! Screenshot tests, shown against what their users run today: egui_kittest's own wgpu
 //! renderer (on a machine without a GPU, Mesa's lavapipe) against frameless's
-//! `kittest::Renderer`, on the same harnesses. For each demo and renderer: the time per
-//! snapshot (the median of `--samples`, the two renderers alternating), and whether the bytes
-//! repeat from snapshot to snapshot and at 1 and 2 threads (a hash of each image).
+//! `kittest::Renderer`, on the same harnesses. For each demo and renderer: the time of a
+//! snapshot test as one runs (a new harness and renderer, its egui frames, one render) and of
+//! its render alone (medians of `--samples`, the two renderers alternating), and whether the
+//! bytes repeat from snapshot to snapshot and at 1 and 2 threads (a hash of each image).
 //!
 //! cargo run --release --manifest-path peers/kittest_wgpu/Cargo.toml --target-dir target
 //!
@@ -49,21 +50,27 @@ fn hash(image: &[u8]) -> u64 {
     h.finish()
 }
 
-/// Renders `samples` snapshots of `demo`: their times and their hashes.
-fn snapshots(demo: &str, wgpu: bool, samples: usize) -> Result<(Vec<Duration>, Vec<u64>), String> {
-    let mut h = harness(demo, wgpu);
-    h.run();
-    // The first render sets up the renderer (a device, pipelines, the font texture).
-    h.render()?;
-    let mut times = Vec::new();
-    let mut hashes = Vec::new();
+/// `samples` snapshot tests of `demo`, each as a test runs one: a new harness (with its
+/// renderer), its egui frames, one render. Returns each test's time, each render's time (the
+/// first render of a harness: the renderer's setup included) and each image's hash.
+#[allow(clippy::type_complexity)]
+fn snapshots(
+    demo: &str,
+    wgpu: bool,
+    samples: usize,
+) -> Result<(Vec<Duration>, Vec<Duration>, Vec<u64>), String> {
+    let (mut tests, mut renders, mut hashes) = (Vec::new(), Vec::new(), Vec::new());
     for _ in 0..samples {
         let start = Instant::now();
+        let mut h = harness(demo, wgpu);
+        h.run();
+        let rendering = Instant::now();
         let image = h.render()?;
-        times.push(start.elapsed());
+        renders.push(rendering.elapsed());
+        tests.push(start.elapsed());
         hashes.push(hash(image.as_raw()));
     }
-    Ok((times, hashes))
+    Ok((tests, renders, hashes))
 }
 
 fn median(mut v: Vec<Duration>) -> Duration {
@@ -90,27 +97,36 @@ fn main() -> std::process::ExitCode {
         eprintln!("error: --samples takes a number of snapshots from 1 to 1000");
         return std::process::ExitCode::FAILURE;
     };
-    println!("| demo | renderer | time per snapshot (median of {samples}) | bytes repeat | image hash |");
-    println!("|---|---|---|---|---|");
+    println!(
+        "| demo | renderer | a snapshot test (harness, frames, render), median of {samples} | its render | bytes repeat | image hash |"
+    );
+    println!("|---|---|---|---|---|---|");
     for demo in DEMOS {
         for threads in [2, 1] {
             // Alternating, so that a slow minute falls on both.
-            let mut runs = [(false, Vec::new(), Vec::new()), (true, Vec::new(), Vec::new())];
+            let mut runs = [
+                (false, Vec::new(), Vec::new(), Vec::new()),
+                (true, Vec::new(), Vec::new(), Vec::new()),
+            ];
             for _ in 0..3 {
-                for (wgpu, times, hashes) in &mut runs {
+                for (wgpu, tests, renders, hashes) in &mut runs {
                     match in_pool(threads, || snapshots(demo, *wgpu, samples.div_ceil(3))) {
-                        Ok((t, h)) => {
-                            times.extend(t);
+                        Ok((t, r, h)) => {
+                            tests.extend(t);
+                            renders.extend(r);
                             hashes.extend(h);
                         }
                         Err(e) => {
-                            eprintln!("error: {demo}, {}: {e}", if *wgpu { "wgpu" } else { "frameless" });
+                            eprintln!(
+                                "error: {demo}, {}: {e}",
+                                if *wgpu { "wgpu" } else { "frameless" }
+                            );
                             return std::process::ExitCode::FAILURE;
                         }
                     }
                 }
             }
-            for (wgpu, times, hashes) in runs {
+            for (wgpu, tests, renders, hashes) in runs {
                 let name = if wgpu {
                     "egui_kittest's wgpu renderer (lavapipe)"
                 } else {
@@ -118,9 +134,10 @@ fn main() -> std::process::ExitCode {
                 };
                 let repeat = hashes.windows(2).all(|w| w[0] == w[1]);
                 println!(
-                    "| {demo} | {name}, {threads} thread{} | {:.2} ms | {} | {:016x} |",
+                    "| {demo} | {name}, {threads} thread{} | {:.1} ms | {:.1} ms | {} | {:016x} |",
                     if threads == 1 { "" } else { "s" },
-                    median(times).as_secs_f64() * 1e3,
+                    median(tests).as_secs_f64() * 1e3,
+                    median(renders).as_secs_f64() * 1e3,
                     if repeat { "yes" } else { "no" },
                     hashes[0]
                 );
