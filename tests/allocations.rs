@@ -123,13 +123,14 @@ fn egui_drag(size: Size, settings: Settings, frames: u32) -> Vec<usize> {
         egui::vec2(size.width() as f32, size.height() as f32),
     );
     let mut grab = None;
-    let mut counts = Vec::new();
+    let (mut counts, mut moved) = (Vec::new(), Vec::new());
     for frame in 0..frames {
         // The gallery's title bar once the windows are placed, then round a circle.
         let mut events = Vec::new();
         if frame >= 8 {
             let at = *grab.get_or_insert_with(|| {
-                let id = egui::Id::unique("Widget Gallery");
+                use egui_demo_lib::Demo as _;
+                let id = egui::Id::unique(egui_demo_lib::WidgetGallery::default().name());
                 ctx.memory(|m| m.area_rect(id))
                     .map_or(egui::pos2(640.0, 60.0), |r| {
                         egui::pos2(r.center().x, r.min.y + 12.0)
@@ -167,8 +168,15 @@ fn egui_drag(size: Size, settings: Settings, frames: u32) -> Vec<usize> {
             }
             compositor.present_into(&mut buffer, 1).unwrap();
         });
+        // The gallery is dragged: its meshes come moved (and are kept).
+        moved.push(rasterizer.frame_stats().meshes_moved);
         counts.push(count);
     }
+    let dragged = moved[WARM as usize..].iter().filter(|&&m| m > 0).count();
+    assert!(
+        dragged * 10 >= (FRAMES - WARM) as usize * 9,
+        "the drag moved meshes in only {dragged} warm frames"
+    );
     counts
 }
 
