@@ -294,6 +294,17 @@ fn egui_s_dragged_window_comes_moved_and_shows_what_preparing_it_anew_shows() {
         frameless::testing::scenes::tick(&mut a, &mut reusing);
         frameless::testing::scenes::tick(&mut b, &mut fresh);
         assert!(a.display() == b.display(), "tick {tick}");
+        // The moved meshes' damage, from their kept keys moved, is what hashing the moved
+        // meshes anew finds.
+        if tick > 0 {
+            use frameless::testing::scenes::Scene as _;
+            let step = (f64::from(tick - 1), f64::from(tick));
+            assert_eq!(
+                reusing.damage(size, step.0, step.1),
+                fresh.damage(size, step.0, step.1),
+                "tick {tick}: damage"
+            );
+        }
         let stats = reusing.frame_stats();
         if tick > 1 {
             // Every mesh but one (the gallery's animated part) is kept, moved or not.

@@ -4,9 +4,12 @@
 //! A pixel's colour depends only on the triangles whose bounds (clipped) touch it, in their
 //! order, on their texture's contents and on the clip. Each cell of the display keeps a hash
 //! of exactly that sequence; a cell whose hash is the same as last frame's shows the same
-//! pixels, whatever changed elsewhere.
+//! pixels, whatever changed elsewhere. A triangle is hashed as preparing sees it (snapped
+//! positions, texture coordinates, colours), once, when its mesh is prepared: a mesh kept from
+//! the last frame adds its kept keys, and a moved one's damage comes from its move (its old
+//! and new bounds), without its vertices being hashed again.
 
-use epaint::{ClippedPrimitive, Primitive, TextureId};
+use epaint::TextureId;
 
 use crate::geometry::{PixelRect, Size};
 
@@ -40,74 +43,79 @@ fn texture_key(id: TextureId) -> u64 {
     }
 }
 
+/// What a prepared mesh's triangle adds to the cells it touches: a hash of its corners'
+/// snapped positions relative to the mesh's anchor (its first vertex), texture coordinates
+/// and colours, and its bounds in display pixels (not clipped). Both are worked out when the
+/// mesh is prepared and kept with its batch: a mesh kept from the last frame is not hashed
+/// again, and one that came moved only moves its bounds and its anchor.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct TriangleKey {
+    pub(super) hash: u64,
+    pub(super) bounds: [f32; 4],
+}
+
+/// The hash of a vertex for [`TriangleKey`]: its snapped position relative to `anchor`, its
+/// texture coordinates and colour (what preparing reads of it).
+pub(super) fn vertex_key(
+    at: crate::raster::Fixed,
+    anchor: crate::raster::Fixed,
+    uv: [f32; 2],
+    colour: [u8; 4],
+) -> u64 {
+    let (dx, dy) = (at.x - anchor.x, at.y - anchor.y);
+    let h = mix(
+        (dx as u64) << 32 ^ (dy as u64 & 0xffff_ffff),
+        u64::from(uv[0].to_bits()) << 32 | u64::from(uv[1].to_bits()),
+    );
+    mix(h, u64::from(u32::from_le_bytes(colour)))
+}
+
+/// A triangle's key from its corners' vertex keys and snapped positions.
+pub(super) fn triangle_key(keys: [u64; 3], at: [crate::raster::Fixed; 3]) -> TriangleKey {
+    let px = |v: i64| v as f32 / 256.0;
+    let xs = at.map(|p| px(p.x));
+    let ys = at.map(|p| px(p.y));
+    TriangleKey {
+        hash: mix(mix(keys[0], keys[1]), keys[2]),
+        bounds: [
+            xs[0].min(xs[1]).min(xs[2]),
+            ys[0].min(ys[1]).min(ys[2]),
+            xs[0].max(xs[1]).max(xs[2]),
+            ys[0].max(ys[1]).max(ys[2]),
+        ],
+    }
+}
+
 impl CellHashes {
-    /// Makes these the cell hashes of `primitives` at `pixels_per_point`, with `version(id)`
-    /// the version of each texture's contents, in the allocation of the hashes they were
-    /// (`vertices` is scratch).
-    pub(crate) fn hash_frame(
+    /// Makes these the cell hashes of the prepared `batches`, with `version(id)` the version
+    /// of each texture's contents, in the allocation of the hashes they were. A batch's
+    /// triangles come from its keys (see [`TriangleKey`]), with its texture, clip and anchor.
+    pub(super) fn hash_batches(
         &mut self,
-        primitives: &[ClippedPrimitive],
-        pixels_per_point: f32,
+        batches: &[super::prepare::Batch],
         version: impl Fn(TextureId) -> u64,
-        vertices: &mut Vec<(u64, f32, f32)>,
     ) {
-        let to_px = |v: f32| (v * pixels_per_point).clamp(-1e7, 1e7);
-        let clip_of = |p: &ClippedPrimitive| {
-            let r = p.clip_rect;
-            let clip = [
-                to_px(r.min.x),
-                to_px(r.min.y),
-                to_px(r.max.x),
-                to_px(r.max.y),
-            ];
-            (clip[0] < clip[2] && clip[1] < clip[3]).then_some(clip)
-        };
+        let clamp = |v: i64| v.clamp(-10_000_000, 10_000_000) as f32;
         // Every triangle's bounds are clipped: the clips bound the cells (one pixel of slack).
         let cell_of = |v: f32| ((v.max(0.0) / CELL as f32) as u32).min(MAX_CELLS - 1);
         let (mut columns, mut rows) = (0, 0);
-        for clip in primitives.iter().filter_map(clip_of) {
-            columns = columns.max(cell_of(clip[2] + 1.0) + 1);
-            rows = rows.max(cell_of(clip[3] + 1.0) + 1);
+        for b in batches {
+            columns = columns.max(cell_of(clamp(b.clip.x1) + 1.0) + 1);
+            rows = rows.max(cell_of(clamp(b.clip.y1) + 1.0) + 1);
         }
         let mut hashes = std::mem::take(&mut self.hashes);
         hashes.clear();
         hashes.resize(columns as usize * rows as usize, UNTOUCHED);
-        // Each vertex hashed and placed once (triangles share them).
-        for primitive in primitives {
-            let Some(clip) = clip_of(primitive) else {
-                continue;
-            };
-            let Primitive::Mesh(mesh) = &primitive.primitive else {
-                continue;
-            };
-            let mut base = mix(texture_key(mesh.texture_id), version(mesh.texture_id));
-            for c in clip {
-                base = mix(base, u64::from(c.to_bits()));
+        for batch in batches {
+            let clip = [batch.clip.x0, batch.clip.y0, batch.clip.x1, batch.clip.y1].map(clamp);
+            let mut base = mix(texture_key(batch.texture), version(batch.texture));
+            for v in [batch.clip.x0, batch.clip.y0, batch.clip.x1, batch.clip.y1] {
+                base = mix(base, v as u64);
             }
-            vertices.clear();
-            vertices.extend(mesh.vertices.iter().map(|v| {
-                let mut h = mix(
-                    u64::from(v.pos.x.to_bits()) << 32 | u64::from(v.pos.y.to_bits()),
-                    u64::from(v.uv.x.to_bits()) << 32 | u64::from(v.uv.y.to_bits()),
-                );
-                h = mix(h, u64::from(u32::from_le_bytes(v.color.to_array())));
-                (h, to_px(v.pos.x), to_px(v.pos.y))
-            }));
-            for tri in mesh.indices.chunks_exact(3) {
-                let (Some(a), Some(b), Some(c)) = (
-                    vertices.get(tri[0] as usize),
-                    vertices.get(tri[1] as usize),
-                    vertices.get(tri[2] as usize),
-                ) else {
-                    continue;
-                };
-                let h = mix(mix(mix(base, a.0), b.0), c.0);
-                // (`min` and `max` pass over a NaN; three NaNs stay NaN and are skipped.)
-                let (x0, x1) = (a.1.min(b.1).min(c.1), a.1.max(b.1).max(c.1));
-                let (y0, y1) = (a.2.min(b.2).min(c.2), a.2.max(b.2).max(c.2));
-                if !(x0.is_finite() && y0.is_finite() && x1.is_finite() && y1.is_finite()) {
-                    continue;
-                }
+            base = mix(mix(base, batch.anchor.x as u64), batch.anchor.y as u64);
+            for key in &batch.damage_keys {
+                let h = mix(base, key.hash);
+                let [x0, y0, x1, y1] = key.bounds;
                 // One pixel of slack: a pixel counts as touched when its centre may be covered.
                 let (x0, y0) = (x0.max(clip[0]) - 1.0, y0.max(clip[1]) - 1.0);
                 let (x1, y1) = (x1.min(clip[2]) + 1.0, y1.min(clip[3]) + 1.0);

@@ -131,8 +131,6 @@ struct Scratch {
     /// items' places, and one item's overlaps with them.
     occluders: Vec<(usize, PixelBox)>,
     overlaps: Vec<(i64, PixelBox)>,
-    /// Each vertex's damage hash and display position, for the mesh being hashed.
-    vertex_hashes: Vec<(u64, f32, f32)>,
     /// The last damage `frame_damage` gave.
     damage: Vec<crate::PixelRect>,
 }
@@ -214,23 +212,6 @@ impl EguiRasterizer {
             .get_mut()
             .unwrap_or_else(std::sync::PoisonError::into_inner)
             .0 = None;
-        // Damage costs about a sixth of preparing a frame: only once someone asks for it.
-        // The last frame's hashes become the previous ones, and the new ones are worked out
-        // in the allocation of the ones before.
-        if self.damage_wanted {
-            std::mem::swap(&mut self.cells, &mut self.previous_cells);
-            let versions = &self.versions;
-            self.cells
-                .get_or_insert_with(CellHashes::default)
-                .hash_frame(
-                    primitives,
-                    pixels_per_point,
-                    |id| versions.get(&id).copied().unwrap_or(0),
-                    &mut self.scratch.vertex_hashes,
-                );
-        } else {
-            self.previous_cells = self.cells.take();
-        }
         // The last frame's batches, for the meshes of this one to take (the vectors are
         // kept from frame to frame, so a warm frame allocates nothing).
         let previous = &mut self.scratch.previous;
@@ -240,6 +221,7 @@ impl EguiRasterizer {
             self.warn(&format!(
                 "pixels_per_point {pixels_per_point} is not a positive number; nothing painted"
             ));
+            self.hash_cells();
             return;
         }
         // First what each primitive needs (a batch of the last frame's, or preparing), so
@@ -339,6 +321,23 @@ impl EguiRasterizer {
         }
         self.scratch.jobs = jobs;
         self.hide_occluded();
+        self.hash_cells();
+    }
+
+    /// The damage cells of the frame just prepared, from its batches' keys, once
+    /// [`frame_damage`](EguiRasterizer::frame_damage) has been called (a renderer that never
+    /// asks does not pay for them). The last frame's become the previous ones, and the new
+    /// ones are worked out in the allocation of the ones before.
+    fn hash_cells(&mut self) {
+        if self.damage_wanted {
+            std::mem::swap(&mut self.cells, &mut self.previous_cells);
+            let versions = &self.versions;
+            self.cells
+                .get_or_insert_with(CellHashes::default)
+                .hash_batches(&self.batches, |id| versions.get(&id).copied().unwrap_or(0));
+        } else {
+            self.previous_cells = self.cells.take();
+        }
     }
 
     /// What the rasterizer can do as a painter: [`Capabilities::STRIDED`](crate::Capabilities::STRIDED),

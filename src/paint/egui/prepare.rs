@@ -146,6 +146,10 @@ pub(super) struct Batch {
     /// The display pixels the items may cover, all of them together (not clipped; empty
     /// when there are none).
     pub(super) bounds: PixelBox,
+    /// The mesh's first vertex, snapped: what its triangles' damage keys are relative to.
+    pub(super) anchor: Fixed,
+    /// Each drawable triangle's damage key (see [`damage`](super::damage)).
+    pub(super) damage_keys: Vec<super::damage::TriangleKey>,
     /// What the items were prepared from, for reuse by the same mesh in the next frame.
     pub(super) source: Source,
 }
@@ -160,6 +164,8 @@ impl Batch {
             rows: Vec::new(),
             all_rows: [0, 0],
             bounds: PixelBox::default(),
+            anchor: Fixed { x: 0, y: 0 },
+            damage_keys: Vec::new(),
             source: Source::default(),
         }
     }
@@ -199,6 +205,12 @@ impl Batch {
             item.translate(dx, dy);
         }
         self.bounds = self.bounds.translated(dx, dy);
+        self.anchor = self.anchor.translated(dx, dy);
+        let (fx, fy) = (dx as f32, dy as f32);
+        for key in &mut self.damage_keys {
+            let [x0, y0, x1, y1] = key.bounds;
+            key.bounds = [x0 + fx, y0 + fy, x1 + fx, y1 + fy];
+        }
         // The rows are worked out again: they are clamped to `i32`, which a move can change.
         self.find_rows();
     }
@@ -224,6 +236,7 @@ impl Batch {
                 Item::Polygon(p, _) => Some(p),
                 _ => None,
             }));
+        self.find_damage_keys(mesh, scratch);
         let result = prepare_mesh(
             texture,
             &mesh.vertices,
@@ -237,11 +250,42 @@ impl Batch {
     }
 }
 
+impl Batch {
+    /// Works out the damage keys of `mesh`'s triangles whose corners all snap (the others are
+    /// not drawn), from the corners in `scratch`.
+    fn find_damage_keys(&mut self, mesh: &Mesh, scratch: &mut MeshScratch) {
+        use super::damage::{triangle_key, vertex_key};
+        let corners = &scratch.corners;
+        let first = corners.first().copied().flatten();
+        self.anchor = first.map_or(Fixed { x: 0, y: 0 }, |c| c.at);
+        let anchor = self.anchor;
+        scratch.vertex_keys.clear();
+        scratch.vertex_keys.extend(
+            corners
+                .iter()
+                .zip(&mesh.vertices)
+                .map(|(c, v)| c.map_or(0, |c| vertex_key(c.at, anchor, c.uv, v.color.to_array()))),
+        );
+        self.damage_keys.clear();
+        for t in mesh.indices.chunks_exact(3) {
+            let corner = |i: u32| corners.get(i as usize).copied().flatten();
+            let (Some(a), Some(b), Some(c)) = (corner(t[0]), corner(t[1]), corner(t[2])) else {
+                continue;
+            };
+            let key = |i: u32| scratch.vertex_keys[i as usize];
+            let keys = [key(t[0]), key(t[1]), key(t[2])];
+            self.damage_keys
+                .push(triangle_key(keys, [a.at, b.at, c.at]));
+        }
+    }
+}
+
 /// What preparing a mesh works with, a thread's own, kept from mesh to mesh.
 #[derive(Debug, Default)]
 pub(super) struct MeshScratch {
-    /// The mesh's vertices snapped.
+    /// The mesh's vertices snapped, and their damage keys.
     corners: Vec<Option<Corner>>,
+    vertex_keys: Vec<u64>,
     /// A fan's rim, and its corners.
     rim: Vec<usize>,
     points: Vec<Fixed>,
@@ -502,6 +546,7 @@ pub(super) fn prepare_mesh(
         rim,
         points,
         polygons,
+        ..
     } = scratch;
     let corners = &corners[..];
     if !indices.len().is_multiple_of(3) {
