@@ -269,7 +269,7 @@ proptest! {
         let whole = (d.x * ppp).fract() == 0.0 && (d.y * ppp).fract() == 0.0;
         if !whole {
             prop_assert_eq!(count, 0, "{}", what);
-        } else if kx != 0 || ky != 0 {
+        } else if d != egui::Vec2::ZERO {
             prop_assert!(count > 0, "{}: nothing moved", what);
         }
     }
