@@ -1,8 +1,9 @@
 //! A warm tick allocates nothing: a counting global allocator counts the allocations made
 //! while frameless prepares an egui frame, finds its damage, ticks and presents (egui's own
 //! layout and tessellation, the app's part, are not counted), for a drag of egui's demo, and
-//! while it ticks and presents a tiny-skia recording whose damage it finds itself (the
-//! shell's way), at one thread and at two.
+//! while it ticks and presents a tiny-skia recording whose damage it finds itself (the drag
+//! scene, and the demo shell's desktop animating, drawn by the shell's own module), at one
+//! thread and at two.
 //!
 //! One test function: the counter is global, and tests running side by side would count
 //! each other. `ALLOCATIONS_BACKTRACE=1` prints where the first counted allocations were made.
@@ -14,6 +15,21 @@ use std::cell::Cell;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
 use frameless::testing::scenes;
+
+// The demo shell's desktop (wallpaper, windows, dock, terminal and text), as the shell draws
+// it each tick.
+#[path = "../examples/shell/desktop.rs"]
+#[allow(
+    dead_code,
+    reason = "the shell's module, of which the test uses the drawing"
+)]
+mod desktop;
+#[path = "../examples/shell/text.rs"]
+#[allow(
+    dead_code,
+    reason = "the shell's module, of which the test uses the drawing"
+)]
+mod text;
 use frameless::{Compositor, EguiRasterizer, Grid, Settings, Size};
 
 /// Counts allocations (and growing reallocations) while [`COUNTING`] is on.
@@ -214,6 +230,41 @@ fn recorded_drag(size: Size, settings: Settings, ticks: u32) -> Vec<(usize, usiz
         .collect()
 }
 
+/// The shell's desktop animating (its dock, terminal and progress bar; nothing dragged),
+/// recorded each tick at 60 Hz as the shell records it (not counted), its damage found by
+/// frameless, ticked and presented: what frameless allocated each tick, and the painter.
+fn shell_animating(size: Size, settings: Settings, ticks: u32) -> Vec<(usize, usize)> {
+    let mut desk = desktop::Desktop::new();
+    let mut compositor = Compositor::new(size, settings);
+    let mut buffer = vec![0u32; size.area()];
+    let mut painting = 0;
+    let counts = (0..ticks)
+        .map(|tick| {
+            let recording = desk.record(size, tick as f32 / 60.0);
+            PAINTER_COUNT.store(0, Ordering::SeqCst);
+            let (count, painted) = allocations_in(tick >= WARM, || {
+                compositor.damage_recording(&recording);
+                let painted = !compositor.is_settled();
+                if painted {
+                    compositor.tick_shared(|target| {
+                        as_painter(|| recording.play(&mut target.canvas()));
+                    });
+                }
+                compositor.present_into(&mut buffer, 1).unwrap();
+                painted
+            });
+            painting += u32::from(tick >= WARM && painted);
+            (count, PAINTER_COUNT.load(Ordering::SeqCst))
+        })
+        .collect();
+    // It animates: the warm ticks paint.
+    assert!(
+        painting * 2 >= ticks - WARM,
+        "the shell painted in only {painting} warm ticks"
+    );
+    counts
+}
+
 fn in_pool<T: Send>(threads: usize, work: impl FnOnce() -> T + Send) -> T {
     rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
@@ -243,6 +294,13 @@ fn a_warm_tick_allocates_nothing() {
             if warm.iter().any(|&(c, _)| c > 0) {
                 failures.push(format!(
                     "recorded drag, n = {n}, {threads} threads: {warm:?}"
+                ));
+            }
+            let shell = in_pool(threads, || shell_animating(size, settings, FRAMES));
+            let warm_shell = &shell[WARM as usize..];
+            if warm_shell.iter().any(|&(c, _)| c > 0) {
+                failures.push(format!(
+                    "shell animating, n = {n}, {threads} threads: {warm_shell:?}"
                 ));
             }
             let mut painter: Vec<usize> = warm.iter().map(|&(_, p)| p).collect();
