@@ -57,6 +57,10 @@ struct Cli {
     /// Output folder for accuracy_cost.csv, accuracy_cost.md and the plots.
     #[arg(long, default_value = "out/accuracy")]
     out: PathBuf,
+    /// Only this scene (repeat the flag for several). Default: every scene. One scene at a
+    /// large size is what a run can afford: at 3840x2160 every scene takes hours here.
+    #[arg(long = "scene", value_parser = SCENES)]
+    scenes: Vec<String>,
 }
 
 /// Ticks timed in a row per method, before the next method's turn.
@@ -271,7 +275,16 @@ fn run(cli: &Cli) -> Result<(), String> {
     std::fs::create_dir_all(&cli.out)
         .map_err(|e| format!("cannot create {}: {e}", cli.out.display()))?;
     let methods = methods(size);
-    let total = SCENES.len() as u64 * (methods.len() as u64 + 2) * u64::from(ticks);
+    let chosen: Vec<&str> = if cli.scenes.is_empty() {
+        SCENES.to_vec()
+    } else {
+        SCENES
+            .iter()
+            .copied()
+            .filter(|s| cli.scenes.iter().any(|c| c == s))
+            .collect()
+    };
+    let total = chosen.len() as u64 * (methods.len() as u64 + 2) * u64::from(ticks);
     let bar = indicatif::ProgressBar::new(total).with_style(
         indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} ticks {msg}")
             .expect("a valid template"),
@@ -280,7 +293,7 @@ fn run(cli: &Cli) -> Result<(), String> {
     let mut table = String::new();
     let mut summary: Vec<(String, String, f64, f64, f64)> = Vec::new(); // scene, method, ratio, flip_r, flip_b
     let mut stop_curves: Vec<(String, Vec<f32>)> = Vec::new();
-    for scene_name in SCENES {
+    for &scene_name in &chosen {
         bar.set_message(scene_name);
         // R(t): the sharp full render at each tick time, once per scene.
         let mut reference_scene = scene(scene_name, ticks, true);
@@ -478,9 +491,9 @@ fn run(cli: &Cli) -> Result<(), String> {
     };
     write("accuracy_cost.csv", &csv)?;
     write("accuracy_cost.md", &format!("{header}{table}"))?;
-    plots(&cli.out, &summary, &stop_curves)?;
+    plots(&cli.out, &chosen, &summary, &stop_curves)?;
     println!(
-        "wrote {} and the plots (pareto-*.svg/png, drag-stops-over-time.svg/png)",
+        "wrote {} and the plots (pareto-*.svg/png, drag-stops-over-time.svg/png when that scene ran)",
         cli.out.join("accuracy_cost.csv").display()
     );
     Ok(())

@@ -7,6 +7,7 @@ use super::*;
 /// error of every method over the ticks of the scene that stops halfway.
 pub(super) fn plots(
     out: &Path,
+    scenes: &[&str],
     summary: &[(String, String, f64, f64, f64)],
     stop_curves: &[(String, Vec<f32>)],
 ) -> Result<(), String> {
@@ -15,7 +16,7 @@ pub(super) fn plots(
     // Registering twice (a second run in one process) is harmless.
     let _ = plotters::style::register_font("sans-serif", FontStyle::Normal, FONT);
     let err = |e: &dyn std::fmt::Display| format!("plot: {e}");
-    for scene in SCENES {
+    for &scene in scenes {
         let points: Vec<_> = summary.iter().filter(|s| s.0 == scene).collect();
         let max_x = points.iter().map(|p| p.2).fold(1.0, f64::max) * 1.1;
         let max_y = points.iter().map(|p| p.3).fold(0.01, f64::max) * 1.15;
@@ -73,6 +74,10 @@ pub(super) fn plots(
                 draw!(BitMapBackend::new(&path, (760, 480)));
             }
         }
+    }
+    // The scene that stops halfway was not run (`--scene` chose others): no curves to draw.
+    if stop_curves.is_empty() {
+        return Ok(());
     }
     let ticks = stop_curves.first().map_or(1, |c| c.1.len());
     let max_y = stop_curves
