@@ -325,9 +325,9 @@ impl EguiRasterizer {
     }
 
     /// The damage cells of the frame just prepared, from its batches' keys, once
-    /// [`frame_damage`](EguiRasterizer::frame_damage) has been called (a renderer that never
-    /// asks does not pay for them). The last frame's become the previous ones, and the new
-    /// ones are worked out in the allocation of the ones before.
+    /// [`frame_damage`](EguiRasterizer::frame_damage) has been called. The last frame's
+    /// become the previous ones, and the new ones are worked out in the allocation of the
+    /// ones before.
     fn hash_cells(&mut self) {
         if self.damage_wanted {
             std::mem::swap(&mut self.cells, &mut self.previous_cells);
@@ -376,8 +376,9 @@ impl EguiRasterizer {
     /// The whole display for the first frame.
     ///
     /// The cells are worked out in [`set_frame`](EguiRasterizer::set_frame) only once this
-    /// has been called (a renderer that never asks does not pay for it), so the first two
-    /// frames after the first call are the whole display too.
+    /// has been called, so the first two frames after the first call are the whole display
+    /// too. (The per-triangle keys they are made from are kept with every mesh prepared,
+    /// asked for or not: a mesh kept from before the first call must have them.)
     pub fn frame_damage(&mut self, size: Size) -> &[crate::PixelRect] {
         self.damage_wanted = true;
         let out = &mut self.scratch.damage;

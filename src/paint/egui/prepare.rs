@@ -143,9 +143,6 @@ pub(super) struct Batch {
     /// rows: an item that misses a band is skipped at the cost of one comparison.
     pub(super) rows: Vec<[i32; 2]>,
     pub(super) all_rows: [i32; 2],
-    /// The display pixels the items may cover, all of them together (not clipped; empty
-    /// when there are none).
-    pub(super) bounds: PixelBox,
     /// The mesh's first vertex, snapped: what its triangles' damage keys are relative to.
     pub(super) anchor: Fixed,
     /// Each drawable triangle's damage key (see [`damage`](super::damage)).
@@ -163,35 +160,20 @@ impl Batch {
             items: Vec::new(),
             rows: Vec::new(),
             all_rows: [0, 0],
-            bounds: PixelBox::default(),
             anchor: Fixed { x: 0, y: 0 },
             damage_keys: Vec::new(),
             source: Source::default(),
         }
     }
 
-    /// Works out [`rows`](Batch::rows) and [`bounds`](Batch::bounds) for the items as they
-    /// are now.
+    /// Works out [`rows`](Batch::rows) for the items as they are now.
     pub(super) fn find_rows(&mut self) {
         let clamp = |v: i64| v.clamp(i64::from(i32::MIN), i64::from(i32::MAX)) as i32;
         self.rows.clear();
-        let mut bounds = PixelBox {
-            x0: i64::MAX,
-            y0: i64::MAX,
-            x1: i64::MIN,
-            y1: i64::MIN,
-        };
-        for item in &self.items {
+        self.rows.extend(self.items.iter().map(|item| {
             let b = item.bounds();
-            bounds = PixelBox {
-                x0: bounds.x0.min(b.x0),
-                y0: bounds.y0.min(b.y0),
-                x1: bounds.x1.max(b.x1),
-                y1: bounds.y1.max(b.y1),
-            };
-            self.rows.push([clamp(b.y0), clamp(b.y1)]);
-        }
-        self.bounds = bounds;
+            [clamp(b.y0), clamp(b.y1)]
+        }));
         self.all_rows = self.rows.iter().fold([i32::MAX, i32::MIN], |[lo, hi], r| {
             [lo.min(r[0]), hi.max(r[1])]
         });
@@ -204,7 +186,6 @@ impl Batch {
         for item in &mut self.items {
             item.translate(dx, dy);
         }
-        self.bounds = self.bounds.translated(dx, dy);
         self.anchor = self.anchor.translated(dx, dy);
         let (fx, fy) = (dx as f32, dy as f32);
         for key in &mut self.damage_keys {
