@@ -1,8 +1,11 @@
 //! Benchmark: time per tick of full redraw (n = 1) and of n = 2, 3, 4 on one scene, measured
-//! side by side in one run, with the resolve step included and also timed on its own.
+//! side by side in one run, with the resolve step included and also timed on its own; on
+//! request damage tracking (the scene's own reports against damage found by comparing
+//! recordings, and none), the paper's variants, a budget, and refinement at 1 and 2 threads.
 //!
 //! cargo run --release --all-features --example bench
 //! cargo run --release --all-features --example bench -- --scene drag --samples 100
+//! cargo run --release --all-features --example bench -- --scene dashboard --damage --threads
 
 use std::hint::black_box;
 use std::process::ExitCode;
@@ -10,7 +13,7 @@ use std::time::{Duration, Instant};
 
 use clap::Parser;
 use frameless::stages::{ResolveMode, resolve};
-use frameless::testing::scenes::{self, SceneOptions};
+use frameless::testing::scenes::{self, Scene, SceneOptions};
 use frameless::testing::{RgbaImage, diff};
 use frameless::variant::{Hole, HoleMode, TemporalFilter};
 use frameless::{Compositor, Grid, Settings, Size, Variant};
@@ -46,11 +49,18 @@ struct Cli {
     /// Draw without anti-aliasing.
     #[arg(long)]
     no_aa: bool,
-    /// Also measure damage tracking: the scene's own damage, with refinement, against full
-    /// redraw and against frameless without damage, in the same run (median, worst and
-    /// refining tick).
+    /// Also measure damage tracking, in the same run: on the scene's motion, the scene's own
+    /// damage and (for a scene that records) damage found by comparing recordings, with
+    /// refinement, against full redraw and against frameless without damage (median, worst
+    /// and refining tick, painted pixels); on the scene held still, what an unchanged tick
+    /// costs once refined.
     #[arg(long)]
     damage: bool,
+    /// Also measure refinement at 1 and 2 threads: the scene held still, damaged everywhere
+    /// and ticked until settled, its phase ticks and refining ticks timed apart; the
+    /// displays must be identical.
+    #[arg(long)]
+    threads: bool,
     /// Also measure the paper's variants (randomized, semi-transparent, bleeding hole)
     /// against the regular grid and full redraw, in the same run.
     #[arg(long)]
@@ -90,6 +100,10 @@ fn run(cli: &Cli) -> Result<(), String> {
         ..SceneOptions::default()
     };
     let mut scene = egui_scene::by_name(&cli.scene, options)?;
+    if cli.threads && scene.record(size, 0.0).is_none() {
+        // Refused before anything is measured; threads_table says why.
+        return threads_table(cli, scene.as_mut(), size);
+    }
     let grids: Vec<Grid> = (1..=4).map(|n| Grid::new(n).expect("1..=4")).collect();
     let mut compositors: Vec<Compositor> = grids
         .iter()
@@ -297,6 +311,10 @@ fn run(cli: &Cli) -> Result<(), String> {
     );
     if cli.damage {
         damage_table(cli, scene.as_mut(), size)?;
+        still_table(cli, scene.as_mut(), size)?;
+    }
+    if cli.threads {
+        threads_table(cli, scene.as_mut(), size)?;
     }
     if cli.variants {
         variant_table(cli, scene.as_mut(), size)?;
@@ -413,31 +431,217 @@ fn index_orders(
 }
 
 /// Times full redraw, frameless and frameless with damage tracking (and refinement) on the
-/// scene's own motion, alternating blocks of ticks, each method over the same tick times.
+/// scene's own motion, alternating blocks of ticks, each method over the same tick times:
+/// the scene's reported damage, and for a scene that records, damage found by comparing
+/// recordings.
 fn damage_table(cli: &Cli, scene: &mut dyn scenes::Scene, size: Size) -> Result<(), String> {
     let background = scene.background();
-    let methods: Vec<Method> = [(1, false), (2, false), (2, true), (4, false), (4, true)]
-        .iter()
-        .map(|&(n, damage)| {
-            let grid = Grid::new(n).expect("1..=4");
-            let name = match (n, damage) {
-                (1, _) => "full redraw (n=1)".to_string(),
-                (n, false) => format!("frameless n={n}"),
-                (n, true) => format!("n={n} + damage"),
-            };
-            let settings = Settings::new(grid)
-                .with_background(background)
-                .with_damage_tracking(damage);
-            Method::new(name, settings)
-        })
-        .collect();
+    let records = scene.record(size, 0.0).is_some();
+    let mut methods = Vec::new();
+    for n in [1, 2, 4] {
+        let grid = Grid::new(n).expect("1..=4");
+        let plain = Settings::new(grid).with_background(background);
+        if n == 1 {
+            methods.push(Method::new("full redraw (n=1)".to_string(), plain));
+            continue;
+        }
+        methods.push(Method::new(format!("frameless n={n}"), plain));
+        let tracked = plain.with_damage_tracking(true);
+        methods.push(Method::new(format!("n={n} + damage"), tracked));
+        if records {
+            methods.push(Method {
+                found_damage: true,
+                ..Method::new(format!("n={n} + found damage"), tracked)
+            });
+        }
+    }
     time_methods(
         cli,
         scene,
         size,
         "damage tracking on the scene's own motion",
         &methods,
-    )
+    )?;
+    if records {
+        println!("damage: the scene's own reports; found damage: recordings compared each tick");
+    } else {
+        println!("found damage: not measured, the scene does not record (egui finds its own)");
+    }
+    Ok(())
+}
+
+/// The scene held at one time, reporting no damage.
+struct Still<'a> {
+    scene: &'a mut dyn scenes::Scene,
+    time: f64,
+}
+
+impl scenes::Scene for Still<'_> {
+    fn paint(&mut self, target: &mut frameless::PhaseTarget, _time: f64) {
+        self.scene.paint(target, self.time);
+    }
+
+    fn record(&mut self, size: Size, _time: f64) -> Option<frameless::Recording<'_>> {
+        self.scene.record(size, self.time)
+    }
+
+    fn background(&self) -> [u8; 4] {
+        self.scene.background()
+    }
+
+    fn capabilities(&self) -> frameless::Capabilities {
+        self.scene.capabilities()
+    }
+
+    fn damage(&mut self, _size: Size, _from: f64, _to: f64) -> frameless::Damage {
+        frameless::Damage::none()
+    }
+}
+
+/// Ticks of a still scene timed per round in [`still_table`].
+const STILL_TICKS: u32 = 50;
+
+/// What an unchanged tick costs once everything is refined, with reported damage (the scene
+/// says nothing changed) and with found damage (recording the scene and comparing it with the
+/// last tick's), against a full redraw of the same frame: rounds alternate the methods.
+fn still_table(cli: &Cli, scene: &mut dyn scenes::Scene, size: Size) -> Result<(), String> {
+    let mut still = Still { scene, time: 0.0 };
+    let calls = still.record(size, 0.0).map(|r| r.len());
+    let settings = Settings::new(Grid::N2).with_background(still.background());
+    let mut methods: Vec<(&str, bool, Compositor)> = vec![(
+        "unchanged tick, reported damage (none)",
+        false,
+        Compositor::new(size, settings.with_damage_tracking(true)),
+    )];
+    if calls.is_some() {
+        methods.push((
+            "unchanged tick, found damage",
+            true,
+            Compositor::new(size, settings.with_damage_tracking(true)),
+        ));
+    }
+    let tick = |c: &mut Compositor, still: &mut Still, found: bool| match found {
+        true => scenes::tick_auto(c, still),
+        false => scenes::tick(c, still),
+    };
+    for (name, found, c) in &mut methods {
+        let mut ticks = 0;
+        while !c.is_settled() {
+            tick(c, &mut still, *found);
+            ticks += 1;
+            if ticks > 64 {
+                return Err(format!(
+                    "{name}: the still scene did not settle in 64 ticks"
+                ));
+            }
+        }
+    }
+    let mut full = Compositor::new(size, settings.with_grid(Grid::FULL));
+    let mut full_ms = Vec::new();
+    let mut still_ms = vec![Vec::new(); methods.len()];
+    let rounds = cli.samples.div_ceil(BLOCK);
+    for _ in 0..rounds {
+        let start = Instant::now();
+        scenes::tick(&mut full, &mut still);
+        full_ms.push(start.elapsed().as_secs_f64() * 1e3);
+        for (k, (name, found, c)) in methods.iter_mut().enumerate() {
+            let start = Instant::now();
+            for _ in 0..STILL_TICKS {
+                let report = tick(c, &mut still, *found);
+                if !report.is_idle() {
+                    return Err(format!("{name}: a still tick painted: {report:?}"));
+                }
+            }
+            still_ms[k].push(start.elapsed().as_secs_f64() * 1e3 / f64::from(STILL_TICKS));
+        }
+    }
+    let full_ms = cli::median(&full_ms);
+    println!();
+    let calls = calls.map_or(String::new(), |c| format!(", {c} calls"));
+    println!("the scene held still{calls}, n = 2, median of {rounds} rounds:");
+    println!("{:<40} {:>10} {:>12}", "method", "tick ms", "/ full tick");
+    println!(
+        "{:<40} {full_ms:>10.3} {:>11.1}%",
+        "full redraw (n=1)", 100.0
+    );
+    for (k, (name, _, _)) in methods.iter().enumerate() {
+        let ms = cli::median(&still_ms[k]);
+        println!("{name:<40} {ms:>10.3} {:>11.1}%", 100.0 * ms / full_ms);
+    }
+    Ok(())
+}
+
+/// Refinement on every core: the scene held still, damaged everywhere, then ticked until
+/// settled, in pools of 1 and 2 threads, rounds alternating the pools. Phase ticks and
+/// refining ticks are timed apart; the displays must be identical.
+fn threads_table(cli: &Cli, scene: &mut dyn scenes::Scene, size: Size) -> Result<(), String> {
+    let settings = Settings::new(Grid::N2)
+        .with_background(scene.background())
+        .with_damage_tracking(true);
+    let Some(recording) = scene.record(size, 0.0) else {
+        return Err(format!(
+            "--threads plays the scene's recording on each pool, and {} does not record; \
+             egui's threads are measured by `peer --only threads`",
+            cli.scene
+        ));
+    };
+    let pools: Vec<rayon::ThreadPool> = [1, 2]
+        .iter()
+        .map(|&k| rayon::ThreadPoolBuilder::new().num_threads(k).build())
+        .collect::<Result<_, _>>()
+        .map_err(|e| e.to_string())?;
+    let mut refine_ms = [Vec::new(), Vec::new()];
+    let mut phase_ms = [Vec::new(), Vec::new()];
+    let mut displays = Vec::new();
+    let rounds = cli.samples.div_ceil(BLOCK).min(15);
+    for _ in 0..rounds {
+        for (k, pool) in pools.iter().enumerate() {
+            let mut c = Compositor::new(size, settings);
+            c.tick_recording(&recording);
+            let (mut refining, mut phases) = (0.0, 0.0);
+            pool.install(|| {
+                c.damage_all();
+                while !c.is_settled() {
+                    let start = Instant::now();
+                    let report = c.tick_recording(&recording);
+                    let ms = start.elapsed().as_secs_f64() * 1e3;
+                    if report.refined {
+                        refining += ms;
+                    } else {
+                        phases += ms;
+                    }
+                }
+            });
+            refine_ms[k].push(refining);
+            phase_ms[k].push(phases);
+            displays.push(c.display().clone());
+        }
+    }
+    if displays.iter().any(|d| d != &displays[0]) {
+        return Err("the refined display changed with the thread count".into());
+    }
+    let [refine1, refine2] = refine_ms.map(|v| cli::median(&v));
+    let [phase1, phase2] = phase_ms.map(|v| cli::median(&v));
+    println!();
+    println!(
+        "the scene held still, damaged everywhere, ticked until settled, n = 2, median of \
+         {rounds} rounds (displays identical at 1 and 2 threads):"
+    );
+    println!(
+        "{:<44} {:>10} {:>10} {:>9}",
+        "ticks", "1 thread", "2 threads", "speed-up"
+    );
+    for (name, one, two) in [
+        ("the n^2 phase ticks, ms in all", phase1, phase2),
+        ("the refining ticks, ms in all", refine1, refine2),
+    ] {
+        let speed = match two > 0.0 {
+            true => format!("{:.2}x", one / two),
+            false => "-".to_string(),
+        };
+        println!("{name:<44} {one:>10.2} {two:>10.2} {speed:>9}");
+    }
+    Ok(())
 }
 
 /// A method timed by [`time_methods`].
@@ -447,6 +651,9 @@ struct Method {
     /// An egui scene samples the randomized grid's regular phase, scattered by the resolve
     /// (`EguiRasterizer::set_exact_random_grid(false)`), instead of each block's own pixel.
     scattered_random_grid: bool,
+    /// Damage found by comparing the scene's recordings ([`scenes::tick_auto`]), its own
+    /// reports ignored.
+    found_damage: bool,
 }
 
 impl Method {
@@ -455,6 +662,7 @@ impl Method {
             name,
             settings,
             scattered_random_grid: false,
+            found_damage: false,
         }
     }
 }
@@ -493,9 +701,13 @@ fn time_methods(
     let mut refining: Vec<Vec<Duration>> = vec![Vec::new(); methods.len()];
     let mut painted = vec![0u64; methods.len()];
     // Warm up past the first fill and the first convergence.
-    for (c, scene) in &mut compositors {
+    let tick = |c: &mut Compositor, scene: &mut dyn scenes::Scene, found: bool| match found {
+        true => scenes::tick_auto(c, scene),
+        false => scenes::tick(c, scene),
+    };
+    for (k, (c, scene)) in compositors.iter_mut().enumerate() {
         for _ in 0..2 * BLOCK {
-            scenes::tick(c, scene.as_mut());
+            tick(c, scene.as_mut(), methods[k].found_damage);
         }
     }
     let rounds = cli.samples.div_ceil(BLOCK);
@@ -509,7 +721,7 @@ fn time_methods(
                     scene.damage(size, now - 1.0, now);
                 }
                 let start = Instant::now();
-                let report = scenes::tick(c, scene.as_mut());
+                let report = tick(c, scene.as_mut(), methods[k].found_damage);
                 let elapsed = start.elapsed();
                 black_box(c.display().pixels()[0]);
                 times[k].push(elapsed);

@@ -641,6 +641,12 @@ fn budget_flags_are_checked_and_a_budget_renders() {
     let (code, _, stderr) = run_example("bench", &["--grid", "3", "--samples", "3"]);
     assert_eq!(code, Some(1), "--grid without a budget: {stderr}");
     assert!(stderr.contains("--budget-ms"), "{stderr}");
+    // Refinement on two pools plays a recording; an egui scene has none, and is refused before
+    // anything is measured.
+    let (code, stdout, stderr) = run_example("bench", &["--scene", "egui-demo", "--threads"]);
+    assert_eq!(code, Some(1), "--threads on egui: {stderr}");
+    assert!(stderr.contains("does not record"), "{stderr}");
+    assert!(stdout.is_empty(), "measured before refusing: {stdout}");
     // A pixel budget as large as the display renders full redraw from the first tick, and
     // the automatic grid with a budget renders too.
     for grid in ["2", "auto"] {

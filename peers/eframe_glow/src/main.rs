@@ -5,7 +5,7 @@
 //! cargo build --release --manifest-path peers/eframe_glow/Cargo.toml
 //!
 //! On exit it prints how many egui frames ran since the first press of a pointer button, and
-//! over how long, in the words `window_cost` reads (as `peer_window` does).
+//! over how long, in the words `window_cost` reads (as `window_cost`'s own runner of egui_software_backend does).
 
 use std::cell::Cell;
 use std::rc::Rc;

@@ -1,8 +1,7 @@
-//! The peer's own window runner, for the window cost measurement (`window_cost`): egui 0.34's
-//! demo windows in egui_software_backend 0.0.3's winit + softbuffer runner (its tile cache on,
-//! its defaults), the renderer a user would pick instead of frameless.
-//!
-//! cargo run --release --all-features --example peer_window
+//! The peer's own window runner, the subject of `window_cost`'s row for it (run as
+//! `window_cost --subject software-backend`): egui 0.34's demo windows in
+//! egui_software_backend 0.0.3's winit + softbuffer runner (its tile cache on, its defaults),
+//! the renderer a user would pick instead of frameless.
 //!
 //! On exit it prints how many egui frames ran since the first press of a pointer button, and
 //! over how long, in the words `window_cost` reads. It has no timer to close by: egui 0.34's
@@ -10,26 +9,11 @@
 //! with a redraw, whatever its delay), so a timer would keep it busy; close it from outside.
 
 use std::cell::Cell;
-use std::process::ExitCode;
 use std::rc::Rc;
 use std::time::{Duration, Instant};
 
-use clap::Parser;
 use egui_software_backend::{App, SoftwareBackend, SoftwareBackendAppConfiguration};
 use egui034 as egui;
-
-#[path = "common/cli.rs"]
-#[allow(dead_code, reason = "shared by the examples, each uses a part")]
-mod cli;
-
-/// Run egui 0.34's demo in egui_software_backend's own window runner.
-#[derive(Parser, Debug)]
-#[command(long_about = None)]
-struct Cli {
-    /// The inner size in points, WIDTHxHEIGHT.
-    #[arg(long, default_value = "1280x800", value_parser = cli::parse_size)]
-    size: frameless::Size,
-}
 
 struct Demo {
     demo: egui_demo_lib034::DemoWindows,
@@ -55,12 +39,9 @@ impl App for Demo {
     }
 }
 
-fn main() -> ExitCode {
-    let cli = match cli::parse::<Cli>() {
-        Ok(cli) => cli,
-        Err(code) => return code,
-    };
-    let size = egui::vec2(cli.size.width() as f32, cli.size.height() as f32);
+/// Runs egui 0.34's demo in egui_software_backend's own window runner, `size` points inside,
+/// until its window is closed.
+pub fn run(size: egui::Vec2) -> Result<(), String> {
     let settings = SoftwareBackendAppConfiguration::new()
         .inner_size(Some(size))
         .title(Some("egui_software_backend: egui demo".into()));
@@ -75,11 +56,5 @@ fn main() -> ExitCode {
         "since the first press: {frames} egui frames in {:.3} s",
         since.as_secs_f64()
     );
-    match result {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(e) => {
-            eprintln!("peer_window: {e}");
-            ExitCode::FAILURE
-        }
-    }
+    result.map_err(|e| format!("egui_software_backend's runner: {e}"))
 }

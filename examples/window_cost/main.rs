@@ -19,11 +19,13 @@ use std::time::{Duration, Instant};
 
 use clap::Parser;
 
-#[path = "common/cli.rs"]
+#[path = "../common/cli.rs"]
 #[allow(dead_code, reason = "shared by the examples, each uses a part")]
 mod cli;
 
-#[path = "common/x11_drive.rs"]
+mod software_backend;
+
+#[path = "../common/x11_drive.rs"]
 mod x11_drive;
 
 use x11_drive::X11;
@@ -44,6 +46,11 @@ struct Cli {
     /// Arguments passed on to every frameless app (for example `--tick-rate=unlimited`).
     #[arg(long, allow_hyphen_values = true)]
     app_args: Vec<String>,
+    /// Be the subject of a row instead of measuring: `software-backend` runs egui 0.34's demo
+    /// in egui_software_backend's own runner (window_cost starts itself so for the peer's
+    /// row).
+    #[arg(long, value_parser = ["software-backend"])]
+    subject: Option<String>,
 }
 
 /// Where the drag presses: on the Widget Gallery's title bar, in window coordinates, at the
@@ -68,6 +75,10 @@ struct Row {
 
 fn main() -> ExitCode {
     cli::main::<Cli>(|cli| {
+        if cli.subject.is_some() {
+            // The peer's row: this program, started by itself, runs the peer's window.
+            return software_backend::run(egui034::vec2(1280.0, 800.0));
+        }
         if !(cli.seconds.is_finite() && cli.seconds > 0.0 && cli.seconds <= 600.0) {
             return Err(format!("--seconds {} must be from 0 to 600", cli.seconds));
         }
@@ -109,8 +120,8 @@ fn main() -> ExitCode {
                 &x11,
                 x_pid,
                 &run,
-                "peer_window",
-                &[],
+                "window_cost",
+                &[SUBJECT.to_string()],
                 length,
                 cli.rate,
             )?);
@@ -149,6 +160,8 @@ fn main() -> ExitCode {
 
 /// The eframe peer's program, and its row's name.
 const EFRAME: &str = "eframe_glow_peer";
+/// The flag that makes this program the peer's runner (`--subject`).
+const SUBJECT: &str = "--subject=software-backend";
 const EFRAME_RUN: &str = "egui demo, drag, eframe 0.37 (glow on llvmpipe)";
 
 /// The program `name`: an example built beside this one, or a binary in the directory above
