@@ -5,6 +5,8 @@
 //!
 //! cargo run --release --all-features --example accuracy_cost
 //! cargo run --release --all-features --example accuracy_cost -- --quick   (seconds, for CI)
+//! cargo run --release --all-features --example accuracy_cost -- --size 3840x2160 --no-flip \
+//!     --scene drag --method "full redraw" --method n=2 --method n=4 --method "time 1/2 of n=1 auto"
 
 use std::fmt::Write as _;
 use std::io::Write as _;
@@ -57,10 +59,19 @@ struct Cli {
     /// Output folder for accuracy_cost.csv, accuracy_cost.md and the plots.
     #[arg(long, default_value = "out/accuracy")]
     out: PathBuf,
-    /// Only this scene (repeat the flag for several). Default: every scene. One scene at a
-    /// large size is what a run can afford: at 3840x2160 every scene takes hours here.
+    /// Only this scene (repeat the flag for several). Default: every scene but `drag`. One
+    /// scene at a large size is what a run can afford: at 3840x2160 every scene takes hours
+    /// here.
     #[arg(long = "scene", value_parser = SCENES)]
     scenes: Vec<String>,
+    /// Only this method (repeat the flag for several; full redraw always runs, as the
+    /// ratios' base). Default: every method.
+    #[arg(long = "method")]
+    methods: Vec<String>,
+    /// Leave FLIP out (its columns show "-", the plots show PSNR against R(t)): at 3840x2160
+    /// FLIP takes longer than everything else together.
+    #[arg(long)]
+    no_flip: bool,
 }
 
 /// Ticks timed in a row per method, before the next method's turn.
@@ -122,6 +133,7 @@ fn scene(name: &str, ticks: u32, anti_alias: bool) -> Box<dyn Scene> {
             svg::SvgScene::from_data(ILLUSTRATION.as_bytes(), (2.5, 1.0), anti_alias)
                 .expect("the illustration parses"),
         ),
+        "drag" => scenes::builtin("drag", options).expect("built in"),
         "drag-stops" => Box::new(StopsAt {
             inner: scenes::builtin("drag", options).expect("built in"),
             stop: f64::from(ticks / 2),
@@ -130,7 +142,16 @@ fn scene(name: &str, ticks: u32, anti_alias: bool) -> Box<dyn Scene> {
     }
 }
 
-const SCENES: [&str; 5] = ["desktop", "small-shapes", "egui-drag", "svg", "drag-stops"];
+/// The scenes a run may choose; every one but `drag` runs by default (`drag-stops` is its first
+/// half).
+const SCENES: [&str; 6] = [
+    "desktop",
+    "small-shapes",
+    "egui-drag",
+    "svg",
+    "drag-stops",
+    "drag",
+];
 
 /// Whether scene `name` is drawn with tiny-skia (so that anti-aliasing can be turned off).
 fn tiny_skia(name: &str) -> bool {
@@ -216,7 +237,10 @@ struct Errors {
     flip_b: f32,
 }
 
-fn flip(reference: &RgbaImage, test: &RgbaImage) -> f32 {
+fn flip(reference: &RgbaImage, test: &RgbaImage, on: bool) -> f32 {
+    if !on {
+        return f32::NAN;
+    }
     let rgb = |i: &RgbaImage| -> Vec<u8> {
         i.data()
             .chunks_exact(4)
@@ -244,11 +268,36 @@ fn mean(images: &[&RgbaImage]) -> RgbaImage {
     RgbaImage::from_rgba8(first.size().width(), first.size().height(), data).expect("same size")
 }
 
-/// One method's run on one scene.
+/// One method's run on one scene. The displays are not kept (at 3840x2160 every method's
+/// ticks would not fit in memory): each is compared as it is shown, outside the timing.
 struct Run {
     millis: Vec<f64>,
     errors: Vec<Errors>,
-    displays: Vec<RgbaImage>,
+    /// A hash of each tick's display, to find the tick from which it stops changing.
+    hashes: Vec<u64>,
+    /// Whether each tick's display equals R(t), byte for byte.
+    exact: Vec<bool>,
+    /// The grid size each tick ran at (the automatic grid changes it).
+    grids: Vec<u32>,
+}
+
+/// The `q` quantile of `values` (the one at or above it).
+fn quantile(values: &[f64], q: f64) -> f64 {
+    let mut v = values.to_vec();
+    v.sort_by(f64::total_cmp);
+    let at = ((v.len() as f64 * q).ceil() as usize).clamp(1, v.len()) - 1;
+    v[at]
+}
+
+/// A hash of a display's bytes (FNV-1a over 64-bit words), to tell whether it changed.
+fn hash(data: &[u8]) -> u64 {
+    let mut h = 0xcbf2_9ce4_8422_2325u64;
+    for chunk in data.chunks(8) {
+        let mut word = [0u8; 8];
+        word[..chunk.len()].copy_from_slice(chunk);
+        h = (h ^ u64::from_le_bytes(word)).wrapping_mul(0x0000_0100_0000_01b3);
+    }
+    h
 }
 
 fn mean_of(v: impl Iterator<Item = f64>) -> f64 {
@@ -274,9 +323,23 @@ fn run(cli: &Cli) -> Result<(), String> {
     let ticks = cli.ticks.unwrap_or(if cli.quick { 16 } else { 48 });
     std::fs::create_dir_all(&cli.out)
         .map_err(|e| format!("cannot create {}: {e}", cli.out.display()))?;
-    let methods = methods(size);
+    let mut methods = methods(size);
+    let timed_names = ["time 1/2 of n=1 auto", "time 1/4 of n=1 auto"];
+    for name in &cli.methods {
+        if !methods.iter().any(|m| m.name == name) && !timed_names.contains(&name.as_str()) {
+            let known: Vec<&str> = methods.iter().map(|m| m.name).chain(timed_names).collect();
+            return Err(format!(
+                "--method {name:?} is not a method; the methods are: {}",
+                known.join(", ")
+            ));
+        }
+    }
+    let wanted = |name: &str| {
+        cli.methods.is_empty() || name == "full redraw" || cli.methods.iter().any(|m| m == name)
+    };
+    methods.retain(|m| wanted(m.name));
     let chosen: Vec<&str> = if cli.scenes.is_empty() {
-        SCENES.to_vec()
+        SCENES.iter().copied().filter(|&s| s != "drag").collect()
     } else {
         SCENES
             .iter()
@@ -284,15 +347,16 @@ fn run(cli: &Cli) -> Result<(), String> {
             .filter(|s| cli.scenes.iter().any(|c| c == s))
             .collect()
     };
-    let total = chosen.len() as u64 * (methods.len() as u64 + 2) * u64::from(ticks);
+    let timed_count = timed_names.iter().filter(|n| wanted(n)).count() as u64;
+    let total = chosen.len() as u64 * (methods.len() as u64 + timed_count) * u64::from(ticks);
     let bar = indicatif::ProgressBar::new(total).with_style(
         indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} ticks {msg}")
             .expect("a valid template"),
     );
     let mut csv = String::from("scene,method,tick,ms,psnr_r,max_diff_r,flip_r,psnr_b,flip_b\n");
     let mut table = String::new();
-    let mut summary: Vec<(String, String, f64, f64, f64)> = Vec::new(); // scene, method, ratio, flip_r, flip_b
-    let mut stop_curves: Vec<(String, Vec<f32>)> = Vec::new();
+    let mut summary: Vec<plots::Point> = Vec::new();
+    let mut stop_curves: Vec<(String, Vec<f64>)> = Vec::new();
     for &scene_name in &chosen {
         bar.set_message(scene_name);
         // R(t): the sharp full render at each tick time, once per scene.
@@ -321,8 +385,10 @@ fn run(cli: &Cli) -> Result<(), String> {
             ms.sort_by(f64::total_cmp);
             ms[ms.len() / 2]
         };
-        let timed: Vec<Method> = [("time 1/2 of n=1 auto", 2.0), ("time 1/4 of n=1 auto", 4.0)]
+        let timed: Vec<Method> = timed_names
             .into_iter()
+            .zip([2.0, 4.0])
+            .filter(|(name, _)| wanted(name))
             .map(|(name, share)| {
                 let budget = std::time::Duration::from_secs_f64(full_ms / share / 1e3);
                 let settings = Settings::new(Grid::N2)
@@ -357,24 +423,11 @@ fn run(cli: &Cli) -> Result<(), String> {
             .map(|_| Run {
                 millis: Vec::new(),
                 errors: Vec::new(),
-                displays: Vec::new(),
+                hashes: Vec::new(),
+                exact: Vec::new(),
+                grids: Vec::new(),
             })
             .collect();
-        // Alternating blocks: every method runs ticks b*BLOCK.. before any runs the next block.
-        for block in 0..ticks.div_ceil(BLOCK) {
-            for (k, (compositor, s)) in states.iter_mut().enumerate() {
-                for _ in block * BLOCK..((block + 1) * BLOCK).min(ticks) {
-                    let start = Instant::now();
-                    scenes::tick(compositor, s.as_mut());
-                    runs[k].millis.push(start.elapsed().as_secs_f64() * 1e3);
-                    runs[k]
-                        .displays
-                        .push(RgbaImage::from_display(compositor.display()));
-                    bar.inc(1);
-                }
-            }
-        }
-        // Errors, outside the timing.
         // B(t): the mean of the full renders at the last four tick times, the motion blur of
         // the paper's 2x2 grid: one target for every method, full redraw included.
         let blurs: Vec<RgbaImage> = (0..ticks as usize)
@@ -385,31 +438,45 @@ fn run(cli: &Cli) -> Result<(), String> {
                 mean(&shown)
             })
             .collect();
-        for (k, m) in chosen.iter().enumerate() {
-            let run = &mut runs[k];
-            for (t, display) in run.displays.iter().enumerate() {
-                let (r, b) = (&references[t], &blurs[t]);
-                let cr = diff::compare(r, display).map_err(|e| e.to_string())?;
-                let cb = diff::compare(b, display).map_err(|e| e.to_string())?;
-                let e = Errors {
-                    psnr_r: cr.psnr,
-                    max_r: cr.max_channel_diff,
-                    flip_r: flip(r, display),
-                    psnr_b: cb.psnr,
-                    flip_b: flip(b, display),
-                };
-                run.errors.push(e);
-                let _ = writeln!(
-                    csv,
-                    "{scene_name},{},{t},{:.4},{:.3},{},{:.5},{:.3},{:.5}",
-                    m.name,
-                    run.millis[t],
-                    finite_psnr(e.psnr_r),
-                    e.max_r,
-                    e.flip_r,
-                    finite_psnr(e.psnr_b),
-                    e.flip_b
-                );
+        // Alternating blocks: every method runs ticks b*BLOCK.. before any runs the next block.
+        // Each display is compared as it is shown, outside the timing.
+        let flip_on = !cli.no_flip;
+        for block in 0..ticks.div_ceil(BLOCK) {
+            for (k, (compositor, s)) in states.iter_mut().enumerate() {
+                for t in block * BLOCK..((block + 1) * BLOCK).min(ticks) {
+                    let grid = compositor.settings().grid().n();
+                    let start = Instant::now();
+                    scenes::tick(compositor, s.as_mut());
+                    let ms = start.elapsed().as_secs_f64() * 1e3;
+                    runs[k].grids.push(grid);
+                    let display = RgbaImage::from_display(compositor.display());
+                    let (r, b) = (&references[t as usize], &blurs[t as usize]);
+                    let cr = diff::compare(r, &display).map_err(|e| e.to_string())?;
+                    let cb = diff::compare(b, &display).map_err(|e| e.to_string())?;
+                    let e = Errors {
+                        psnr_r: cr.psnr,
+                        max_r: cr.max_channel_diff,
+                        flip_r: flip(r, &display, flip_on),
+                        psnr_b: cb.psnr,
+                        flip_b: flip(b, &display, flip_on),
+                    };
+                    let run = &mut runs[k];
+                    run.millis.push(ms);
+                    run.errors.push(e);
+                    run.hashes.push(hash(display.data()));
+                    run.exact.push(display.data() == r.data());
+                    let _ = writeln!(
+                        csv,
+                        "{scene_name},{},{t},{ms:.4},{:.3},{},{:.5},{:.3},{:.5}",
+                        chosen[k].name,
+                        finite_psnr(e.psnr_r),
+                        e.max_r,
+                        e.flip_r,
+                        finite_psnr(e.psnr_b),
+                        e.flip_b
+                    );
+                    bar.inc(1);
+                }
             }
         }
         let full_ms = cli::median(&runs[0].millis);
@@ -427,9 +494,9 @@ fn run(cli: &Cli) -> Result<(), String> {
         );
         let _ = writeln!(
             table,
-            "| method | tick ms | / full redraw | PSNR vs R | FLIP vs R | PSNR vs B | FLIP vs B | still from | exact from | final PSNR | final max |"
+            "| method | tick ms | / full redraw | p95 tick ms | PSNR vs R | FLIP vs R | PSNR vs B | FLIP vs B | still from | exact from | final PSNR | final max |"
         );
-        let _ = writeln!(table, "|---|---|---|---|---|---|---|---|---|---|---|");
+        let _ = writeln!(table, "|---|---|---|---|---|---|---|---|---|---|---|---|");
         for (k, m) in chosen.iter().enumerate() {
             let run = &runs[k];
             let ms = cli::median(&run.millis);
@@ -438,21 +505,28 @@ fn run(cli: &Cli) -> Result<(), String> {
             let flip_r = mean_of(errs.iter().map(|e| f64::from(e.flip_r)));
             let psnr_b = mean_of(errs.iter().map(|e| finite_psnr(e.psnr_b)));
             let flip_b = mean_of(errs.iter().map(|e| f64::from(e.flip_b)));
+            let p95 = quantile(&run.millis, 0.95);
             // The first tick from which the display no longer changes, and from which it
             // equals full redraw, if any.
-            let d = &run.displays;
-            let still = (0..d.len())
-                .find(|&t| d[t..].iter().all(|x| x.data() == d[t].data()))
+            let h = &run.hashes;
+            let still = (0..h.len())
+                .find(|&t| h[t..].iter().all(|&x| x == h[t]))
                 .map_or("-".to_string(), |t| t.to_string());
-            let exact = (0..d.len())
-                .find(|&t| (t..d.len()).all(|u| d[u].data() == references[u].data()))
+            let exact = (0..h.len())
+                .find(|&t| run.exact[t..].iter().all(|&x| x))
                 .map_or("never".to_string(), |t| t.to_string());
+            let metric = |v: f64| match v.is_nan() {
+                true => "-".to_string(),
+                false => format!("{v:.4}"),
+            };
             let last = run.errors.last().expect("ticks ran");
             let _ = writeln!(
                 table,
-                "| {} | {ms:.3} | {:.3} | {psnr_r:.1} | {flip_r:.4} | {psnr_b:.1} | {flip_b:.4} | {still} | {exact} | {} | {} |",
+                "| {} | {ms:.3} | {:.3} | {p95:.3} | {psnr_r:.1} | {} | {psnr_b:.1} | {} | {still} | {exact} | {} | {} |",
                 m.name,
                 ms / full_ms,
+                metric(flip_r),
+                metric(flip_b),
                 if last.psnr_r.is_finite() {
                     format!("{:.1}", last.psnr_r)
                 } else {
@@ -460,16 +534,68 @@ fn run(cli: &Cli) -> Result<(), String> {
                 },
                 last.max_r
             );
-            summary.push((
-                scene_name.into(),
-                m.name.into(),
-                ms / full_ms,
+            summary.push(plots::Point {
+                scene: scene_name.into(),
+                method: m.name.into(),
+                ratio: ms / full_ms,
                 flip_r,
-                flip_b,
-            ));
+                psnr_r,
+            });
             if scene_name == "drag-stops" {
-                stop_curves.push((m.name.into(), run.errors.iter().map(|e| e.flip_r).collect()));
+                let curve = run.errors.iter().map(|e| match flip_on {
+                    true => f64::from(e.flip_r),
+                    false => finite_psnr(e.psnr_r),
+                });
+                stop_curves.push((m.name.into(), curve.collect()));
             }
+        }
+        // Each time budget against the fixed grids that keep it: at the same time per tick,
+        // is it at least as exact?
+        for (k, m) in chosen.iter().enumerate() {
+            let Some(frameless::Budget::Time(budget)) = m.settings.budget() else {
+                continue;
+            };
+            let budget_ms = budget.as_secs_f64() * 1e3;
+            let run = &runs[k];
+            let psnr = |r: &Run| {
+                mean_of(
+                    r.errors[moving.clone()]
+                        .iter()
+                        .map(|e| finite_psnr(e.psnr_r)),
+                )
+            };
+            let keeping: Vec<String> = chosen
+                .iter()
+                .zip(&runs)
+                .filter(|(f, r)| {
+                    f.settings.budget().is_none()
+                        && !f.settings.damage_tracking()
+                        && matches!(f.settings.variant(), Variant::Regular)
+                        && !f.no_aa
+                        && cli::median(&r.millis) <= budget_ms
+                })
+                .map(|(f, r)| format!("{} {:.1} dB", f.name, psnr(r)))
+                .collect();
+            let grids: Vec<String> = (1..=4)
+                .filter_map(|n| {
+                    let count = run.grids.iter().filter(|&&g| g == n).count();
+                    (count > 0).then(|| format!("n={n} {count} ticks"))
+                })
+                .collect();
+            let _ = writeln!(
+                table,
+                "\n{} ({}): budget {budget_ms:.2} ms, p95 tick {:.2} ms ({:.2} of the budget), PSNR vs R {:.1} dB; the fixed grids whose median tick keeps the budget: {}",
+                m.name,
+                grids.join(", "),
+                quantile(&run.millis, 0.95),
+                quantile(&run.millis, 0.95) / budget_ms,
+                psnr(run),
+                if keeping.is_empty() {
+                    "none".to_string()
+                } else {
+                    keeping.join(", ")
+                }
+            );
         }
     }
     bar.finish_and_clear();
@@ -491,7 +617,7 @@ fn run(cli: &Cli) -> Result<(), String> {
     };
     write("accuracy_cost.csv", &csv)?;
     write("accuracy_cost.md", &format!("{header}{table}"))?;
-    plots(&cli.out, &chosen, &summary, &stop_curves)?;
+    plots(&cli.out, &chosen, &summary, &stop_curves, !cli.no_flip)?;
     println!(
         "wrote {} and the plots (pareto-*.svg/png, drag-stops-over-time.svg/png when that scene ran)",
         cli.out.join("accuracy_cost.csv").display()

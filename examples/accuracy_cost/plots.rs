@@ -5,21 +5,50 @@ use super::*;
 
 /// Per scene, FLIP error against R(t) over cost (the Pareto front of the methods); and the
 /// error of every method over the ticks of the scene that stops halfway.
+/// One method on one scene: its time per tick against full redraw and its mean errors.
+pub(super) struct Point {
+    pub scene: String,
+    pub method: String,
+    /// Median time per tick / full redraw's.
+    pub ratio: f64,
+    /// Mean FLIP against R(t) (NaN when FLIP was left out).
+    pub flip_r: f64,
+    /// Mean PSNR against R(t), exact ticks counted as 99 dB.
+    pub psnr_r: f64,
+}
+
+/// Writes the error-against-time plot of each scene, and the stopping scene's curves when it
+/// ran: FLIP against R(t) when `flip`, else PSNR against R(t).
 pub(super) fn plots(
     out: &Path,
     scenes: &[&str],
-    summary: &[(String, String, f64, f64, f64)],
-    stop_curves: &[(String, Vec<f32>)],
+    summary: &[Point],
+    stop_curves: &[(String, Vec<f64>)],
+    flip: bool,
 ) -> Result<(), String> {
     use plotters::prelude::*;
     static FONT: &[u8] = epaint_default_fonts::UBUNTU_LIGHT;
     // Registering twice (a second run in one process) is harmless.
     let _ = plotters::style::register_font("sans-serif", FontStyle::Normal, FONT);
     let err = |e: &dyn std::fmt::Display| format!("plot: {e}");
+    let y_desc = match flip {
+        true => "mean FLIP against R(t)",
+        false => "mean PSNR against R(t), dB (exact = 99)",
+    };
     for &scene in scenes {
-        let points: Vec<_> = summary.iter().filter(|s| s.0 == scene).collect();
-        let max_x = points.iter().map(|p| p.2).fold(1.0, f64::max) * 1.1;
-        let max_y = points.iter().map(|p| p.3).fold(0.01, f64::max) * 1.15;
+        let points: Vec<(f64, f64, &str)> = summary
+            .iter()
+            .filter(|p| p.scene == scene)
+            .map(|p| {
+                (
+                    p.ratio,
+                    if flip { p.flip_r } else { p.psnr_r },
+                    p.method.as_str(),
+                )
+            })
+            .collect();
+        let max_x = points.iter().map(|p| p.0).fold(1.0, f64::max) * 1.1;
+        let max_y = points.iter().map(|p| p.1).fold(0.01, f64::max) * 1.15;
         for svg in [true, false] {
             let path = out.join(format!(
                 "pareto-{scene}.{}",
@@ -42,7 +71,7 @@ pub(super) fn plots(
                     chart
                         .configure_mesh()
                         .x_desc("time per tick / full redraw")
-                        .y_desc("mean FLIP against R(t)")
+                        .y_desc(y_desc)
                         .label_style(("sans-serif", 13))
                         .draw()
                         .map_err(|e| err(&e))?;
@@ -50,12 +79,12 @@ pub(super) fn plots(
                         let colour = Palette99::pick(k).to_rgba();
                         chart
                             .draw_series(std::iter::once(Circle::new(
-                                (p.2, p.3),
+                                (p.0, p.1),
                                 5,
                                 colour.filled(),
                             )))
                             .map_err(|e| err(&e))?
-                            .label(p.1.clone())
+                            .label(p.2.to_string())
                             .legend(move |(x, y)| Circle::new((x, y), 4, colour.filled()));
                     }
                     chart
@@ -83,7 +112,7 @@ pub(super) fn plots(
     let max_y = stop_curves
         .iter()
         .flat_map(|c| c.1.iter().copied())
-        .fold(0.01f32, f32::max)
+        .fold(0.01f64, f64::max)
         * 1.1;
     for svg in [true, false] {
         let path = out.join(format!(
@@ -102,12 +131,12 @@ pub(super) fn plots(
                     .margin(12)
                     .x_label_area_size(36)
                     .y_label_area_size(56)
-                    .build_cartesian_2d(0..ticks, 0.0f32..max_y)
+                    .build_cartesian_2d(0..ticks, 0.0f64..max_y)
                     .map_err(|e| err(&e))?;
                 chart
                     .configure_mesh()
                     .x_desc("tick")
-                    .y_desc("mean FLIP against R(t)")
+                    .y_desc(y_desc)
                     .label_style(("sans-serif", 13))
                     .draw()
                     .map_err(|e| err(&e))?;

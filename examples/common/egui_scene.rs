@@ -153,7 +153,8 @@ impl EguiScene {
         let phase = (time % 120.0) as f32;
         // The Widget Gallery's title bar, found once where egui placed the window.
         let grab = *self.grab.get_or_insert_with(|| {
-            let id = egui::Id::unique(egui_demo_lib::WidgetGallery::default().name());
+            // `egui::Window::new(title)` keys its area by the title's text as an `Option`.
+            let id = egui::Id::unique(Some(egui_demo_lib::WidgetGallery::default().name()));
             let rect = self.ctx.memory(|m| m.area_rect(id));
             rect.map_or(egui::pos2(w * 0.5, 60.0), |r| {
                 egui::pos2(r.center().x, r.min.y + 12.0)

@@ -149,10 +149,40 @@ fn the_widget_gallery_matches_its_golden_screenshot() {
     assert_matches_golden(&image2, "egui-widget-gallery.png");
 }
 
+/// The drag scene held still from `from` on: the pointer let go, nothing moves after.
+struct HeldFrom {
+    scene: EguiScene,
+    from: f64,
+}
+
+impl Scene for HeldFrom {
+    fn paint(&mut self, target: &mut frameless::PhaseTarget, time: f64) {
+        self.scene.paint(target, time.min(self.from));
+    }
+    fn background(&self) -> [u8; 4] {
+        self.scene.background()
+    }
+    fn capabilities(&self) -> frameless::Capabilities {
+        self.scene.capabilities()
+    }
+    fn damage(&mut self, size: Size, from: f64, to: f64) -> frameless::Damage {
+        let (from, to) = (from.min(self.from), to.min(self.from));
+        if from == to {
+            return frameless::Damage::none();
+        }
+        self.scene.damage(size, from, to)
+    }
+}
+
 #[test]
 fn dragged_windows_blur_while_moving_and_converge_once_let_go() {
     let size = Size::new(800, 500).unwrap();
-    let mut scene = EguiScene::new(EguiUi::Drag);
+    // The pointer lets go at tick 110 and the scene is held there (the pointer would go on
+    // moving, and egui animates what it hovers).
+    let mut scene = HeldFrom {
+        scene: EguiScene::new(EguiUi::Drag),
+        from: 111.0,
+    };
     let mut c = Compositor::new(size, settings(2, &scene));
     let mut moving_diff = 0;
     for tick in 0..120u64 {
@@ -168,8 +198,8 @@ fn dragged_windows_blur_while_moving_and_converge_once_let_go() {
         if (20..100).contains(&tick) {
             moving_diff = moving_diff.max(cmp.differing_pixels);
         }
-        // The pointer lets go at tick 110: four ticks later n = 2 shows full redraw exactly.
-        if tick >= 114 {
+        // Held from tick 111: four ticks later n = 2 shows full redraw exactly.
+        if tick >= 115 {
             assert!(cmp.is_identical(), "tick {tick}: {cmp}");
         }
     }
@@ -177,6 +207,29 @@ fn dragged_windows_blur_while_moving_and_converge_once_let_go() {
         moving_diff > 1000,
         "the drag did not move anything ({moving_diff} pixels differ)"
     );
+}
+
+#[test]
+fn the_drag_scene_moves_the_gallery_at_every_display_size() {
+    // The scene grabs the Widget Gallery's title bar where egui placed it; a grab that misses
+    // (egui keys a window's area by its title as an `Option`) drags nothing, and every
+    // benchmark of the drag at that size would measure a still frame.
+    for (w, h) in [(640, 360), (1920, 1080), (3840, 2160)] {
+        let size = Size::new(w, h).unwrap();
+        let mut scene = EguiScene::new(EguiUi::Drag);
+        let at = |scene: &mut EguiScene, time: f64| {
+            let mut words = vec![0u32; size.area()];
+            scene.paint_xrgb(&mut words, size, time).unwrap();
+            words
+        };
+        let first = at(&mut scene, 0.0);
+        let later = at(&mut scene, 10.0);
+        let moved = differing(&first, &later);
+        assert!(
+            moved > 1000,
+            "{w}x{h}: {moved} pixels changed in 10 ticks of the drag"
+        );
+    }
 }
 
 /// A texture delta setting texture `Managed(0)` to `pixels` (square).

@@ -307,9 +307,11 @@ fn egui_s_dragged_window_comes_moved_and_shows_what_preparing_it_anew_shows() {
         }
         let stats = reusing.frame_stats();
         if tick > 1 {
-            // Every mesh but one (the gallery's animated part) is kept, moved or not.
+            // Every mesh but two is kept, moved or not: the gallery's animated part, and on
+            // some ticks a small mesh of the dragged gallery whose text changes (six of its
+            // forty vertices take other glyphs' UVs), which is new content.
             assert!(
-                stats.meshes_reused + 1 >= stats.meshes,
+                stats.meshes_reused + 2 >= stats.meshes,
                 "tick {tick}: {stats:?}"
             );
         }
