@@ -112,6 +112,9 @@ pub(crate) struct LinearFit {
     samples: u32,
 }
 
+/// The ticks a fit must have seen before its errors count towards the spread of overruns.
+const WARM_SAMPLES: u32 = 8;
+
 /// How much of the past a cost fit keeps per tick: about the last ten ticks count.
 const FORGET: f64 = 0.9;
 
@@ -129,6 +132,12 @@ impl LinearFit {
         self.pt = f * self.pt + p * seconds;
         self.ct = f * self.ct + c * seconds;
         self.samples = self.samples.saturating_add(1);
+    }
+
+    /// Whether the fit has seen enough ticks for its predictions to be held to: the
+    /// first ticks' predictions are guesses, and their errors say nothing of the machine.
+    pub(crate) fn is_warm(&self) -> bool {
+        self.samples >= WARM_SAMPLES
     }
 
     /// `(per_pixel, per_call)` in seconds, or `None` before any measurement. Both are at
@@ -157,9 +166,39 @@ pub(crate) struct PainterCost {
     pub(crate) full: LinearFit,
     /// Phase and fill regions.
     pub(crate) phase: LinearFit,
+    /// How far ticks ran over their prediction lately: the mean of `(actual / predicted -
+    /// 1)^2` over the ticks that ran over (0 for those that did not), each tick's weight
+    /// falling by [`NOISE_FORGET`] with every newer one. The upper half of the spread.
+    overrun: f64,
 }
 
+/// How much of the past the spread of overruns keeps per tick: about the last 30 ticks
+/// count, enough to see the 1 in 20 that a 95th percentile is about.
+const NOISE_FORGET: f64 = 0.97;
+
+/// The overrun that planning leaves room for, in standard deviations of the ticks' spread
+/// above their prediction: 1.645 is the normal distribution's 95th percentile.
+const NOISE_SIGMAS: f64 = 1.645;
+
 impl PainterCost {
+    /// Takes one tick's prediction, made by these fits for what the tick painted, and the
+    /// time it took: the spread of overruns follows.
+    pub(crate) fn observe_spread(&mut self, predicted: f64, seconds: f64) {
+        if !(predicted > 0.0 && seconds.is_finite() && seconds >= 0.0) {
+            return;
+        }
+        let over = (seconds / predicted - 1.0).max(0.0);
+        self.overrun = NOISE_FORGET * self.overrun + (1.0 - NOISE_FORGET) * over * over;
+    }
+
+    /// What a prediction is multiplied by before it is held against the budget, so that
+    /// about one tick in twenty runs over it on a machine as noisy as lately: 1 plus
+    /// [`NOISE_SIGMAS`] standard deviations of the ticks' spread above their prediction
+    /// (the overruns' mean square is half the variance of a symmetric spread).
+    pub(crate) fn margin(&self) -> f64 {
+        1.0 + NOISE_SIGMAS * (2.0 * self.overrun).sqrt()
+    }
+
     /// The predicted seconds of the phase regions of `cost` alone, as [`predict`] does.
     ///
     /// [`predict`]: PainterCost::predict
@@ -282,6 +321,29 @@ mod tests {
             3,
             "nothing known, nothing changes"
         );
+    }
+
+    #[test]
+    fn the_margin_grows_with_overruns_and_shrinks_when_they_stop() {
+        let mut cost = PainterCost::default();
+        assert_eq!(cost.margin(), 1.0, "nothing seen, no margin");
+        // Ticks that alternate between their prediction and 40% over it.
+        for k in 0..200 {
+            cost.observe_spread(1e-3, if k % 2 == 0 { 1e-3 } else { 1.4e-3 });
+        }
+        let noisy = cost.margin();
+        // Mean square overrun 0.08: the margin is 1 + 1.645 * 0.4.
+        assert!((noisy - 1.658).abs() < 0.01, "{noisy}");
+        // Ticks faster than predicted are no overrun: the margin falls back.
+        for _ in 0..300 {
+            cost.observe_spread(1e-3, 0.5e-3);
+        }
+        let calm = cost.margin();
+        assert!(calm < 1.01, "{calm}");
+        // Nonsense is ignored.
+        cost.observe_spread(0.0, 1.0);
+        cost.observe_spread(1e-3, f64::NAN);
+        assert_eq!(cost.margin(), calm);
     }
 
     #[test]

@@ -22,6 +22,12 @@ pub const TILE_SIDE: u32 = 60;
 /// refine its trail every tick; but no longer than this many ticks, so that a display with
 /// something always moving (a spinner) still refines the rest.
 pub(crate) const REFINE_PATIENCE: u64 = 32;
+/// While a budget takes tiles at full resolution (it did within the last [`REFINE_PATIENCE`]
+/// ticks), it pays for refinement too, as the last of what it takes, and the refinement of
+/// [`REFINE_PATIENCE`], which does not ask the budget, waits this many times longer: a tick of
+/// that refinement may cost up to [`REFINE_SHARE`] of a full redraw whatever the budget. A
+/// budget too small to take anything refines as no budget does.
+const BUDGETED_PATIENCE: u64 = 4;
 /// A refining tick renders at most this share of the display (as the bounding box of what it
 /// renders) at full resolution, beside the crisp tiles: the rest of what is owed follows in
 /// the next ticks, so that no tick costs more than a full redraw.
@@ -57,6 +63,9 @@ pub(crate) struct Tiles {
     refine_waiting_since: Option<u64>,
     /// The last refining tick stopped at its budget: the next tick goes on with the rest.
     refine_continues: bool,
+    /// The last tick at which a budget took tiles at full resolution: while a budget pays,
+    /// it pays for refinement too (see [`BUDGETED_PATIENCE`]).
+    budget_took_at: Option<u64>,
     /// Scratch for building rectangles, kept to avoid allocating per tick: the tiles
     /// marked, their runs, and the rectangles made of them.
     marks: Vec<bool>,
@@ -86,6 +95,7 @@ impl Tiles {
             tiles: Vec::new(),
             refine_waiting_since: None,
             refine_continues: false,
+            budget_took_at: None,
             marks: Vec::new(),
             runs: Vec::new(),
             marked: Vec::new(),
@@ -111,6 +121,7 @@ impl Tiles {
             .resize((self.cols * self.rows) as usize, Tile::default());
         self.refine_waiting_since = None;
         self.refine_continues = false;
+        self.budget_took_at = None;
     }
 
     /// The side of a tile in display pixels: a whole number of blocks.
@@ -226,7 +237,10 @@ impl Tiles {
             self.full.resize(self.tiles.len(), false);
             None
         } else {
-            Some(self.plan_refinement(tick))
+            let paying = budget.is_some()
+                && (self.budget_took_at)
+                    .is_some_and(|at| tick.saturating_sub(at) <= REFINE_PATIENCE);
+            Some(self.plan_refinement(tick, paying))
         };
         if let Some(fits) = budget {
             self.planned_full = self.bounds_of_full();
@@ -305,8 +319,10 @@ impl Tiles {
 
     /// Marks in `full` the tiles rendered at full resolution without a budget: the crisp
     /// ones damaged, and on a refining tick those waiting for their refinement. Returns
-    /// whether the tick refines and whether its refinement was cut short.
-    fn plan_refinement(&mut self, tick: u64) -> (bool, bool) {
+    /// whether the tick refines and whether its refinement was cut short. `budget_pays`: a
+    /// budget has been taking tiles, and pays for refinement while anything moves (see
+    /// [`BUDGETED_PATIENCE`]).
+    fn plan_refinement(&mut self, tick: u64, budget_pays: bool) -> (bool, bool) {
         let waiting = self.tiles.iter().any(|t| t.owed == 0 && t.refine);
         if !waiting {
             self.refine_waiting_since = None;
@@ -315,9 +331,10 @@ impl Tiles {
             self.refine_waiting_since = Some(tick);
         }
         let moving = self.tiles.iter().any(|t| t.owed != 0);
-        let patience_over = self
-            .refine_waiting_since
-            .is_some_and(|since| tick.saturating_sub(since) >= REFINE_PATIENCE);
+        let patience_over = self.refine_waiting_since.is_some_and(|since| {
+            let patience = REFINE_PATIENCE * if budget_pays { BUDGETED_PATIENCE } else { 1 };
+            tick.saturating_sub(since) >= patience
+        });
         // A refining tick renders the tiles waiting for their refinement at full resolution,
         // whole tile rows of them from the top, as long as their bounding box stays within
         // REFINE_SHARE of the display; the rows after it wait for the next tick. Tiles still
@@ -471,6 +488,46 @@ mod tests {
         for tick in 10..100 {
             assert!(plan(&mut tiles, tick, false).is_empty());
         }
+    }
+
+    #[test]
+    fn a_budget_that_pays_refines_while_moving_later_and_one_that_cannot_as_no_budget() {
+        // A spinner in the first tile damages it every tick, so something always moves; the
+        // last tile is damaged once and then waits for its refinement.
+        let size = Size::new(600, 60).unwrap();
+        let grid = Grid::new(2).unwrap();
+        let one_tile = u64::from(TILE_SIDE).pow(2);
+        let refined_at = |fits: Option<&dyn Fn(&Cost) -> bool>| {
+            let mut tiles = Tiles::new(size, grid);
+            let mut regions = Vec::new();
+            tiles.damage_all(true);
+            for tick in 0..400u64 {
+                tiles.damage(&PixelRect::from_xywh(0, 0, 10, 10), true);
+                let phase = grid.phase(tick as u32);
+                tiles.plan(tick, phase, tick == 0, false, fits, &mut regions);
+                let last = PixelRect::from_xywh(540, 0, 60, 60);
+                let full = |r: &Region| r.treatment == Treatment::Full && r.rect.contains(&last);
+                if tick > 4 && regions.iter().any(full) {
+                    return tick;
+                }
+            }
+            panic!("the last tile was never refined");
+        };
+        let plain = refined_at(None);
+        let never = |_: &Cost| false;
+        assert_eq!(
+            refined_at(Some(&never)),
+            plain,
+            "a budget that takes nothing"
+        );
+        // A budget of one tile at full resolution takes the spinner's tile every tick (the
+        // freshest damage), so it pays, and the patience's refinement waits longer.
+        let one = move |c: &Cost| c.full_pixels <= one_tile;
+        let paying = refined_at(Some(&one));
+        assert!(
+            paying >= plain + 2 * REFINE_PATIENCE,
+            "refined at {paying}, without a budget at {plain}"
+        );
     }
 
     #[test]

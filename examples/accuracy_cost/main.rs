@@ -68,6 +68,12 @@ struct Cli {
     /// ratios' base). Default: every method.
     #[arg(long = "method")]
     methods: Vec<String>,
+    /// Ticks every method runs before the measured ones (the same scene times for all): a
+    /// budget learns its costs and an automatic grid finds its grid, as in an app that has
+    /// run a while. The budget's 95th percentile is about the ticks after; a run from a cold
+    /// start includes the automatic grid's search. Default: 0.
+    #[arg(long, default_value_t = 0, value_parser = clap::value_parser!(u32).range(0..=10_000))]
+    warm: u32,
     /// Leave FLIP out (its columns show "-", the plots show PSNR against R(t)): at 3840x2160
     /// FLIP takes longer than everything else together.
     #[arg(long)]
@@ -76,6 +82,8 @@ struct Cli {
 
 /// Ticks timed in a row per method, before the next method's turn.
 const BLOCK: u32 = 8;
+/// A method keeps a time budget when its 95th percentile tick is at most this share of it.
+const KEEPS: f64 = 1.2;
 /// B(t) averages the full renders of this many tick times: the 2x2 grid's `n^2`.
 const BLUR_TICKS: usize = 4;
 
@@ -119,8 +127,9 @@ const ILLUSTRATION: &str = r##"<svg xmlns="http://www.w3.org/2000/svg" width="64
   <text x="40" y="150" font-family="sans-serif" font-size="28" fill="#f1faee">frameless</text>
 </svg>"##;
 
-/// Builds scene `name` afresh (each method gets its own, since scenes keep state).
-fn scene(name: &str, ticks: u32, anti_alias: bool) -> Box<dyn Scene> {
+/// Builds scene `name` afresh (each method gets its own, since scenes keep state);
+/// `drag-stops` stops at time `stop`.
+fn scene(name: &str, stop: f64, anti_alias: bool) -> Box<dyn Scene> {
     let options = SceneOptions {
         anti_alias,
         ..SceneOptions::default()
@@ -136,7 +145,7 @@ fn scene(name: &str, ticks: u32, anti_alias: bool) -> Box<dyn Scene> {
         "drag" => scenes::builtin("drag", options).expect("built in"),
         "drag-stops" => Box::new(StopsAt {
             inner: scenes::builtin("drag", options).expect("built in"),
-            stop: f64::from(ticks / 2),
+            stop,
         }),
         _ => unreachable!("no scene {name}"),
     }
@@ -272,6 +281,11 @@ fn mean(images: &[&RgbaImage]) -> RgbaImage {
 /// ticks would not fit in memory): each is compared as it is shown, outside the timing.
 struct Run {
     millis: Vec<f64>,
+    /// The times of the ticks after the first of each block: a method's first tick after
+    /// the others' ran finds its buffers out of the caches (at 3840x2160 it can take twice
+    /// as long), which an app running one compositor does not meet. Medians and 95th
+    /// percentiles are of these.
+    warm: Vec<f64>,
     errors: Vec<Errors>,
     /// A hash of each tick's display, to find the tick from which it stops changing.
     hashes: Vec<u64>,
@@ -321,8 +335,6 @@ fn run(cli: &Cli) -> Result<(), String> {
         Size::new(640, 360).expect("valid")
     });
     let ticks = cli.ticks.unwrap_or(if cli.quick { 16 } else { 48 });
-    std::fs::create_dir_all(&cli.out)
-        .map_err(|e| format!("cannot create {}: {e}", cli.out.display()))?;
     let mut methods = methods(size);
     let timed_names = ["time 1/2 of n=1 auto", "time 1/4 of n=1 auto"];
     for name in &cli.methods {
@@ -338,6 +350,8 @@ fn run(cli: &Cli) -> Result<(), String> {
         cli.methods.is_empty() || name == "full redraw" || cli.methods.iter().any(|m| m == name)
     };
     methods.retain(|m| wanted(m.name));
+    std::fs::create_dir_all(&cli.out)
+        .map_err(|e| format!("cannot create {}: {e}", cli.out.display()))?;
     let chosen: Vec<&str> = if cli.scenes.is_empty() {
         SCENES.iter().copied().filter(|&s| s != "drag").collect()
     } else {
@@ -348,7 +362,11 @@ fn run(cli: &Cli) -> Result<(), String> {
             .collect()
     };
     let timed_count = timed_names.iter().filter(|n| wanted(n)).count() as u64;
-    let total = chosen.len() as u64 * (methods.len() as u64 + timed_count) * u64::from(ticks);
+    let warm = cli.warm;
+    // drag-stops stops halfway through the measured ticks.
+    let stop = f64::from(warm + ticks / 2);
+    let total =
+        chosen.len() as u64 * (methods.len() as u64 + timed_count) * u64::from(warm + ticks);
     let bar = indicatif::ProgressBar::new(total).with_style(
         indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} ticks {msg}")
             .expect("a valid template"),
@@ -359,20 +377,25 @@ fn run(cli: &Cli) -> Result<(), String> {
     let mut stop_curves: Vec<(String, Vec<f64>)> = Vec::new();
     for &scene_name in &chosen {
         bar.set_message(scene_name);
-        // R(t): the sharp full render at each tick time, once per scene.
-        let mut reference_scene = scene(scene_name, ticks, true);
+        // R(t): the sharp full render at each tick time, once per scene. The scene runs
+        // through the warm-up's times too: an egui UI keeps state from frame to frame.
+        let mut reference_scene = scene(scene_name, stop, true);
         let background = reference_scene.background();
+        let full = Settings::default().with_background(background);
+        for t in 0..warm {
+            scenes::reference(reference_scene.as_mut(), size, full, f64::from(t));
+        }
         let references: Vec<RgbaImage> = (0..ticks)
             .map(|t| {
-                let full = Settings::default().with_background(background);
-                let d = scenes::reference(reference_scene.as_mut(), size, full, f64::from(t));
+                let time = f64::from(warm + t);
+                let d = scenes::reference(reference_scene.as_mut(), size, full, time);
                 RgbaImage::from_display(&d)
             })
             .collect();
         // Time budgets, a share of what this scene's full redraw takes here (timed over
         // its ticks first): at the same time per tick as a fixed grid, which is more exact?
         let full_ms = {
-            let mut s = scene(scene_name, ticks, true);
+            let mut s = scene(scene_name, stop, true);
             let settings = Settings::new(Grid::FULL).with_background(s.background());
             let mut c = Compositor::new(size, settings);
             let mut ms: Vec<f64> = (0..ticks.min(16))
@@ -413,7 +436,7 @@ fn run(cli: &Cli) -> Result<(), String> {
         let mut states: Vec<(Compositor, Box<dyn Scene>)> = chosen
             .iter()
             .map(|m| {
-                let s = scene(scene_name, ticks, !m.no_aa);
+                let s = scene(scene_name, stop, !m.no_aa);
                 let settings = m.settings.with_background(s.background());
                 (Compositor::new(size, settings), s)
             })
@@ -422,12 +445,23 @@ fn run(cli: &Cli) -> Result<(), String> {
             .iter()
             .map(|_| Run {
                 millis: Vec::new(),
+                warm: Vec::new(),
                 errors: Vec::new(),
                 hashes: Vec::new(),
                 exact: Vec::new(),
                 grids: Vec::new(),
             })
             .collect();
+        // The warm-up: every method runs the same first ticks, untimed.
+        for (compositor, s) in &mut states {
+            for t in 0..warm {
+                if t > 0 {
+                    s.damage(size, f64::from(t - 1), f64::from(t));
+                }
+                scenes::tick(compositor, s.as_mut());
+                bar.inc(1);
+            }
+        }
         // B(t): the mean of the full renders at the last four tick times, the motion blur of
         // the paper's 2x2 grid: one target for every method, full redraw included.
         let blurs: Vec<RgbaImage> = (0..ticks as usize)
@@ -445,6 +479,13 @@ fn run(cli: &Cli) -> Result<(), String> {
             for (k, (compositor, s)) in states.iter_mut().enumerate() {
                 for t in block * BLOCK..((block + 1) * BLOCK).min(ticks) {
                     let grid = compositor.settings().grid().n();
+                    // The scene's own work for this tick (an egui frame: layout, tessellation,
+                    // preparation) is done before the timing, as the budget does not cover it:
+                    // the timing is the renderer's alone.
+                    let now = f64::from(warm + t);
+                    if now > 0.0 {
+                        s.damage(size, now - 1.0, now);
+                    }
                     let start = Instant::now();
                     scenes::tick(compositor, s.as_mut());
                     let ms = start.elapsed().as_secs_f64() * 1e3;
@@ -462,6 +503,9 @@ fn run(cli: &Cli) -> Result<(), String> {
                     };
                     let run = &mut runs[k];
                     run.millis.push(ms);
+                    if t > block * BLOCK {
+                        run.warm.push(ms);
+                    }
                     run.errors.push(e);
                     run.hashes.push(hash(display.data()));
                     run.exact.push(display.data() == r.data());
@@ -479,7 +523,7 @@ fn run(cli: &Cli) -> Result<(), String> {
                 }
             }
         }
-        let full_ms = cli::median(&runs[0].millis);
+        let full_ms = cli::median(&runs[0].warm);
         // Errors while moving, after the first ticks (whose displays still show the fill and
         // whose B(t) reaches before tick 0).
         let moving = match scene_name {
@@ -499,13 +543,13 @@ fn run(cli: &Cli) -> Result<(), String> {
         let _ = writeln!(table, "|---|---|---|---|---|---|---|---|---|---|---|---|");
         for (k, m) in chosen.iter().enumerate() {
             let run = &runs[k];
-            let ms = cli::median(&run.millis);
+            let ms = cli::median(&run.warm);
             let errs = &run.errors[moving.clone()];
             let psnr_r = mean_of(errs.iter().map(|e| finite_psnr(e.psnr_r)));
             let flip_r = mean_of(errs.iter().map(|e| f64::from(e.flip_r)));
             let psnr_b = mean_of(errs.iter().map(|e| finite_psnr(e.psnr_b)));
             let flip_b = mean_of(errs.iter().map(|e| f64::from(e.flip_b)));
-            let p95 = quantile(&run.millis, 0.95);
+            let p95 = quantile(&run.warm, 0.95);
             // The first tick from which the display no longer changes, and from which it
             // equals full redraw, if any.
             let h = &run.hashes;
@@ -572,9 +616,12 @@ fn run(cli: &Cli) -> Result<(), String> {
                         && !f.settings.damage_tracking()
                         && matches!(f.settings.variant(), Variant::Regular)
                         && !f.no_aa
-                        && cli::median(&r.millis) <= budget_ms
+                        && quantile(&r.warm, 0.95) <= KEEPS * budget_ms
                 })
-                .map(|(f, r)| format!("{} {:.1} dB", f.name, psnr(r)))
+                .map(|(f, r)| {
+                    let p95 = quantile(&r.warm, 0.95);
+                    format!("{} {:.1} dB (p95 {p95:.2} ms)", f.name, psnr(r))
+                })
                 .collect();
             let grids: Vec<String> = (1..=4)
                 .filter_map(|n| {
@@ -584,11 +631,11 @@ fn run(cli: &Cli) -> Result<(), String> {
                 .collect();
             let _ = writeln!(
                 table,
-                "\n{} ({}): budget {budget_ms:.2} ms, p95 tick {:.2} ms ({:.2} of the budget), PSNR vs R {:.1} dB; the fixed grids whose median tick keeps the budget: {}",
+                "\n{} ({}): budget {budget_ms:.2} ms, p95 tick {:.2} ms ({:.2} of the budget), PSNR vs R {:.1} dB; the fixed grids that keep the budget too (p95 at most {KEEPS} of it): {}",
                 m.name,
                 grids.join(", "),
-                quantile(&run.millis, 0.95),
-                quantile(&run.millis, 0.95) / budget_ms,
+                quantile(&run.warm, 0.95),
+                quantile(&run.warm, 0.95) / budget_ms,
                 psnr(run),
                 if keeping.is_empty() {
                     "none".to_string()
@@ -604,7 +651,10 @@ fn run(cli: &Cli) -> Result<(), String> {
          at the tick's time, B = the mean of the full renders at the last 4 tick times (the \
          accumulation-buffer motion blur of the paper's 2x2 grid, one target for every method). \
          Errors are means over the ticks the scene moves, from tick 4 (drag-stops stops halfway); still/exact from = the first tick from which \
-         the display stops changing / equals full redraw.\n",
+         the display stops changing / equals full redraw. Methods alternate in blocks of 8 \
+         ticks; tick times (median, p95) leave out each block's first tick, whose buffers the \
+         other methods pushed out of the caches, and an egui scene's own frame (layout, \
+         tessellation), run before each timed tick.\n",
         size.width(),
         size.height()
     );

@@ -143,8 +143,9 @@ impl EguiScene {
         self.frame.as_ref().map_or(&[], |f| &f.primitives)
     }
 
-    /// Scripted input at `time` (ticks): the pointer grabs a window's title bar and drags it
-    /// around a circle, letting go and grabbing again every 120 ticks.
+    /// Scripted input at `time` (ticks): the pointer grabs the Widget Gallery's title bar and
+    /// drags it around a circle, letting go after 110 ticks and grabbing it again where it
+    /// is at the next multiple of 120.
     fn events(&mut self, time: f64, size: (u32, u32)) -> Vec<egui::Event> {
         if self.ui != EguiUi::Drag {
             return Vec::new();
@@ -173,6 +174,10 @@ impl EguiScene {
                 modifiers: egui::Modifiers::NONE,
             });
             self.pointer_down = want_down;
+        }
+        if !want_down {
+            // Let go: the next grab finds the title bar where the window is now.
+            self.grab = None;
         }
         events
     }

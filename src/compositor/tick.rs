@@ -89,6 +89,7 @@ impl Compositor {
                         phase_pixels: phase,
                         phase_calls: 1,
                     };
+                    // The mean prediction: the margin is for what the budget takes besides.
                     costs.predict(&cost).map(|s| s / most.as_secs_f64())
                 }
             }
@@ -134,16 +135,21 @@ impl Compositor {
             _ => PainterCost::default(),
         };
         // A time budget that has seen no full-resolution render for a while takes one tile
-        // (if the phases fit): a cost once measured too high is measured again.
+        // (if the phases fit): a cost once measured too high is measured again. Until one
+        // has been measured, it takes one tile at most: a display pixel at full resolution
+        // may cost many times a phase pixel.
         let probe = self.since_full >= self.probe_after;
         let one_tile = u64::from(crate::tiles::TILE_SIDE).pow(2);
+        let full_known = costs.full.rates().is_some();
         let fits = |cost: &Cost| match budget {
             Some(Budget::Pixels(most)) => cost.full_pixels + cost.phase_pixels <= most,
             Some(Budget::Time(most)) => {
-                let most = most.as_secs_f64();
+                // Room for the machine's noise lately (see `PainterCost::margin`).
+                let most = most.as_secs_f64() / costs.margin();
                 let fits = |s: Option<f64>| s.is_some_and(|s| s <= most);
-                fits(costs.predict(cost))
-                    || (probe && cost.full_pixels <= one_tile && fits(costs.predict_phases(cost)))
+                let small = cost.full_pixels <= one_tile;
+                (fits(costs.predict(cost)) && (full_known || small))
+                    || (probe && small && fits(costs.predict_phases(cost)))
             }
             None => false,
         };
@@ -320,6 +326,17 @@ impl Compositor {
             calls += 1;
         }
         let costs = self.costs.of(painter);
+        // How far the tick ran over what these fits predict for what it painted.
+        let painted = Cost {
+            full_pixels: full.pixels,
+            full_calls: full.boxes,
+            phase_pixels: pixels,
+            phase_calls: calls,
+        };
+        let warm = costs.phase.is_warm() && (full.boxes == 0 || costs.full.is_warm());
+        if let (true, Some(predicted)) = (warm, costs.predict(&painted)) {
+            costs.observe_spread(predicted, (phases + full.time).as_secs_f64());
+        }
         costs.phase.observe(pixels, calls, phases.as_secs_f64());
         let (pixels_full, boxes) = (full.pixels, full.boxes);
         costs

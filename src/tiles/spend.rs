@@ -112,6 +112,9 @@ impl Tiles {
         }
         // Every owing tile in what is painted comes with it (today's plan as it is when the
         // budget takes nothing).
+        if taken.is_some() {
+            self.budget_took_at = Some(self.now.saturating_sub(1));
+        }
         if let Some((c0, c1, r0, r1)) = taken.map(|b| painted(b).0) {
             for &i in &candidates {
                 let (col, row) = (i % self.cols, i / self.cols);

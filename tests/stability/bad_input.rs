@@ -647,6 +647,13 @@ fn budget_flags_are_checked_and_a_budget_renders() {
     assert_eq!(code, Some(1), "--threads on egui: {stderr}");
     assert!(stderr.contains("does not record"), "{stderr}");
     assert!(stdout.is_empty(), "measured before refusing: {stdout}");
+    // accuracy_cost names its methods when given one it does not have.
+    let (code, _, stderr) = run_example("accuracy_cost", &["--quick", "--method", "n=5"]);
+    assert_eq!(code, Some(1), "an unknown method: {stderr}");
+    assert!(
+        stderr.contains("\"n=5\" is not a method") && stderr.contains("time 1/2 of n=1 auto"),
+        "{stderr}"
+    );
     // A pixel budget as large as the display renders full redraw from the first tick, and
     // the automatic grid with a budget renders too.
     for grid in ["2", "auto"] {
