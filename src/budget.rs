@@ -13,7 +13,14 @@ use std::time::Duration;
 /// shows; where nothing beyond the phase fits, it is the plain method at the grid. The order
 /// in which tiles are taken when the budget runs short is what a person looks at first: the
 /// tiles damaged most recently (where things move now), then those that owe the most phases
-/// (the stalest pixels), then those that owe only their refinement.
+/// (the stalest pixels), then those that owe only their refinement. While the budget takes
+/// tiles, it pays for refinement this way, and the refinement that today's method does after
+/// 32 ticks of waiting while something moves (up to half a full redraw in one tick) waits
+/// four times as long; a budget too small to take anything refines as no budget does.
+///
+/// A time budget plans with room for the machine's noise: a plan must fit the budget with its
+/// prediction multiplied by 1 + 1.645 standard deviations of how far recent ticks ran over
+/// theirs, so that about one tick in twenty runs over.
 ///
 /// A budget of zero is the same as none.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
