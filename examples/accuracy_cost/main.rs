@@ -5,8 +5,9 @@
 //!
 //! cargo run --release --all-features --example accuracy_cost
 //! cargo run --release --all-features --example accuracy_cost -- --quick   (seconds, for CI)
-//! cargo run --release --all-features --example accuracy_cost -- --size 3840x2160 --no-flip \
-//!     --scene drag --method "full redraw" --method n=2 --method n=4 --method "time 1/2 of n=1 auto"
+//! cargo run --release --all-features --example accuracy_cost -- --size 3840x2160 --warm 90 \
+//!     --no-flip --scene drag --method "full redraw" --method n=2 --method n=4 \
+//!     --method "time 1/2 of n=1 auto"
 
 use std::fmt::Write as _;
 use std::io::Write as _;
