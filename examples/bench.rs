@@ -75,14 +75,6 @@ struct Cli {
     budget: cli::BudgetArgs,
 }
 
-/// The `q` quantile of `times` in milliseconds (the one at or above it).
-fn percentile_ms(times: &[Duration], q: f64) -> f64 {
-    let mut ms: Vec<f64> = times.iter().map(|t| t.as_secs_f64() * 1e3).collect();
-    ms.sort_by(f64::total_cmp);
-    let at = ((ms.len() as f64 * q).ceil() as usize).clamp(1, ms.len()) - 1;
-    ms[at]
-}
-
 /// Ticks timed in a row per method and round.
 const BLOCK: u32 = 8;
 /// Ticks run before those of a block are timed (to bring the method's buffers in).
@@ -246,7 +238,8 @@ fn run(cli: &Cli) -> Result<(), String> {
         let c = compositors.last().expect("the budget's row");
         let k = compositors.len() - 1;
         let tick = cli::median_ms(&ticks[k]);
-        let p95 = percentile_ms(&ticks[k], 0.95);
+        let ms: Vec<f64> = ticks[k].iter().map(|t| t.as_secs_f64() * 1e3).collect();
+        let p95 = cli::quantile(&ms, 0.95);
         let settings = c.settings();
         let budget = settings.budget().expect("a budget");
         let grid = match settings.auto_grid() {
@@ -470,31 +463,12 @@ fn damage_table(cli: &Cli, scene: &mut dyn scenes::Scene, size: Size) -> Result<
     Ok(())
 }
 
-/// The scene held at one time, reporting no damage.
-struct Still<'a> {
-    scene: &'a mut dyn scenes::Scene,
-    time: f64,
-}
-
-impl scenes::Scene for Still<'_> {
-    fn paint(&mut self, target: &mut frameless::PhaseTarget, _time: f64) {
-        self.scene.paint(target, self.time);
-    }
-
-    fn record(&mut self, size: Size, _time: f64) -> Option<frameless::Recording<'_>> {
-        self.scene.record(size, self.time)
-    }
-
-    fn background(&self) -> [u8; 4] {
-        self.scene.background()
-    }
-
-    fn capabilities(&self) -> frameless::Capabilities {
-        self.scene.capabilities()
-    }
-
-    fn damage(&mut self, _size: Size, _from: f64, _to: f64) -> frameless::Damage {
-        frameless::Damage::none()
+/// One tick of `scene`, its damage found by comparing recordings when `found`, else as the
+/// scene reports it.
+fn tick_damage(c: &mut Compositor, scene: &mut dyn Scene, found: bool) -> frameless::TickReport {
+    match found {
+        true => scenes::tick_auto(c, scene),
+        false => scenes::tick(c, scene),
     }
 }
 
@@ -505,7 +479,8 @@ const STILL_TICKS: u32 = 50;
 /// says nothing changed) and with found damage (recording the scene and comparing it with the
 /// last tick's), against a full redraw of the same frame: rounds alternate the methods.
 fn still_table(cli: &Cli, scene: &mut dyn scenes::Scene, size: Size) -> Result<(), String> {
-    let mut still = Still { scene, time: 0.0 };
+    // The scene held at its first frame, reporting no damage.
+    let mut still = scenes::StopsAt { scene, stop: 0.0 };
     let calls = still.record(size, 0.0).map(|r| r.len());
     let settings = Settings::new(Grid::N2).with_background(still.background());
     let mut methods: Vec<(&str, bool, Compositor)> = vec![(
@@ -520,14 +495,10 @@ fn still_table(cli: &Cli, scene: &mut dyn scenes::Scene, size: Size) -> Result<(
             Compositor::new(size, settings.with_damage_tracking(true)),
         ));
     }
-    let tick = |c: &mut Compositor, still: &mut Still, found: bool| match found {
-        true => scenes::tick_auto(c, still),
-        false => scenes::tick(c, still),
-    };
     for (name, found, c) in &mut methods {
         let mut ticks = 0;
         while !c.is_settled() {
-            tick(c, &mut still, *found);
+            tick_damage(c, &mut still, *found);
             ticks += 1;
             if ticks > 64 {
                 return Err(format!(
@@ -547,7 +518,7 @@ fn still_table(cli: &Cli, scene: &mut dyn scenes::Scene, size: Size) -> Result<(
         for (k, (name, found, c)) in methods.iter_mut().enumerate() {
             let start = Instant::now();
             for _ in 0..STILL_TICKS {
-                let report = tick(c, &mut still, *found);
+                let report = tick_damage(c, &mut still, *found);
                 if !report.is_idle() {
                     return Err(format!("{name}: a still tick painted: {report:?}"));
                 }
@@ -701,13 +672,9 @@ fn time_methods(
     let mut refining: Vec<Vec<Duration>> = vec![Vec::new(); methods.len()];
     let mut painted = vec![0u64; methods.len()];
     // Warm up past the first fill and the first convergence.
-    let tick = |c: &mut Compositor, scene: &mut dyn scenes::Scene, found: bool| match found {
-        true => scenes::tick_auto(c, scene),
-        false => scenes::tick(c, scene),
-    };
     for (k, (c, scene)) in compositors.iter_mut().enumerate() {
         for _ in 0..2 * BLOCK {
-            tick(c, scene.as_mut(), methods[k].found_damage);
+            tick_damage(c, scene.as_mut(), methods[k].found_damage);
         }
     }
     let rounds = cli.samples.div_ceil(BLOCK);
@@ -721,7 +688,7 @@ fn time_methods(
                     scene.damage(size, now - 1.0, now);
                 }
                 let start = Instant::now();
-                let report = tick(c, scene.as_mut(), methods[k].found_damage);
+                let report = tick_damage(c, scene.as_mut(), methods[k].found_damage);
                 let elapsed = start.elapsed();
                 black_box(c.display().pixels()[0]);
                 times[k].push(elapsed);

@@ -20,7 +20,7 @@ use std::time::Duration;
 ///
 /// A time budget plans with room for the machine's noise: a plan must fit the budget with its
 /// prediction multiplied by 1 + 1.645 standard deviations of how far recent ticks ran over
-/// theirs, so that about one tick in twenty runs over.
+/// theirs, aiming at one tick in twenty over the budget (a spread assumed symmetric).
 ///
 /// A budget of zero is the same as none.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]

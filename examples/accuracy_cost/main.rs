@@ -88,29 +88,6 @@ const KEEPS: f64 = 1.2;
 /// B(t) averages the full renders of this many tick times: the 2x2 grid's `n^2`.
 const BLUR_TICKS: usize = 4;
 
-/// A scene that stops moving at `stop`: the scene's own picture and damage up to then, still
-/// afterwards.
-struct StopsAt {
-    inner: Box<dyn Scene>,
-    stop: f64,
-}
-
-impl Scene for StopsAt {
-    fn paint(&mut self, target: &mut frameless::PhaseTarget, time: f64) {
-        self.inner.paint(target, time.min(self.stop));
-    }
-    fn background(&self) -> [u8; 4] {
-        self.inner.background()
-    }
-    fn damage(&mut self, size: Size, from: f64, to: f64) -> frameless::Damage {
-        let (from, to) = (from.min(self.stop), to.min(self.stop));
-        if from == to {
-            return frameless::Damage::none();
-        }
-        self.inner.damage(size, from, to)
-    }
-}
-
 /// An SVG illustration drifting across the display.
 const ILLUSTRATION: &str = r##"<svg xmlns="http://www.w3.org/2000/svg" width="640" height="360">
   <defs>
@@ -144,8 +121,8 @@ fn scene(name: &str, stop: f64, anti_alias: bool) -> Box<dyn Scene> {
                 .expect("the illustration parses"),
         ),
         "drag" => scenes::builtin("drag", options).expect("built in"),
-        "drag-stops" => Box::new(StopsAt {
-            inner: scenes::builtin("drag", options).expect("built in"),
+        "drag-stops" => Box::new(scenes::StopsAt {
+            scene: scenes::builtin("drag", options).expect("built in"),
             stop,
         }),
         _ => unreachable!("no scene {name}"),
@@ -296,23 +273,12 @@ struct Run {
     grids: Vec<u32>,
 }
 
-/// The `q` quantile of `values` (the one at or above it).
-fn quantile(values: &[f64], q: f64) -> f64 {
-    let mut v = values.to_vec();
-    v.sort_by(f64::total_cmp);
-    let at = ((v.len() as f64 * q).ceil() as usize).clamp(1, v.len()) - 1;
-    v[at]
-}
-
-/// A hash of a display's bytes (FNV-1a over 64-bit words), to tell whether it changed.
+/// A hash of a display's bytes, to tell whether it changed.
 fn hash(data: &[u8]) -> u64 {
-    let mut h = 0xcbf2_9ce4_8422_2325u64;
-    for chunk in data.chunks(8) {
-        let mut word = [0u8; 8];
-        word[..chunk.len()].copy_from_slice(chunk);
-        h = (h ^ u64::from_le_bytes(word)).wrapping_mul(0x0000_0100_0000_01b3);
-    }
-    h
+    use std::hash::{Hash, Hasher};
+    let mut h = std::collections::hash_map::DefaultHasher::new();
+    data.hash(&mut h);
+    h.finish()
 }
 
 fn mean_of(v: impl Iterator<Item = f64>) -> f64 {
@@ -550,7 +516,7 @@ fn run(cli: &Cli) -> Result<(), String> {
             let flip_r = mean_of(errs.iter().map(|e| f64::from(e.flip_r)));
             let psnr_b = mean_of(errs.iter().map(|e| finite_psnr(e.psnr_b)));
             let flip_b = mean_of(errs.iter().map(|e| f64::from(e.flip_b)));
-            let p95 = quantile(&run.warm, 0.95);
+            let p95 = cli::quantile(&run.warm, 0.95);
             // The first tick from which the display no longer changes, and from which it
             // equals full redraw, if any.
             let h = &run.hashes;
@@ -617,10 +583,10 @@ fn run(cli: &Cli) -> Result<(), String> {
                         && !f.settings.damage_tracking()
                         && matches!(f.settings.variant(), Variant::Regular)
                         && !f.no_aa
-                        && quantile(&r.warm, 0.95) <= KEEPS * budget_ms
+                        && cli::quantile(&r.warm, 0.95) <= KEEPS * budget_ms
                 })
                 .map(|(f, r)| {
-                    let p95 = quantile(&r.warm, 0.95);
+                    let p95 = cli::quantile(&r.warm, 0.95);
                     format!("{} {:.1} dB (p95 {p95:.2} ms)", f.name, psnr(r))
                 })
                 .collect();
@@ -635,8 +601,8 @@ fn run(cli: &Cli) -> Result<(), String> {
                 "\n{} ({}): budget {budget_ms:.2} ms, p95 tick {:.2} ms ({:.2} of the budget), PSNR vs R {:.1} dB; the fixed grids that keep the budget too (p95 at most {KEEPS} of it): {}",
                 m.name,
                 grids.join(", "),
-                quantile(&run.warm, 0.95),
-                quantile(&run.warm, 0.95) / budget_ms,
+                cli::quantile(&run.warm, 0.95),
+                cli::quantile(&run.warm, 0.95) / budget_ms,
                 psnr(run),
                 if keeping.is_empty() {
                     "none".to_string()

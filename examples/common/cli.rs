@@ -77,6 +77,15 @@ pub fn median(values: &[f64]) -> f64 {
     sorted[sorted.len() / 2]
 }
 
+/// The `q` quantile of `values`, `0 < q <= 1` (the one at or above it: the 95th percentile
+/// of 20 values is the largest).
+pub fn quantile(values: &[f64], q: f64) -> f64 {
+    let mut sorted = values.to_vec();
+    sorted.sort_by(f64::total_cmp);
+    let at = ((sorted.len() as f64 * q).ceil() as usize).clamp(1, sorted.len()) - 1;
+    sorted[at]
+}
+
 /// `a / b` in words: "2.00x faster" when `b` took less time than `a`, "1.25x slower" when more.
 pub fn speed_ratio(a_ms: f64, b_ms: f64) -> String {
     if b_ms <= a_ms {

@@ -57,6 +57,78 @@ pub trait Scene {
     }
 }
 
+/// A boxed scene is a scene.
+impl<S: Scene + ?Sized> Scene for Box<S> {
+    fn paint(&mut self, target: &mut PhaseTarget, time: f64) {
+        (**self).paint(target, time);
+    }
+    fn record(&mut self, size: Size, time: f64) -> Option<Recording<'_>> {
+        (**self).record(size, time)
+    }
+    fn background(&self) -> [u8; 4] {
+        (**self).background()
+    }
+    fn capabilities(&self) -> crate::Capabilities {
+        (**self).capabilities()
+    }
+    fn damage(&mut self, size: Size, from: f64, to: f64) -> Damage {
+        (**self).damage(size, from, to)
+    }
+}
+
+/// A borrowed scene is a scene.
+impl<S: Scene + ?Sized> Scene for &mut S {
+    fn paint(&mut self, target: &mut PhaseTarget, time: f64) {
+        (**self).paint(target, time);
+    }
+    fn record(&mut self, size: Size, time: f64) -> Option<Recording<'_>> {
+        (**self).record(size, time)
+    }
+    fn background(&self) -> [u8; 4] {
+        (**self).background()
+    }
+    fn capabilities(&self) -> crate::Capabilities {
+        (**self).capabilities()
+    }
+    fn damage(&mut self, size: Size, from: f64, to: f64) -> Damage {
+        (**self).damage(size, from, to)
+    }
+}
+
+/// `scene` as it is up to time `stop`, and held there after: its picture at `stop`, and no
+/// damage once both ends of a step are at or past it. `StopsAt { scene, stop: 0.0 }` is the
+/// scene held still at its first frame; a scene that moves and then stops tests that the
+/// display settles.
+#[derive(Clone, Debug)]
+pub struct StopsAt<S> {
+    /// The scene.
+    pub scene: S,
+    /// The time from which it stands still.
+    pub stop: f64,
+}
+
+impl<S: Scene> Scene for StopsAt<S> {
+    fn paint(&mut self, target: &mut PhaseTarget, time: f64) {
+        self.scene.paint(target, time.min(self.stop));
+    }
+    fn record(&mut self, size: Size, time: f64) -> Option<Recording<'_>> {
+        self.scene.record(size, time.min(self.stop))
+    }
+    fn background(&self) -> [u8; 4] {
+        self.scene.background()
+    }
+    fn capabilities(&self) -> crate::Capabilities {
+        self.scene.capabilities()
+    }
+    fn damage(&mut self, size: Size, from: f64, to: f64) -> Damage {
+        let (from, to) = (from.min(self.stop), to.min(self.stop));
+        if from == to {
+            return Damage::none();
+        }
+        self.scene.damage(size, from, to)
+    }
+}
+
 /// Runs one tick of `compositor` with `scene` at the tick's own time. With damage tracking,
 /// the scene's own damage since the previous tick is reported first.
 pub fn tick(compositor: &mut Compositor, scene: &mut dyn Scene) -> TickReport {

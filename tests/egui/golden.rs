@@ -149,39 +149,14 @@ fn the_widget_gallery_matches_its_golden_screenshot() {
     assert_matches_golden(&image2, "egui-widget-gallery.png");
 }
 
-/// The drag scene held still from `from` on: the pointer let go, nothing moves after.
-struct HeldFrom {
-    scene: EguiScene,
-    from: f64,
-}
-
-impl Scene for HeldFrom {
-    fn paint(&mut self, target: &mut frameless::PhaseTarget, time: f64) {
-        self.scene.paint(target, time.min(self.from));
-    }
-    fn background(&self) -> [u8; 4] {
-        self.scene.background()
-    }
-    fn capabilities(&self) -> frameless::Capabilities {
-        self.scene.capabilities()
-    }
-    fn damage(&mut self, size: Size, from: f64, to: f64) -> frameless::Damage {
-        let (from, to) = (from.min(self.from), to.min(self.from));
-        if from == to {
-            return frameless::Damage::none();
-        }
-        self.scene.damage(size, from, to)
-    }
-}
-
 #[test]
 fn dragged_windows_blur_while_moving_and_converge_once_let_go() {
     let size = Size::new(800, 500).unwrap();
     // The pointer lets go at tick 110 and the scene is held there (the pointer would go on
     // moving, and egui animates what it hovers).
-    let mut scene = HeldFrom {
+    let mut scene = scenes::StopsAt {
         scene: EguiScene::new(EguiUi::Drag),
-        from: 111.0,
+        stop: 111.0,
     };
     let mut c = Compositor::new(size, settings(2, &scene));
     let mut moving_diff = 0;
