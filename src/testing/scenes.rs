@@ -57,43 +57,30 @@ pub trait Scene {
     }
 }
 
-/// A boxed scene is a scene.
-impl<S: Scene + ?Sized> Scene for Box<S> {
-    fn paint(&mut self, target: &mut PhaseTarget, time: f64) {
-        (**self).paint(target, time);
-    }
-    fn record(&mut self, size: Size, time: f64) -> Option<Recording<'_>> {
-        (**self).record(size, time)
-    }
-    fn background(&self) -> [u8; 4] {
-        (**self).background()
-    }
-    fn capabilities(&self) -> crate::Capabilities {
-        (**self).capabilities()
-    }
-    fn damage(&mut self, size: Size, from: f64, to: f64) -> Damage {
-        (**self).damage(size, from, to)
-    }
+/// A scene behind a pointer is a scene: a boxed one, a borrowed one.
+macro_rules! forward_scene {
+    ($($pointer:ty),*) => {$(
+        impl<S: Scene + ?Sized> Scene for $pointer {
+            fn paint(&mut self, target: &mut PhaseTarget, time: f64) {
+                (**self).paint(target, time);
+            }
+            fn record(&mut self, size: Size, time: f64) -> Option<Recording<'_>> {
+                (**self).record(size, time)
+            }
+            fn background(&self) -> [u8; 4] {
+                (**self).background()
+            }
+            fn capabilities(&self) -> crate::Capabilities {
+                (**self).capabilities()
+            }
+            fn damage(&mut self, size: Size, from: f64, to: f64) -> Damage {
+                (**self).damage(size, from, to)
+            }
+        }
+    )*};
 }
 
-/// A borrowed scene is a scene.
-impl<S: Scene + ?Sized> Scene for &mut S {
-    fn paint(&mut self, target: &mut PhaseTarget, time: f64) {
-        (**self).paint(target, time);
-    }
-    fn record(&mut self, size: Size, time: f64) -> Option<Recording<'_>> {
-        (**self).record(size, time)
-    }
-    fn background(&self) -> [u8; 4] {
-        (**self).background()
-    }
-    fn capabilities(&self) -> crate::Capabilities {
-        (**self).capabilities()
-    }
-    fn damage(&mut self, size: Size, from: f64, to: f64) -> Damage {
-        (**self).damage(size, from, to)
-    }
-}
+forward_scene!(Box<S>, &mut S);
 
 /// `scene` as it is up to time `stop`, and held there after: its picture at `stop`, and no
 /// damage once both ends of a step are at or past it. `StopsAt { scene, stop: 0.0 }` is the
