@@ -436,6 +436,9 @@ fn damage_table(cli: &Cli, scene: &mut dyn scenes::Scene, size: Size) -> Result<
         let plain = Settings::new(grid).with_background(background);
         if n == 1 {
             methods.push(Method::new("full redraw (n=1)".to_string(), plain));
+            // What a window runs at n = 1: only the damaged tiles, at full resolution.
+            let tracked = plain.with_damage_tracking(true);
+            methods.push(Method::new("n=1 + damage".to_string(), tracked));
             continue;
         }
         methods.push(Method::new(format!("frameless n={n}"), plain));

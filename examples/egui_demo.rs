@@ -41,6 +41,10 @@ struct Cli {
     /// `unlimited`, or a rate in Hz.
     #[arg(long, default_value = "display", value_parser = window_exit::parse_tick_rate)]
     tick_rate: frameless::window::TickRate,
+    /// Where a redraw's work runs: `when-long` (on rayon's pool after a redraw of 4 ms or
+    /// more, else on the window's thread), `always` (on the pool) or `never`.
+    #[arg(long, default_value = "when-long", value_parser = window_exit::parse_parallel)]
+    parallel: frameless::window::Parallel,
     /// What to show: `demo` (egui_demo_lib's demo windows) or `lone` (one small window with a
     /// label and a button: an app whose own work is small, for measuring the runner).
     #[arg(long, default_value = "demo", value_parser = ["demo", "lone"])]
@@ -72,6 +76,7 @@ fn main() -> ExitCode {
         size: (f64::from(cli.size.width()), f64::from(cli.size.height())),
         exit_after: cli.seconds,
         tick_rate: cli.tick_rate,
+        parallel: cli.parallel,
         decorations: !cli.no_decorations,
         ..WindowOptions::default()
     };

@@ -35,15 +35,62 @@ const MIN_COPY_PIXELS: usize = 512 * 1024;
 const MAX_ROWS: usize = 128;
 
 /// The threads work is spread over: rayon's current pool (the global one, or the one a
-/// caller's `ThreadPool::install` runs in); 1 without the `parallel` feature.
+/// caller's `ThreadPool::install` runs in); 1 without the `parallel` feature or inside
+/// [`on_calling_thread`].
 pub(crate) fn threads() -> usize {
     #[cfg(feature = "parallel")]
     {
-        rayon::current_num_threads()
+        if CALLING_THREAD_ONLY.get() {
+            1
+        } else {
+            rayon::current_num_threads()
+        }
     }
     #[cfg(not(feature = "parallel"))]
     {
         1
+    }
+}
+
+#[cfg(feature = "parallel")]
+thread_local! {
+    /// Set inside [`on_calling_thread`]: the thread hands no work to the pool.
+    static CALLING_THREAD_ONLY: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+}
+
+/// Runs `f` with every stage of frameless that it calls (painting, mesh preparation, clear,
+/// resolve, present) done on the calling thread, whatever rayon's pool holds; the bytes are
+/// the same as on the pool.
+///
+/// For short ticks in a paced window. Handing a tick's work to the pool wakes its threads,
+/// which sleep between ticks 16 ms apart, and they spin a while before sleeping again: for a
+/// tick of a few milliseconds that costs more CPU than it saves, and often saves no time
+/// either. The window runner (`window::run`) does this for ticks whose last one was short
+/// (see `WindowOptions::parallel`); a loop of your own can do the same.
+///
+/// ```
+/// use frameless::{Compositor, Grid, Settings, Size};
+///
+/// let mut compositor = Compositor::new(Size::new(64, 64).unwrap(), Settings::new(Grid::new(2).unwrap()));
+/// let report = frameless::on_calling_thread(|| compositor.tick(|target| target.clear([255, 0, 0, 255])));
+/// assert_eq!(report.painted_pixels, 32 * 32);
+/// ```
+pub fn on_calling_thread<R>(f: impl FnOnce() -> R) -> R {
+    #[cfg(feature = "parallel")]
+    {
+        /// Puts the flag back as it was, also when `f` panics.
+        struct Restore(bool);
+        impl Drop for Restore {
+            fn drop(&mut self) {
+                CALLING_THREAD_ONLY.set(self.0);
+            }
+        }
+        let _restore = Restore(CALLING_THREAD_ONLY.replace(true));
+        f()
+    }
+    #[cfg(not(feature = "parallel"))]
+    {
+        f()
     }
 }
 

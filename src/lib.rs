@@ -115,6 +115,7 @@ pub mod variant;
 #[cfg(feature = "offscreen")]
 pub mod window;
 
+pub use bands::on_calling_thread;
 pub use budget::{AUTO_GRID_PATIENCE, Budget};
 pub use compositor::Compositor;
 pub use damage::Damage;

@@ -27,6 +27,7 @@ pub use offscreen::run_offscreen;
 #[cfg(feature = "window")]
 use pace::{InputClock, Pacer};
 pub use pace::{Latency, TickRate};
+
 #[cfg(feature = "window")]
 use runner::{Runner, window_error};
 
@@ -70,6 +71,56 @@ pub struct WindowOptions {
     /// decorations, winit draws them itself). Offscreen there is no window to decorate, as
     /// there is no title. Default: `true`.
     pub decorations: bool,
+    /// Whether a redraw's work goes to rayon's pool or stays on the runner's thread (the
+    /// same bytes either way). Default: [`Parallel::WhenLong`].
+    pub parallel: Parallel,
+}
+
+/// Whether a window's redraws hand their work (preparing egui's meshes, painting, clearing,
+/// resolving, presenting) to the threads of rayon's pool.
+///
+/// A paced window's pool sleeps between ticks. Waking it for a tick of a few milliseconds
+/// costs more CPU than it saves, and often no time either: in egui's demo dragged at
+/// 1280x800 on two cores, ticks on the pool took as long as on one thread and cost a
+/// quarter more CPU (docs/windows.md has the measurement and its command).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Parallel {
+    /// On the pool when the last redraw that did work spent at least [`PARALLEL_FROM`] in
+    /// frameless (preparing, painting, resolving, presenting), else on the runner's thread
+    /// ([`on_calling_thread`](crate::on_calling_thread)). The first redraw, which paints
+    /// everything, is on the pool.
+    #[default]
+    WhenLong,
+    /// Always on the pool.
+    Always,
+    /// Always on the runner's thread.
+    Never,
+}
+
+/// The work a redraw must have taken, with [`Parallel::WhenLong`], for the next one to go to
+/// the pool: a quarter of a 60 Hz tick interval.
+pub const PARALLEL_FROM: Duration = Duration::from_millis(4);
+
+impl Parallel {
+    /// Whether the next redraw goes to the pool, the last one that did work having spent
+    /// `last` in frameless (`None`: none has yet).
+    pub(crate) fn on_pool(self, last: Option<Duration>) -> bool {
+        match self {
+            Parallel::WhenLong => last.is_none_or(|last| last >= PARALLEL_FROM),
+            Parallel::Always => true,
+            Parallel::Never => false,
+        }
+    }
+
+    /// Runs `redraw` where `self` says, after a last redraw that spent `last` in frameless;
+    /// returns what it returns.
+    pub(crate) fn run<R>(self, last: Option<Duration>, redraw: impl FnOnce() -> R) -> R {
+        if self.on_pool(last) {
+            redraw()
+        } else {
+            crate::on_calling_thread(redraw)
+        }
+    }
 }
 
 impl WindowOptions {
@@ -111,6 +162,7 @@ impl Default for WindowOptions {
             tick_rate: TickRate::Display,
             pixels_per_point: None,
             decorations: true,
+            parallel: Parallel::WhenLong,
         }
     }
 }
@@ -137,6 +189,44 @@ pub struct RunReport {
     pub last_tick: Option<Duration>,
     /// How long input events waited to be shown (empty offscreen, where there is no input).
     pub latency: Latency,
+    /// Where the run's time went, stage by stage (wall time on the runner's thread).
+    pub spent: Spent,
+}
+
+/// The wall time a run spent in each stage of its redraws, summed over the run: what a
+/// window costs besides painting (offscreen, `present` is zero). Divide by
+/// [`RunReport::ticks`] for a mean per tick (egui's frames and ticks need not be as many).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Spent {
+    /// egui frames: the app's UI, egui's layout and tessellation.
+    pub egui: Duration,
+    /// Taking each egui frame into the rasterizer: its textures, meshes (prepared anew or
+    /// moved) and the damage found by comparing them with the last frame's.
+    pub prepare: Duration,
+    /// Painting ([`TickTimes::paint`]).
+    pub paint: Duration,
+    /// Planning, clearing and resolving ([`TickTimes::resolve`]).
+    pub resolve: Duration,
+    /// Copying into the window's buffer and presenting it ([`TickTimes::present`]).
+    pub present: Duration,
+}
+
+impl Spent {
+    /// All the stages together.
+    pub fn total(&self) -> Duration {
+        self.egui + self.prepare + self.paint + self.resolve + self.present
+    }
+
+    /// The stages of frameless's own: all but egui's.
+    pub fn frameless(&self) -> Duration {
+        self.prepare + self.paint + self.resolve + self.present
+    }
+
+    fn add_tick(&mut self, times: &TickTimes) {
+        self.paint += times.paint;
+        self.resolve += times.resolve;
+        self.present += times.present;
+    }
 }
 
 impl RunReport {
@@ -150,6 +240,7 @@ impl RunReport {
             tick_interval: None,
             last_tick: None,
             latency: Latency::default(),
+            spent: Spent::default(),
         }
     }
 
@@ -234,6 +325,7 @@ pub fn run(options: WindowOptions, app: impl WindowApp) -> Result<RunReport, Err
         inputs: InputClock::default(),
         opened: None,
         close_requested: false,
+        last_work: None,
     };
     // The window and what holds its objects are released in `exiting`, while the event loop
     // (which `run_app` consumes) still holds the connection to the display.
@@ -247,5 +339,21 @@ pub fn run(options: WindowOptions, app: impl WindowApp) -> Result<RunReport, Err
     match runner.error {
         Some(e) => Err(e),
         None => Ok(runner.report),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn when_long_goes_to_the_pool_first_and_after_a_long_redraw_only() {
+        let ms = |m| Some(Duration::from_millis(m));
+        assert!(Parallel::WhenLong.on_pool(None));
+        assert!(!Parallel::WhenLong.on_pool(ms(3)));
+        assert!(Parallel::WhenLong.on_pool(PARALLEL_FROM.into()));
+        assert!(Parallel::WhenLong.on_pool(ms(30)));
+        assert!(Parallel::Always.on_pool(ms(0)) && Parallel::Always.on_pool(None));
+        assert!(!Parallel::Never.on_pool(None) && !Parallel::Never.on_pool(ms(30)));
     }
 }

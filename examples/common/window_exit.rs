@@ -1,4 +1,4 @@
-//! What the window examples share (`#[path]`-included): the `--tick-rate` flag, and how a
+//! What the window examples share (`#[path]`-included): the `--tick-rate` and `--parallel` flags, and how a
 //! run ends: print what it did, save the last display if asked, or say in one line why the
 //! window could not run.
 
@@ -18,6 +18,17 @@ pub fn parse_tick_rate(s: &str) -> Result<TickRate, String> {
             .map(TickRate::Hz)
             .ok_or_else(|| format!("'{hz}' is not 'display', 'unlimited' or a rate in Hz"))
             .and_then(|rate| rate.validate().map_err(|e| e.to_string())),
+    }
+}
+
+/// Parses `--parallel`: `when-long` (the default), `always` or `never`.
+pub fn parse_parallel(s: &str) -> Result<frameless::window::Parallel, String> {
+    use frameless::window::Parallel;
+    match s {
+        "when-long" => Ok(Parallel::WhenLong),
+        "always" => Ok(Parallel::Always),
+        "never" => Ok(Parallel::Never),
+        other => Err(format!("'{other}' is not 'when-long', 'always' or 'never'")),
     }
 }
 
@@ -53,6 +64,22 @@ fn rates(report: &RunReport) -> String {
     )
 }
 
+/// The report's time per tick in each stage in one line.
+fn spent(report: &RunReport) -> String {
+    let per_tick = |d: std::time::Duration| d.as_secs_f64() * 1e3 / report.ticks.max(1) as f64;
+    let s = &report.spent;
+    format!(
+        "spent per tick, ms: egui {:.3}, prepare {:.3}, paint {:.3}, resolve {:.3}, present {:.3}, \
+         total {:.3}",
+        per_tick(s.egui),
+        per_tick(s.prepare),
+        per_tick(s.paint),
+        per_tick(s.resolve),
+        per_tick(s.present),
+        per_tick(s.total()),
+    )
+}
+
 /// The exit status of a window run: its report printed and, with `screenshot`, the last
 /// display saved as PNG; with no display, the headless command to run instead.
 pub fn finish(
@@ -66,6 +93,7 @@ pub fn finish(
                 report.ticks, report.egui_frames, report.pixels_presented
             );
             println!("{}", rates(&report));
+            println!("{}", spent(&report));
             if let (Some(path), Some(display)) = (screenshot, &report.display)
                 && let Err(e) = frameless::testing::RgbaImage::from_display(display).save_png(path)
             {

@@ -61,6 +61,10 @@ struct Cli {
     /// (Default: display. A window's flag: --headless runs a 60 Hz clock of its own.)
     #[arg(long, value_parser = window_exit::parse_tick_rate)]
     tick_rate: Option<frameless::window::TickRate>,
+    /// Where a redraw's work runs: `when-long` (on rayon's pool after a redraw of 4 ms or
+    /// more, else on the window's thread), `always` (on the pool) or `never`.
+    #[arg(long, default_value = "when-long", value_parser = window_exit::parse_parallel)]
+    parallel: frameless::window::Parallel,
     /// Save what the window showed last as PNG when it closes.
     #[arg(long)]
     screenshot: Option<std::path::PathBuf>,
@@ -447,6 +451,7 @@ fn main() -> ExitCode {
         exit_after_ticks: cli.ticks,
         exit_after: cli.seconds,
         tick_rate: cli.tick_rate.unwrap_or_default(),
+        parallel: cli.parallel,
         ..WindowOptions::default()
     };
     let result = if cli.headless {

@@ -2,9 +2,11 @@
 //! (the app's and the X server's), ticks and egui frames per second, and input latency, for
 //! a scripted drag in egui's demo (frameless at n = 1, 2, 4 and the automatic grid, against
 //! egui_software_backend's own runner and eframe with glow on Mesa's llvmpipe) and for the
-//! shell's animations (n = 1, 2, 4, auto). One run per row, all in one sitting. "ticks
-//! settled" is the share of the drag's ticks after which the window showed exactly what full
-//! redraw shows.
+//! shell's animations (n = 1, 2, 4, auto); and n = 1 and 2 with every redraw on rayon's pool
+//! (`--parallel=always`) against the default that keeps short redraws on the window's
+//! thread. One run per row, all in one sitting. "ticks settled" is the share of the drag's
+//! ticks after which the window showed exactly what full redraw shows. A second table gives
+//! each frameless row's time per tick by stage, as the app's `RunReport::spent` counts it.
 //!
 //! cargo build --release --all-features --examples
 //! env -u WAYLAND_DISPLAY xvfb-run -a -s "-screen 0 1280x1024x24" cargo run --release --all-features --example window_cost
@@ -71,6 +73,9 @@ struct Row {
     settled: Option<f64>,
     frames: Option<f64>,
     latency: Option<String>,
+    /// The app's own account of a tick's wall time by stage, ms: egui, prepare, paint,
+    /// resolve, present (frameless apps only; over the whole run, start-up included).
+    spent: Option<[f64; 5]>,
 }
 
 fn main() -> ExitCode {
@@ -97,13 +102,19 @@ fn main() -> ExitCode {
         let mut rows = Vec::new();
         if cli.only != "shell" {
             // The fixed grids, then the automatic grid with half the tick interval, then
-            // with a budget below what full redraw takes here.
-            for grid in ["1", "2", "4", "auto", "auto --budget-ms=1"] {
-                let mut args: Vec<String> = format!("--grid={grid}")
-                    .split(' ')
-                    .map(str::to_string)
-                    .collect();
-                args.extend(cli.app_args.iter().cloned());
+            // with a budget below what full redraw takes here; then n = 1 and 2 with every
+            // redraw on rayon's pool, against the default that keeps short ones on the
+            // window's thread.
+            for grid in [
+                "1",
+                "2",
+                "4",
+                "auto",
+                "auto --budget-ms=1",
+                "1 --parallel=always",
+                "2 --parallel=always",
+            ] {
+                let args = app_args(grid, &cli.app_args);
                 let run = format!("egui demo, drag, frameless --grid {grid}");
                 rows.push(drag(
                     &x11,
@@ -146,9 +157,15 @@ fn main() -> ExitCode {
             }
         }
         if cli.only != "drag" {
-            for grid in ["1", "2", "4", "auto"] {
-                let mut args = vec![format!("--grid={grid}")];
-                args.extend(cli.app_args.iter().cloned());
+            for grid in [
+                "1",
+                "2",
+                "4",
+                "auto",
+                "1 --parallel=always",
+                "2 --parallel=always",
+            ] {
+                let args = app_args(grid, &cli.app_args);
                 let run = format!("shell, animating, frameless --grid {grid}");
                 rows.push(animate(&x11, x_pid, &run, &args, length)?);
             }
@@ -156,6 +173,17 @@ fn main() -> ExitCode {
         print_table(&rows);
         Ok(())
     })
+}
+
+/// A frameless app's arguments for a row: `--grid=` and the rest of `row` ("2
+/// --parallel=always"), then what `--app-args` adds to every app.
+fn app_args(row: &str, every_app: &[String]) -> Vec<String> {
+    let mut args: Vec<String> = format!("--grid={row}")
+        .split(' ')
+        .map(str::to_string)
+        .collect();
+    args.extend(every_app.iter().cloned());
+    args
 }
 
 /// The eframe peer's program, and its row's name.
@@ -268,6 +296,7 @@ fn drag(
             .map(|(t, e)| e / t.max(1.0)),
         frames: number("egui").map(|f| f / seconds),
         latency: latency(&out),
+        spent: spent(&out),
     })
 }
 
@@ -309,6 +338,7 @@ fn animate(
         settled: None,
         frames: rate_of("frames/s"),
         latency: None,
+        spent: spent(&out),
     })
 }
 
@@ -325,6 +355,20 @@ fn latency(out: &str) -> Option<String> {
         value("p99 ")?,
         value("max ")?
     ))
+}
+
+/// The stage times from a frameless app's "spent per tick" line.
+fn spent(out: &str) -> Option<[f64; 5]> {
+    let line = out
+        .lines()
+        .find_map(|l| l.strip_prefix("spent per tick, ms: "))?;
+    let mut values = line.split(", ").map(|part| {
+        part.split_whitespace()
+            .nth(1)
+            .and_then(|v| v.parse::<f64>().ok())
+    });
+    let mut next = || values.next().flatten();
+    Some([next()?, next()?, next()?, next()?, next()?])
 }
 
 fn print_table(rows: &[Row]) {
@@ -356,11 +400,49 @@ fn print_table(rows: &[Row]) {
         }
     };
     println!();
+    println!(
+        "Where a frameless tick's time went (ms per tick, wall time on the runner's thread, \
+         over the whole run; CPU per tick is the app's CPU over the drag divided by its ticks):"
+    );
+    println!();
+    println!(
+        "| run | egui frame | preparing it | paint | resolve | present | together | app CPU per tick |"
+    );
+    println!("|---|---|---|---|---|---|---|---|");
+    for r in rows {
+        if let Some(spent) = r.spent {
+            let cpu = r.ticks.filter(|&t| t > 0.0).map(|t| r.app_cpu * 1e3 / t);
+            println!(
+                "| {} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} | {} |",
+                r.run,
+                spent[0],
+                spent[1],
+                spent[2],
+                spent[3],
+                spent[4],
+                spent.iter().sum::<f64>(),
+                opt(cpu, &|v| format!("{v:.2}")),
+            );
+        }
+    }
+    println!();
     println!("CPU ratios (the app's; against the peers, the app's and the X server's):");
     let drag = |grid: &str| format!("egui demo, drag, frameless --grid {grid}");
     let shell = |grid: &str| format!("shell, animating, frameless --grid {grid}");
     let peer = "egui 0.34 demo, drag, egui_software_backend's runner";
     ratio(&drag("2"), &drag("1"), "drag, n = 2 / n = 1", false);
+    ratio(
+        &drag("1"),
+        &drag("1 --parallel=always"),
+        "drag, n = 1, short redraws on the window's thread / all on the pool",
+        false,
+    );
+    ratio(
+        &drag("2"),
+        &drag("2 --parallel=always"),
+        "drag, n = 2, short redraws on the window's thread / all on the pool",
+        false,
+    );
     ratio(&drag("4"), &drag("2"), "drag, n = 4 / n = 2", false);
     ratio(
         &drag("2"),
@@ -389,4 +471,10 @@ fn print_table(rows: &[Row]) {
     );
     ratio(&shell("2"), &shell("1"), "shell, n = 2 / n = 1", false);
     ratio(&shell("auto"), &shell("1"), "shell, auto / n = 1", false);
+    ratio(
+        &shell("2"),
+        &shell("2 --parallel=always"),
+        "shell, n = 2, short redraws on the window's thread / all on the pool",
+        false,
+    );
 }

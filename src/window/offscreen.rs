@@ -53,6 +53,7 @@ pub fn run_offscreen(
         last: options
             .exit_after_ticks
             .map_or(max_ticks, |n| n.min(max_ticks)),
+        parallel: options.parallel,
     }
     .run(&ctx, &mut stage, &mut app, 0, &mut report);
     report.display = Some(stage.compositor.display().clone());
@@ -71,6 +72,8 @@ struct Offscreen {
     every_tick: bool,
     /// Ticks at most.
     last: u64,
+    /// Where each step's work runs.
+    parallel: super::Parallel,
 }
 
 impl Offscreen {
@@ -97,36 +100,47 @@ impl Offscreen {
         let mut clock = start;
         // The app sent `ViewportCommand::Close`: its frame's tick is the last.
         let mut closing = false;
+        // What the last step that did any spent in frameless (`WindowOptions::parallel`).
+        let mut last_work = None;
         while clock < self.max_ticks && report.ticks < self.last {
-            if frame_due.is_some_and(|due| due <= clock) {
-                let mut input = egui::RawInput {
-                    screen_rect: Some(screen),
-                    time: Some(clock as f64 / 60.0),
-                    predicted_dt: 1.0 / 60.0,
-                    ..Default::default()
-                };
-                input
-                    .viewports
-                    .entry(egui::ViewportId::ROOT)
-                    .or_default()
-                    .native_pixels_per_point = Some(ppp);
-                let (_, requests) = stage.egui_frame(ctx, input, app);
-                let delay = requests.repaint_delay;
-                closing |= requests.commands.contains(&egui::ViewportCommand::Close);
-                report.egui_frames += 1;
-                frame_due = (delay < Duration::from_secs(3600))
-                    .then(|| clock + ((delay.as_secs_f64() * 60.0).ceil() as u64).max(1));
+            let before = report.spent.frameless();
+            let go_on = self.parallel.run(last_work, || {
+                if frame_due.is_some_and(|due| due <= clock) {
+                    let mut input = egui::RawInput {
+                        screen_rect: Some(screen),
+                        time: Some(clock as f64 / 60.0),
+                        predicted_dt: 1.0 / 60.0,
+                        ..Default::default()
+                    };
+                    input
+                        .viewports
+                        .entry(egui::ViewportId::ROOT)
+                        .or_default()
+                        .native_pixels_per_point = Some(ppp);
+                    let (_, requests) = stage.egui_frame(ctx, input, app, &mut report.spent);
+                    let delay = requests.repaint_delay;
+                    closing |= requests.commands.contains(&egui::ViewportCommand::Close);
+                    report.egui_frames += 1;
+                    frame_due = (delay < Duration::from_secs(3600))
+                        .then(|| clock + ((delay.as_secs_f64() * 60.0).ceil() as u64).max(1));
+                }
+                if let Some((tick, times)) = stage.tick(app, self.every_tick) {
+                    app.ticked(&tick, &times);
+                    app.planned(stage.compositor.last_plan());
+                    report.spent.add_tick(&times);
+                    report.ticks += 1;
+                    report.last_tick = Some(Duration::from_secs_f64(clock as f64 / 60.0));
+                } else if frame_due.is_none() && !app.animating() {
+                    return false;
+                }
+                clock += 1;
+                !closing
+            });
+            let work = report.spent.frameless().saturating_sub(before);
+            if !work.is_zero() {
+                last_work = Some(work);
             }
-            if let Some((tick, times)) = stage.tick(app, self.every_tick) {
-                app.ticked(&tick, &times);
-                app.planned(stage.compositor.last_plan());
-                report.ticks += 1;
-                report.last_tick = Some(Duration::from_secs_f64(clock as f64 / 60.0));
-            } else if frame_due.is_none() && !app.animating() {
-                break;
-            }
-            clock += 1;
-            if closing {
+            if !go_on {
                 break;
             }
         }
@@ -173,6 +187,7 @@ mod tests {
                 max_ticks: 600,
                 every_tick: false,
                 last: 600,
+                parallel: crate::window::Parallel::WhenLong,
             };
             let ctx = egui::Context::default();
             let mut stage = Stage::new(&ctx, physical(from), &WindowOptions::default());

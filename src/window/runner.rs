@@ -160,6 +160,8 @@ pub(super) struct Runner<A> {
     pub(super) opened: Option<Instant>,
     /// The app sent `ViewportCommand::Close`.
     pub(super) close_requested: bool,
+    /// What the last redraw that did any spent in frameless (`WindowOptions::parallel`).
+    pub(super) last_work: Option<Duration>,
 }
 
 impl<A: WindowApp> Runner<A> {
@@ -216,7 +218,21 @@ impl<A: WindowApp> Runner<A> {
         Ok(running)
     }
 
+    /// A redraw on the pool or on this thread, as `WindowOptions::parallel` says.
     fn redraw(&mut self) -> Result<(), Error> {
+        let before = self.report.spent.frameless();
+        let result = self
+            .options
+            .parallel
+            .run(self.last_work, || self.redraw_here());
+        let work = self.report.spent.frameless().saturating_sub(before);
+        if !work.is_zero() {
+            self.last_work = Some(work);
+        }
+        result
+    }
+
+    fn redraw_here(&mut self) -> Result<(), Error> {
         let Some(r) = self.running.as_mut() else {
             return Ok(());
         };
@@ -246,7 +262,9 @@ impl<A: WindowApp> Runner<A> {
                 self.gone = true;
                 return Ok(());
             };
-            let (platform, requests) = r.stage.egui_frame(&ctx, input, &mut self.app);
+            let (platform, requests) =
+                r.stage
+                    .egui_frame(&ctx, input, &mut self.app, &mut self.report.spent);
             self.inputs.frame_ran();
             framed = true;
             self.report.egui_frames += 1;
@@ -334,6 +352,7 @@ impl<A: WindowApp> Runner<A> {
             .map_err(softbuffer_error)?;
         times.present = presenting.elapsed();
         times.latency = self.inputs.shown(Instant::now());
+        self.report.spent.add_tick(&times);
         self.app.ticked(&report, &times);
         self.app.planned(r.stage.compositor.last_plan());
         Ok(())

@@ -69,13 +69,15 @@ impl Stage {
     }
 
     /// Runs one egui frame of `app` on `input` (and what the app adds to it) and takes its triangles and the cells they
-    /// change; returns egui's platform output and what the frame asked of its window.
+    /// change, adding the time of each to `spent`; returns egui's platform output and what the frame asked of its window.
     pub(super) fn egui_frame(
         &mut self,
         ctx: &egui::Context,
         mut input: egui::RawInput,
         app: &mut impl WindowApp,
+        spent: &mut super::Spent,
     ) -> (egui::PlatformOutput, FrameRequests) {
+        let started = Instant::now();
         app.raw_input(&mut input);
         let mut output = ctx.run_ui(input, |ui| app.ui(ui));
         let requests = output
@@ -91,8 +93,10 @@ impl Stage {
                     commands: v.commands,
                 },
             );
-        self.rasterizer.update_textures(output.textures_delta);
         let primitives = ctx.tessellate(output.shapes, output.pixels_per_point);
+        let prepared = Instant::now();
+        spent.egui += prepared - started;
+        self.rasterizer.update_textures(output.textures_delta);
         self.rasterizer
             .set_frame(&primitives, output.pixels_per_point);
         // The theme's panel colour is what eframe clears to; it follows a theme switch.
@@ -101,6 +105,7 @@ impl Stage {
         for rect in self.rasterizer.frame_damage(self.compositor.size()) {
             self.compositor.damage(*rect);
         }
+        spent.prepare += prepared.elapsed();
         (output.platform_output, requests)
     }
 

@@ -249,3 +249,49 @@ fn a_pixel_budget_gives_the_same_bytes_at_every_thread_count() {
         );
     }
 }
+
+/// Ticks of the recorded drag on the current thread's pool with a shared painter, inside
+/// `on_calling_thread` if asked: how many threads painted, and the displays.
+fn shared_drag_ticks(calling_thread_only: bool) -> (usize, Vec<DisplayImage>) {
+    let size = Size::new(700, 420).unwrap();
+    let settings = Settings::new(Grid::N2).with_damage_tracking(true);
+    let mut scene = scenes::builtin("drag", scenes::SceneOptions::default()).unwrap();
+    let mut c = Compositor::new(size, settings.with_background(scene.background()));
+    let threads = std::sync::Mutex::new(std::collections::HashSet::new());
+    let mut displays = Vec::new();
+    for k in 0..40 {
+        let recording = scene.record(size, f64::from(k.min(20))).unwrap();
+        let mut tick = || {
+            c.damage_recording(&recording);
+            c.tick_shared(|t| {
+                threads.lock().unwrap().insert(std::thread::current().id());
+                recording.play(&mut t.canvas());
+            })
+        };
+        if calling_thread_only {
+            frameless::on_calling_thread(tick);
+        } else {
+            tick();
+        }
+        displays.push(c.display().clone());
+    }
+    (threads.into_inner().unwrap().len(), displays)
+}
+
+#[test]
+fn on_the_calling_thread_every_region_is_painted_there_and_the_bytes_are_the_same() {
+    // A shared painter on a pool of two paints the tick's regions on both threads; inside
+    // `on_calling_thread` on the calling thread alone, and the displays are the same.
+    let (on_pool, want) = in_pool(2, || shared_drag_ticks(false));
+    let (alone, got) = in_pool(2, || shared_drag_ticks(true));
+    assert_eq!(on_pool, 2, "the pool painted on both of its threads");
+    assert_eq!(alone, 1, "on the calling thread only");
+    assert!(got == want, "the same displays");
+    // The flag is put back when the closure panics: the same thread then uses the pool.
+    let after = in_pool(2, || {
+        let caught = std::panic::catch_unwind(|| frameless::on_calling_thread(|| panic!("inside")));
+        assert!(caught.is_err());
+        shared_drag_ticks(false).0
+    });
+    assert_eq!(after, 2, "back on the pool after a panic");
+}

@@ -233,3 +233,33 @@ fn injected_input_clicks_a_button_and_a_close_command_ends_the_run() {
     );
     assert_eq!(report.egui_frames, 6, "the close command ended the run");
 }
+
+#[test]
+fn every_parallel_choice_shows_the_same_and_the_run_says_where_its_time_went() {
+    use frameless::window::Parallel;
+    let run = |parallel| {
+        let options = WindowOptions {
+            parallel,
+            ..options(2)
+        };
+        run_offscreen(&options, App { value: 0.7 }, 10_000).unwrap()
+    };
+    let want = run(Parallel::Always);
+    for parallel in [Parallel::WhenLong, Parallel::Never] {
+        let got = run(parallel);
+        assert_eq!(got.ticks, want.ticks, "{parallel:?}");
+        assert_eq!(got.display, want.display, "{parallel:?}");
+    }
+    // Each stage that ran took time; offscreen nothing is presented.
+    let spent = want.spent;
+    assert!(
+        !spent.egui.is_zero() && !spent.prepare.is_zero(),
+        "{spent:?}"
+    );
+    assert!(
+        !spent.paint.is_zero() && !spent.resolve.is_zero(),
+        "{spent:?}"
+    );
+    assert!(spent.present.is_zero(), "{spent:?}");
+    assert_eq!(spent.total(), spent.egui + spent.frameless());
+}

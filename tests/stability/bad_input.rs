@@ -683,3 +683,15 @@ fn budget_flags_are_checked_and_a_budget_renders() {
         );
     }
 }
+
+#[test]
+fn the_window_examples_refuse_a_parallel_choice_they_do_not_know_before_opening_a_window() {
+    for name in ["egui_demo", "shell"] {
+        let (code, _, stderr) = run_example(name, &["--parallel", "sometimes"]);
+        assert_eq!(code, Some(2), "{name}: {stderr}");
+        assert!(
+            stderr.contains("'sometimes' is not 'when-long', 'always' or 'never'"),
+            "{name}: {stderr}"
+        );
+    }
+}
