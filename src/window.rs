@@ -203,6 +203,8 @@ pub struct Spent {
     /// Taking each egui frame into the rasterizer: its textures, meshes (prepared anew or
     /// moved) and the damage found by comparing them with the last frame's.
     pub prepare: Duration,
+    /// Recording the app's content below the UI and comparing it ([`TickTimes::record`]).
+    pub record: Duration,
     /// Painting ([`TickTimes::paint`]).
     pub paint: Duration,
     /// Planning, clearing and resolving ([`TickTimes::resolve`]).
@@ -214,15 +216,16 @@ pub struct Spent {
 impl Spent {
     /// All the stages together.
     pub fn total(&self) -> Duration {
-        self.egui + self.prepare + self.paint + self.resolve + self.present
+        self.egui + self.frameless()
     }
 
-    /// The stages of frameless's own: all but egui's.
+    /// The stages of frameless's own (with the app's recording): all but egui's.
     pub fn frameless(&self) -> Duration {
-        self.prepare + self.paint + self.resolve + self.present
+        self.prepare + self.record + self.paint + self.resolve + self.present
     }
 
     fn add_tick(&mut self, times: &TickTimes) {
+        self.record += times.record;
         self.paint += times.paint;
         self.resolve += times.resolve;
         self.present += times.present;

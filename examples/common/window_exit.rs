@@ -69,10 +69,11 @@ fn spent(report: &RunReport) -> String {
     let per_tick = |d: std::time::Duration| d.as_secs_f64() * 1e3 / report.ticks.max(1) as f64;
     let s = &report.spent;
     format!(
-        "spent per tick, ms: egui {:.3}, prepare {:.3}, paint {:.3}, resolve {:.3}, present {:.3}, \
-         total {:.3}",
+        "spent per tick, ms: egui {:.3}, prepare {:.3}, record {:.3}, paint {:.3}, resolve {:.3}, \
+         present {:.3}, total {:.3}",
         per_tick(s.egui),
         per_tick(s.prepare),
+        per_tick(s.record),
         per_tick(s.paint),
         per_tick(s.resolve),
         per_tick(s.present),

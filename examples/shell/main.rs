@@ -374,7 +374,7 @@ impl WindowApp for Shell {
         self.ticks += 1;
         self.times = *times;
         self.meter.ticked(times.latency);
-        let took = times.paint + times.resolve;
+        let took = times.record + times.paint + times.resolve;
         if self.ticks % 60 == 1 && !self.controls.paused {
             self.time_full_redraw();
         }

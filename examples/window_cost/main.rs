@@ -73,9 +73,9 @@ struct Row {
     settled: Option<f64>,
     frames: Option<f64>,
     latency: Option<String>,
-    /// The app's own account of a tick's wall time by stage, ms: egui, prepare, paint,
-    /// resolve, present (frameless apps only; over the whole run, start-up included).
-    spent: Option<[f64; 5]>,
+    /// The app's own account of a tick's wall time by stage, ms: egui, prepare, record,
+    /// paint, resolve, present (frameless apps only; over the whole run, start-up included).
+    spent: Option<[f64; 6]>,
 }
 
 fn main() -> ExitCode {
@@ -358,7 +358,7 @@ fn latency(out: &str) -> Option<String> {
 }
 
 /// The stage times from a frameless app's "spent per tick" line.
-fn spent(out: &str) -> Option<[f64; 5]> {
+fn spent(out: &str) -> Option<[f64; 6]> {
     let line = out
         .lines()
         .find_map(|l| l.strip_prefix("spent per tick, ms: "))?;
@@ -368,7 +368,7 @@ fn spent(out: &str) -> Option<[f64; 5]> {
             .and_then(|v| v.parse::<f64>().ok())
     });
     let mut next = || values.next().flatten();
-    Some([next()?, next()?, next()?, next()?, next()?])
+    Some([next()?, next()?, next()?, next()?, next()?, next()?])
 }
 
 fn print_table(rows: &[Row]) {
@@ -406,20 +406,21 @@ fn print_table(rows: &[Row]) {
     );
     println!();
     println!(
-        "| run | egui frame | preparing it | paint | resolve | present | together | app CPU per tick |"
+        "| run | egui frame | preparing it | recording | paint | resolve | present | together | app CPU per tick |"
     );
-    println!("|---|---|---|---|---|---|---|---|");
+    println!("|---|---|---|---|---|---|---|---|---|");
     for r in rows {
         if let Some(spent) = r.spent {
             let cpu = r.ticks.filter(|&t| t > 0.0).map(|t| r.app_cpu * 1e3 / t);
             println!(
-                "| {} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} | {} |",
+                "| {} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} | {} |",
                 r.run,
                 spent[0],
                 spent[1],
                 spent[2],
                 spent[3],
                 spent[4],
+                spent[5],
                 spent.iter().sum::<f64>(),
                 opt(cpu, &|v| format!("{v:.2}")),
             );

@@ -100,6 +100,9 @@ pub trait WindowApp {
 /// How long the parts of one tick took, as [`WindowApp::ticked`] is told.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct TickTimes {
+    /// Recording the app's content and finding its damage by comparing the recording with
+    /// the last one ([`WindowApp::record_below`]); zero for an app that does not record.
+    pub record: Duration,
     /// Painting: the app's content and the egui UI, every region. Where regions are painted
     /// on several threads at once, the threads' painting times added up, at most the tick's
     /// time.
@@ -114,9 +117,9 @@ pub struct TickTimes {
 }
 
 impl TickTimes {
-    /// Paint, resolve and present together.
+    /// Record, paint, resolve and present together.
     pub fn total(&self) -> Duration {
-        self.paint + self.resolve + self.present
+        self.record + self.paint + self.resolve + self.present
     }
 }
 

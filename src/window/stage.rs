@@ -149,6 +149,7 @@ impl Stage {
             if c.is_settled() {
                 return None;
             }
+            let record = started.elapsed();
             let started = Instant::now();
             // Shared between threads: the tick's regions are painted at once. The paint
             // time is the wall time of the tick's painter calls, which may overlap.
@@ -163,6 +164,7 @@ impl Stage {
             });
             let paint = Duration::from_nanos(nanos.into_inner()).min(started.elapsed());
             let times = TickTimes {
+                record,
                 paint,
                 resolve: started.elapsed().saturating_sub(paint),
                 ..TickTimes::default()
