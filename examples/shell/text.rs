@@ -3,14 +3,22 @@
 //! go through the phases like any other shape.
 
 use std::collections::HashMap;
+use std::rc::Rc;
 
 use frameless::tiny_skia::{Path, PathBuilder};
 
-/// A font face and the lines already turned into paths.
+/// A font face, the lines already turned into paths and the texts already wrapped (the
+/// desktop is recorded every tick, with mostly the same text).
 pub struct Font {
     face: ttf_parser::Face<'static>,
-    lines: HashMap<(String, u32), Option<Path>>,
+    /// By size (the bits of `px`), then text: looked up by `&str`, with no key made.
+    lines: HashMap<u32, HashMap<String, Option<Path>>>,
+    /// By size and width (their bits), then text.
+    wrapped: HashMap<(u32, u32), HashMap<String, Wrapped>>,
 }
+
+/// A text's lines, wrapped.
+type Wrapped = Rc<[String]>;
 
 /// Builds a tiny-skia path from glyph outlines: font units scaled to pixels, y pointing
 /// down, the pen at `x`.
@@ -63,72 +71,89 @@ impl Font {
         Font {
             face: ttf_parser::Face::parse(data, 0).expect("egui's bundled fonts parse"),
             lines: HashMap::new(),
+            wrapped: HashMap::new(),
         }
-    }
-
-    fn scale(&self, px: f32) -> f32 {
-        px / f32::from(self.face.units_per_em())
     }
 
     /// How wide `text` is at `px` pixels to the em.
     pub fn width(&self, text: &str, px: f32) -> f32 {
-        let scale = self.scale(px);
-        text.chars()
-            .filter_map(|c| self.face.glyph_index(c))
-            .filter_map(|g| self.face.glyph_hor_advance(g))
-            .map(|a| f32::from(a) * scale)
-            .sum()
+        advance(&self.face, text, px)
     }
 
     /// `text` at `px` pixels to the em as one path, the baseline's start at the origin;
     /// `None` when it draws nothing (spaces alone). Made once per line and size.
     pub fn line(&mut self, text: &str, px: f32) -> Option<&Path> {
-        let key = (text.to_string(), px.to_bits());
-        if !self.lines.contains_key(&key) {
-            let path = self.outline(text, px);
-            self.lines.insert(key.clone(), path);
+        let sized = self.lines.entry(px.to_bits()).or_default();
+        if !sized.contains_key(text) {
+            let path = outline(&self.face, text, px);
+            sized.insert(text.to_string(), path);
         }
-        self.lines[&key].as_ref()
+        sized[text].as_ref()
     }
 
-    fn outline(&self, text: &str, px: f32) -> Option<Path> {
-        let scale = self.scale(px);
-        let mut pb = PathBuilder::new();
-        let mut x = 0.0;
-        for c in text.chars() {
-            let Some(glyph) = self.face.glyph_index(c) else {
-                continue;
-            };
-            let mut outline = Outline {
-                pb: &mut pb,
-                scale,
-                x,
-            };
-            self.face.outline_glyph(glyph, &mut outline);
-            x += f32::from(self.face.glyph_hor_advance(glyph).unwrap_or(0)) * scale;
+    /// `text` broken into lines no wider than `width` at `px`, at spaces; worked out once
+    /// per text, size and width.
+    pub fn wrap(&mut self, text: &str, px: f32, width: f32) -> Rc<[String]> {
+        let face = &self.face;
+        let sized = self
+            .wrapped
+            .entry((px.to_bits(), width.to_bits()))
+            .or_default();
+        if !sized.contains_key(text) {
+            sized.insert(text.to_string(), wrap(face, text, px, width).into());
         }
-        pb.finish()
+        sized[text].clone()
     }
+}
 
-    /// `text` broken into lines no wider than `width` at `px`, at spaces.
-    pub fn wrap(&self, text: &str, px: f32, width: f32) -> Vec<String> {
-        let mut lines = Vec::new();
-        let mut line = String::new();
-        for word in text.split_whitespace() {
-            let candidate = if line.is_empty() {
-                word.to_string()
-            } else {
-                format!("{line} {word}")
-            };
-            if self.width(&candidate, px) > width && !line.is_empty() {
-                lines.push(std::mem::replace(&mut line, word.to_string()));
-            } else {
-                line = candidate;
-            }
-        }
-        if !line.is_empty() {
-            lines.push(line);
-        }
-        lines
+/// `text` at `px` pixels to the em in `face` as one path (see [`Font::line`]).
+fn outline(face: &ttf_parser::Face<'_>, text: &str, px: f32) -> Option<Path> {
+    let scale = px / f32::from(face.units_per_em());
+    let mut pb = PathBuilder::new();
+    let mut x = 0.0;
+    for c in text.chars() {
+        let Some(glyph) = face.glyph_index(c) else {
+            continue;
+        };
+        let mut outline = Outline {
+            pb: &mut pb,
+            scale,
+            x,
+        };
+        face.outline_glyph(glyph, &mut outline);
+        x += f32::from(face.glyph_hor_advance(glyph).unwrap_or(0)) * scale;
     }
+    pb.finish()
+}
+
+/// `text` broken into lines no wider than `width` at `px` in `face`, at spaces.
+fn wrap(face: &ttf_parser::Face<'_>, text: &str, px: f32, width: f32) -> Vec<String> {
+    let mut lines = Vec::new();
+    let mut line = String::new();
+    for word in text.split_whitespace() {
+        let candidate = if line.is_empty() {
+            word.to_string()
+        } else {
+            format!("{line} {word}")
+        };
+        if advance(face, &candidate, px) > width && !line.is_empty() {
+            lines.push(std::mem::replace(&mut line, word.to_string()));
+        } else {
+            line = candidate;
+        }
+    }
+    if !line.is_empty() {
+        lines.push(line);
+    }
+    lines
+}
+
+/// How far `text` at `px` pixels to the em in `face` moves the pen.
+fn advance(face: &ttf_parser::Face<'_>, text: &str, px: f32) -> f32 {
+    let scale = px / f32::from(face.units_per_em());
+    text.chars()
+        .filter_map(|c| face.glyph_index(c))
+        .filter_map(|g| face.glyph_hor_advance(g))
+        .map(|a| f32::from(a) * scale)
+        .sum()
 }
