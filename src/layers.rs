@@ -121,14 +121,16 @@ fn imports(source: &str, depth: usize, roots: &[(String, String)]) -> Vec<String
     let mut out = Vec::new();
     for tree in trees {
         for name in first_segments(tree) {
-            let module = match name.chars().next() {
-                Some(c) if c.is_lowercase() => Some(name.to_string()),
-                Some(_) => roots
-                    .iter()
-                    .find(|(n, _)| n == name)
-                    .map(|(_, m)| m.clone()),
-                None => None,
-            };
+            // A name the root re-exports (a type, or a function such as
+            // `on_calling_thread`) is its module's; another lowercase one is a module.
+            let module = roots
+                .iter()
+                .find(|(n, _)| n == name)
+                .map(|(_, m)| m.clone())
+                .or_else(|| {
+                    name.starts_with(|c: char| c.is_lowercase())
+                        .then(|| name.to_string())
+                });
             out.extend(module);
         }
     }
@@ -208,22 +210,26 @@ fn no_module_imports_from_its_own_line_or_above() {
 
 #[test]
 fn the_checker_finds_upward_imports_in_every_form() {
-    let roots = vec![("Compositor".to_string(), "compositor".to_string())];
+    let roots = vec![
+        ("Compositor".to_string(), "compositor".to_string()),
+        ("tick_all".to_string(), "compositor".to_string()),
+    ];
     // The forms an import can take, each naming the compositor from `grid`, two lines below.
     let planted = [
         // rustfmt's multi-line group.
         "use crate::{\n    geometry::Size,\n    compositor::tick,\n};\n",
         // A nested group.
         "use crate::{geometry::{PixelRect, Size}, compositor::{self, tick}};\n",
-        // A name the root re-exports.
+        // A name the root re-exports: a type, and a function.
         "use crate::Compositor;\n",
+        "fn f() { crate::tick_all(); }\n",
         // A path in code, not in a `use`.
         "fn f() { crate::compositor::run(); }\n",
         // `super::` from a file one module down (`grid/lattice.rs`), leaving `grid`.
         "use super::super::compositor::Compositor;\n",
     ];
     for (k, source) in planted.iter().enumerate() {
-        let depth = if k == 4 { 2 } else { 1 };
+        let depth = if k == planted.len() - 1 { 2 } else { 1 };
         let (bad, _) = violations("grid", depth, source, &roots);
         assert_eq!(bad, ["compositor"], "not found in {source:?}");
     }

@@ -27,7 +27,6 @@ pub use offscreen::run_offscreen;
 #[cfg(feature = "window")]
 use pace::{InputClock, Pacer};
 pub use pace::{Latency, TickRate};
-
 #[cfg(feature = "window")]
 use runner::{Runner, window_error};
 
@@ -81,8 +80,8 @@ pub struct WindowOptions {
 ///
 /// A paced window's pool sleeps between ticks. Waking it for a tick of a few milliseconds
 /// costs more CPU than it saves, and often no time either: in egui's demo dragged at
-/// 1280x800 on two cores, ticks on the pool took as long as on one thread and cost a
-/// quarter more CPU (docs/windows.md has the measurement and its command).
+/// 1280x800 on two cores, ticks on the pool took as long as on one thread and cost a fifth
+/// to a half more CPU (docs/windows.md has the measurements and their command).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum Parallel {
     /// On the pool when the last redraw that did work spent at least [`PARALLEL_FROM`] in
