@@ -430,6 +430,7 @@ fn main() -> ExitCode {
         split: false,
     };
     let mut shell = Shell::new(controls, cli.ticks.is_some() || cli.headless);
+    shell.meter.parallel = cli.parallel;
     if let Some(path) = &cli.script {
         let script = std::fs::read_to_string(path)
             .map_err(|e| format!("cannot read script {}: {e}", path.display()))

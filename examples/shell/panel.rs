@@ -244,11 +244,14 @@ pub(super) struct Meter {
     cpu: Option<f64>,
     /// Recent input latencies, in ms.
     latency: VecDeque<f64>,
+    /// Where the window's redraws run (`--parallel`).
+    pub(super) parallel: frameless::window::Parallel,
 }
 
 impl Meter {
     pub(super) fn new() -> Meter {
         Meter {
+            parallel: frameless::window::Parallel::default(),
             since: Instant::now(),
             cpu_since: cpu_time::ProcessTime::try_now().ok(),
             ticks: 0,
@@ -293,12 +296,19 @@ impl Meter {
             .map_or("input latency -".to_string(), |m| {
                 format!("input latency {m:.1} ms")
             });
-        // Painting and resolving use rayon's pool (frameless's `parallel` feature).
+        // Painting and resolving use rayon's pool (frameless's `parallel` feature) for the
+        // redraws that `--parallel` sends there.
+        use frameless::window::{PARALLEL_FROM, Parallel};
         let threads = rayon::current_num_threads();
-        format!(
-            "{:.0} ticks/s · {cpu} · {latency} · {threads} thread{}",
-            self.rate,
-            if threads == 1 { "" } else { "s" }
-        )
+        let plural = if threads == 1 { "" } else { "s" };
+        let threads = match self.parallel {
+            Parallel::Always => format!("{threads} thread{plural}"),
+            Parallel::Never => "1 thread".to_string(),
+            Parallel::WhenLong => format!(
+                "{threads} thread{plural} after a redraw of {} ms, else 1",
+                PARALLEL_FROM.as_millis()
+            ),
+        };
+        format!("{:.0} ticks/s · {cpu} · {latency} · {threads}", self.rate)
     }
 }
