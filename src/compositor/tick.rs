@@ -46,7 +46,11 @@ impl Compositor {
         let painter_key = std::any::type_name::<P>();
         let (mut report, regions) = self.plan_tick(caps, painter_key);
         if self.paints_into_display(caps, &regions) {
-            self.paint_display(painter, &mut report);
+            let phases = self.paint_display(painter, &regions, &mut report);
+            let timed = matches!(self.settings.budget, Some(Budget::Time(_)));
+            if timed && report.mode != ResolveMode::Fill {
+                self.learn_costs(painter_key, &regions, FullWork::default(), phases);
+            }
         } else {
             self.target.set_phase(report.tick, report.phase);
             let full = self.paint_full_resolution(painter, shared, &regions, &mut report);
@@ -174,30 +178,45 @@ impl Compositor {
         (report, regions)
     }
 
-    /// Whether the tick is a full redraw of the whole display by a painter that writes the
-    /// display's own format: then it paints straight into it, with no phase image and no
-    /// resolve.
+    /// Whether the tick is at full resolution by a painter that writes the display's own
+    /// format, with nothing owed at full resolution apart (no crisp or refined region): then
+    /// it paints its regions (the whole display, or the damaged tiles) straight into the
+    /// display, with no phase image and no resolve.
     fn paints_into_display(&self, caps: Capabilities, regions: &[Region]) -> bool {
         self.settings.grid == Grid::FULL
             && self.settings.variant == Variant::Regular
             && caps.paints_xrgb
-            && matches!(regions, [only] if only.rect == PixelRect::of_size(self.display.size()))
+            && !regions.is_empty()
+            && regions.iter().all(|r| r.treatment != Treatment::Full)
     }
 
-    /// Full redraw straight into the display. The painter clears what it does not cover: a
-    /// separate clear of the display took 0.6 ms at 1920x1080 on one thread and on two, as
-    /// long as a quarter of the frame's paint.
+    /// The regions at full resolution straight into the display. The painter clears what it
+    /// does not cover: a separate clear of the display took 0.6 ms at 1920x1080 on one
+    /// thread and on two, as long as a quarter of the frame's paint; a phase image painted
+    /// and copied in cost the damaged egui drag at 1280x800 a resolve of 0.6 ms a tick.
+    ///
+    /// Returns the time it took.
     fn paint_display<P: PhasePainter + ?Sized>(
         &mut self,
         painter: &mut P,
+        regions: &[Region],
         report: &mut TickReport,
-    ) {
+    ) -> Duration {
+        let start = Instant::now();
         let size = self.display.size();
-        painter.paint_xrgb(self.display.pixels_mut(), size, self.settings.background);
-        let whole = PixelRect::of_size(size);
-        self.presents.record(whole, None);
-        report.paint_calls = 1;
-        report.painted_pixels = whole.area();
+        for region in regions {
+            let rect = region.rect;
+            painter.paint_xrgb(
+                self.display.pixels_mut(),
+                size,
+                rect,
+                self.settings.background,
+            );
+            self.presents.record(rect, None);
+            report.paint_calls += 1;
+            report.painted_pixels += rect.area();
+        }
+        start.elapsed()
     }
 
     /// The full-resolution regions (refinement, crisp tiles, what a budget takes), painted

@@ -25,9 +25,9 @@ pub struct Capabilities {
     /// [`converges_exactly`](Capabilities::converges_exactly) nothing needs refining there
     /// either.
     pub samples_where_resolved: bool,
-    /// The painter can draw a whole frame at full resolution straight into `0x00RRGGBB` words
-    /// ([`PhasePainter::paint_xrgb`]): a 1 x 1 grid then paints whole-display ticks that way,
-    /// with no phase image and no resolve.
+    /// The painter can draw a frame at full resolution straight into `0x00RRGGBB` words
+    /// ([`PhasePainter::paint_xrgb`]): a 1 x 1 grid then paints its ticks (the whole display,
+    /// or the damaged tiles) that way, with no phase image and no resolve.
     pub paints_xrgb: bool,
 }
 
@@ -76,12 +76,19 @@ pub trait PhasePainter {
         self.paint(target);
     }
 
-    /// Draws the scene at full resolution over `background` (premultiplied RGBA) into
-    /// `pixels` (`0x00RRGGBB`, rows of `size.width()`), writing every one of them: they hold
-    /// what the last tick showed, not the background (so the painter may skip clearing what
-    /// it covers opaquely). Called only when [`Capabilities::paints_xrgb`] is set.
-    fn paint_xrgb(&mut self, pixels: &mut [u32], size: crate::geometry::Size, background: [u8; 4]) {
-        let _ = (pixels, size, background);
+    /// Draws the scene at full resolution over `background` (premultiplied RGBA) into the
+    /// pixels of `region` (within the display) of `pixels` (`0x00RRGGBB`, rows of
+    /// `size.width()`), writing every one of them and none outside it: they hold what the
+    /// last tick showed, not the background (so the painter may skip clearing what it covers
+    /// opaquely). Called only when [`Capabilities::paints_xrgb`] is set.
+    fn paint_xrgb(
+        &mut self,
+        pixels: &mut [u32],
+        size: crate::geometry::Size,
+        region: crate::geometry::PixelRect,
+        background: [u8; 4],
+    ) {
+        let _ = (pixels, size, region, background);
     }
 }
 

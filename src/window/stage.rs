@@ -26,9 +26,15 @@ impl<P: crate::PhasePainter + ?Sized> crate::PhasePainter for Timed<'_, P> {
         self.painter.capabilities()
     }
 
-    fn paint_xrgb(&mut self, pixels: &mut [u32], size: Size, background: [u8; 4]) {
+    fn paint_xrgb(
+        &mut self,
+        pixels: &mut [u32],
+        size: Size,
+        region: crate::PixelRect,
+        background: [u8; 4],
+    ) {
         let start = Instant::now();
-        self.painter.paint_xrgb(pixels, size, background);
+        self.painter.paint_xrgb(pixels, size, region, background);
         self.spent += start.elapsed();
     }
 }
@@ -186,8 +192,8 @@ impl Stage {
             };
             (c.tick_with(&mut both), both.spent)
         } else {
-            // At a 1 x 1 grid the compositor paints whole-display ticks straight into the
-            // display (the rasterizer writes its format).
+            // At a 1 x 1 grid the compositor paints straight into the display (the
+            // rasterizer writes its format).
             let mut ui = Timed {
                 painter: rasterizer,
                 spent: Duration::ZERO,

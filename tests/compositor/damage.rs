@@ -109,6 +109,31 @@ fn the_egui_demo_converges_exactly_with_damage_and_needs_no_refinement() {
 }
 
 #[test]
+fn egui_s_dragged_demo_at_n_1_with_damage_shows_full_redraw_s_bytes_on_every_tick() {
+    // At n = 1 the rasterizer paints the damaged tiles straight into the display; every tick
+    // shows what repainting the whole display shows, while painting less of it.
+    let size = Size::new(1280, 800).unwrap();
+    let (mut damaged, mut whole) = (
+        egui_scene::EguiScene::new(egui_scene::EguiUi::Drag),
+        egui_scene::EguiScene::new(egui_scene::EguiUi::Drag),
+    );
+    let background = damaged.background();
+    let mut tracked = tracked(size, 1, background);
+    let mut full = Compositor::new(size, Settings::new(Grid::FULL).with_background(background));
+    let mut painted_less = 0;
+    for tick in 0..30 {
+        let report = scenes::tick(&mut tracked, &mut damaged);
+        scenes::tick(&mut full, &mut whole);
+        assert!(tracked.display() == full.display(), "tick {tick}");
+        painted_less += u32::from(report.painted_pixels < size.area() as u64);
+    }
+    assert!(
+        painted_less >= 25,
+        "{painted_less} of 30 ticks painted only damage"
+    );
+}
+
+#[test]
 fn a_still_scene_costs_nothing_once_refined() {
     let size = Size::new(240, 160).unwrap();
     let mut still = scenes::builtin("still", SceneOptions::default()).unwrap();

@@ -15,7 +15,12 @@ fn settings(n: u32, variant: Variant) -> Settings {
 
 /// A colour unique to tick `k`, as premultiplied RGBA and as the display's `0x00RRGGBB`.
 fn tick_colour(k: u32) -> ([u8; 4], u32) {
-    let (r, g, b) = (10 + 13 * k as u8, 200 - 7 * k as u8, 3 * k as u8);
+    // Wrapping, as a release build computes it (a debug build overflowed from tick 19 on).
+    let (r, g, b) = (
+        (10 + 13 * k) as u8,
+        200u32.wrapping_sub(7 * k) as u8,
+        (3 * k) as u8,
+    );
     ([r, g, b, 255], u32::from_be_bytes([0, r, g, b]))
 }
 

@@ -145,7 +145,7 @@ impl EguiRasterizer {
     ///
     /// [`Compositor`]: crate::Compositor
     pub fn paint_frame_xrgb(&mut self, pixels: &mut [u32], size: Size) -> Result<(), Error> {
-        self.paint_xrgb_bands(pixels, size, None)
+        self.paint_xrgb_bands(pixels, size, crate::PixelRect::of_size(size), None)
     }
 
     /// [`paint_frame_xrgb`](EguiRasterizer::paint_frame_xrgb) over `background`
@@ -162,15 +162,18 @@ impl EguiRasterizer {
         size: Size,
         background: [u8; 4],
     ) -> Result<(), Error> {
-        self.paint_xrgb_bands(pixels, size, Some(crate::pixel::rgba_to_xrgb(background)))
+        let word = Some(crate::pixel::rgba_to_xrgb(background));
+        self.paint_xrgb_bands(pixels, size, crate::PixelRect::of_size(size), word)
     }
 
-    /// The frame in bands of rows into `pixels`, each band first cleared to `background`
-    /// where no opaque fill covers it, if one is given.
-    fn paint_xrgb_bands(
+    /// The frame's pixels of `region` (clipped to the display) in bands of rows into
+    /// `pixels`, each band's part of the region first cleared to `background` where no
+    /// opaque fill covers it, if one is given; nothing outside the region is written.
+    pub(super) fn paint_xrgb_bands(
         &self,
         pixels: &mut [u32],
         size: Size,
+        region: crate::PixelRect,
         background: Option<u32>,
     ) -> Result<(), Error> {
         if pixels.len() != size.area() {
@@ -179,27 +182,42 @@ impl EguiRasterizer {
                 actual: pixels.len(),
             });
         }
+        let region = region.intersect(&crate::PixelRect::of_size(size));
+        if region.is_empty() {
+            return Ok(());
+        }
         let width = size.width() as usize;
-        let rows = size.height() as usize;
-        let cut = Cut::for_pool(0..rows, width);
-        let costs = self.row_costs(size, cut.per_band() < rows);
+        let columns = region.x0 as usize..region.x1 as usize;
+        let rows = region.y0 as usize..region.y1 as usize;
+        let cut = Cut::for_pool(rows.clone(), columns.len());
+        let costs = self.row_costs(size, cut.per_band() < rows.len());
         let band_cost = |rows: &Range<usize>| costs.of(rows.start, rows.end);
         bands::run(pixels, width, &cut, band_cost, |rows, band| {
             if let Some(word) = background {
-                self.clear_uncovered(band, width, rows.start, word);
+                self.clear_uncovered(band, width, rows.start, columns.clone(), word);
             }
-            let region =
-                crate::PixelRect::from_xywh(0, rows.start as u32, size.width(), rows.len() as u32);
+            let band_region = crate::PixelRect {
+                y0: rows.start as u32,
+                y1: rows.end as u32,
+                ..region
+            };
             let dst = Strided::new(band, width, 1, 0, 0).starting_at_row(rows.start as i64);
-            self.rasterize(dst, size, region);
+            self.rasterize(dst, size, band_region);
             0
         });
         Ok(())
     }
 
-    /// Fills the rows of `band` (display rows from `first_row`, `width` words each) with
-    /// `word` where no opaque fill of the frame covers them.
-    fn clear_uncovered(&self, band: &mut [u32], width: usize, first_row: usize, word: u32) {
+    /// Fills `columns` of the rows of `band` (display rows from `first_row`, `width` words
+    /// each) with `word` where no opaque fill of the frame covers them.
+    fn clear_uncovered(
+        &self,
+        band: &mut [u32],
+        width: usize,
+        first_row: usize,
+        columns: Range<usize>,
+        word: u32,
+    ) {
         let (y0, y1) = (first_row as i64, (first_row + band.len() / width) as i64);
         let w = width as i64;
         thread_local! {
@@ -219,7 +237,7 @@ impl EguiRasterizer {
                     })
                     .filter(|r| r.y0 < y1 && r.y1 > y0 && r.x0 < r.x1),
             );
-            fill_uncovered(band, width, y0, word, covers, spans);
+            fill_uncovered(band, width, y0, columns, word, covers, spans);
         });
     }
 
@@ -399,16 +417,18 @@ impl<P: Pixels + ?Sized> Samples for Permuted<'_, P> {
 /// row's spans of them.
 type CoverScratch = (Vec<PixelBox>, Vec<(usize, usize)>);
 
-/// Fills the rows of `band` (display rows from `y0`, `width` words each) with `word` where
-/// none of `covers` covers them (`spans` is scratch).
+/// Fills `columns` of the rows of `band` (display rows from `y0`, `width` words each) with
+/// `word` where none of `covers` covers them (`spans` is scratch).
 fn fill_uncovered(
     band: &mut [u32],
     width: usize,
     y0: i64,
+    columns: Range<usize>,
     word: u32,
     covers: &[PixelBox],
     spans: &mut Vec<(usize, usize)>,
 ) {
+    let end = columns.end.min(width);
     for (k, row) in band.chunks_exact_mut(width).enumerate() {
         let y = y0 + k as i64;
         spans.clear();
@@ -419,15 +439,16 @@ fn fill_uncovered(
                 .map(|r| (r.x0 as usize, r.x1 as usize)),
         );
         spans.sort_unstable();
-        let mut x = 0;
+        let mut x = columns.start;
         for &(a, b) in spans.iter() {
+            let a = a.min(end);
             if a > x {
                 row[x..a].fill(word);
             }
             x = x.max(b);
         }
-        if x < width {
-            row[x..].fill(word);
+        if x < end {
+            row[x..end].fill(word);
         }
     }
 }

@@ -426,9 +426,16 @@ impl crate::PhasePainter for EguiRasterizer {
         EguiRasterizer::capabilities(self)
     }
 
-    fn paint_xrgb(&mut self, pixels: &mut [u32], size: Size, background: [u8; 4]) {
-        if let Err(e) = self.paint_frame_xrgb_over(pixels, size, background) {
-            log::warn!("full redraw skipped: {e}");
+    fn paint_xrgb(
+        &mut self,
+        pixels: &mut [u32],
+        size: Size,
+        region: crate::PixelRect,
+        background: [u8; 4],
+    ) {
+        let word = Some(crate::pixel::rgba_to_xrgb(background));
+        if let Err(e) = self.paint_xrgb_bands(pixels, size, region, word) {
+            log::warn!("full-resolution paint skipped: {e}");
         }
     }
 }
