@@ -10,7 +10,7 @@ struct Words<F> {
 
 impl<F: Fn(usize, usize) -> bool> PhasePainter for Words<F> {
     fn paint(&mut self, _: &mut PhaseTarget) {
-        panic!("a 1 x 1 grid paints whole-display ticks straight into the display");
+        panic!("a 1 x 1 grid paints straight into the display");
     }
     fn capabilities(&self) -> crate::Capabilities {
         let mut caps = crate::Capabilities::NONE;

@@ -1,6 +1,6 @@
 //! One tick, stage by stage: plan what it owes, paint what is owed at full resolution, then
-//! paint and resolve the phase regions (or, for full redraw by a painter that writes the
-//! display's own format, paint straight into the display).
+//! paint and resolve the phase regions (or, at a 1 x 1 grid with a painter that writes the
+//! display's own format, paint them straight into the display).
 
 use std::time::{Duration, Instant};
 
