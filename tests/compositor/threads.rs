@@ -265,6 +265,9 @@ fn shared_drag_ticks(calling_thread_only: bool) -> (usize, Vec<DisplayImage>) {
             c.damage_recording(&recording);
             c.tick_shared(|t| {
                 threads.lock().unwrap().insert(std::thread::current().id());
+                // Slow enough that the pool's other thread, however late it wakes (other
+                // tests share the cores), takes some region while this one paints.
+                std::thread::sleep(std::time::Duration::from_millis(3));
                 recording.play(&mut t.canvas());
             })
         };
