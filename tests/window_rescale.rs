@@ -168,55 +168,85 @@ struct WindowManager(std::process::Child);
 
 impl WindowManager {
     /// Starts openbox and waits until it manages the screen (it has set
-    /// `_NET_SUPPORTING_WM_CHECK` on the root window); `None` (skipped) where it is not
-    /// installed outside CI.
+    /// `_NET_SUPPORTING_WM_CHECK` on the root window) and a window mapped then: `None`
+    /// (skipped) where it is not installed outside CI.
+    ///
+    /// openbox sometimes sets that property and then never manages a window mapped soon
+    /// after: the egui demo's window stayed unmapped at the root with no WM_STATE, in about
+    /// one run in four of this test (with the last release's demo as with this one), while
+    /// openbox sat idle. So a probe window is mapped after each start, and openbox is started
+    /// again if it has not managed the probe within 3 s: here the first start's probe was
+    /// lost in nine runs of ten, and a second start's never.
     fn start() -> Option<WindowManager> {
-        let child = match std::process::Command::new("openbox")
-            .stdout(std::process::Stdio::null())
-            .stderr(std::process::Stdio::null())
-            .spawn()
-        {
-            Ok(child) => WindowManager(child),
-            Err(e) => {
-                assert!(
-                    std::env::var_os("CI").is_none(),
-                    "CI must install openbox: {e}"
-                );
-                eprintln!("skipped under a window manager: no openbox ({e})");
-                return None;
-            }
-        };
         let (conn, screen) = x11rb::connect(None).expect("an X server (xvfb-run)");
         let root = conn.setup().roots[screen].root;
-        let check = conn
-            .intern_atom(false, b"_NET_SUPPORTING_WM_CHECK")
-            .unwrap()
-            .reply()
-            .unwrap()
-            .atom;
-        let deadline = std::time::Instant::now() + Duration::from_secs(20);
-        loop {
-            let prop = conn
-                .get_property(
-                    false,
-                    root,
-                    check,
-                    x11rb::protocol::xproto::AtomEnum::WINDOW,
-                    0,
-                    1,
-                )
-                .unwrap()
-                .reply()
-                .unwrap();
-            if prop.value_len > 0 {
-                return Some(child);
+        let atom = |name: &[u8]| conn.intern_atom(false, name).unwrap().reply().unwrap().atom;
+        let (check, wm_state) = (atom(b"_NET_SUPPORTING_WM_CHECK"), atom(b"WM_STATE"));
+        let has = |window, property| {
+            let any = x11rb::protocol::xproto::AtomEnum::ANY;
+            let reply = conn.get_property(false, window, property, any, 0, 1);
+            reply.unwrap().reply().unwrap().value_len > 0
+        };
+        let wait = |what: &dyn Fn() -> bool, within: Duration| {
+            let deadline = std::time::Instant::now() + within;
+            while !what() {
+                if std::time::Instant::now() >= deadline {
+                    return false;
+                }
+                std::thread::sleep(Duration::from_millis(50));
             }
+            true
+        };
+        for _attempt in 0..5 {
+            let mut wm = match std::process::Command::new("openbox")
+                .stdout(std::process::Stdio::null())
+                .stderr(std::process::Stdio::null())
+                .spawn()
+            {
+                Ok(child) => WindowManager(child),
+                Err(e) => {
+                    assert!(
+                        std::env::var_os("CI").is_none(),
+                        "CI must install openbox: {e}"
+                    );
+                    eprintln!("skipped under a window manager: no openbox ({e})");
+                    return None;
+                }
+            };
             assert!(
-                std::time::Instant::now() < deadline,
+                wait(&|| has(root, check), Duration::from_secs(20)),
                 "openbox did not start managing"
             );
-            std::thread::sleep(Duration::from_millis(50));
+            let probe = conn.generate_id().unwrap();
+            conn.create_window(
+                x11rb::COPY_DEPTH_FROM_PARENT,
+                probe,
+                root,
+                0,
+                0,
+                16,
+                16,
+                0,
+                WindowClass::INPUT_OUTPUT,
+                x11rb::COPY_FROM_PARENT,
+                &CreateWindowAux::new(),
+            )
+            .unwrap();
+            conn.map_window(probe).unwrap();
+            conn.flush().unwrap();
+            let managed = wait(&|| has(probe, wm_state), Duration::from_secs(3));
+            conn.destroy_window(probe).unwrap();
+            conn.flush().unwrap();
+            if managed {
+                return Some(wm);
+            }
+            eprintln!("openbox managed no window: started again");
+            wm.0.kill().ok();
+            wm.0.wait().ok();
+            // Wait until the old one's property is gone, so that the next start is checked.
+            std::thread::sleep(Duration::from_millis(200));
         }
+        panic!("openbox managed no window in five starts");
     }
 }
 

@@ -12,6 +12,9 @@ use x11rb::protocol::xproto::{
 use x11rb::protocol::xtest::ConnectionExt as _;
 use x11rb::rust_connection::RustConnection;
 
+/// A window of a process, and whether it is viewable.
+type Seen = (Window, bool);
+
 /// A connection to the X server of `DISPLAY`, with XTEST.
 pub struct X11 {
     conn: RustConnection,
@@ -42,31 +45,39 @@ impl X11 {
     }
 
     /// The top-level window of process `pid` (by its `_NET_WM_PID`), waiting up to `timeout`
-    /// for it to be mapped; `None` if `still_running` says the process ended first.
-    pub fn find_window(
+    /// for it to be mapped (`None` if `still_running` says the process ended first), with the
+    /// process's windows as last seen (viewable or not), for a message when none was mapped.
+    fn wait_for_window(
         &self,
         pid: u32,
         timeout: Duration,
         mut still_running: impl FnMut() -> bool,
-    ) -> Result<Option<Window>, String> {
-        let net_wm_pid = self.atom(b"_NET_WM_PID")?;
+    ) -> Result<(Option<Window>, Vec<Seen>), String> {
         let deadline = Instant::now() + timeout;
+        let mut seen = Vec::new();
         while Instant::now() < deadline && still_running() {
-            let tree = self
-                .conn
-                .query_tree(self.root)
-                .map_err(|e| e.to_string())?
-                .reply()
-                .map_err(|e| e.to_string())?;
-            // The root's children, and theirs: a window manager puts each top-level window
-            // into a frame of its own (reparenting), and the frame is the root's child.
-            let mut windows = tree.children.clone();
-            for &frame in &tree.children {
-                if let Ok(Ok(inner)) = self.conn.query_tree(frame).map(|c| c.reply()) {
-                    windows.extend(inner.children);
-                }
+            seen = self.windows_of(pid)?;
+            if let Some(&(w, _)) = seen.iter().find(|(_, mapped)| *mapped) {
+                return Ok((Some(w), seen));
             }
-            for w in windows {
+            std::thread::sleep(Duration::from_millis(50));
+        }
+        Ok((None, seen))
+    }
+
+    /// Every window of the tree under the root whose `_NET_WM_PID` is `pid`, at any depth (a
+    /// window manager puts each top-level window into a frame of its own, and may nest it
+    /// deeper), and whether it is viewable.
+    fn windows_of(&self, pid: u32) -> Result<Vec<Seen>, String> {
+        let net_wm_pid = self.atom(b"_NET_WM_PID")?;
+        let (mut found, mut todo) = (Vec::new(), vec![self.root]);
+        while let Some(parent) = todo.pop() {
+            // A window destroyed meanwhile has no tree: skipped.
+            let Ok(Ok(tree)) = self.conn.query_tree(parent).map(|c| c.reply()) else {
+                continue;
+            };
+            todo.extend(&tree.children);
+            for &w in &tree.children {
                 let Ok(Ok(prop)) = self
                     .conn
                     .get_property(false, w, net_wm_pid, AtomEnum::CARDINAL, 0, 1)
@@ -74,19 +85,19 @@ impl X11 {
                 else {
                     continue;
                 };
+                if prop.value32().and_then(|mut v| v.next()) != Some(pid) {
+                    continue;
+                }
                 let mapped = self
                     .conn
                     .get_window_attributes(w)
                     .ok()
                     .and_then(|c| c.reply().ok())
                     .is_some_and(|a| a.map_state == x11rb::protocol::xproto::MapState::VIEWABLE);
-                if mapped && prop.value32().and_then(|mut v| v.next()) == Some(pid) {
-                    return Ok(Some(w));
-                }
+                found.push((w, mapped));
             }
-            std::thread::sleep(Duration::from_millis(50));
         }
-        Ok(None)
+        Ok(found)
     }
 
     /// Starts `program` with `args` and `envs` (stdout and stderr piped) and waits up to 30 s
@@ -104,7 +115,7 @@ impl X11 {
             .stderr(std::process::Stdio::piped())
             .spawn()
             .map_err(|e| format!("cannot start {}: {e}", program.display()))?;
-        let window = self.find_window(child.id(), Duration::from_secs(30), || {
+        let (window, seen) = self.wait_for_window(child.id(), Duration::from_secs(30), || {
             child.try_wait().ok().flatten().is_none()
         })?;
         match window {
@@ -113,8 +124,10 @@ impl X11 {
                 child.kill().ok();
                 let out = child.wait_with_output().map_err(|e| e.to_string())?;
                 Err(format!(
-                    "{}'s window did not appear: {}",
+                    "{}'s window did not appear (its windows when last looked for, viewable \
+                     or not: {seen:?}; it exited with {}): {}",
                     program.display(),
+                    out.status,
                     String::from_utf8_lossy(&out.stderr).trim()
                 ))
             }
