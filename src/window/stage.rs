@@ -163,8 +163,7 @@ impl Stage {
             let rasterizer = &*rasterizer;
             let report = c.tick_shared(|target: &mut crate::PhaseTarget| {
                 let start = Instant::now();
-                recording.play(&mut target.canvas());
-                rasterizer.paint_frame(target);
+                rasterizer.paint_frame_above(target, |target| recording.play(&mut target.canvas()));
                 let spent = start.elapsed().as_nanos() as u64;
                 nanos.fetch_add(spent, std::sync::atomic::Ordering::Relaxed);
             });
@@ -185,8 +184,7 @@ impl Stage {
             // Both in one tick: the app's content, then the UI over it.
             let mut both = Timed {
                 painter: &mut |target: &mut crate::PhaseTarget| {
-                    app.paint_below(target);
-                    rasterizer.paint_frame(target);
+                    rasterizer.paint_frame_above(target, |target| app.paint_below(target));
                 },
                 spent: Duration::ZERO,
             };

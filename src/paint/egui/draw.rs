@@ -13,6 +13,33 @@ impl EguiRasterizer {
         self.paint_phase(target, None);
     }
 
+    /// Paints content of one's own with `below` (a tiny-skia `Recording` played, say),
+    /// then the frame over it, into the target's phase: the same bytes as calling `below`
+    /// and then [`paint_frame`](EguiRasterizer::paint_frame), with less work under an opaque
+    /// panel or window. `below` is called with the target's clip narrowed to the part that
+    /// the frame's opaque fills (a panel's or a window's background) leave showing (the clip
+    /// is restored after), and not at all when they cover the whole clip: nothing painted
+    /// under such a fill is ever shown. Under the randomized grid `below` always gets the
+    /// whole clip (the frame and the content may sample different pixels of a block).
+    ///
+    /// `below` must keep to the target's clip, as the tiny-skia `Canvas` does; one that
+    /// paints more only works more.
+    pub fn paint_frame_above(
+        &self,
+        target: &mut PhaseTarget,
+        below: impl FnOnce(&mut PhaseTarget),
+    ) {
+        let clip = target.clip();
+        if target.permutations().is_some() {
+            below(target);
+        } else if let Some(showing) = self.showing_through(clip) {
+            target.set_clip(showing);
+            below(target);
+            target.set_clip(clip);
+        }
+        self.paint_frame(target);
+    }
+
     /// [`paint_frame`](EguiRasterizer::paint_frame), over `background` if one is given: the
     /// phase pixels of the blocks the target's clip touches are cleared to it first, each
     /// band of rows just before it is drawn.

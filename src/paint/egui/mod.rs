@@ -460,6 +460,49 @@ mod tests {
         mesh
     }
 
+    /// A fill of random shape: centre, radii, sides, colour, alpha and clip (the 96 x 64
+    /// display without one).
+    type Fill = (
+        f32,
+        f32,
+        f32,
+        f32,
+        usize,
+        [u8; 3],
+        u8,
+        Option<(f32, f32, f32, f32)>,
+    );
+
+    /// The fills as egui's primitives, each an ellipse or a rectangle.
+    fn fills(shapes: &[Fill]) -> Vec<ClippedPrimitive> {
+        shapes
+            .iter()
+            .map(|&(cx, cy, rx, ry, k, [red, g, b], a, clip)| {
+                let colour = Color32::from_rgba_premultiplied(red.min(a), g.min(a), b.min(a), a);
+                let clip_rect = clip.map_or(
+                    Rect::from_min_max(Pos2::ZERO, pos2(96.0, 64.0)),
+                    |(x, y, w, h)| Rect::from_min_size(pos2(x, y), epaint::vec2(w, h)),
+                );
+                ClippedPrimitive {
+                    clip_rect,
+                    primitive: Primitive::Mesh(ellipse_or_rect(cx, cy, rx, ry, k, colour)),
+                }
+            })
+            .collect()
+    }
+
+    /// A third of the time (by `k`) an axis-aligned rectangle of the ellipse's bounds, which
+    /// is prepared as a quad; else the ellipse.
+    fn ellipse_or_rect(cx: f32, cy: f32, rx: f32, ry: f32, k: usize, colour: Color32) -> Mesh {
+        if !k.is_multiple_of(3) {
+            return ellipse(cx, cy, rx, ry, k, colour);
+        }
+        let mut mesh = Mesh::default();
+        let rect = Rect::from_center_size(pos2(cx, cy), epaint::vec2(2.0 * rx, 2.0 * ry));
+        mesh.add_colored_rect(rect, colour);
+        mesh
+    }
+
     /// Every phase of `n` painted into one display-sized RGBA image.
     fn render(r: &EguiRasterizer, size: Size, n: u32) -> Vec<u8> {
         let grid = Grid::new(n).unwrap();
@@ -525,20 +568,7 @@ mod tests {
         ) {
             let size = Size::new(96, 64).unwrap();
             let mut r = with_white_texture();
-            let primitives: Vec<ClippedPrimitive> = shapes
-                .iter()
-                .map(|&(cx, cy, rx, ry, k, [red, g, b], a, clip)| {
-                    let colour = Color32::from_rgba_premultiplied(red.min(a), g.min(a), b.min(a), a);
-                    let clip_rect = clip.map_or(
-                        Rect::from_min_max(Pos2::ZERO, pos2(96.0, 64.0)),
-                        |(x, y, w, h)| Rect::from_min_size(pos2(x, y), epaint::vec2(w, h)),
-                    );
-                    ClippedPrimitive {
-                        clip_rect,
-                        primitive: Primitive::Mesh(ellipse(cx, cy, rx, ry, k, colour)),
-                    }
-                })
-                .collect();
+            let primitives = fills(&shapes);
             r.set_frame(&primitives, 1.0);
             let with_occlusion = render(&r, size, n);
             // At full resolution over a background, the pixels under opaque fills are never
@@ -563,6 +593,74 @@ mod tests {
                 .filter(|(a, b)| a != b)
                 .count();
             prop_assert_eq!(differing, 0, "{} polygons, n = {}", hid, n);
+        }
+
+        /// Content painted only where the frame's opaque fills leave it showing gives the
+        /// bytes of painting it everywhere under the frame: random fills, opaque and
+        /// translucent, some clipped, over content that differs at every pixel, at every grid,
+        /// phase and clip; and a clip that an opaque fill covers whole is never painted below.
+        #[test]
+        fn content_skipped_under_opaque_fills_is_never_shown(
+            shapes in prop::collection::vec(
+                (0.0f32..96.0, 0.0f32..64.0, 4.0f32..60.0, 4.0f32..40.0, 5usize..24,
+                 any::<[u8; 3]>(), prop::sample::select(vec![255u8, 255, 255, 200, 96]),
+                 prop::option::of((0.0f32..96.0, 0.0f32..64.0, 10.0f32..96.0, 10.0f32..64.0))),
+                1..8,
+            ),
+            n in 1u32..=4,
+            k in 0u32..16,
+            clip in (0u32..96, 0u32..64, 1u32..96, 1u32..64),
+        ) {
+            let size = Size::new(96, 64).unwrap();
+            let grid = Grid::new(n).unwrap();
+            let phase = grid.phase(k % grid.phase_count());
+            let mut r = with_white_texture();
+            let mut primitives = fills(&shapes);
+            // An opaque window's background over a corner, as a quad.
+            let mut window = Mesh::default();
+            window.add_colored_rect(
+                Rect::from_min_max(pos2(40.0, 20.0), pos2(96.0, 64.0)),
+                Color32::from_rgb(30, 40, 50),
+            );
+            primitives.push(ClippedPrimitive {
+                clip_rect: Rect::from_min_max(Pos2::ZERO, pos2(96.0, 64.0)),
+                primitive: Primitive::Mesh(window),
+            });
+            r.set_frame(&primitives, 1.0);
+            let (x0, y0) = (clip.0 % 96, clip.1 % 64);
+            let clip = crate::PixelRect::from_xywh(x0, y0, 1 + clip.2 % (96 - x0), 1 + clip.3 % (64 - y0));
+            // Content that differs at every sample, kept to the target's clip; counts its calls.
+            let below = |t: &mut PhaseTarget, calls: &mut u32| {
+                *calls += 1;
+                let c = t.clip();
+                let pw = t.size().width();
+                for py in 0..t.size().height() {
+                    for px in 0..pw {
+                        let (x, y) = t.sample_position(px, py);
+                        if c.contains(&crate::PixelRect::from_xywh(x, y, 1, 1)) {
+                            let i = 4 * (py * pw + px) as usize;
+                            let v = (x * 7 + y * 13) as u8;
+                            t.data_mut()[i..i + 4].copy_from_slice(&[v, v / 2, v / 3, 255]);
+                        }
+                    }
+                }
+            };
+            let target = || {
+                let mut t = PhaseTarget::new(size, grid);
+                t.begin(0, phase, [9, 9, 9, 255]);
+                t.set_clip(clip);
+                t
+            };
+            let (mut skipped, mut everywhere) = (target(), target());
+            let mut calls = 0;
+            r.paint_frame_above(&mut skipped, |t| below(t, &mut calls));
+            prop_assert_eq!(skipped.clip(), clip, "the clip is given back");
+            below(&mut everywhere, &mut 0);
+            r.paint_frame(&mut everywhere);
+            prop_assert!(skipped.data() == everywhere.data(), "n = {}, clip {:?}", n, clip);
+            // The window's inscribed pixels: a clip inside them is not painted below.
+            let covered = crate::PixelRect::from_xywh(41, 21, 54, 42).contains(&clip);
+            prop_assert!(!covered || calls == 0, "a covered clip {:?} was painted below", clip);
         }
 
         /// Painting a phase over a background, cleared band by band, gives the bytes of

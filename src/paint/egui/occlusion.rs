@@ -3,8 +3,8 @@
 use super::*;
 
 impl EguiRasterizer {
-    /// Occlusion: where a later opaque fill (a window's or panel's background) surely
-    /// overwrites a flat fill drawn before it (the window's shadow, a window further back),
+    /// Occlusion: where a later opaque fill (a window's or panel's background, a fan or a
+    /// flat quad) surely overwrites a flat fill drawn before it (the window's shadow, a window further back),
     /// the earlier fill skips those pixels. What is shown does not change, since an opaque
     /// colour replaces whatever is under it; the blending is saved.
     pub(super) fn hide_occluded(&mut self) {
@@ -19,14 +19,26 @@ impl EguiRasterizer {
             b.items.iter_mut().map(move |item| (clip, item))
         });
         for (i, (clip, item)) in items.enumerate() {
-            if let Item::Polygon(p, colour) = item {
-                p.unhide();
-                if colour[3] == 255
-                    && let Some(r) = p.inscribed()
-                    && r.intersect(clip).area() >= MIN_AREA
-                {
-                    occluders.push((i, r.intersect(clip)));
+            // What the item surely covers with an opaque colour: a fan's inscribed pixels,
+            // and every pixel of a flat quad (quads are not anti-aliased), such as a panel
+            // without rounded corners.
+            let covered = match item {
+                Item::Polygon(p, colour) => {
+                    p.unhide();
+                    (colour[3] == 255).then(|| p.inscribed()).flatten()
                 }
+                Item::Quad(lo, hi, shading) => match shading.flat {
+                    Some(colour) if colour[3] == 255 && !shading.additive => {
+                        Some(crate::raster::quad_bounds(*lo, *hi))
+                    }
+                    _ => None,
+                },
+                Item::Triangle(..) => None,
+            };
+            if let Some(r) = covered
+                && r.intersect(clip).area() >= MIN_AREA
+            {
+                occluders.push((i, r.intersect(clip)));
             }
         }
         self.opaque.clear();
@@ -60,5 +72,59 @@ impl EguiRasterizer {
         }
         self.scratch.occluders = occluders;
         self.scratch.overlaps = overlaps;
+    }
+}
+
+impl EguiRasterizer {
+    /// The part of `rect` (display pixels) where what is painted under the prepared frame
+    /// may show: `rect` with every edge strip that one of the frame's opaque fills covers
+    /// cut off, until none is left to cut; `None` when nothing of it shows. Every pixel of
+    /// `rect` outside the part is covered by an opaque flat fill, which replaces whatever is
+    /// under it. (A part that several fills cover only together is kept: the result bounds
+    /// what shows, it is not always the least such rectangle.)
+    pub(super) fn showing_through(&self, rect: crate::PixelRect) -> Option<crate::PixelRect> {
+        let mut r = PixelBox {
+            x0: i64::from(rect.x0),
+            y0: i64::from(rect.y0),
+            x1: i64::from(rect.x1),
+            y1: i64::from(rect.y1),
+        };
+        let mut cut = true;
+        while cut && r.area() > 0 {
+            cut = false;
+            for b in &self.opaque {
+                if b.y0 <= r.y0 && b.y1 >= r.y1 {
+                    // A fill over the whole height: it cuts off the columns it covers at
+                    // either end.
+                    if b.x0 <= r.x0 && b.x1 > r.x0 {
+                        r.x0 = b.x1.min(r.x1);
+                        cut = true;
+                    }
+                    if b.x1 >= r.x1 && b.x0 < r.x1 {
+                        r.x1 = b.x0.max(r.x0);
+                        cut = true;
+                    }
+                }
+                if b.x0 <= r.x0 && b.x1 >= r.x1 {
+                    if b.y0 <= r.y0 && b.y1 > r.y0 {
+                        r.y0 = b.y1.min(r.y1);
+                        cut = true;
+                    }
+                    if b.y1 >= r.y1 && b.y0 < r.y1 {
+                        r.y1 = b.y0.max(r.y0);
+                        cut = true;
+                    }
+                }
+                if r.area() == 0 {
+                    return None;
+                }
+            }
+        }
+        (r.area() > 0).then_some(crate::PixelRect {
+            x0: r.x0 as u32,
+            y0: r.y0 as u32,
+            x1: r.x1 as u32,
+            y1: r.y1 as u32,
+        })
     }
 }
