@@ -131,18 +131,21 @@ impl<'a> Canvas<'a> {
     /// The device-space part of an axis-aligned `rect` that the clip needs, when that is
     /// much less than the whole (a window's background under a small damaged region).
     fn clip_rect(&self, rect: Rect, transform: Transform) -> Option<Rect> {
-        /// Well beyond the widest pixel footprint (4 display pixels) and the anti-aliasing.
-        const MARGIN: f32 = 16.0;
         if transform.has_skew() || !transform.is_finite() {
             return None;
         }
+        // A phase pixel's footprint reaches n / 2 display pixels past its sample, and
+        // anti-aliasing one phase pixel (n display pixels) more: a cut twice n and two beyond
+        // the clip is drawn in no pixel that the clip's samples read (the test below finds a
+        // cut n / 4 beyond wrong and n / 2 beyond right).
+        let margin = 2.0 * self.phase.scale().recip() as f32 + 2.0;
         let device = rect.transform(transform)?;
         let c = self.clip;
         let keep = Rect::from_ltrb(
-            c.x0 as f32 - MARGIN,
-            c.y0 as f32 - MARGIN,
-            c.x1 as f32 + MARGIN,
-            c.y1 as f32 + MARGIN,
+            c.x0 as f32 - margin,
+            c.y0 as f32 - margin,
+            c.x1 as f32 + margin,
+            c.y1 as f32 + margin,
         )?;
         let cut = Rect::from_ltrb(
             device.left().max(keep.left()),
@@ -393,4 +396,82 @@ fn hairline_coverage(paint: &Paint, stroke: &Stroke, mut ts: Transform) -> Optio
     ts.map_points(&mut points);
     let (a, b) = (fast_len(points[0]), fast_len(points[1]));
     (a <= 1.0 && b <= 1.0).then_some((a + b) * 0.5)
+}
+
+#[cfg(test)]
+mod tests {
+    use proptest::prelude::*;
+    use tiny_skia::{
+        Color, GradientStop, LinearGradient, Paint, Point, Rect, SpreadMode, Transform,
+    };
+
+    use crate::{Grid, PhaseTarget, PixelRect, Size};
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(256))]
+
+        /// A rectangle cut down to a clip (with its margin) gives every pixel the clip's
+        /// samples read the bytes of drawing it whole: fractional, huge and off-display
+        /// rectangles, solid and gradient paints, with and without anti-aliasing, scaled and
+        /// translated, at every grid and phase.
+        #[test]
+        fn a_rectangle_cut_to_the_clip_draws_the_clip_as_the_whole_does(
+            (w, h) in (1u32..=160, 1u32..=120),
+            n in 1u32..=4,
+            k in 0u32..16,
+            rect in (-3000.0f32..200.0, -3000.0f32..200.0, 0.5f32..6000.0, 0.5f32..6000.0),
+            scale in prop::sample::select(vec![1.0f32, 0.75, 1.5, 2.0]),
+            offset in (-20.3f32..20.3, -20.3f32..20.3),
+            clip in (0u32..160, 0u32..120, 1u32..160, 1u32..120),
+            gradient in any::<bool>(),
+            anti_alias in any::<bool>(),
+            alpha in prop::sample::select(vec![255u8, 180, 3]),
+        ) {
+            let size = Size::new(w, h).unwrap();
+            let grid = Grid::new(n).unwrap();
+            let phase = grid.phase(k % grid.phase_count());
+            let (x0, y0) = (clip.0 % w, clip.1 % h);
+            let clip = PixelRect::from_xywh(x0, y0, 1 + clip.2 % (w - x0), 1 + clip.3 % (h - y0));
+            let rect = Rect::from_xywh(rect.0, rect.1, rect.2, rect.3).unwrap();
+            let transform = Transform::from_row(scale, 0.0, 0.0, scale, offset.0, offset.1);
+            let mut paint = Paint::default();
+            paint.set_color_rgba8(200, 120, 40, alpha);
+            paint.anti_alias = anti_alias;
+            if gradient {
+                paint.shader = LinearGradient::new(
+                    Point::from_xy(0.0, 0.0),
+                    Point::from_xy(37.0, f32::from(h as u16)),
+                    vec![
+                        GradientStop::new(0.0, Color::from_rgba8(40, 72, 118, alpha)),
+                        GradientStop::new(1.0, Color::from_rgba8(250, 28, 48, 255)),
+                    ],
+                    SpreadMode::Pad,
+                    Transform::identity(),
+                )
+                .unwrap();
+            }
+            let draw = |clip: PixelRect| {
+                let mut t = PhaseTarget::new(size, grid);
+                t.begin(0, phase, [9, 9, 9, 255]);
+                t.set_clip(clip);
+                t.canvas().fill_rect(rect, &paint, transform);
+                t
+            };
+            let (cut, whole) = (draw(clip), draw(PixelRect::of_size(size)));
+            let pw = cut.size().width();
+            for py in 0..cut.size().height() {
+                for px in 0..pw {
+                    let (x, y) = cut.sample_position(px, py);
+                    if clip.contains(&PixelRect::from_xywh(x, y, 1, 1)) {
+                        let i = 4 * (py * pw + px) as usize;
+                        prop_assert_eq!(
+                            &cut.data()[i..i + 4],
+                            &whole.data()[i..i + 4],
+                            "phase pixel ({}, {}), display ({}, {})", px, py, x, y
+                        );
+                    }
+                }
+            }
+        }
+    }
 }
