@@ -107,6 +107,11 @@ struct Controls {
     split: bool,
 }
 
+/// Ticks between two timings of full redraw for the panel. One a second cost the animating
+/// shell a tenth of its CPU at n = 2 (a whole redraw of the desktop, 10 to 17 ms here, beside
+/// ticks of 2 ms); the desktop, and so the number, changes little from one to the next.
+const FULL_REDRAW_EVERY: u64 = 600;
+
 /// The desktop windows, in the order of `Controls::crisp_windows`.
 const WINDOW_TITLES: [&str; 3] = ["Notes", "Photos", "Terminal"];
 
@@ -261,7 +266,13 @@ impl Shell {
         let size = self.size;
         let mut reference = match self.reference.take() {
             Some(c) if c.size() == size => c,
-            _ => frameless::Compositor::new(size, Settings::new(Grid::FULL)),
+            _ => {
+                // Its first tick touches fresh memory, which full redraw does not pay.
+                let mut fresh = frameless::Compositor::new(size, Settings::new(Grid::FULL));
+                let recording = self.desktop.record(size, self.clock as f32);
+                fresh.tick(|target| recording.play(&mut target.canvas()));
+                fresh
+            }
         };
         // Recording included: full redraw records and plays the desktop once.
         let start = Instant::now();
@@ -375,7 +386,7 @@ impl WindowApp for Shell {
         self.times = *times;
         self.meter.ticked(times.latency);
         let took = times.record + times.paint + times.resolve;
-        if self.ticks % 60 == 1 && !self.controls.paused {
+        if self.ticks % FULL_REDRAW_EVERY == 1 && !self.controls.paused {
             self.time_full_redraw();
         }
         self.painted = report.painted_pixels;
