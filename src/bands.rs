@@ -111,6 +111,19 @@ impl Cut {
         Cut::with_least(rows, row_pixels, MIN_PIXELS)
     }
 
+    /// [`Cut::for_pool`] with every band whole runs of `align` rows counted from row 0 (the
+    /// rows of one block of an `align x align` grid are never split).
+    #[cfg_attr(not(feature = "egui"), allow(dead_code))]
+    pub(crate) fn for_pool_aligned(rows: Range<usize>, row_pixels: usize, align: usize) -> Cut {
+        let align = align.max(1);
+        let start = rows.start / align * align;
+        let cut = Cut::with_least(start..rows.end.max(start), row_pixels, MIN_PIXELS);
+        Cut {
+            per_band: cut.per_band.next_multiple_of(align),
+            ..cut
+        }
+    }
+
     /// [`Cut::for_pool`] for copying, whose bands hold at least [`MIN_COPY_PIXELS`].
     pub(crate) fn for_copy(rows: Range<usize>, row_pixels: usize) -> Cut {
         Cut::with_least(rows, row_pixels, MIN_COPY_PIXELS)

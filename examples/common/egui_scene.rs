@@ -262,6 +262,23 @@ impl EguiScene {
         self.rasterizer
             .paint_frame_xrgb_over(pixels, size, background)
     }
+    /// One tick of `compositor` at the tick's own time with the rasterizer itself as the
+    /// painter (which [`scenes::tick`] hides behind a painter of phases), its damage reported
+    /// as there: on the regular grid it paints straight into the display.
+    pub fn tick_straight(
+        &mut self,
+        compositor: &mut frameless::Compositor,
+    ) -> frameless::TickReport {
+        let now = compositor.next_tick();
+        let size = compositor.size();
+        if compositor.settings().damage_tracking() && now > 0 {
+            let damage = self.damage(size, (now - 1) as f64, now as f64);
+            compositor.add_damage(&damage);
+        }
+        self.run(now as f64, (size.width(), size.height()));
+        compositor.tick_with(&mut self.rasterizer)
+    }
+
     /// What changed between the egui frames at `from` and `to`: `None` when unknown.
     fn changed(
         &mut self,

@@ -1,6 +1,6 @@
 //! One tick, stage by stage: plan what it owes, paint what is owed at full resolution, then
-//! paint and resolve the phase regions (or, at a 1 x 1 grid with a painter that writes the
-//! display's own format, paint them straight into the display).
+//! paint and resolve the phase regions (or, on the regular grid with a painter that writes
+//! the display's own format, paint them all straight into the display).
 
 use std::time::{Duration, Instant};
 
@@ -45,22 +45,19 @@ impl Compositor {
         // A painter's costs are learnt apart from other painters' (a closure is a type).
         let painter_key = std::any::type_name::<P>();
         let (mut report, regions) = self.plan_tick(caps, painter_key);
-        if self.paints_into_display(caps, &regions) {
-            let phases = self.paint_display(painter, &regions, &mut report);
-            let timed = matches!(self.settings.budget, Some(Budget::Time(_)));
-            if timed && report.mode != ResolveMode::Fill {
-                self.learn_costs(painter_key, &regions, FullWork::default(), phases);
-            }
+        self.target.set_phase(report.tick, report.phase);
+        let (full, phases) = if self.paints_into_display(caps, &regions) {
+            self.paint_display(painter, &regions, &mut report)
         } else {
-            self.target.set_phase(report.tick, report.phase);
             let full = self.paint_full_resolution(painter, shared, &regions, &mut report);
             let phases = self.paint_and_resolve(painter, shared, &regions, &mut report);
-            // Only a time budget predicts from costs. A fill follows a reset: its first
-            // touches of fresh memory are not the painter's.
-            let timed = matches!(self.settings.budget, Some(Budget::Time(_)));
-            if timed && report.mode != ResolveMode::Fill {
-                self.learn_costs(painter_key, &regions, full, phases);
-            }
+            (full, phases)
+        };
+        // Only a time budget predicts from costs. A fill follows a reset: its first touches
+        // of fresh memory are not the painter's.
+        let timed = matches!(self.settings.budget, Some(Budget::Time(_)));
+        if timed && report.mode != ResolveMode::Fill {
+            self.learn_costs(painter_key, &regions, full, phases);
         }
         self.keep_plan(report.tick, report.phase, regions);
         report.settled = !self.needs_fill && self.tiles.is_settled();
@@ -178,45 +175,58 @@ impl Compositor {
         (report, regions)
     }
 
-    /// Whether the tick is at full resolution by a painter that writes the display's own
-    /// format, with nothing owed at full resolution apart (no crisp or refined region): then
-    /// it paints its regions (the whole display, or the damaged tiles) straight into the
-    /// display, with no phase image and no resolve.
+    /// Whether the tick's painter writes the display's own format on the regular grid, with
+    /// no region that fills whole blocks: then it paints its regions (phase, crisp and
+    /// refined ones alike) straight into the display at the pixels each samples, with no
+    /// phase image and no resolve.
     fn paints_into_display(&self, caps: Capabilities, regions: &[Region]) -> bool {
-        self.settings.grid == Grid::FULL
-            && self.settings.variant == Variant::Regular
+        self.settings.variant == Variant::Regular
             && caps.paints_xrgb
             && !regions.is_empty()
-            && regions.iter().all(|r| r.treatment != Treatment::Full)
+            && regions.iter().all(|r| r.treatment != Treatment::Fill)
     }
 
-    /// The regions at full resolution straight into the display. The painter clears what it
-    /// does not cover: a separate clear of the display took 0.6 ms at 1920x1080 on one
-    /// thread and on two, as long as a quarter of the frame's paint; a phase image painted
-    /// and copied in cost the damaged egui drag at 1280x800 a resolve of 0.6 ms a tick.
+    /// The regions straight into the display: a phase region's samples (every pixel at a
+    /// 1 x 1 grid), a full-resolution region's pixels. The painter clears what it does not
+    /// cover: a separate clear of the display took 0.6 ms at 1920x1080 on one thread and on
+    /// two, as long as a quarter of the frame's paint; a phase image painted and copied in
+    /// cost the damaged egui drag at 1280x800 a resolve of 0.6 ms a tick at n = 1 and 0.26
+    /// ms at n = 2.
     ///
-    /// Returns the time it took.
+    /// Returns what it painted at full resolution, and the time of the phase regions.
     fn paint_display<P: PhasePainter + ?Sized>(
         &mut self,
         painter: &mut P,
         regions: &[Region],
         report: &mut TickReport,
-    ) -> Duration {
-        let start = Instant::now();
+    ) -> (FullWork, Duration) {
         let size = self.display.size();
+        let (grid, phase) = (self.settings.grid, report.phase);
+        let lattice = self.target.lattice();
+        let (mut full, mut phases) = (FullWork::default(), Duration::ZERO);
         for region in regions {
-            let rect = region.rect;
-            painter.paint_xrgb(
-                self.display.pixels_mut(),
-                size,
-                rect,
-                self.settings.background,
-            );
-            self.presents.record(rect, None);
+            let (rect, start) = (region.rect, Instant::now());
+            let whole = region.treatment == Treatment::Full || grid == Grid::FULL;
+            let (g, p) = match whole {
+                true => (Grid::FULL, Grid::FULL.phase(0)),
+                false => (grid, phase),
+            };
+            let background = self.settings.background;
+            painter.paint_xrgb(self.display.pixels_mut(), size, g, p, rect, background);
+            self.presents.record(rect, (!whole).then_some(phase));
             report.paint_calls += 1;
-            report.painted_pixels += rect.area();
+            if region.treatment == Treatment::Full {
+                report.painted_pixels += rect.area();
+                report.refined = true;
+                full.pixels += rect.area();
+                full.boxes += 1;
+                full.time += start.elapsed();
+            } else {
+                report.painted_pixels += lattice.blocks_in(&rect);
+                phases += start.elapsed();
+            }
         }
-        start.elapsed()
+        (full, phases)
     }
 
     /// The full-resolution regions (refinement, crisp tiles, what a budget takes), painted

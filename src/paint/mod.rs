@@ -25,9 +25,10 @@ pub struct Capabilities {
     /// [`converges_exactly`](Capabilities::converges_exactly) nothing needs refining there
     /// either.
     pub samples_where_resolved: bool,
-    /// The painter can draw a frame at full resolution straight into `0x00RRGGBB` words
-    /// ([`PhasePainter::paint_xrgb`]): a 1 x 1 grid then paints its ticks (the whole display,
-    /// or the damaged tiles) that way, with no phase image and no resolve.
+    /// The painter can draw a phase, or the frame at full resolution, straight into the
+    /// display's `0x00RRGGBB` words at the pixels it samples ([`PhasePainter::paint_xrgb`]):
+    /// the regular grid then paints its phase, crisp and refined regions that way, with no
+    /// phase image and no resolve (a tick that fills whole blocks still paints a phase image).
     pub paints_xrgb: bool,
 }
 
@@ -76,19 +77,24 @@ pub trait PhasePainter {
         self.paint(target);
     }
 
-    /// Draws the scene at full resolution over `background` (premultiplied RGBA) into the
-    /// pixels of `region` (within the display) of `pixels` (`0x00RRGGBB`, rows of
-    /// `size.width()`), writing every one of them and none outside it: they hold what the
-    /// last tick showed, not the background (so the painter may skip clearing what it covers
-    /// opaquely). Called only when [`Capabilities::paints_xrgb`] is set.
+    /// Draws the scene over `background` (premultiplied RGBA) into the pixels of `region`
+    /// (within the display) of `pixels` (`0x00RRGGBB`, rows of `size.width()`) that `phase`
+    /// of `grid` samples, display pixel `(n x + dx, n y + dy)` for each block `(x, y)`
+    /// (every pixel of the region at a 1 x 1 grid): it writes every one of them, and no
+    /// other pixel. They hold what the last ticks showed, not the background (so the painter
+    /// may skip clearing what it covers opaquely). Each is shaded as the display pixel it
+    /// is, so the samples are those [`paint`](PhasePainter::paint) gives the phase image's
+    /// pixels. Called only when [`Capabilities::paints_xrgb`] is set.
     fn paint_xrgb(
         &mut self,
         pixels: &mut [u32],
         size: crate::geometry::Size,
+        grid: crate::grid::Grid,
+        phase: crate::grid::Phase,
         region: crate::geometry::PixelRect,
         background: [u8; 4],
     ) {
-        let _ = (pixels, size, region, background);
+        let _ = (pixels, size, grid, phase, region, background);
     }
 }
 

@@ -74,6 +74,57 @@ impl Pixels for [u32] {
     }
 }
 
+/// A display's `0x00RRGGBB` words seen as one phase of an `n x n` grid, so that a phase is
+/// rasterized straight into the display at its sample positions: pixel `i` is word
+/// `n i + offset`. With the display's width `W` as the phase's row stride, phase pixel
+/// `(x, y)` of a band of whole block rows from phase row `y0` is `i = (y - y0) W + x`, and its
+/// word `(n (y - y0) + dy) W + n x + dx` with `offset = dy W + dx`: the display pixel it
+/// samples, counted from the band's first display row. The words blended are the same as
+/// the `[u32]` store blends.
+pub(crate) struct Sparse<'a> {
+    pub(crate) words: &'a mut [u32],
+    pub(crate) step: usize,
+    pub(crate) offset: usize,
+}
+
+impl Pixels for Sparse<'_> {
+    #[inline(always)]
+    fn blend(&mut self, i: usize, src: [u8; 4]) {
+        self.words.blend(self.step * i + self.offset, src);
+    }
+
+    #[inline(always)]
+    fn blend_any(&mut self, i: usize, src: [u8; 4]) {
+        self.words.blend_any(self.step * i + self.offset, src);
+    }
+
+    #[inline(always)]
+    fn blend_run(&mut self, run: std::ops::Range<usize>, src: [u8; 4]) {
+        let first = self.step * run.start + self.offset;
+        let words = self.words[first..]
+            .iter_mut()
+            .step_by(self.step)
+            .take(run.len());
+        let inv = 255 - u32::from(src[3]);
+        let s = xrgb(src);
+        if inv == 0 {
+            words.for_each(|d| *d = s);
+        } else if src[3] == 0 {
+            for d in words {
+                add_bytes(bytemuck::bytes_of_mut(d), s.to_le_bytes());
+            }
+        } else if !is_premultiplied(src) {
+            for d in words {
+                *d = xrgb_over_saturating(src, *d);
+            }
+        } else {
+            for d in words {
+                *d = over(s, *d, inv);
+            }
+        }
+    }
+}
+
 /// [`over_saturating`] onto a `0x00RRGGBB` word.
 pub(super) fn xrgb_over_saturating(src: [u8; 4], d: u32) -> u32 {
     let [b, g, r, _] = d.to_le_bytes();

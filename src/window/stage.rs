@@ -30,11 +30,14 @@ impl<P: crate::PhasePainter + ?Sized> crate::PhasePainter for Timed<'_, P> {
         &mut self,
         pixels: &mut [u32],
         size: Size,
+        grid: crate::Grid,
+        phase: crate::Phase,
         region: crate::PixelRect,
         background: [u8; 4],
     ) {
         let start = Instant::now();
-        self.painter.paint_xrgb(pixels, size, region, background);
+        self.painter
+            .paint_xrgb(pixels, size, grid, phase, region, background);
         self.spent += start.elapsed();
     }
 }
@@ -190,7 +193,7 @@ impl Stage {
             };
             (c.tick_with(&mut both), both.spent)
         } else {
-            // At a 1 x 1 grid the compositor paints straight into the display (the
+            // On the regular grid the compositor paints straight into the display (the
             // rasterizer writes its format).
             let mut ui = Timed {
                 painter: rasterizer,

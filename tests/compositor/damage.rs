@@ -122,7 +122,7 @@ fn egui_s_dragged_demo_at_n_1_with_damage_shows_full_redraw_s_bytes_on_every_tic
     let mut full = Compositor::new(size, Settings::new(Grid::FULL).with_background(background));
     let mut painted_less = 0;
     for tick in 0..30 {
-        let report = scenes::tick(&mut tracked, &mut damaged);
+        let report = damaged.tick_straight(&mut tracked);
         scenes::tick(&mut full, &mut whole);
         assert!(tracked.display() == full.display(), "tick {tick}");
         painted_less += u32::from(report.painted_pixels < size.area() as u64);
@@ -131,6 +131,36 @@ fn egui_s_dragged_demo_at_n_1_with_damage_shows_full_redraw_s_bytes_on_every_tic
         painted_less >= 25,
         "{painted_less} of 30 ticks painted only damage"
     );
+}
+
+#[test]
+fn egui_s_dragged_demo_painted_straight_into_the_display_shows_what_its_phase_images_show() {
+    // On the regular grid the rasterizer paints each phase's damaged tiles straight into the
+    // display at the pixels they sample; every tick shows what painting phase images and
+    // resolving them shows, with nothing resolved.
+    let size = Size::new(1280, 800).unwrap();
+    for n in 2..=4 {
+        let (mut straight, mut phased) = (
+            egui_scene::EguiScene::new(egui_scene::EguiUi::Drag),
+            egui_scene::EguiScene::new(egui_scene::EguiUi::Drag),
+        );
+        let background = straight.background();
+        let (mut direct, mut through_images) =
+            (tracked(size, n, background), tracked(size, n, background));
+        for tick in 0..24 {
+            let report = straight.tick_straight(&mut direct);
+            scenes::tick(&mut through_images, &mut phased);
+            assert!(
+                direct.display() == through_images.display(),
+                "n = {n}, tick {tick}"
+            );
+            // The first tick fills whole blocks, through a phase image.
+            assert!(
+                tick == 0 || report.resolved_pixels == 0,
+                "n = {n}, tick {tick}"
+            );
+        }
+    }
 }
 
 #[test]

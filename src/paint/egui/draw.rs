@@ -5,6 +5,8 @@ use std::ops::Range;
 
 use super::*;
 use crate::bands::{self, Cut};
+use crate::grid::Lattice;
+use crate::raster::Sparse;
 
 impl EguiRasterizer {
     /// Rasterizes the frame given to [`set_frame`](EguiRasterizer::set_frame) into the
@@ -203,16 +205,9 @@ impl EguiRasterizer {
         region: crate::PixelRect,
         background: Option<u32>,
     ) -> Result<(), Error> {
-        if pixels.len() != size.area() {
-            return Err(Error::BufferSize {
-                expected: size.area(),
-                actual: pixels.len(),
-            });
-        }
-        let region = region.intersect(&crate::PixelRect::of_size(size));
-        if region.is_empty() {
+        let Some(region) = region_within(pixels, size, region)? else {
             return Ok(());
-        }
+        };
         let width = size.width() as usize;
         let columns = region.x0 as usize..region.x1 as usize;
         let rows = region.y0 as usize..region.y1 as usize;
@@ -221,7 +216,12 @@ impl EguiRasterizer {
         let band_cost = |rows: &Range<usize>| costs.of(rows.start, rows.end);
         bands::run(pixels, width, &cut, band_cost, |rows, band| {
             if let Some(word) = background {
-                self.clear_uncovered(band, width, rows.start, columns.clone(), word);
+                let cleared = Cleared {
+                    columns: columns.clone(),
+                    rows: rows.clone(),
+                    lattice: Lattice::of_offsets(1, 0, 0),
+                };
+                self.clear_uncovered(band, width, rows.start, cleared, word);
             }
             let band_region = crate::PixelRect {
                 y0: rows.start as u32,
@@ -235,14 +235,74 @@ impl EguiRasterizer {
         Ok(())
     }
 
-    /// Fills `columns` of the rows of `band` (display rows from `first_row`, `width` words
-    /// each) with `word` where no opaque fill of the frame covers them.
+    /// The samples of one phase (`lattice`) of the frame in `region` (clipped to the display)
+    /// straight into `pixels` (`0x00RRGGBB`, rows of `size.width()`) at the display pixels
+    /// they sample, in bands of whole block rows, each band's samples in the region first set
+    /// to `background` where no opaque fill covers them, if one is given; no other pixel is
+    /// written. The same words as painting the phase into a phase image and scattering it,
+    /// with no phase image; at a 1 x 1 grid, [`paint_xrgb_bands`](Self::paint_xrgb_bands).
+    pub(super) fn paint_xrgb_phase_bands(
+        &self,
+        pixels: &mut [u32],
+        size: Size,
+        lattice: Lattice,
+        region: crate::PixelRect,
+        background: Option<u32>,
+    ) -> Result<(), Error> {
+        let n = lattice.n() as usize;
+        if n == 1 {
+            return self.paint_xrgb_bands(pixels, size, region, background);
+        }
+        let Some(region) = region_within(pixels, size, region)? else {
+            return Ok(());
+        };
+        let width = size.width() as usize;
+        let (dx, dy) = lattice.display_of(0, 0);
+        let columns = region.x0 as usize..region.x1 as usize;
+        let rows = region.y0 as usize..region.y1 as usize;
+        // A band's work is its share of the region's samples.
+        let cut = Cut::for_pool_aligned(rows.clone(), (columns.len() / (n * n)).max(1), n);
+        let costs = self.row_costs(size, cut.per_band() < rows.len());
+        let band_cost = |rows: &Range<usize>| costs.of(rows.start, rows.end);
+        bands::run(pixels, width, &cut, band_cost, |band_rows, band| {
+            // The band's display rows within the region.
+            let within = band_rows.start.max(rows.start)..band_rows.end.min(rows.end);
+            if let Some(word) = background {
+                let cleared = Cleared {
+                    columns: columns.clone(),
+                    rows: within.clone(),
+                    lattice,
+                };
+                self.clear_uncovered(band, width, band_rows.start, cleared, word);
+            }
+            let band_region = crate::PixelRect {
+                y0: within.start as u32,
+                y1: within.end as u32,
+                ..region
+            };
+            // The band starts at a block's first row: phase row `start / n`.
+            let mut sparse = Sparse {
+                words: band,
+                step: n,
+                offset: dy as usize * width + dx as usize,
+            };
+            let (n, dx, dy) = (n as i64, i64::from(dx), i64::from(dy));
+            let dst = Strided::new(&mut sparse, width, n, dx, dy)
+                .starting_at_row((band_rows.start as i64) / n);
+            self.rasterize(dst, size, band_region);
+            0
+        });
+        Ok(())
+    }
+
+    /// Sets the pixels `cleared` names in `band` (display rows from `first_row`, `width` words
+    /// each) to `word` where no opaque fill of the frame covers them.
     fn clear_uncovered(
         &self,
         band: &mut [u32],
         width: usize,
         first_row: usize,
-        columns: Range<usize>,
+        cleared: Cleared,
         word: u32,
     ) {
         let (y0, y1) = (first_row as i64, (first_row + band.len() / width) as i64);
@@ -264,7 +324,7 @@ impl EguiRasterizer {
                     })
                     .filter(|r| r.y0 < y1 && r.y1 > y0 && r.x0 < r.x1),
             );
-            fill_uncovered(band, width, y0, columns, word, covers, spans);
+            fill_uncovered(band, width, y0, cleared, word, covers, spans);
         });
     }
 
@@ -444,20 +504,57 @@ impl<P: Pixels + ?Sized> Samples for Permuted<'_, P> {
 /// row's spans of them.
 type CoverScratch = (Vec<PixelBox>, Vec<(usize, usize)>);
 
-/// Fills `columns` of the rows of `band` (display rows from `y0`, `width` words each) with
-/// `word` where none of `covers` covers them (`spans` is scratch).
+/// `region` clipped to a display of `size`, `None` when nothing of it is left, after checking
+/// that `pixels` hold the display.
+fn region_within(
+    pixels: &[u32],
+    size: Size,
+    region: crate::PixelRect,
+) -> Result<Option<crate::PixelRect>, Error> {
+    if pixels.len() != size.area() {
+        return Err(Error::BufferSize {
+            expected: size.area(),
+            actual: pixels.len(),
+        });
+    }
+    let region = region.intersect(&crate::PixelRect::of_size(size));
+    Ok((!region.is_empty()).then_some(region))
+}
+
+/// The pixels to clear before painting: `lattice`'s samples in `columns` of display `rows`
+/// (every pixel of them at a 1 x 1 grid).
+struct Cleared {
+    columns: Range<usize>,
+    rows: Range<usize>,
+    lattice: Lattice,
+}
+
+/// Sets the pixels `cleared` names in the rows of `band` (display rows from `y0`, `width`
+/// words each) to `word` where none of `covers` covers them (`spans` is scratch).
 fn fill_uncovered(
     band: &mut [u32],
     width: usize,
     y0: i64,
-    columns: Range<usize>,
+    cleared: Cleared,
     word: u32,
     covers: &[PixelBox],
     spans: &mut Vec<(usize, usize)>,
 ) {
+    let Cleared {
+        columns,
+        rows,
+        lattice,
+    } = cleared;
+    let n = lattice.n() as usize;
+    let (dx, dy) = lattice.display_of(0, 0);
     let end = columns.end.min(width);
+    // The first sample at or after display column `x`.
+    let sample_from = |x: usize| x + (dx as usize + n - x % n) % n;
     for (k, row) in band.chunks_exact_mut(width).enumerate() {
         let y = y0 + k as i64;
+        if !rows.contains(&(y as usize)) || y as usize % n != dy as usize {
+            continue;
+        }
         spans.clear();
         spans.extend(
             covers
@@ -466,16 +563,26 @@ fn fill_uncovered(
                 .map(|r| (r.x0 as usize, r.x1 as usize)),
         );
         spans.sort_unstable();
+        let mut fill = |from: usize, to: usize| {
+            if n == 1 {
+                row[from..to].fill(word);
+            } else {
+                let first = sample_from(from);
+                if first < to {
+                    row[first..to].iter_mut().step_by(n).for_each(|w| *w = word);
+                }
+            }
+        };
         let mut x = columns.start;
         for &(a, b) in spans.iter() {
             let a = a.min(end);
             if a > x {
-                row[x..a].fill(word);
+                fill(x, a);
             }
             x = x.max(b);
         }
         if x < end {
-            row[x..end].fill(word);
+            fill(x, end);
         }
     }
 }

@@ -430,12 +430,15 @@ impl crate::PhasePainter for EguiRasterizer {
         &mut self,
         pixels: &mut [u32],
         size: Size,
+        grid: crate::Grid,
+        phase: crate::Phase,
         region: crate::PixelRect,
         background: [u8; 4],
     ) {
         let word = Some(crate::pixel::rgba_to_xrgb(background));
-        if let Err(e) = self.paint_xrgb_bands(pixels, size, region, word) {
-            log::warn!("full-resolution paint skipped: {e}");
+        let lattice = crate::grid::Lattice::new(grid, phase);
+        if let Err(e) = self.paint_xrgb_phase_bands(pixels, size, lattice, region, word) {
+            log::warn!("a paint straight into the display was skipped: {e}");
         }
     }
 }
