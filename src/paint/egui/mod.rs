@@ -334,7 +334,9 @@ impl EguiRasterizer {
             let versions = &self.versions;
             self.cells
                 .get_or_insert_with(CellHashes::default)
-                .hash_batches(&self.batches, |id| versions.get(&id).copied().unwrap_or(0));
+                .hash_batches(&mut self.batches, |id| {
+                    versions.get(&id).copied().unwrap_or(0)
+                });
         } else {
             self.previous_cells = self.cells.take();
         }

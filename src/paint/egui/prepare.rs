@@ -147,6 +147,9 @@ pub(super) struct Batch {
     pub(super) anchor: Fixed,
     /// Each drawable triangle's damage key (see [`damage`](super::damage)).
     pub(super) damage_keys: Vec<super::damage::TriangleKey>,
+    /// What the keys add to each damage cell they touch, kept while the batch's keys, clip,
+    /// anchor and texture stay (see [`damage`](super::damage)).
+    pub(super) cells: super::damage::BatchCells,
     /// What the items were prepared from, for reuse by the same mesh in the next frame.
     pub(super) source: Source,
 }
@@ -162,6 +165,7 @@ impl Batch {
             all_rows: [0, 0],
             anchor: Fixed { x: 0, y: 0 },
             damage_keys: Vec::new(),
+            cells: super::damage::BatchCells::default(),
             source: Source::default(),
         }
     }
@@ -187,6 +191,7 @@ impl Batch {
             item.translate(dx, dy);
         }
         self.anchor = self.anchor.translated(dx, dy);
+        self.cells.forget();
         let (fx, fy) = (dx as f32, dy as f32);
         for key in &mut self.damage_keys {
             let [x0, y0, x1, y1] = key.bounds;
@@ -248,6 +253,7 @@ impl Batch {
                 .map(|(c, v)| c.map_or(0, |c| vertex_key(c.at, anchor, c.uv, v.color.to_array()))),
         );
         self.damage_keys.clear();
+        self.cells.forget();
         for t in mesh.indices.chunks_exact(3) {
             let corner = |i: u32| corners.get(i as usize).copied().flatten();
             let (Some(a), Some(b), Some(c)) = (corner(t[0]), corner(t[1]), corner(t[2])) else {
