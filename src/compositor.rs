@@ -234,8 +234,8 @@ impl Compositor {
 
     /// The same tick with any [`PhasePainter`]: the
     /// [`EguiRasterizer`](crate::EguiRasterizer) (`&mut rasterizer`) or a type of yours, whose
-    /// [`Capabilities`](crate::Capabilities) decide what is refined and whether a 1 x 1 grid
-    /// paints straight into the display. `tick(f)` is `tick_with(&mut f)`; it exists because a
+    /// [`Capabilities`](crate::Capabilities) decide what is refined and whether the regular
+    /// grid paints straight into the display. `tick(f)` is `tick_with(&mut f)`; it exists because a
     /// closure passed where only `PhasePainter` is asked for cannot have its argument's type
     /// inferred.
     pub fn tick_with<P: PhasePainter + ?Sized>(&mut self, painter: &mut P) -> TickReport {

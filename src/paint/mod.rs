@@ -55,8 +55,9 @@ impl Capabilities {
 ///
 /// A tick may call [`paint`](PhasePainter::paint) several times, once per region that needs
 /// work, each time with [`PhaseTarget::clip`] set to that region, and with a full-resolution
-/// target (a 1 x 1 grid) for regions that are refined or crisp. It must draw the same scene
-/// each time within one tick.
+/// target (a 1 x 1 grid) for regions that are refined or crisp; or, for a painter that writes
+/// the display's format, [`paint_xrgb`](PhasePainter::paint_xrgb) instead. It must draw the
+/// same scene each time within one tick.
 pub trait PhasePainter {
     /// Draws the scene, as it is at [`PhaseTarget::tick`], into `target`.
     fn paint(&mut self, target: &mut PhaseTarget);
