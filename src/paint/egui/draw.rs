@@ -26,6 +26,53 @@ impl EguiRasterizer {
     ///
     /// `below` must keep to the target's clip, as the tiny-skia `Canvas` does; one that
     /// paints more only works more.
+    ///
+    /// ```
+    /// # #[cfg(all(feature = "egui", feature = "tiny-skia"))] {
+    /// use frameless::{Compositor, EguiRasterizer, Grid, PixelRect, Settings, Size};
+    /// use tiny_skia::{Paint, Rect, Transform};
+    ///
+    /// // A UI that fills the window with an opaque colour.
+    /// let ctx = egui::Context::default();
+    /// let input = egui::RawInput {
+    ///     screen_rect: Some(egui::Rect::from_min_size(egui::Pos2::ZERO, egui::vec2(320.0, 200.0))),
+    ///     ..Default::default()
+    /// };
+    /// let output = ctx.run_ui(input, |ui| {
+    ///     let window = egui::Rect::from_min_size(egui::Pos2::ZERO, egui::vec2(320.0, 200.0));
+    ///     ui.painter().rect_filled(window, 0.0, egui::Color32::from_gray(40));
+    /// });
+    /// let primitives = ctx.tessellate(output.shapes, output.pixels_per_point);
+    /// let mut rasterizer = EguiRasterizer::new();
+    /// rasterizer.update_textures(output.textures_delta);
+    /// rasterizer.set_frame(&primitives, output.pixels_per_point);
+    ///
+    /// let size = Size::new(320, 200).unwrap();
+    /// let settings = Settings::new(Grid::new(2).unwrap()).with_damage_tracking(true);
+    /// let mut compositor = Compositor::new(size, settings);
+    /// let painted_below = std::cell::Cell::new(0);
+    /// let mut settle = |compositor: &mut Compositor| {
+    ///     while !compositor.is_settled() {
+    ///         compositor.tick(|target| {
+    ///             rasterizer.paint_frame_above(target, |target| {
+    ///                 painted_below.set(painted_below.get() + 1);
+    ///                 let mut paint = Paint::default();
+    ///                 paint.set_color_rgba8(30, 60, 120, 255);
+    ///                 let whole = Rect::from_xywh(0.0, 0.0, 320.0, 200.0).unwrap();
+    ///                 target.canvas().fill_rect(whole, &paint, Transform::identity());
+    ///             })
+    ///         });
+    ///     }
+    /// };
+    /// settle(&mut compositor);
+    /// // A tile wholly under the fill is repainted with nothing painted below it.
+    /// compositor.damage(PixelRect::from_xywh(60, 60, 60, 60));
+    /// let before = painted_below.get();
+    /// settle(&mut compositor);
+    /// assert!(before > 0 && painted_below.get() == before);
+    /// assert_eq!(compositor.display().pixel(90, 90), Some(0x0028_2828));
+    /// # }
+    /// ```
     pub fn paint_frame_above(
         &self,
         target: &mut PhaseTarget,
