@@ -34,6 +34,9 @@ pub(super) struct Source {
     pub(super) pixels_per_point: f32,
     pub(super) vertices: Vec<Vertex>,
     pub(super) indices: Vec<u32>,
+    /// The vertices' snapped positions, when the batch came moved (worked out then, and so
+    /// not again by the next frame's check of a move); empty otherwise.
+    pub(super) snapped: Vec<Fixed>,
     /// The warning preparing it gave, if any.
     pub(super) problem: Option<String>,
 }
@@ -44,6 +47,7 @@ impl Source {
     /// nothing is reused).
     pub(super) fn set_to(&mut self, mesh: &Mesh, version: u64, pixels_per_point: f32, keep: bool) {
         (self.version, self.pixels_per_point) = (version, pixels_per_point);
+        self.snapped.clear();
         if keep {
             self.vertices.clone_from(&mesh.vertices);
             self.indices.clone_from(&mesh.indices);
@@ -69,7 +73,15 @@ impl Source {
     /// The whole display pixels `(dx, dy)` by which `mesh` (at `pixels_per_point`, its
     /// texture at `version`) is the mesh of `self` moved, if it is, by the rules of the
     /// [module](self); `None` if it is not or if they do not hold.
-    fn moved_to(&self, mesh: &Mesh, version: u64, pixels_per_point: f32) -> Option<(i64, i64)> {
+    ///
+    /// Leaves the new vertices' snapped positions in `snapped` (as far as it got).
+    fn moved_to(
+        &self,
+        mesh: &Mesh,
+        version: u64,
+        pixels_per_point: f32,
+        snapped: &mut Vec<Fixed>,
+    ) -> Option<(i64, i64)> {
         /// Fixed-point positions at most this far out convert to `f32` exactly.
         const FAR: i64 = (1 << 15) * 256;
         if self.version != version
@@ -79,24 +91,39 @@ impl Source {
         {
             return None;
         }
-        let (first_old, first_new) = (self.vertices.first()?, mesh.vertices.first()?);
         let snap = |v: &Vertex| {
             let at = corner(v, pixels_per_point)?.at;
             (at.x.abs() <= FAR && at.y.abs() <= FAR).then_some(at)
         };
-        let (a, b) = (snap(first_old)?, snap(first_new)?);
+        // The old positions as snapped when the batch came moved last, or snapped now.
+        let known = self.snapped.len() == self.vertices.len();
+        let old_at = |i: usize| match known {
+            true => Some(self.snapped[i]),
+            false => snap(&self.vertices[i]),
+        };
+        let (a, b) = (old_at(0)?, snap(mesh.vertices.first()?)?);
         let one = 256;
         let (dx, dy) = (b.x - a.x, b.y - a.y);
         if dx % one != 0 || dy % one != 0 {
             return None;
         }
         let (dx, dy) = (dx / one, dy / one);
-        let moves = self.vertices.iter().zip(&mesh.vertices).all(|(old, new)| {
-            old.color == new.color
-                && old.uv.x.to_bits() == new.uv.x.to_bits()
-                && old.uv.y.to_bits() == new.uv.y.to_bits()
-                && matches!((snap(old), snap(new)), (Some(o), Some(n)) if o.translated(dx, dy) == n)
-        });
+        snapped.clear();
+        let moves = self
+            .vertices
+            .iter()
+            .zip(&mesh.vertices)
+            .enumerate()
+            .all(|(i, (old, new))| {
+                let same = old.color == new.color
+                    && old.uv.x.to_bits() == new.uv.x.to_bits()
+                    && old.uv.y.to_bits() == new.uv.y.to_bits();
+                let Some(n) = snap(new).filter(|_| same) else {
+                    return false;
+                };
+                snapped.push(n);
+                old_at(i).is_some_and(|o| o.translated(dx, dy) == n)
+            });
         moves.then_some((dx, dy))
     }
 }
@@ -117,6 +144,8 @@ pub(super) struct Previous {
     by_shape: HashMap<(TextureId, usize, usize), Vec<usize>>,
     /// The first batch that may be left for [`spare`](Previous::spare).
     next_spare: usize,
+    /// A moved mesh's snapped positions, while its move is checked.
+    snapped: Vec<Fixed>,
 }
 
 impl Previous {
@@ -168,13 +197,18 @@ impl Previous {
             let batch = self.batches[candidates.swap_remove(at)].take()?;
             return Some(Taken { batch, moved: None });
         }
+        let snapped = &mut self.snapped;
+        let batches = &self.batches;
         let (at, offset) = candidates.iter().enumerate().find_map(|(at, &i)| {
-            let offset = batch(i)?.source.moved_to(mesh, version, pixels_per_point)?;
+            let source = &batches[i].as_ref()?.source;
+            let offset = source.moved_to(mesh, version, pixels_per_point, snapped)?;
             Some((at, offset))
         })?;
         let mut batch = self.batches[candidates.swap_remove(at)].take()?;
         batch.translate(offset.0, offset.1);
         batch.source.vertices.clone_from(&mesh.vertices);
+        // Its old positions' vector is the next check's.
+        std::mem::swap(&mut batch.source.snapped, &mut self.snapped);
         Some(Taken {
             batch,
             moved: Some(offset),
