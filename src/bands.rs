@@ -115,13 +115,7 @@ impl Cut {
     /// rows of one block of an `align x align` grid are never split).
     #[cfg_attr(not(feature = "egui"), allow(dead_code))]
     pub(crate) fn for_pool_aligned(rows: Range<usize>, row_pixels: usize, align: usize) -> Cut {
-        let align = align.max(1);
-        let start = rows.start / align * align;
-        let cut = Cut::with_least(start..rows.end.max(start), row_pixels, MIN_PIXELS);
-        Cut {
-            per_band: cut.per_band.next_multiple_of(align),
-            ..cut
-        }
+        Cut::aligned_with_least(rows, row_pixels, align, MIN_PIXELS)
     }
 
     /// [`Cut::for_pool`] for copying, whose bands hold at least [`MIN_COPY_PIXELS`].
@@ -145,9 +139,21 @@ impl Cut {
     /// rows of one block of an `align x align` grid are never split): the first band starts
     /// at the aligned row at or before `rows.start`.
     pub(crate) fn aligned(rows: Range<usize>, row_pixels: usize, align: usize) -> Cut {
+        Cut::aligned_with_least(rows, row_pixels, align, MIN_COPY_PIXELS)
+    }
+
+    /// Bands of at least `least_pixels` (as [`with_least`](Cut::with_least) cuts them), each
+    /// whole runs of `align` rows counted from row 0, the first starting at the aligned row at
+    /// or before `rows.start`.
+    fn aligned_with_least(
+        rows: Range<usize>,
+        row_pixels: usize,
+        align: usize,
+        least_pixels: usize,
+    ) -> Cut {
         let align = align.max(1);
         let start = rows.start / align * align;
-        let cut = Cut::for_copy(start..rows.end.max(start), row_pixels);
+        let cut = Cut::with_least(start..rows.end.max(start), row_pixels, least_pixels);
         Cut {
             per_band: cut.per_band.next_multiple_of(align),
             ..cut

@@ -100,6 +100,8 @@ impl Pixels for Sparse<'_> {
 
     #[inline(always)]
     fn blend_run(&mut self, run: std::ops::Range<usize>, src: [u8; 4]) {
+        // The `[u32]` store's cases, decided once a run: word by word through `blend_any`
+        // took four times as long for an opaque span.
         let first = self.step * run.start + self.offset;
         let words = self.words[first..]
             .iter_mut()
