@@ -125,7 +125,7 @@ impl Desktop {
         ink: &Paint<'static>,
     ) {
         if let Some(path) = font.line(text, px) {
-            rec.fill_path(
+            rec.fill_shared_path(
                 path,
                 ink,
                 FillRule::Winding,

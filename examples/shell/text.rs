@@ -5,6 +5,7 @@
 use std::collections::HashMap;
 use std::rc::Rc;
 
+use frameless::SharedPath;
 use frameless::tiny_skia::{Path, PathBuilder};
 
 /// A font face, the lines already turned into paths and the texts already wrapped (the
@@ -12,7 +13,7 @@ use frameless::tiny_skia::{Path, PathBuilder};
 pub struct Font {
     face: ttf_parser::Face<'static>,
     /// By size (the bits of `px`), then text: looked up by `&str`, with no key made.
-    lines: HashMap<u32, HashMap<String, Option<Path>>>,
+    lines: HashMap<u32, HashMap<String, Option<SharedPath>>>,
     /// By size and width (their bits), then text.
     wrapped: HashMap<(u32, u32), HashMap<String, Wrapped>>,
 }
@@ -81,11 +82,12 @@ impl Font {
     }
 
     /// `text` at `px` pixels to the em as one path, the baseline's start at the origin;
-    /// `None` when it draws nothing (spaces alone). Made once per line and size.
-    pub fn line(&mut self, text: &str, px: f32) -> Option<&Path> {
+    /// `None` when it draws nothing (spaces alone). Made once per line and size, and shared
+    /// by every recording that draws it.
+    pub fn line(&mut self, text: &str, px: f32) -> Option<&SharedPath> {
         let sized = self.lines.entry(px.to_bits()).or_default();
         if !sized.contains_key(text) {
-            let path = outline(&self.face, text, px);
+            let path = outline(&self.face, text, px).map(SharedPath::new);
             sized.insert(text.to_string(), path);
         }
         sized[text].as_ref()

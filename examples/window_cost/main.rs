@@ -6,7 +6,9 @@
 //! (`--parallel=always`) against the default that keeps short redraws on the window's
 //! thread. One run per row, all in one sitting. "ticks settled" is the share of the drag's
 //! ticks after which the window showed exactly what full redraw shows. A second table gives
-//! each frameless row's time per tick by stage, as the app's `RunReport::spent` counts it.
+//! each frameless row's time per tick by stage, as the app's `RunReport::spent` counts it,
+//! and from it the ceiling of what n = 2 can save against n = 1: its ratio if its paint,
+//! resolve and present were exactly a quarter of n = 1's, with the rest as measured.
 //!
 //! cargo build --release --all-features --examples
 //! env -u WAYLAND_DISPLAY xvfb-run -a -s "-screen 0 1280x1024x24" cargo run --release --all-features --example window_cost
@@ -357,6 +359,18 @@ fn latency(out: &str) -> Option<String> {
     ))
 }
 
+/// What `coarse`'s app CPU over `full`'s would be if `coarse` (a run at grid `n`) spent
+/// exactly `1 / n^2` of `full`'s paint, resolve and present per tick, with the rest of its
+/// CPU per tick and its ticks a second as measured: the most the grid's sampling could save
+/// with everything else as it is.
+fn ideal_ratio(coarse: &Row, full: &Row, n: u32) -> Option<f64> {
+    let divided = |r: &Row| r.spent.map(|s| s[3] + s[4] + s[5]);
+    let ticks = coarse.ticks.filter(|&t| t > 0.0)?;
+    let per_tick = coarse.app_cpu * 1e3 / ticks;
+    let ideal = per_tick - divided(coarse)? + divided(full)? / f64::from(n * n);
+    (full.app_cpu > 0.0).then(|| ideal * ticks / 1e3 / full.app_cpu)
+}
+
 /// The stage times from a frameless app's "spent per tick" line.
 fn spent(out: &str) -> Option<[f64; 6]> {
     let line = out
@@ -471,6 +485,21 @@ fn print_table(rows: &[Row]) {
         false,
     );
     ratio(&shell("2"), &shell("1"), "shell, n = 2 / n = 1", false);
+    for (coarse, full, what) in [
+        (drag("2"), drag("1"), "drag"),
+        (shell("2"), shell("1"), "shell"),
+    ] {
+        if let Some(bound) = find(&coarse)
+            .zip(find(&full))
+            .and_then(|(c, f)| ideal_ratio(c, f, 2))
+        {
+            println!(
+                "- {what}, n = 2 / n = 1 if n = 2's paint, resolve and present per tick were \
+                 exactly a quarter of n = 1's (the rest of its CPU per tick and its ticks a \
+                 second as measured): {bound:.2}"
+            );
+        }
+    }
     ratio(&shell("auto"), &shell("1"), "shell, auto / n = 1", false);
     ratio(
         &shell("2"),

@@ -13,6 +13,8 @@ use tiny_skia::{
     Color, FillRule, LineJoin, Paint, Path, PixmapPaint, PixmapRef, Rect, Stroke, Transform,
 };
 
+use std::sync::Arc;
+
 use crate::Canvas;
 
 mod compare;
@@ -27,7 +29,9 @@ use fingerprint::Fingerprint;
 /// The calls are those of [`Canvas`], with the same arguments, in display coordinates: code
 /// that draws into a `Canvas` records by drawing into a `Recording` instead. Each call keeps
 /// its device bounds and a 64-bit fingerprint of everything that decides its pixels (the
-/// geometry, the paint, the fill rule, the transform, the stroke). Paths are copied; a pixmap
+/// geometry, the paint, the fill rule, the transform, the stroke). Paths are copied and
+/// read, except a [`SharedPath`]'s, whose reading was done once when it was made (for text and
+/// icons drawn again every tick: [`fill_shared_path`](Recording::fill_shared_path)); a pixmap
 /// drawn with [`draw_pixmap`](Recording::draw_pixmap) is borrowed for `'p` and its pixels go
 /// into the fingerprint.
 ///
@@ -80,7 +84,7 @@ struct Call<'p> {
 enum Op<'p> {
     Fill(Color),
     FillPath {
-        path: Path,
+        path: Shape,
         paint: Paint<'p>,
         fill_rule: FillRule,
         transform: Transform,
@@ -91,7 +95,7 @@ enum Op<'p> {
         transform: Transform,
     },
     StrokePath {
-        path: Path,
+        path: Shape,
         paint: Paint<'p>,
         stroke: Stroke,
         transform: Transform,
@@ -104,6 +108,65 @@ enum Op<'p> {
         transform: Transform,
     },
     With(Box<dyn Fn(&mut Canvas<'_>) + Sync + 'p>),
+}
+
+/// A recorded call's path: its own copy, or a [`SharedPath`]'s.
+enum Shape {
+    Owned(Path),
+    Shared(Arc<Path>),
+}
+
+impl std::ops::Deref for Shape {
+    type Target = Path;
+
+    fn deref(&self) -> &Path {
+        match self {
+            Shape::Owned(path) => path,
+            Shape::Shared(path) => path,
+        }
+    }
+}
+
+/// A path to record in many ticks (a line of text, an icon), with what recording it needs
+/// worked out once: [`Recording::fill_shared_path`] and
+/// [`Recording::stroke_shared_path`] then record it without copying or reading its points.
+/// Cloning one shares the path.
+#[derive(Clone)]
+pub struct SharedPath {
+    path: Arc<Path>,
+    /// The path's part of a call's fingerprint.
+    key: u64,
+}
+
+impl SharedPath {
+    /// Takes `path`, reading its points once.
+    pub fn new(path: Path) -> SharedPath {
+        let key = fingerprint::path_key(&path);
+        SharedPath {
+            path: Arc::new(path),
+            key,
+        }
+    }
+
+    /// The path.
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+}
+
+impl From<Path> for SharedPath {
+    fn from(path: Path) -> SharedPath {
+        SharedPath::new(path)
+    }
+}
+
+impl std::fmt::Debug for SharedPath {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("SharedPath")
+            .field("bounds", &self.path.bounds())
+            .field("points", &self.path.len())
+            .finish()
+    }
 }
 
 /// What the comparison keeps of one call: its fingerprint, whether the fingerprint covers
@@ -169,14 +232,66 @@ impl<'p> Recording<'p> {
         fill_rule: FillRule,
         transform: Transform,
     ) {
+        let shape = Shape::Owned(path.clone());
+        self.push_fill(
+            shape,
+            fingerprint::path_key(path),
+            paint,
+            fill_rule,
+            transform,
+        );
+    }
+
+    /// Records [`Canvas::fill_path`] of a path recorded again and again (a line of text, an
+    /// icon): the same call as [`fill_path`](Recording::fill_path) with the same path, without
+    /// copying or reading its points.
+    ///
+    /// ```
+    /// use frameless::{Compositor, Grid, Recording, Settings, SharedPath, Size};
+    /// use frameless::tiny_skia::{FillRule, Paint, PathBuilder, Transform};
+    ///
+    /// // Made once, say when a line of text is laid out.
+    /// let glyphs = SharedPath::new(PathBuilder::from_circle(20.0, 20.0, 8.0).unwrap());
+    /// let paint = Paint::default();
+    /// let settings = Settings::new(Grid::new(2).unwrap()).with_damage_tracking(true);
+    /// let mut compositor = Compositor::new(Size::new(64, 64).unwrap(), settings);
+    /// let mut first = Recording::new();
+    /// first.fill_path(glyphs.path(), &paint, FillRule::Winding, Transform::identity());
+    /// while !compositor.is_settled() {
+    ///     compositor.tick_recording(&first);
+    /// }
+    /// // Each frame after: a pointer copy, and the comparison sees the same call.
+    /// let mut next = Recording::new();
+    /// next.fill_shared_path(&glyphs, &paint, FillRule::Winding, Transform::identity());
+    /// assert!(compositor.tick_recording(&next).is_idle());
+    /// ```
+    pub fn fill_shared_path(
+        &mut self,
+        path: &SharedPath,
+        paint: &Paint<'p>,
+        fill_rule: FillRule,
+        transform: Transform,
+    ) {
+        let shape = Shape::Shared(Arc::clone(&path.path));
+        self.push_fill(shape, path.key, paint, fill_rule, transform);
+    }
+
+    fn push_fill(
+        &mut self,
+        path: Shape,
+        path_key: u64,
+        paint: &Paint<'p>,
+        fill_rule: FillRule,
+        transform: Transform,
+    ) {
         let mut f = Fingerprint::new(2);
-        f.path(path);
+        f.word(path_key);
         let seen = f.paint(paint);
         f.word(fill_rule as u64);
         f.transform(transform);
         let bounds = device_bounds(path.bounds(), 0.0, transform);
         let op = Op::FillPath {
-            path: path.clone(),
+            path,
             paint: paint.clone(),
             fill_rule,
             transform,
@@ -207,8 +322,33 @@ impl<'p> Recording<'p> {
         stroke: &Stroke,
         transform: Transform,
     ) {
+        let shape = Shape::Owned(path.clone());
+        self.push_stroke(shape, fingerprint::path_key(path), paint, stroke, transform);
+    }
+
+    /// Records [`Canvas::stroke_path`] of a path recorded again and again, like
+    /// [`fill_shared_path`](Recording::fill_shared_path).
+    pub fn stroke_shared_path(
+        &mut self,
+        path: &SharedPath,
+        paint: &Paint<'p>,
+        stroke: &Stroke,
+        transform: Transform,
+    ) {
+        let shape = Shape::Shared(Arc::clone(&path.path));
+        self.push_stroke(shape, path.key, paint, stroke, transform);
+    }
+
+    fn push_stroke(
+        &mut self,
+        path: Shape,
+        path_key: u64,
+        paint: &Paint<'p>,
+        stroke: &Stroke,
+        transform: Transform,
+    ) {
         let mut f = Fingerprint::new(4);
-        f.path(path);
+        f.word(path_key);
         let seen = f.paint(paint);
         f.floats(&[stroke.width, stroke.miter_limit]);
         f.word(stroke.line_cap as u64);
@@ -230,7 +370,7 @@ impl<'p> Recording<'p> {
         };
         let bounds = device_bounds(path.bounds(), width * 0.5 * reach, transform);
         let op = Op::StrokePath {
-            path: path.clone(),
+            path,
             paint: paint.clone(),
             stroke: stroke.clone(),
             transform,
@@ -445,6 +585,37 @@ mod tests {
                 other[at] ^= delta;
                 assert_ne!(key(&base), key(&other), "word {at}, delta {delta:#x}");
             }
+        }
+    }
+
+    #[test]
+    fn a_shared_path_is_recorded_as_its_copy_would_be() {
+        let circle = tiny_skia::PathBuilder::from_circle(30.0, 20.0, 9.5).unwrap();
+        let moved = tiny_skia::PathBuilder::from_circle(30.0, 20.5, 9.5).unwrap();
+        let shared = SharedPath::new(circle.clone());
+        let (paint, ts) = (Paint::default(), Transform::from_scale(1.5, 2.0));
+        let stroke = Stroke::default();
+        let mut rec = Recording::new();
+        rec.fill_path(&circle, &paint, FillRule::EvenOdd, ts);
+        rec.fill_shared_path(&shared, &paint, FillRule::EvenOdd, ts);
+        rec.fill_shared_path(&moved.clone().into(), &paint, FillRule::EvenOdd, ts);
+        rec.stroke_path(&circle, &paint, &stroke, ts);
+        rec.stroke_shared_path(&shared, &paint, &stroke, ts);
+        rec.stroke_shared_path(&moved.into(), &paint, &stroke, ts);
+        let s: Vec<Signature> = rec.signatures().collect();
+        // The same path gives the same call, shared or not; another path, another call.
+        assert!(s[0].matches(&s[1]) && s[3].matches(&s[4]));
+        assert!(!s[1].matches(&s[2]) && !s[4].matches(&s[5]) && !s[0].matches(&s[3]));
+        // And it is played as the same path.
+        for (a, b) in [(0, 1), (3, 4)] {
+            let [
+                Op::FillPath { path: p, .. } | Op::StrokePath { path: p, .. },
+                Op::FillPath { path: q, .. } | Op::StrokePath { path: q, .. },
+            ] = [&rec.calls[a].op, &rec.calls[b].op]
+            else {
+                panic!("paths");
+            };
+            assert_eq!(**p, **q);
         }
     }
 

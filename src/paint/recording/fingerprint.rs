@@ -37,21 +37,6 @@ impl Fingerprint {
         self.word(u64::from_le_bytes(last));
     }
 
-    pub(super) fn path(&mut self, path: &Path) {
-        self.word(path.len() as u64);
-        for p in path.points() {
-            self.word(u64::from(p.x.to_bits()) << 32 | u64::from(p.y.to_bits()));
-        }
-        let verbs = path.verbs();
-        self.word(verbs.len() as u64);
-        for chunk in verbs.chunks(16) {
-            let packed = chunk
-                .iter()
-                .fold(0u64, |acc, v| (acc << 4) | *v as u64 & 0xf);
-            self.word(packed);
-        }
-    }
-
     pub(super) fn color(&mut self, c: Color) {
         self.floats(&[c.red(), c.green(), c.blue(), c.alpha()]);
     }
@@ -64,7 +49,7 @@ impl Fingerprint {
     pub(super) fn paint(&mut self, paint: &Paint) -> bool {
         self.word(paint.blend_mode as u64);
         self.word(u64::from(paint.anti_alias) | u64::from(paint.force_hq_pipeline) << 1);
-        self.debug(&paint.colorspace);
+        self.word(paint.colorspace as u64);
         match &paint.shader {
             Shader::SolidColor(c) => {
                 self.color(*c);
@@ -100,4 +85,23 @@ impl Fingerprint {
         z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
         z ^ (z >> 31)
     }
+}
+
+/// A path's points and verbs as one word, a [`Fingerprint`] of them alone: what a call's
+/// fingerprint mixes in for its path, worked out once for a [`SharedPath`](super::SharedPath).
+pub(super) fn path_key(path: &Path) -> u64 {
+    let mut f = Fingerprint::new(8);
+    f.word(path.len() as u64);
+    for p in path.points() {
+        f.word(u64::from(p.x.to_bits()) << 32 | u64::from(p.y.to_bits()));
+    }
+    let verbs = path.verbs();
+    f.word(verbs.len() as u64);
+    for chunk in verbs.chunks(16) {
+        let packed = chunk
+            .iter()
+            .fold(0u64, |acc, v| (acc << 4) | *v as u64 & 0xf);
+        f.word(packed);
+    }
+    f.finish()
 }
