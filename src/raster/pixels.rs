@@ -100,31 +100,142 @@ impl Pixels for Sparse<'_> {
 
     #[inline(always)]
     fn blend_run(&mut self, run: std::ops::Range<usize>, src: [u8; 4]) {
-        // The `[u32]` store's cases, decided once a run: word by word through `blend_any`
-        // took four times as long for an opaque span.
+        if run.is_empty() {
+            return;
+        }
         let first = self.step * run.start + self.offset;
-        let words = self.words[first..]
-            .iter_mut()
-            .step_by(self.step)
-            .take(run.len());
-        let inv = 255 - u32::from(src[3]);
-        let s = xrgb(src);
-        if inv == 0 {
-            words.for_each(|d| *d = s);
-        } else if src[3] == 0 {
-            for d in words {
-                add_bytes(bytemuck::bytes_of_mut(d), s.to_le_bytes());
-            }
-        } else if !is_premultiplied(src) {
-            for d in words {
-                *d = xrgb_over_saturating(src, *d);
-            }
-        } else {
-            for d in words {
-                *d = over(s, *d, inv);
+        // A fixed step for each grid, so that the loops are fixed-step code (through a
+        // `step_by` iterator an opaque run took five times as long at n = 2).
+        match self.step {
+            1 => self.words[first..first + run.len()].blend_run(0..run.len(), src),
+            2 => blend_samples::<2>(self.words, first, run.len(), src),
+            3 => blend_samples::<3>(self.words, first, run.len(), src),
+            4 => blend_samples::<4>(self.words, first, run.len(), src),
+            step => {
+                let words = self.words[first..].iter_mut().step_by(step).take(run.len());
+                words.for_each(|d| *d = blend_word(src, *d));
             }
         }
     }
+}
+
+/// Blends `src` over `len` words `N` apart from word `first`: the `[u32]` store's cases,
+/// decided once a run (word by word through `blend_any` took four times as long for an
+/// opaque span).
+#[inline(always)]
+fn blend_samples<const N: usize>(words: &mut [u32], first: usize, len: usize, src: [u8; 4]) {
+    let inv = 255 - u32::from(src[3]);
+    let s = xrgb(src);
+    let span = &mut words[first..first + N * (len - 1) + 1];
+    if inv == 0 {
+        each_sample::<N>(span, |_| s);
+    } else if src[3] == 0 {
+        each_sample::<N>(span, |d| add_word(d, s));
+    } else if !is_premultiplied(src) {
+        each_sample::<N>(span, |d| xrgb_over_saturating(src, d));
+    } else if N == 2 {
+        over_every_second(span, s, inv);
+    } else if N > 2 {
+        over_gathered::<N>(span, s, inv);
+    } else {
+        each_sample::<N>(span, |d| over(s, d, inv));
+    }
+}
+
+/// [`over`] of `s` onto every second word of `span` from its first: [`over_bytes`]'s 16-bit
+/// lanes over four words a step with the other two kept, the same bytes as a word at a time
+/// (faster at n = 2 than gathering four samples a step).
+#[inline(always)]
+fn over_every_second(span: &mut [u32], s: u32, inv: u32) {
+    let inv16 = inv as u16;
+    let src = s.to_le_bytes();
+    let mut chunks = span.chunks_exact_mut(4);
+    for chunk in &mut chunks {
+        let bytes: &mut [u8; 16] =
+            bytemuck::cast_mut(<&mut [u32; 4]>::try_from(&mut *chunk).expect("chunks of four"));
+        for k in 0..16 {
+            let t = u16::from(bytes[k]) * inv16 + 128;
+            let blended = src[k % 4] + ((t + (t >> 8)) >> 8) as u8;
+            if (k / 4) % 2 == 0 {
+                bytes[k] = blended;
+            }
+        }
+    }
+    for d in chunks.into_remainder().iter_mut().step_by(2) {
+        *d = over(s, *d, inv);
+    }
+}
+
+/// [`over`] of `s` onto every `N`th word of `span` from its first: four samples a step
+/// gathered into [`over_bytes`]'s 16-bit lanes and put back, the same bytes as a word at a
+/// time.
+#[inline(always)]
+fn over_gathered<const N: usize>(span: &mut [u32], s: u32, inv: u32) {
+    let inv16 = inv as u16;
+    let src = s.to_le_bytes();
+    let mut chunks = span.chunks_exact_mut(4 * N);
+    for chunk in &mut chunks {
+        let mut bytes: [u8; 16] = bytemuck::cast([chunk[0], chunk[N], chunk[2 * N], chunk[3 * N]]);
+        for k in 0..16 {
+            let t = u16::from(bytes[k]) * inv16 + 128;
+            bytes[k] = src[k % 4] + ((t + (t >> 8)) >> 8) as u8;
+        }
+        let words: [u32; 4] = bytemuck::cast(bytes);
+        (chunk[0], chunk[N], chunk[2 * N], chunk[3 * N]) = (words[0], words[1], words[2], words[3]);
+    }
+    for d in chunks.into_remainder().iter_mut().step_by(N) {
+        *d = over(s, *d, inv);
+    }
+}
+
+/// Sets every `n`th word of `words` from its first to `word` (a fixed step for each grid:
+/// through a `step_by` iterator it took several times as long).
+pub(crate) fn fill_every(words: &mut [u32], n: usize, word: u32) {
+    if words.is_empty() {
+        return;
+    }
+    let last = (words.len() - 1) / n * n;
+    let span = &mut words[..=last];
+    match n {
+        1 => span.fill(word),
+        2 => each_sample::<2>(span, |_| word),
+        3 => each_sample::<3>(span, |_| word),
+        4 => each_sample::<4>(span, |_| word),
+        _ => span.iter_mut().step_by(n).for_each(|w| *w = word),
+    }
+}
+
+/// Sets every `N`th word of `span`, from its first to its last, to `f` of what it holds.
+#[inline(always)]
+fn each_sample<const N: usize>(span: &mut [u32], f: impl Fn(u32) -> u32) {
+    let (body, last) = span.split_at_mut(span.len() - 1);
+    for c in body.chunks_exact_mut(N) {
+        c[0] = f(c[0]);
+    }
+    last[0] = f(last[0]);
+}
+
+/// `src` blended onto one `0x00RRGGBB` word, as the `[u32]` store's run blends it.
+fn blend_word(src: [u8; 4], d: u32) -> u32 {
+    let inv = 255 - u32::from(src[3]);
+    let s = xrgb(src);
+    if inv == 0 {
+        s
+    } else if src[3] == 0 {
+        add_word(d, s)
+    } else if !is_premultiplied(src) {
+        xrgb_over_saturating(src, d)
+    } else {
+        over(s, d, inv)
+    }
+}
+
+/// The saturating add of each byte of `s` to `d`.
+#[inline(always)]
+fn add_word(d: u32, s: u32) -> u32 {
+    let mut w = d;
+    add_bytes(bytemuck::bytes_of_mut(&mut w), s.to_le_bytes());
+    w
 }
 
 /// [`over_saturating`] onto a `0x00RRGGBB` word.
@@ -302,18 +413,63 @@ mod tests {
         }
     }
 
+    /// Translucent, opaque, additive with and without alpha, and nearly transparent.
+    const COLOURS: [[u8; 4]; 6] = [
+        [10, 20, 30, 40],
+        [0, 0, 0, 96],
+        [200, 100, 50, 254],
+        [255, 255, 255, 255],
+        [50, 0, 7, 0],
+        [200, 100, 250, 10],
+    ];
+
+    #[test]
+    fn sparse_runs_blend_as_the_words_do_one_at_a_time() {
+        // Every grid's step and offset, every run from empty to past a few of the gathered
+        // loops' steps: the fixed-step loops and their remainders alike.
+        for src in COLOURS {
+            let words: Vec<u32> = (0..160u32)
+                .map(|k| k.wrapping_mul(0x9e37_79b9) >> 8)
+                .collect();
+            for step in 1..=5 {
+                for offset in 0..step {
+                    for start in 0..3 {
+                        for end in start..(words.len() - offset) / step {
+                            let (mut sparse, mut each) = (words.clone(), words.clone());
+                            Sparse {
+                                words: &mut sparse,
+                                step,
+                                offset,
+                            }
+                            .blend_run(start..end, src);
+                            for i in start..end {
+                                each[step * i + offset..].blend_run(0..1, src);
+                            }
+                            assert_eq!(sparse, each, "{src:?}, step {step}, {start}..{end}");
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn filling_every_nth_word_sets_those_and_only_those() {
+        for n in 1..=5 {
+            for len in 0..40 {
+                let mut words = vec![7u32; len];
+                fill_every(&mut words, n, 9);
+                let want: Vec<u32> = (0..len).map(|i| if i % n == 0 { 9 } else { 7 }).collect();
+                assert_eq!(words, want, "n {n}, {len} words");
+            }
+        }
+    }
+
     #[test]
     fn word_span_blending_matches_word_blending() {
         // Every length from empty to past a few 16-byte steps, at every start: the vector
         // loop and its remainder alike.
-        for src in [
-            [10u8, 20, 30, 40],
-            [0, 0, 0, 96],
-            [200, 100, 50, 254],
-            [255, 255, 255, 255],
-            [50, 0, 7, 0],
-            [200, 100, 250, 10],
-        ] {
+        for src in COLOURS {
             let words: Vec<u32> = (0..23u32)
                 .map(|k| k.wrapping_mul(0x9e37_79b9) >> 8)
                 .collect();

@@ -616,7 +616,7 @@ fn fill_uncovered(
             } else {
                 let first = sample_from(from);
                 if first < to {
-                    row[first..to].iter_mut().step_by(n).for_each(|w| *w = word);
+                    crate::raster::fill_every(&mut row[first..to], n, word);
                 }
             }
         };
