@@ -298,6 +298,7 @@ fn run(cli: &Cli) -> Result<(), String> {
             cli.samples,
         );
         index_orders(&mut egui, &mut words, size, cli.samples)?;
+        straight_table(cli, ui, size, &grids, compositors[0].display())?;
     }
     println!(
         "tick = clear + paint + resolve; PSNR: a still frame after n^2 ticks against full redraw"
@@ -315,6 +316,59 @@ fn run(cli: &Cli) -> Result<(), String> {
     if let Some(line) = budget_line {
         // Last, for scripts.
         println!("{line}");
+    }
+    Ok(())
+}
+
+/// The same egui frame ticked at each grid as the window runner ticks it: the rasterizer
+/// painting each phase straight into the display at its samples (no phase image, no
+/// resolve), in rounds that alternate the grids. Its n = 1 must show full redraw's pixels.
+fn straight_table(
+    cli: &Cli,
+    ui: egui_scene::EguiUi,
+    size: Size,
+    grids: &[Grid],
+    full: &frameless::DisplayImage,
+) -> Result<(), String> {
+    let mut runs: Vec<(Compositor, egui_scene::EguiScene)> = grids
+        .iter()
+        .map(|&g| {
+            let scene = egui_scene::EguiScene::new(ui);
+            let settings = Settings::new(g).with_background(scenes::Scene::background(&scene));
+            (Compositor::new(size, settings), scene)
+        })
+        .collect();
+    let mut ticks = vec![Vec::new(); runs.len()];
+    for (c, scene) in &mut runs {
+        for _ in 0..2 * c.settings().grid().phase_count() {
+            scene.tick_straight(c);
+        }
+    }
+    if ui != egui_scene::EguiUi::Drag && runs[0].0.display().pixels() != full.pixels() {
+        return Err("egui painted straight into the display differs from full redraw".into());
+    }
+    for _ in 0..cli.samples.div_ceil(BLOCK) {
+        for (k, (c, scene)) in runs.iter_mut().enumerate() {
+            for sample in 0..WARM + BLOCK {
+                let start = Instant::now();
+                scene.tick_straight(c);
+                let elapsed = start.elapsed();
+                black_box(c.display().pixels()[0]);
+                if sample >= WARM {
+                    ticks[k].push(elapsed);
+                }
+            }
+        }
+    }
+    println!("egui painted straight into the display at each grid, as in a window (tick = paint):");
+    let first = cli::median_ms(&ticks[0]);
+    for (k, grid) in grids.iter().enumerate() {
+        let tick = cli::median_ms(&ticks[k]);
+        println!(
+            "  n={}  {tick:.3} ms a tick, {:.2}x the n=1 tick's speed",
+            grid.n(),
+            first / tick
+        );
     }
     Ok(())
 }
