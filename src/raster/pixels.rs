@@ -104,8 +104,9 @@ impl Pixels for Sparse<'_> {
             return;
         }
         let first = self.step * run.start + self.offset;
-        // A fixed step for each grid, so that the loops are fixed-step code (through a
-        // `step_by` iterator an opaque run took five times as long at n = 2).
+        // A fixed step for each grid, and translucent runs in 16-bit lanes as at n = 1: word
+        // by word they were most of the time of one phase of egui's demo windows fading in
+        // at n = 2 (0.93 ms a phase of 1280x800 before, 0.64 after).
         match self.step {
             1 => self.words[first..first + run.len()].blend_run(0..run.len(), src),
             2 => blend_samples::<2>(self.words, first, run.len(), src),
@@ -189,7 +190,8 @@ fn over_gathered<const N: usize>(span: &mut [u32], s: u32, inv: u32) {
 }
 
 /// Sets every `n`th word of `words` from its first to `word` (a fixed step for each grid:
-/// through a `step_by` iterator it took several times as long).
+/// through a `step_by` iterator, clearing the samples no opaque fill covers took twice as
+/// long).
 pub(crate) fn fill_every(words: &mut [u32], n: usize, word: u32) {
     if words.is_empty() {
         return;
