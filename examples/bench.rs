@@ -360,12 +360,38 @@ fn straight_table(
             }
         }
     }
+    // A still frame damaged everywhere and ticked until it settles, with damage tracking:
+    // what one change of a still UI costs in all at each grid.
+    let mut settles = vec![Vec::new(); runs.len()];
+    if ui != egui_scene::EguiUi::Drag {
+        for (c, _) in &mut runs {
+            c.set_damage_tracking(true);
+        }
+        for _ in 0..cli.samples.div_ceil(BLOCK) {
+            for (k, (c, scene)) in runs.iter_mut().enumerate() {
+                c.damage_all();
+                let start = Instant::now();
+                while !c.is_settled() {
+                    scene.tick_straight(c);
+                }
+                settles[k].push(start.elapsed());
+                black_box(c.display().pixels()[0]);
+            }
+        }
+    }
     println!("egui painted straight into the display at each grid, as in a window (tick = paint):");
     let first = cli::median_ms(&ticks[0]);
     for (k, grid) in grids.iter().enumerate() {
         let tick = cli::median_ms(&ticks[k]);
+        let settle = match settles[k].is_empty() {
+            true => String::new(),
+            false => format!(
+                "; settling after a change {:.3} ms",
+                cli::median_ms(&settles[k])
+            ),
+        };
         println!(
-            "  n={}  {tick:.3} ms a tick, {:.2}x the n=1 tick's speed",
+            "  n={}  {tick:.3} ms a tick, {:.2}x the n=1 tick's speed{settle}",
             grid.n(),
             first / tick
         );

@@ -21,6 +21,15 @@ pub enum Treatment {
     ///
     /// [`Compositor::set_crisp`]: crate::Compositor::set_crisp
     Full,
+    /// Painted at full resolution into the compositor's cache (not shown), and the phase's
+    /// pixels copied from there into the display: a still region of a painter whose phases
+    /// are its full-resolution pixels (the egui rasterizer's), which owes more phases than a
+    /// full-resolution render costs. Its later phases are [`Revealed`](Treatment::Revealed).
+    /// The display shows what painting the phase shows.
+    Cached,
+    /// The phase's pixels copied from what a [`Cached`](Treatment::Cached) region put in the
+    /// cache in an earlier tick (the region has not been damaged since): nothing painted.
+    Revealed,
 }
 
 /// A rectangle of the display and how it is rendered this tick.
@@ -54,7 +63,8 @@ impl TickPlan {
         self.grid
     }
 
-    /// The phase that the tick's [`Treatment::Phase`] and [`Treatment::Fill`] regions sample.
+    /// The phase that the tick's [`Treatment::Phase`] and [`Treatment::Fill`] regions sample
+    /// (and that its [`Treatment::Cached`] and [`Treatment::Revealed`] regions show).
     pub fn phase(&self) -> Phase {
         self.phase
     }

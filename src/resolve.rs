@@ -31,13 +31,14 @@ pub enum ResolveMode {
 
 impl ResolveMode {
     /// How a region the tick plan gives `treatment` is resolved: [`Treatment::Fill`] fills,
-    /// [`Treatment::Phase`] scatters, and [`Treatment::Full`] has no mode, since it is copied
-    /// from a full-resolution image rather than resolved from a phase.
+    /// [`Treatment::Phase`] scatters, and [`Treatment::Full`], [`Treatment::Cached`] and
+    /// [`Treatment::Revealed`] have no mode, since they are copied from a full-resolution image
+    /// rather than resolved from a phase.
     pub fn of(treatment: Treatment) -> Option<ResolveMode> {
         match treatment {
             Treatment::Fill => Some(ResolveMode::Fill),
             Treatment::Phase => Some(ResolveMode::Scatter),
-            Treatment::Full => None,
+            Treatment::Full | Treatment::Cached | Treatment::Revealed => None,
         }
     }
 }

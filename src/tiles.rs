@@ -4,7 +4,10 @@
 //! A tile's life: damaged, it owes the `n^2` phases again (the frameless blur and fades);
 //! once it has had them all it owes its refinement, one full-resolution render that makes it
 //! exactly what full redraw shows; then it costs nothing until new damage. A crisp tile owes
-//! a full-resolution render as soon as it is damaged, and no phases.
+//! a full-resolution render as soon as it is damaged, and no phases. A tile of a painter whose
+//! phases are its full-resolution pixels that has been still for two ticks and owes more
+//! phases than a full-resolution render costs is rendered once at full resolution into a
+//! cache, and its phases are copied from there: the same pixels for less work.
 
 mod spend;
 
@@ -32,6 +35,10 @@ const BUDGETED_PATIENCE: u64 = 4;
 /// renders) at full resolution, beside the crisp tiles: the rest of what is owed follows in
 /// the next ticks, so that no tick costs more than a full redraw.
 const REFINE_SHARE: (u64, u64) = (1, 2);
+/// A tile is rendered into the cache once it has been still (not damaged) for this many
+/// ticks: in a window a tick without an egui frame leaves every tile still for one tick, and
+/// caching the whole moving window then cost the n = 2 drag a fifth more painting.
+const STILL_FOR: u64 = 2;
 /// More rectangles than this in one treatment are painted as their bounding box: each
 /// rectangle is one painter call.
 pub(crate) const MAX_RECTS: usize = 24;
@@ -48,6 +55,9 @@ struct Tile {
     crisp: bool,
     /// The tick it was last damaged before (the number of the first tick to plan for it).
     damaged_at: u64,
+    /// Its full-resolution render since its last damage is in the compositor's cache: the
+    /// phases it owes are copied from there.
+    cached: bool,
 }
 
 /// The per-tile state of one display.
@@ -161,6 +171,7 @@ impl Tiles {
             for col in cols.clone() {
                 let t = &mut self.tiles[(row * self.cols + col) as usize];
                 t.damaged_at = self.now;
+                t.cached = false;
                 if t.crisp && self.grid.n() > 1 {
                     t.owed = 0;
                     t.refine = false;
@@ -219,13 +230,21 @@ impl Tiles {
     /// full-resolution render bit for bit, so nothing needs refining. `budget`: whether a
     /// plan of that cost fits the tick's budget; with one, tiles that owe anything are taken
     /// at full resolution while it lasts (see [`Budget`](crate::Budget)), after what the plan
-    /// without a budget does.
+    /// without a budget does. `reveal`: a still tile that owes more phases than a
+    /// full-resolution render costs may have them copied from a cache
+    /// ([`Treatment::Cached`], [`Treatment::Revealed`]); only for a painter whose phases are
+    /// its full-resolution pixels, painting straight into the display.
+    #[allow(
+        clippy::too_many_arguments,
+        reason = "one tick's inputs, each a different kind"
+    )]
     pub(crate) fn plan(
         &mut self,
         tick: u64,
         phase: Phase,
         fill: bool,
         exact_painter: bool,
+        reveal: bool,
         budget: Option<&dyn Fn(&Cost) -> bool>,
         regions: &mut Vec<Region>,
     ) {
@@ -258,15 +277,39 @@ impl Tiles {
                 treatment: Treatment::Fill,
             });
         } else {
-            self.marks.clear();
-            let phased = (self.tiles.iter().zip(&self.full))
-                .map(|(t, &f)| !f && (fill || t.owed & bit != 0));
-            self.marks.extend(phased);
-            for &rect in self.marked_rects() {
-                regions.push(Region {
-                    rect,
-                    treatment: rest,
-                });
+            // Each tile owing this phase: painted, cached or revealed.
+            let reveal = reveal && !fill && budget.is_none();
+            let n2 = self.grid.phase_count();
+            let how = |t: &Tile| {
+                if !reveal {
+                    rest
+                } else if t.cached {
+                    Treatment::Revealed
+                } else if tick >= t.damaged_at + STILL_FOR && 2 * t.owed.count_ones() > n2 + 1 {
+                    // A phase costs about twice its share of a full-resolution render (the
+                    // egui rasterizer's small primitives), so a still tile that owes more
+                    // than half of the phases plus one is cheaper rendered once.
+                    Treatment::Cached
+                } else {
+                    Treatment::Phase
+                }
+            };
+            for treatment in [rest, Treatment::Cached, Treatment::Revealed] {
+                if treatment != rest && !reveal {
+                    continue;
+                }
+                self.marks.clear();
+                let marked = (self.tiles.iter().zip(&self.full))
+                    .map(|(t, &f)| !f && (fill || t.owed & bit != 0) && how(t) == treatment);
+                self.marks.extend(marked);
+                for &rect in self.marked_rects() {
+                    regions.push(Region { rect, treatment });
+                }
+            }
+            if reveal {
+                for (t, &f) in self.tiles.iter_mut().zip(&self.full) {
+                    t.cached |= !f && t.owed & bit != 0 && how(t) == Treatment::Cached;
+                }
             }
         }
         self.marks.clear();
@@ -286,6 +329,10 @@ impl Tiles {
                 };
             } else {
                 t.owed &= !bit;
+            }
+            if t.owed == 0 || !reveal {
+                // Nothing more to copy (or the next phases are painted: the cache is left).
+                t.cached = false;
             }
             if exact_painter && t.owed == 0 {
                 // Its phases are the full-resolution render already.
@@ -448,7 +495,7 @@ mod tests {
     fn plan(tiles: &mut Tiles, tick: u64, fill: bool) -> Vec<Region> {
         let mut regions = Vec::new();
         let phase = tiles.grid.phase(tick as u32);
-        tiles.plan(tick, phase, fill, false, None, &mut regions);
+        tiles.plan(tick, phase, fill, false, false, None, &mut regions);
         regions
     }
 
@@ -504,7 +551,7 @@ mod tests {
             for tick in 0..400u64 {
                 tiles.damage(&PixelRect::from_xywh(0, 0, 10, 10), true);
                 let phase = grid.phase(tick as u32);
-                tiles.plan(tick, phase, tick == 0, false, fits, &mut regions);
+                tiles.plan(tick, phase, tick == 0, false, false, fits, &mut regions);
                 let last = PixelRect::from_xywh(540, 0, 60, 60);
                 let full = |r: &Region| r.treatment == Treatment::Full && r.rect.contains(&last);
                 if tick > 4 && regions.iter().any(full) {
@@ -531,6 +578,63 @@ mod tests {
     }
 
     #[test]
+    fn a_still_tile_of_an_exact_painter_is_cached_once_and_its_phases_revealed() {
+        let size = Size::new(300, 200).unwrap();
+        let tile = PixelRect::from_xywh(60, 60, 60, 60);
+        let treatments = |tiles: &mut Tiles, tick: u64, reveal: bool| -> Vec<Treatment> {
+            let mut regions = Vec::new();
+            let phase = tiles.grid.phase(tick as u32);
+            tiles.plan(tick, phase, false, true, reveal, None, &mut regions);
+            regions.iter().map(|r| r.treatment).collect()
+        };
+        for n in 2..=4u32 {
+            let grid = Grid::new(n).unwrap();
+            let mut tiles = Tiles::new(size, grid);
+            tiles.damage(&tile, false);
+            // Damaged for this tick and still for the next: its phases are painted. Still for
+            // two ticks, it is cached if it owes more than half of the phases plus one (not
+            // at n = 2), then revealed.
+            assert_eq!(
+                treatments(&mut tiles, 0, true),
+                [Treatment::Phase],
+                "n = {n}"
+            );
+            let caches = |owed: u32| 2 * owed > n * n + 1;
+            let cached_at = (2..n * n).find(|&k| caches(n * n - k));
+            let mut seen = Vec::new();
+            for tick in 1..u64::from(n * n) {
+                seen.extend(treatments(&mut tiles, tick, true));
+            }
+            let want: Vec<Treatment> = (1..n * n)
+                .map(|k| match cached_at {
+                    Some(c) if k == c => Treatment::Cached,
+                    Some(c) if k > c => Treatment::Revealed,
+                    _ => Treatment::Phase,
+                })
+                .collect();
+            assert_eq!(seen, want, "n = {n}");
+            assert_eq!(cached_at.is_some(), n > 2, "n = {n}");
+            assert!(tiles.is_settled() && treatments(&mut tiles, 99, true).is_empty());
+            let after_two = match caches(n * n - 2) {
+                true => Treatment::Cached,
+                false => Treatment::Phase,
+            };
+            // Damage while revealing: painted again, and cached again once still.
+            tiles.damage(&tile, false);
+            assert_eq!(treatments(&mut tiles, 100, true), [Treatment::Phase]);
+            assert_eq!(treatments(&mut tiles, 101, true), [Treatment::Phase]);
+            assert_eq!(treatments(&mut tiles, 102, true), [after_two], "n = {n}");
+            // Without reveal (another painter this tick) the phase is painted, and the cache
+            // is left.
+            tiles.damage(&tile, false);
+            assert_eq!(treatments(&mut tiles, 103, true), [Treatment::Phase]);
+            assert_eq!(treatments(&mut tiles, 104, false), [Treatment::Phase]);
+            assert_eq!(treatments(&mut tiles, 105, true), [after_two], "n = {n}");
+            assert_eq!(treatments(&mut tiles, 106, false), [Treatment::Phase]);
+        }
+    }
+
+    #[test]
     fn rectangles_cover_exactly_the_marked_tiles() {
         let size = Size::new(1000, 700).unwrap();
         let mut tiles = Tiles::new(size, Grid::new(3).unwrap());
@@ -543,6 +647,7 @@ mod tests {
         tiles.plan(
             0,
             Grid::new(3).unwrap().phase(0),
+            false,
             false,
             false,
             None,

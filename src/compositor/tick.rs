@@ -31,6 +31,9 @@ pub(super) struct TickScratch {
     phased: Vec<PixelRect>,
     /// The bounding boxes of the clusters of overlapping full-resolution regions.
     clusters: Vec<PixelRect>,
+    /// The full-resolution renders of [`Treatment::Cached`] regions, in the display's format
+    /// and size, that their later [`Treatment::Revealed`] phases are copied from.
+    cache: Vec<u32>,
 }
 
 impl Compositor {
@@ -155,8 +158,14 @@ impl Compositor {
             None => false,
         };
         let spend = budget.map(|_| &fits as &dyn Fn(&Cost) -> bool);
+        // A still tile's phases may be copied from its full-resolution render where that is
+        // what painting them gives: an exact painter that paints straight into the display.
+        let reveal = exact
+            && caps.paints_xrgb
+            && self.settings.variant == Variant::Regular
+            && self.settings.grid.n() > 1;
         self.tiles
-            .plan(tick, phase, fill, exact, spend, &mut regions);
+            .plan(tick, phase, fill, exact, reveal, spend, &mut regions);
         let mode = if fill {
             ResolveMode::Fill
         } else {
@@ -206,6 +215,22 @@ impl Compositor {
         let (mut full, mut phases) = (FullWork::default(), Duration::ZERO);
         for region in regions {
             let (rect, start) = (region.rect, Instant::now());
+            if matches!(region.treatment, Treatment::Cached | Treatment::Revealed) {
+                let background = self.settings.background;
+                let cache = &mut self.scratch.cache;
+                if region.treatment == Treatment::Cached {
+                    cache.resize(size.area(), 0);
+                    let whole = Grid::FULL.phase(0);
+                    painter.paint_xrgb(cache, size, Grid::FULL, whole, rect, background);
+                    report.paint_calls += 1;
+                    report.painted_pixels += rect.area();
+                }
+                let pixels = self.display.pixels_mut();
+                report.resolved_pixels += copy_samples(cache, pixels, size, lattice, rect);
+                self.presents.record(rect, Some(phase));
+                phases += start.elapsed();
+                continue;
+            }
             let whole = region.treatment == Treatment::Full || grid == Grid::FULL;
             let (g, p) = match whole {
                 true => (Grid::FULL, Grid::FULL.phase(0)),
@@ -295,6 +320,13 @@ impl Compositor {
         regions: &[Region],
         report: &mut TickReport,
     ) -> Duration {
+        // Only a tick painted straight into the display copies from the cache.
+        debug_assert!(
+            !regions
+                .iter()
+                .any(|r| matches!(r.treatment, Treatment::Cached | Treatment::Revealed)),
+            "{regions:?}"
+        );
         let start = Instant::now();
         let background = self.settings.background;
         // A shared painter paints the phase regions apart, all at once, beforehand.
@@ -401,6 +433,32 @@ struct FullWork {
     pixels: u64,
     boxes: u64,
     time: Duration,
+}
+
+/// Copies the samples of `lattice`'s phase in display pixels `rect` from `from` into `to`
+/// (both the display's `0x00RRGGBB` words, of `size`), and returns how many.
+fn copy_samples(
+    from: &[u32],
+    to: &mut [u32],
+    size: crate::Size,
+    lattice: crate::grid::Lattice,
+    rect: PixelRect,
+) -> u64 {
+    let width = size.width() as usize;
+    let rect = rect.intersect(&PixelRect::of_size(size));
+    let columns = lattice.columns(rect.x0, rect.x1);
+    if columns.is_empty() {
+        return 0;
+    }
+    let mut copied = 0;
+    for k in lattice.rows(rect.y0, rect.y1) {
+        let (x0, row) = lattice.display_of(columns.start, k);
+        let at = row as usize * width;
+        let span = at + x0 as usize..at + rect.x1 as usize;
+        copied +=
+            crate::raster::copy_every(&from[span.clone()], &mut to[span], lattice.n() as usize);
+    }
+    copied
 }
 
 /// Leaves in `boxes` the boxes the full-resolution regions are painted in, a painter call

@@ -207,6 +207,34 @@ pub(crate) fn fill_every(words: &mut [u32], n: usize, word: u32) {
     }
 }
 
+/// Copies every `n`th word of `from` from its first into the same word of `to` (of the same
+/// length), with a fixed step for each grid, and returns how many.
+pub(crate) fn copy_every(from: &[u32], to: &mut [u32], n: usize) -> u64 {
+    debug_assert_eq!(from.len(), to.len());
+    if to.is_empty() {
+        return 0;
+    }
+    let last = (to.len() - 1) / n * n;
+    let copy = |to: &mut [u32], from: &[u32], step: usize| {
+        for (t, f) in to.chunks_exact_mut(step).zip(from.chunks_exact(step)) {
+            t[0] = f[0];
+        }
+    };
+    match n {
+        1 => to.copy_from_slice(from),
+        2 => copy(&mut to[..last], &from[..last], 2),
+        3 => copy(&mut to[..last], &from[..last], 3),
+        4 => copy(&mut to[..last], &from[..last], 4),
+        _ => {
+            for (t, f) in to[..last].iter_mut().zip(&from[..last]).step_by(n) {
+                *t = *f;
+            }
+        }
+    }
+    to[last] = from[last];
+    (last / n + 1) as u64
+}
+
 /// Sets every `N`th word of `span`, from its first to its last, to `f` of what it holds.
 #[inline(always)]
 fn each_sample<const N: usize>(span: &mut [u32], f: impl Fn(u32) -> u32) {
@@ -463,6 +491,22 @@ mod tests {
                 fill_every(&mut words, n, 9);
                 let want: Vec<u32> = (0..len).map(|i| if i % n == 0 { 9 } else { 7 }).collect();
                 assert_eq!(words, want, "n {n}, {len} words");
+            }
+        }
+    }
+
+    #[test]
+    fn copying_every_nth_word_copies_those_and_only_those() {
+        for n in 1..=5 {
+            for len in 0..40 {
+                let from: Vec<u32> = (0..len as u32).collect();
+                let mut to = vec![u32::MAX; len];
+                let copied = copy_every(&from, &mut to, n);
+                let want: Vec<u32> = (0..len)
+                    .map(|i| if i % n == 0 { i as u32 } else { u32::MAX })
+                    .collect();
+                assert_eq!(to, want, "n {n}, {len} words");
+                assert_eq!(copied as usize, len.div_ceil(n), "n {n}, {len} words");
             }
         }
     }

@@ -2,6 +2,7 @@
 //! exactly full redraw for every painter, and then costs nothing at all.
 #![cfg(all(feature = "scenes", feature = "egui"))]
 
+use frameless::stages::Treatment;
 use frameless::testing::scenes::{self, Scene, SceneOptions};
 use frameless::{Compositor, DisplayImage, Grid, PixelRect, Settings, Size};
 
@@ -147,6 +148,7 @@ fn egui_s_dragged_demo_painted_straight_into_the_display_shows_what_its_phase_im
         let background = straight.background();
         let (mut direct, mut through_images) =
             (tracked(size, n, background), tracked(size, n, background));
+        let (mut cached, mut revealed) = (0, 0);
         for tick in 0..24 {
             let report = straight.tick_straight(&mut direct);
             scenes::tick(&mut through_images, &mut phased);
@@ -154,12 +156,24 @@ fn egui_s_dragged_demo_painted_straight_into_the_display_shows_what_its_phase_im
                 direct.display() == through_images.display(),
                 "n = {n}, tick {tick}"
             );
-            // The first tick fills whole blocks, through a phase image.
+            // At n = 3 and 4 the drag's trail (tiles the window left) is rendered once into
+            // the cache and its phases copied from there; nothing else is resolved but the
+            // first tick, which fills whole blocks through a phase image.
+            let count = |t: Treatment| {
+                let regions = direct.last_plan().regions();
+                regions.iter().filter(|r| r.treatment == t).count()
+            };
+            cached += count(Treatment::Cached);
+            revealed += count(Treatment::Revealed);
+            let copies = count(Treatment::Cached) + count(Treatment::Revealed);
             assert!(
-                tick == 0 || report.resolved_pixels == 0,
+                tick == 0 || copies > 0 || report.resolved_pixels == 0,
                 "n = {n}, tick {tick}"
             );
         }
+        // At n = 2 a still tile never owes enough for the cache to pay.
+        let copied = cached > 0 && revealed > 0;
+        assert_eq!(copied, n > 2, "n = {n}: {cached}, {revealed}");
     }
 }
 
