@@ -109,6 +109,26 @@ impl Lattice {
         self.span(y0, y1, self.dy)
     }
 
+    /// Where the samples in display pixels `rect` lie, a row at a time, for rows `y0..y1` of
+    /// it: each sample row's display row, and the display columns from its first sample in
+    /// `rect` to `rect`'s right edge (every `n`th of them a sample).
+    pub(crate) fn sample_rows(
+        self,
+        rect: &crate::geometry::PixelRect,
+        y0: u32,
+        y1: u32,
+    ) -> impl Iterator<Item = (u32, std::ops::Range<u32>)> {
+        let columns = self.columns(rect.x0, rect.x1);
+        let rows = match columns.is_empty() {
+            true => 0..0,
+            false => self.rows(y0.max(rect.y0), y1.min(rect.y1)),
+        };
+        rows.map(move |k| {
+            let (x0, row) = self.display_of(columns.start, k);
+            (row, x0..rect.x1)
+        })
+    }
+
     /// The blocks that display pixels `rect` touch, as a rectangle of block (and phase
     /// pixel) coordinates.
     pub(crate) fn blocks(self, rect: &crate::geometry::PixelRect) -> crate::geometry::PixelRect {

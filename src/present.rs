@@ -151,20 +151,14 @@ fn copy_phase(
     let width = display.size().width() as usize;
     let rect = rect.intersect(&PixelRect::of_size(display.size()));
     let n = lattice.n() as usize;
-    let columns = lattice.columns(rect.x0, rect.x1);
-    if columns.is_empty() {
-        return 0;
-    }
     let cut = Cut::for_copy(rect.y0 as usize..rect.y1 as usize, width);
     bands::run(buffer, width, &cut, bands::alike, |rows, band| {
         let mut written = 0;
-        for k in lattice.rows(rows.start as u32, rows.end as u32) {
-            // The phase's first display column in the rectangle, on its display row.
-            let (x0, row) = lattice.display_of(columns.start, k);
-            let (x0, row) = (x0 as usize, row as usize);
-            let src = &display.pixels()[row * width + x0..row * width + rect.x1 as usize];
+        for (row, columns) in lattice.sample_rows(&rect, rows.start as u32, rows.end as u32) {
+            let (row, x0, x1) = (row as usize, columns.start as usize, columns.end as usize);
+            let src = &display.pixels()[row * width + x0..row * width + x1];
             let at = (row - rows.start) * width;
-            let dst = &mut band[at + x0..at + rect.x1 as usize];
+            let dst = &mut band[at + x0..at + x1];
             for (d, s) in dst.iter_mut().step_by(n).zip(src.iter().step_by(n)) {
                 *d = *s | OPAQUE;
                 written += 1;

@@ -251,6 +251,18 @@ impl Tiles {
         regions.clear();
         self.now = tick.saturating_add(1);
         let bit = 1u16 << phase.index();
+        // A budget or a fill paints every phase.
+        let reveal = reveal && !fill && budget.is_none();
+        let n2 = self.grid.phase_count();
+        // A phase costs about twice its share of a full-resolution render (the egui
+        // rasterizer's small primitives), so a tile still for a while that owes more than half
+        // of the phases plus one is cheaper rendered once.
+        let caches = |t: &Tile| {
+            reveal
+                && !t.cached
+                && tick >= t.damaged_at + STILL_FOR
+                && 2 * t.owed.count_ones() > n2 + 1
+        };
         let refining = if fill {
             self.full.clear();
             self.full.resize(self.tiles.len(), false);
@@ -278,17 +290,12 @@ impl Tiles {
             });
         } else {
             // Each tile owing this phase: painted, cached or revealed.
-            let reveal = reveal && !fill && budget.is_none();
-            let n2 = self.grid.phase_count();
             let how = |t: &Tile| {
                 if !reveal {
                     rest
                 } else if t.cached {
                     Treatment::Revealed
-                } else if tick >= t.damaged_at + STILL_FOR && 2 * t.owed.count_ones() > n2 + 1 {
-                    // A phase costs about twice its share of a full-resolution render (the
-                    // egui rasterizer's small primitives), so a still tile that owes more
-                    // than half of the phases plus one is cheaper rendered once.
+                } else if caches(t) {
                     Treatment::Cached
                 } else {
                     Treatment::Phase
@@ -304,11 +311,6 @@ impl Tiles {
                 self.marks.extend(marked);
                 for &rect in self.marked_rects() {
                     regions.push(Region { rect, treatment });
-                }
-            }
-            if reveal {
-                for (t, &f) in self.tiles.iter_mut().zip(&self.full) {
-                    t.cached |= !f && t.owed & bit != 0 && how(t) == Treatment::Cached;
                 }
             }
         }
@@ -328,6 +330,7 @@ impl Tiles {
                     ..Tile::default()
                 };
             } else {
+                t.cached |= t.owed & bit != 0 && caches(t);
                 t.owed &= !bit;
             }
             if t.owed == 0 || !reveal {

@@ -446,15 +446,10 @@ fn copy_samples(
 ) -> u64 {
     let width = size.width() as usize;
     let rect = rect.intersect(&PixelRect::of_size(size));
-    let columns = lattice.columns(rect.x0, rect.x1);
-    if columns.is_empty() {
-        return 0;
-    }
     let mut copied = 0;
-    for k in lattice.rows(rect.y0, rect.y1) {
-        let (x0, row) = lattice.display_of(columns.start, k);
+    for (row, columns) in lattice.sample_rows(&rect, rect.y0, rect.y1) {
         let at = row as usize * width;
-        let span = at + x0 as usize..at + rect.x1 as usize;
+        let span = at + columns.start as usize..at + columns.end as usize;
         copied +=
             crate::raster::copy_every(&from[span.clone()], &mut to[span], lattice.n() as usize);
     }

@@ -113,8 +113,9 @@ impl Pixels for Sparse<'_> {
             3 => blend_samples::<3>(self.words, first, run.len(), src),
             4 => blend_samples::<4>(self.words, first, run.len(), src),
             step => {
-                let words = self.words[first..].iter_mut().step_by(step).take(run.len());
-                words.for_each(|d| *d = blend_word(src, *d));
+                for i in (first..).step_by(step).take(run.len()) {
+                    self.words[i..=i].blend_run(0..1, src);
+                }
             }
         }
     }
@@ -243,21 +244,6 @@ fn each_sample<const N: usize>(span: &mut [u32], f: impl Fn(u32) -> u32) {
         c[0] = f(c[0]);
     }
     last[0] = f(last[0]);
-}
-
-/// `src` blended onto one `0x00RRGGBB` word, as the `[u32]` store's run blends it.
-fn blend_word(src: [u8; 4], d: u32) -> u32 {
-    let inv = 255 - u32::from(src[3]);
-    let s = xrgb(src);
-    if inv == 0 {
-        s
-    } else if src[3] == 0 {
-        add_word(d, s)
-    } else if !is_premultiplied(src) {
-        xrgb_over_saturating(src, d)
-    } else {
-        over(s, d, inv)
-    }
 }
 
 /// The saturating add of each byte of `s` to `d`.
