@@ -126,7 +126,7 @@ pub use grid::{Grid, Phase};
 #[cfg(feature = "egui")]
 pub use paint::egui::EguiRasterizer;
 #[cfg(feature = "tiny-skia")]
-pub use paint::recording::{Recording, SharedPath};
+pub use paint::recording::{Recording, SharedMask, SharedPath};
 #[cfg(feature = "tiny-skia")]
 pub use paint::tiny_skia::Canvas;
 pub use paint::{Capabilities, PhasePainter};

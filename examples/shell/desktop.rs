@@ -47,9 +47,10 @@ impl DeskWindow {
 
 const NOTES: &str = "Practically frameless rendering redraws one phase-shifted grid of the \
     pixels each tick. A still screen reaches full resolution after n squared ticks, and then \
-    costs nothing; what moves gets motion blur and fades for free. This text is drawn as glyph \
-    outlines through the tiny-skia canvas, the hardest case for the offset method: thin, \
-    anti-aliased strokes. Drag a window over it and watch it blur, then sharpen.";
+    costs nothing; what moves gets motion blur and fades for free. This text is rasterized \
+    once per line into a coverage mask, as a glyph cache does, and each phase samples it at \
+    its own pixels, so a phase of it costs a quarter of its area at n = 2. Drag a window over \
+    it and watch it blur, then sharpen.";
 
 const LOG: [&str; 12] = [
     "$ cargo run --example shell",
@@ -122,15 +123,10 @@ impl Desktop {
         px: f32,
         x: f32,
         y: f32,
-        ink: &Paint<'static>,
+        ink: Color,
     ) {
-        if let Some(path) = font.line(text, px) {
-            rec.fill_shared_path(
-                path,
-                ink,
-                FillRule::Winding,
-                Transform::from_translate(x, y),
-            );
+        if let Some((mask, mx, my)) = font.line(text, px, x, y) {
+            rec.fill_mask(mask, mx, my, ink);
         }
     }
 
@@ -157,7 +153,7 @@ impl Desktop {
             rec.fill_rect(r, &sky, id);
         }
         // Windows, back to front.
-        let white = solid([255, 255, 255], 255);
+        let white = Color::WHITE;
         for win in &self.windows {
             let (x, y, ww, wh) = win.rect;
             let terminal = win.title == "Terminal";
@@ -182,31 +178,31 @@ impl Desktop {
                 15.0,
                 x + 12.0,
                 y + 18.0,
-                &white,
+                white,
             );
             let lines = ((wh - TITLE - 12.0) / 18.0).max(0.0) as usize;
             match win.title {
                 "Notes" => {
-                    let ink = solid([40, 40, 48], 255);
+                    let ink = Color::from_rgba8(40, 40, 48, 255);
                     let wrapped = self.sans.wrap(NOTES, 14.0, ww - 28.0);
                     for (k, line) in wrapped.iter().take(lines).enumerate() {
                         let by = y + TITLE + 20.0 + 18.0 * k as f32;
-                        Desktop::text(&mut self.sans, &mut rec, line, 14.0, x + 14.0, by, &ink);
+                        Desktop::text(&mut self.sans, &mut rec, line, 14.0, x + 14.0, by, ink);
                     }
                 }
                 "Terminal" => {
                     // A log that scrolls a line every half second.
-                    let ink = solid([120, 230, 140], 255);
+                    let ink = Color::from_rgba8(120, 230, 140, 255);
                     let first = (t * 2.0).max(0.0) as usize;
                     for k in 0..lines {
                         let line = LOG[(first + k) % LOG.len()];
                         let by = y + TITLE + 18.0 + 18.0 * k as f32;
-                        Desktop::text(&mut self.mono, &mut rec, line, 12.0, x + 10.0, by, &ink);
+                        Desktop::text(&mut self.mono, &mut rec, line, 12.0, x + 10.0, by, ink);
                     }
                 }
                 _ => {
                     // Photos: tiles with captions.
-                    let ink = solid([60, 60, 70], 255);
+                    let ink = Color::from_rgba8(60, 60, 70, 255);
                     for k in 0..6 {
                         let (col, row) = ((k % 3) as f32, (k / 3) as f32);
                         let (tx, ty) = (
@@ -224,7 +220,7 @@ impl Desktop {
                             12.0,
                             tx,
                             ty + 76.0,
-                            &ink,
+                            ink,
                         );
                     }
                 }
@@ -261,7 +257,7 @@ impl Desktop {
             13.0,
             dx + 308.0,
             dy + 32.0,
-            &white,
+            white,
         );
         // A ticker scrolling by.
         for k in 0..12 {
@@ -281,7 +277,7 @@ impl Desktop {
             16.0,
             dx + 100.0,
             dy + 84.0,
-            &white,
+            white,
         );
         let caret_x = dx + 104.0 + self.sans.width("frameless", 16.0);
         if (t * 2.0) as i64 % 2 == 0
@@ -295,7 +291,7 @@ impl Desktop {
         if let Some(r) = rect(dx + 350.0, dy + 12.0, dw - 370.0, 36.0) {
             rec.fill_rect(r, &solid([250, 180, 60], alpha), id);
         }
-        let ink = solid([40, 30, 20], alpha);
+        let ink = Color::from_rgba8(40, 30, 20, alpha);
         Desktop::text(
             &mut self.sans,
             &mut rec,
@@ -303,7 +299,7 @@ impl Desktop {
             14.0,
             dx + 362.0,
             dy + 35.0,
-            &ink,
+            ink,
         );
         // An object that changes level of detail every two seconds: a pop that frameless
         // turns into a fade.

@@ -10,7 +10,7 @@
 //! worst damages more than needed, never less.
 
 use tiny_skia::{
-    Color, FillRule, LineJoin, Paint, Path, PixmapPaint, PixmapRef, Rect, Stroke, Transform,
+    Color, FillRule, LineJoin, Mask, Paint, Path, PixmapPaint, PixmapRef, Rect, Stroke, Transform,
 };
 
 use std::sync::Arc;
@@ -107,6 +107,12 @@ enum Op<'p> {
         paint: PixmapPaint,
         transform: Transform,
     },
+    FillMask {
+        mask: Arc<Mask>,
+        x: i32,
+        y: i32,
+        color: Color,
+    },
     With(Box<dyn Fn(&mut Canvas<'_>) + Sync + 'p>),
 }
 
@@ -165,6 +171,49 @@ impl std::fmt::Debug for SharedPath {
         f.debug_struct("SharedPath")
             .field("bounds", &self.path.bounds())
             .field("points", &self.path.len())
+            .finish()
+    }
+}
+
+/// A full-resolution coverage mask to record in many ticks (a line of text or an icon,
+/// rasterized once), with its fingerprint worked out once: [`Recording::fill_mask`] records it
+/// at the cost of a pointer copy. Cloning one shares the mask.
+#[derive(Clone)]
+pub struct SharedMask {
+    mask: Arc<Mask>,
+    /// The mask's part of a call's fingerprint.
+    key: u64,
+}
+
+impl SharedMask {
+    /// Takes `mask`, reading its pixels once.
+    pub fn new(mask: Mask) -> SharedMask {
+        let mut f = Fingerprint::new(10);
+        f.word(u64::from(mask.width()) << 32 | u64::from(mask.height()));
+        f.bytes(mask.data());
+        SharedMask {
+            key: f.finish(),
+            mask: Arc::new(mask),
+        }
+    }
+
+    /// The mask.
+    pub fn mask(&self) -> &Mask {
+        &self.mask
+    }
+}
+
+impl From<Mask> for SharedMask {
+    fn from(mask: Mask) -> SharedMask {
+        SharedMask::new(mask)
+    }
+}
+
+impl std::fmt::Debug for SharedMask {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("SharedMask")
+            .field("width", &self.mask.width())
+            .field("height", &self.mask.height())
             .finish()
     }
 }
@@ -409,6 +458,53 @@ impl<'p> Recording<'p> {
         self.push(op, f.finish(), true, bounds);
     }
 
+    /// Records [`Canvas::fill_mask`] of a shared mask: `color` through `mask`, its top-left
+    /// pixel on display pixel `(x, y)`.
+    ///
+    /// ```
+    /// use frameless::{Compositor, Grid, Recording, Settings, SharedMask, Size};
+    /// use frameless::tiny_skia::{Color, FillRule, Mask, PathBuilder, Transform};
+    ///
+    /// // Rasterized once, say when a line of text is laid out.
+    /// let mut mask = Mask::new(16, 16).unwrap();
+    /// let circle = PathBuilder::from_circle(8.0, 8.0, 6.0).unwrap();
+    /// mask.fill_path(&circle, FillRule::Winding, true, Transform::identity());
+    /// let dot = SharedMask::new(mask);
+    ///
+    /// let settings = Settings::new(Grid::new(2)?).with_damage_tracking(true);
+    /// let mut compositor = Compositor::new(Size::new(64, 64)?, settings);
+    /// let ink = Color::from_rgba8(30, 144, 255, 255);
+    /// let record = || {
+    ///     let mut recording = Recording::new();
+    ///     recording.fill_mask(&dot, 20, 30, ink); // a pointer copy
+    ///     recording
+    /// };
+    /// while !compositor.is_settled() {
+    ///     compositor.tick_recording(&record());
+    /// }
+    /// // The same mask again is the same call: nothing to do.
+    /// assert!(compositor.tick_recording(&record()).is_idle());
+    /// # Ok::<(), frameless::Error>(())
+    /// ```
+    pub fn fill_mask(&mut self, mask: &SharedMask, x: i32, y: i32, color: Color) {
+        let mut f = Fingerprint::new(9);
+        f.word(mask.key);
+        f.word(u64::from(x as u32) << 32 | u64::from(y as u32));
+        f.color(color);
+        let (w, h) = (f64::from(mask.mask.width()), f64::from(mask.mask.height()));
+        let (x0, y0) = (f64::from(x), f64::from(y));
+        // Rounded outwards, so that the bounds hold every pixel far from the origin too.
+        let bounds = Rect::from_ltrb(down(x0), down(y0), up(x0 + w), up(y0 + h))
+            .map_or(Bounds::Nothing, Bounds::Rect);
+        let op = Op::FillMask {
+            mask: Arc::clone(&mask.mask),
+            x,
+            y,
+            color,
+        };
+        self.push(op, f.finish(), true, bounds);
+    }
+
     /// Records drawing that the recording cannot look into (an SVG renderer, a text engine
     /// drawing into [`Canvas::pixmap`]): `draw` is called with the canvas of every region,
     /// possibly from several threads at once (see [`Compositor::tick_shared`]).
@@ -475,6 +571,13 @@ impl<'p> Recording<'p> {
                     paint,
                     transform,
                 } => pixmap.draw_pixmap(*x, *y, *source, paint, *transform, None),
+                Op::FillMask { mask, x, y, color } => {
+                    let (width, height) = (pixmap.width(), pixmap.height());
+                    let whole = crate::geometry::PixelRect::from_xywh(0, 0, width, height);
+                    let lattice = crate::grid::Lattice::of_offsets(1, 0, 0);
+                    let data = pixmap.data_mut();
+                    super::mask::fill_mask(data, width, lattice, whole, mask, *x, *y, *color);
+                }
                 Op::With(_) => all = false,
             }
         }
@@ -518,6 +621,7 @@ impl<'p> Recording<'p> {
                     paint,
                     transform,
                 } => canvas.draw_pixmap(*x, *y, *pixmap, paint, *transform),
+                Op::FillMask { mask, x, y, color } => canvas.fill_mask(mask, *x, *y, *color),
                 Op::With(draw) => draw(canvas),
             }
         }
@@ -527,6 +631,18 @@ impl<'p> Recording<'p> {
     pub(crate) fn signatures(&self) -> impl Iterator<Item = Signature> + '_ {
         self.calls.iter().map(|c| c.signature)
     }
+}
+
+/// `v` rounded down to an `f32`.
+fn down(v: f64) -> f32 {
+    let r = v as f32;
+    if f64::from(r) > v { r.next_down() } else { r }
+}
+
+/// `v` rounded up to an `f32`.
+fn up(v: f64) -> f32 {
+    let r = v as f32;
+    if f64::from(r) < v { r.next_up() } else { r }
 }
 
 /// `r` grown by `outset` on every side, mapped by `transform`: the bounding box of its four
@@ -617,6 +733,37 @@ mod tests {
             };
             assert_eq!(**p, **q);
         }
+    }
+
+    #[test]
+    fn a_mask_call_is_its_pixels_place_and_colour_and_its_bounds_hold_it() {
+        let mask = |last: u8| {
+            let mut m = Mask::new(9, 7).unwrap();
+            m.data_mut().fill(90);
+            *m.data_mut().last_mut().unwrap() = last;
+            SharedMask::new(m)
+        };
+        let (a, same, other) = (mask(0), mask(0), mask(1));
+        let ink = Color::from_rgba8(40, 30, 20, 255);
+        let mut rec = Recording::new();
+        rec.fill_mask(&a, 3, 4, ink);
+        rec.fill_mask(&same, 3, 4, ink);
+        rec.fill_mask(&other, 3, 4, ink);
+        rec.fill_mask(&a, 3, 5, ink);
+        rec.fill_mask(&a, 3, 4, Color::from_rgba8(40, 30, 21, 255));
+        let s: Vec<Signature> = rec.signatures().collect();
+        // Equal pixels match; one pixel, the place or the colour changed do not.
+        assert!(s[0].matches(&s[1]));
+        for k in 2..5 {
+            assert!(!s[0].matches(&s[k]), "call {k}");
+        }
+        // Far from the origin the bounds still hold every pixel.
+        rec.fill_mask(&a, 16_777_217, -16_777_219, ink);
+        let Bounds::Rect(b) = rec.calls[5].signature.bounds else {
+            panic!("bounded");
+        };
+        assert!(f64::from(b.left()) <= 16_777_217.0 && f64::from(b.right()) >= 16_777_226.0);
+        assert!(f64::from(b.top()) <= -16_777_219.0 && f64::from(b.bottom()) >= -16_777_212.0);
     }
 
     #[test]

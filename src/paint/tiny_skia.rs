@@ -2,12 +2,13 @@
 //! through the phase transform exactly, far from the origin and with huge coordinates.
 
 use tiny_skia::{
-    Color, FillRule, Paint, Path, PathBuilder, PathStroker, Pattern, PixmapMut, PixmapPaint,
+    Color, FillRule, Mask, Paint, Path, PathBuilder, PathStroker, Pattern, PixmapMut, PixmapPaint,
     PixmapRef, Point, Rect, Shader, SpreadMode, Stroke, Transform,
 };
 
 use super::guard::{guard_path, needs_guard};
 use crate::geometry::PixelRect;
+use crate::grid::Lattice;
 use crate::target::{PhaseTarget, PhaseTransform};
 
 impl PhaseTarget {
@@ -35,6 +36,7 @@ impl PhaseTarget {
         Canvas {
             phase,
             phase_ts: compose(phase, Transform::identity()),
+            lattice: self.lattice(),
             display_width: display.width(),
             display_height: display.height(),
             clip: self.clip(),
@@ -62,6 +64,8 @@ pub struct Canvas<'a> {
     pixmap: PixmapMut<'a>,
     phase: PhaseTransform,
     phase_ts: Transform,
+    /// Where the phase's pixels lie on the display, for calls that sample it.
+    lattice: Lattice,
     display_width: u32,
     display_height: u32,
     /// The display pixels this paint call must get right ([`PhaseTarget::clip`]).
@@ -322,6 +326,50 @@ impl<'a> Canvas<'a> {
             ..Paint::default()
         };
         self.fill_rect(rect, &paint, transform);
+    }
+
+    /// Fills `color`, source over, through a full-resolution coverage `mask` whose top-left
+    /// pixel lies on display pixel `(x, y)`: a line of text or an icon rasterized once (with
+    /// `Mask::fill_path`, or a text engine's glyph images).
+    ///
+    /// Each phase pixel takes the coverage of the display pixel it samples, as the egui
+    /// rasterizer samples its triangles, instead of a path's coverage over the phase pixel's
+    /// `n x n` footprint. So a phase costs the mask's area over `n²` (a path's edges cost the
+    /// same at every resolution), the phases of a still mask are its full-resolution pixels,
+    /// and while it moves it combs like egui's content rather than blurring. At `n = 1` the
+    /// bytes are tiny-skia's for `fill_rect` through a mask of the pixmap's size.
+    ///
+    /// ```
+    /// use frameless::{Compositor, Grid, Settings, Size};
+    /// use frameless::tiny_skia::{Color, FillRule, Mask, PathBuilder, Transform};
+    ///
+    /// // Rasterized once, at full resolution.
+    /// let mut dot = Mask::new(16, 16).unwrap();
+    /// let circle = PathBuilder::from_circle(8.0, 8.0, 6.0).unwrap();
+    /// dot.fill_path(&circle, FillRule::Winding, true, Transform::identity());
+    ///
+    /// let mut compositor = Compositor::new(Size::new(64, 64)?, Settings::new(Grid::new(2)?));
+    /// for _ in 0..4 {
+    ///     compositor.tick(|target| {
+    ///         target.canvas().fill_mask(&dot, 20, 30, Color::from_rgba8(30, 144, 255, 255))
+    ///     });
+    /// }
+    /// // After the four phases the dot is there at full resolution.
+    /// assert_eq!(compositor.display().pixel(28, 38), Some(0x1e90ff));
+    /// # Ok::<(), frameless::Error>(())
+    /// ```
+    pub fn fill_mask(&mut self, mask: &Mask, x: i32, y: i32, color: Color) {
+        let width = self.pixmap.width();
+        super::mask::fill_mask(
+            self.pixmap.data_mut(),
+            width,
+            self.lattice,
+            self.clip,
+            mask,
+            x,
+            y,
+            color,
+        );
     }
 
     /// The phase transform alone (display space to phase image).

@@ -4,10 +4,10 @@
 #![cfg(feature = "tiny-skia")]
 
 use frameless::tiny_skia::{
-    Color, FillRule, GradientStop, LinearGradient, Paint, PathBuilder, Point, Rect, SpreadMode,
-    Stroke, Transform,
+    Color, FillRule, GradientStop, LinearGradient, Mask, Paint, PathBuilder, Point, Rect,
+    SpreadMode, Stroke, Transform,
 };
-use frameless::{Compositor, DisplayImage, Grid, Recording, Settings, Size};
+use frameless::{Compositor, DisplayImage, Grid, Recording, Settings, SharedMask, Size};
 use proptest::prelude::*;
 
 /// A shape of the random scenes: what it is, where, and in which colour.
@@ -27,7 +27,7 @@ impl Shape {
         let [r, g, b, a] = self.rgba;
         paint.set_color_rgba8(r, g, b, a);
         let id = Transform::identity();
-        match self.kind % 5 {
+        match self.kind % 6 {
             0 => {
                 if let Some(rect) = Rect::from_xywh(self.x, self.y, self.w, self.h) {
                     rec.fill_rect(rect, &paint, id);
@@ -64,6 +64,23 @@ impl Shape {
                     let ts = Transform::from_rotate(25.0).post_translate(self.x, self.y);
                     rec.fill_path(&PathBuilder::from_rect(rect), &paint, FillRule::Winding, ts);
                 }
+            }
+            4 => {
+                // A coverage mask (a line of text rasterized once), at whole pixels.
+                let (w, h) = (self.w.ceil() as u32, self.h.ceil() as u32);
+                let mut mask = Mask::new(w, h).unwrap();
+                let ellipse = Rect::from_xywh(0.5, 0.5, self.w - 0.5, self.h - 0.5)
+                    .and_then(PathBuilder::from_oval);
+                if let Some(ellipse) = ellipse {
+                    mask.fill_path(&ellipse, FillRule::Winding, true, id);
+                }
+                let at = (self.x.floor() as i32, self.y.floor() as i32);
+                rec.fill_mask(
+                    &SharedMask::new(mask),
+                    at.0,
+                    at.1,
+                    Color::from_rgba8(r, g, b, a),
+                );
             }
             _ => {
                 // A gradient: its stops are in the fingerprint through `Debug`.
@@ -109,7 +126,7 @@ fn full_redraw(rec: &Recording, size: Size) -> DisplayImage {
 
 fn shape() -> impl Strategy<Value = Shape> {
     (
-        0u8..5,
+        0u8..6,
         -20.0f32..200.0,
         -20.0f32..150.0,
         1.0f32..70.0,
@@ -252,7 +269,7 @@ fn a_still_recording_paints_nothing_once_refined_for_ten_thousand_ticks() {
     let size = Size::new(320, 200).unwrap();
     let shapes: Vec<Shape> = (0..40)
         .map(|k| Shape {
-            kind: (k % 5) as u8,
+            kind: (k % 6) as u8,
             x: (k * 37 % 300) as f32,
             y: (k * 23 % 180) as f32,
             w: 12.0 + (k % 7) as f32 * 5.0,
