@@ -109,6 +109,7 @@ impl<F: FnMut(&mut PhaseTarget)> PhasePainter for F {
 pub(crate) mod egui;
 #[cfg(feature = "tiny-skia")]
 pub(crate) mod guard;
+#[cfg(feature = "tiny-skia")]
 pub(crate) mod mask;
 #[cfg(feature = "tiny-skia")]
 pub(crate) mod recording;
