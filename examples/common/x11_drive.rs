@@ -1,11 +1,13 @@
 //! Driving a window from outside, as a person and a window manager would (`#[path]`-included
 //! by `window_cost` and the window tests): find a process's window, move and press the pointer
-//! through the XTEST extension, close the window with `WM_DELETE_WINDOW`, and read a
-//! process's CPU time.
+//! through the XTEST extension, see when its pixels change (the DAMAGE extension), close the
+//! window with `WM_DELETE_WINDOW`, and read a process's CPU time.
 
 use std::time::{Duration, Instant};
 
 use x11rb::connection::Connection;
+use x11rb::protocol::Event;
+use x11rb::protocol::damage::{ConnectionExt as _, ReportLevel};
 use x11rb::protocol::xproto::{
     AtomEnum, ClientMessageEvent, ConnectionExt as _, EventMask, Window,
 };
@@ -193,6 +195,88 @@ impl X11 {
         }
         self.button(false)?;
         Ok(events)
+    }
+
+    /// Input latency seen from outside, the same for every app: `count` drags of `step`
+    /// pixels with the left button held from `start` (right and back in turn), `gap` apart so
+    /// that the app has shown each before the next, and for each the time from sending the
+    /// pointer move to the X server's first report that `window`'s pixels changed (DAMAGE).
+    /// A move after which nothing changed within `gap` counts as `gap`.
+    pub fn move_latency(
+        &self,
+        window: Window,
+        start: (i16, i16),
+        step: i16,
+        count: usize,
+        gap: Duration,
+    ) -> Result<Vec<Duration>, String> {
+        let e = |e: &dyn std::fmt::Display| e.to_string();
+        self.conn
+            .damage_query_version(1, 1)
+            .map_err(|x| e(&x))?
+            .reply()
+            .map_err(|x| format!("the X server has no DAMAGE extension: {x}"))?;
+        let damage = self.conn.generate_id().map_err(|x| e(&x))?;
+        self.conn
+            .damage_create(damage, window, ReportLevel::NON_EMPTY)
+            .map_err(|x| e(&x))?;
+        // Forgets what changed so far: the next report is about what follows.
+        let forget = || -> Result<(), String> {
+            self.conn
+                .damage_subtract(damage, x11rb::NONE, x11rb::NONE)
+                .map_err(|x| e(&x))?;
+            self.conn
+                .get_input_focus()
+                .map_err(|x| e(&x))?
+                .reply()
+                .map_err(|x| e(&x))?;
+            while self.conn.poll_for_event().map_err(|x| e(&x))?.is_some() {}
+            Ok(())
+        };
+        self.move_to(start.0, start.1)?;
+        std::thread::sleep(gap);
+        self.button(true)?;
+        std::thread::sleep(gap);
+        // A window that changes with no input (an animation) hides which change a move made.
+        forget()?;
+        std::thread::sleep(gap);
+        let mut changed = false;
+        while let Some(event) = self.conn.poll_for_event().map_err(|x| e(&x))? {
+            changed |= matches!(event, Event::DamageNotify(n) if n.damage == damage);
+        }
+        if changed {
+            self.button(false)?;
+            self.conn.damage_destroy(damage).map_err(|x| e(&x))?;
+            self.conn.flush().map_err(|x| e(&x))?;
+            return Err(
+                "its pixels change with no input, so a move's change cannot be told".into(),
+            );
+        }
+        let mut samples = Vec::with_capacity(count);
+        for k in 0..count {
+            forget()?;
+            let x = if k % 2 == 0 { start.0 + step } else { start.0 };
+            let sent = Instant::now();
+            self.move_to(x, start.1)?;
+            let mut seen = None;
+            while seen.is_none() && sent.elapsed() < gap {
+                match self.conn.poll_for_event().map_err(|x| e(&x))? {
+                    Some(Event::DamageNotify(n)) if n.damage == damage => {
+                        seen = Some(sent.elapsed())
+                    }
+                    Some(_) => {}
+                    None => std::thread::sleep(Duration::from_micros(200)),
+                }
+            }
+            samples.push(seen.unwrap_or(gap));
+            if let Some(rest) = gap.checked_sub(sent.elapsed()) {
+                std::thread::sleep(rest);
+            }
+        }
+        self.button(false)?;
+        self.conn.damage_destroy(damage).map_err(|x| e(&x))?;
+        self.conn.flush().map_err(|x| e(&x))?;
+        Ok(samples)
     }
 
     /// Asks `window` to close as a window manager's close button does: a `WM_DELETE_WINDOW`

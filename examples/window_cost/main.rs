@@ -16,7 +16,10 @@
 //! The drag: the Widget Gallery's title bar pressed and moved round a circle (one turn every
 //! two seconds) by XTEST pointer events at `--rate` a second for `--seconds`. CPU is measured
 //! from the press to the release; rates from the press to the close; latency is what the
-//! frameless runner reports (the peer's runner does not measure it).
+//! frameless runner reports (the peers do not measure it). Latency from outside is measured
+//! the same way for every app, in a start of its own: 20 moves of the window by 12 pixels,
+//! 300 ms apart, each timed from sending it to the X server's first report (DAMAGE) that the
+//! window's pixels changed.
 
 use std::process::{Child, ExitCode};
 use std::time::{Duration, Instant};
@@ -64,6 +67,12 @@ const PRESS: (i16, i16) = (880, 57);
 const RADIUS: f32 = 130.0;
 /// Time for a new window to lay out and fade in before measuring.
 const SETTLE: Duration = Duration::from_millis(1500);
+/// Latency from outside: this many single moves of the dragged window, ...
+const MOVES: usize = 20;
+/// ... this far apart (an n = 4 display settles within 16 ticks, 267 ms at 60 Hz) ...
+const MOVE_GAP: Duration = Duration::from_millis(300);
+/// ... each this many pixels.
+const MOVE_STEP: i16 = 12;
 
 /// One measured run.
 struct Row {
@@ -75,6 +84,8 @@ struct Row {
     settled: Option<f64>,
     frames: Option<f64>,
     latency: Option<String>,
+    /// Latency seen from outside, the same for every app: "p50 / p99" in ms, or why not.
+    outside: Option<String>,
     /// The app's own account of a tick's wall time by stage, ms: egui, prepare, record,
     /// paint, resolve, present (frameless apps only; over the whole run, start-up included).
     spent: Option<[f64; 6]>,
@@ -298,8 +309,36 @@ fn drag(
             .map(|(t, e)| e / t.max(1.0)),
         frames: number("egui").map(|f| f / seconds),
         latency: latency(&out),
+        outside: Some(outside_latency(x11, name, args)),
         spent: spent(&out),
     })
+}
+
+/// Input latency seen from outside ([`X11::move_latency`]), in a start of the app of its own
+/// so that the drag's counts are left as they were: "p50 / p99" in ms, or why it could not
+/// be told.
+fn outside_latency(x11: &X11, name: &str, args: &[String]) -> String {
+    let measure = || -> Result<Vec<Duration>, String> {
+        let (child, window) = open(x11, name, args)?;
+        std::thread::sleep(SETTLE);
+        let (ox, oy) = x11.origin(window)?;
+        let start = (ox + PRESS.0, oy + PRESS.1);
+        let samples = x11.move_latency(window, start, MOVE_STEP, MOVES, MOVE_GAP);
+        close(x11, child, window, name)?;
+        samples
+    };
+    match measure() {
+        Ok(mut samples) => {
+            samples.sort_unstable();
+            let at = |q: f64| samples[((q * samples.len() as f64).ceil() as usize).max(1) - 1];
+            let ms = |d: Duration| d.as_secs_f64() * 1e3;
+            format!("{:.1} / {:.1}", ms(at(0.5)), ms(at(0.99)))
+        }
+        Err(why) => {
+            eprintln!("note: {name}: no latency from outside: {why}");
+            "-".to_string()
+        }
+    }
 }
 
 fn animate(
@@ -340,6 +379,7 @@ fn animate(
         settled: None,
         frames: rate_of("frames/s"),
         latency: None,
+        outside: None,
         spent: spent(&out),
     })
 }
@@ -389,12 +429,12 @@ fn print_table(rows: &[Row]) {
     let pct = |v: f64| format!("{:.0}%", v * 100.0);
     let opt = |v: Option<f64>, f: &dyn Fn(f64) -> String| v.map_or("-".to_string(), f);
     println!(
-        "| run | app CPU (of one core) | X server CPU | ticks/s | ticks settled | egui frames/s | input latency p50 / p99 / max, ms |"
+        "| run | app CPU (of one core) | X server CPU | ticks/s | ticks settled | egui frames/s | input latency p50 / p99 / max, ms | latency from outside p50 / p99, ms |"
     );
-    println!("|---|---|---|---|---|---|---|");
+    println!("|---|---|---|---|---|---|---|---|");
     for r in rows {
         println!(
-            "| {} | {} | {} | {} | {} | {} | {} |",
+            "| {} | {} | {} | {} | {} | {} | {} | {} |",
             r.run,
             pct(r.app_cpu),
             opt(r.x_cpu, &pct),
@@ -402,6 +442,7 @@ fn print_table(rows: &[Row]) {
             opt(r.settled, &pct),
             opt(r.frames, &|v| format!("{v:.0}")),
             r.latency.as_deref().unwrap_or("-"),
+            r.outside.as_deref().unwrap_or("-"),
         );
     }
     let find = |run: &str| rows.iter().find(|r| r.run == run);
