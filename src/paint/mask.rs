@@ -161,6 +161,30 @@ mod tests {
     }
 
     #[test]
+    fn a_mask_anywhere_draws_only_where_it_lies_and_never_panics() {
+        let (w, h) = (16u32, 12u32);
+        let m = mask(9, 7, 3);
+        let color = Color::from_rgba8(200, 10, 90, 255);
+        for (x, y) in [
+            (i32::MIN, i32::MIN),
+            (i32::MAX, i32::MAX),
+            (i32::MAX - 3, 2),
+            (-9, 0),
+            (16, 5),
+            (3, i32::MIN + 1),
+        ] {
+            for n in 1..=4 {
+                let lattice = Lattice::of_offsets(n, n - 1, 0);
+                let (pw, ph) = (w.div_ceil(n), h.div_ceil(n));
+                let mut image = vec![7u8; (pw * ph * 4) as usize];
+                let clip = PixelRect::from_xywh(0, 0, w, h);
+                fill_mask(&mut image, pw, lattice, clip, &m, x, y, color);
+                assert!(image.iter().all(|&v| v == 7), "({x}, {y}) at n = {n}");
+            }
+        }
+    }
+
+    #[test]
     fn each_phase_pixel_takes_the_coverage_of_the_display_pixel_it_samples() {
         // Full redraw, then each phase's image scattered to its samples: the same display,
         // and only the samples inside the clip are drawn.
