@@ -92,6 +92,9 @@ pub(crate) struct Tiles {
     /// The bounding box of what the last plan rendered at full resolution before a budget
     /// took anything (crisp tiles, refinement).
     planned_full: PixelRect,
+    /// Per tile, whether this tick's content paints it exactly at every phase (a recording
+    /// of masks and covering solid fills: [`Tiles::exact_content`]); empty when unknown.
+    exact_content: Vec<bool>,
 }
 
 impl Tiles {
@@ -114,6 +117,7 @@ impl Tiles {
             phase_sums: Vec::new(),
             now: 0,
             planned_full: PixelRect::default(),
+            exact_content: Vec::new(),
         };
         t.reset(size, grid);
         t
@@ -132,6 +136,14 @@ impl Tiles {
         self.refine_waiting_since = None;
         self.refine_continues = false;
         self.budget_took_at = None;
+    }
+
+    /// For the next plan: which tiles the tick's content paints exactly at every phase, in
+    /// a vector of a flag per tile (row by row) to fill, with the tiles' side, columns and
+    /// rows; left empty, none is. A tile that has had all its phases of such content needs
+    /// no refinement, as an exact painter's does not.
+    pub(crate) fn exact_content(&mut self) -> (&mut Vec<bool>, u32, u32, u32) {
+        (&mut self.exact_content, self.side, self.cols, self.rows)
     }
 
     /// The side of a tile in display pixels: a whole number of blocks.
@@ -322,7 +334,8 @@ impl Tiles {
                 treatment: Treatment::Full,
             });
         }
-        for (t, &full) in self.tiles.iter_mut().zip(&self.full) {
+        let exact_content = std::mem::take(&mut self.exact_content);
+        for (k, (t, &full)) in self.tiles.iter_mut().zip(&self.full).enumerate() {
             if full {
                 *t = Tile {
                     crisp: t.crisp,
@@ -337,11 +350,14 @@ impl Tiles {
                 // Nothing more to copy (or the next phases are painted: the cache is left).
                 t.cached = false;
             }
-            if exact_painter && t.owed == 0 {
+            let exact = exact_painter || exact_content.get(k).copied().unwrap_or(false);
+            if exact && t.owed == 0 {
                 // Its phases are the full-resolution render already.
                 t.refine = false;
             }
         }
+        self.exact_content = exact_content;
+        self.exact_content.clear();
         // Refinement cut short goes on next tick; done, it waits for patience again.
         if let Some((true, cut)) = refining {
             self.refine_continues = cut;

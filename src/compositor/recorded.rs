@@ -73,6 +73,17 @@ impl Compositor {
     /// refined, costs the comparison alone.
     pub fn tick_recording(&mut self, recording: &Recording) -> TickReport {
         self.damage_recording(recording);
-        self.tick_shared(|target| recording.play(&mut target.canvas()))
+        // On the regular grid a phase pixel samples its own display pixel: where the
+        // recording draws a tile exactly at every phase, its phases need no refinement.
+        let n = self.settings.grid.n();
+        if n > 1 && self.settings.variant == crate::variant::Variant::Regular {
+            let size = self.display.size();
+            let (exact, side, cols, rows) = self.tiles.exact_content();
+            recording.exact_tiles(n, size, (side, cols, rows), exact);
+        }
+        let report = self.tick_shared(|target| recording.play(&mut target.canvas()));
+        // It holds for this recording only (a tick that planned nothing left it).
+        self.tiles.exact_content().0.clear();
+        report
     }
 }

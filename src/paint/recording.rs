@@ -627,10 +627,108 @@ impl<'p> Recording<'p> {
         }
     }
 
+    /// Leaves in `exact` (a flag per tile of `side` pixels, `cols` by `rows`, row by row)
+    /// whether playing the recording at every phase of an `n x n` regular grid paints the
+    /// tile exactly as at full resolution, so that its phases need no refinement: every call
+    /// that reaches it, phase footprints and anti-aliasing included, is a mask (each phase
+    /// pixel takes its display pixel's coverage), or a solid fill that covers the tile with
+    /// the same colour at every pixel (an opaque one makes the tile exact whatever lay below),
+    /// or a `fill`. Anything else that reaches it (a path's edge, a gradient, whose shader a
+    /// phase evaluates through a differently rounded transform, a pixmap, a closure) leaves
+    /// it inexact until an opaque cover.
+    pub(crate) fn exact_tiles(
+        &self,
+        n: u32,
+        display: crate::geometry::Size,
+        (side, cols, rows): (u32, u32, u32),
+        exact: &mut Vec<bool>,
+    ) {
+        exact.clear();
+        exact.resize((cols * rows) as usize, true);
+        let (w, h) = (display.width() as f32, display.height() as f32);
+        // How far a phase pixel's footprint and anti-aliasing reach, as for damage.
+        let reach = n as f32 + 2.0;
+        // The tiles whose pixels, grown by `grow`, meet `r`.
+        let span = |r: Rect, grow: f32| {
+            let tiles = |lo: f32, hi: f32, count: u32| {
+                let first = ((lo - grow) / side as f32).floor().max(0.0);
+                let last = ((hi + grow) / side as f32).ceil().min(count as f32);
+                first as u32..(last as u32).max(first as u32)
+            };
+            (
+                tiles(r.left(), r.right(), cols),
+                tiles(r.top(), r.bottom(), rows),
+            )
+        };
+        for call in &self.calls {
+            let touched = match call.signature.bounds {
+                Bounds::Nothing => continue,
+                Bounds::Everywhere => None,
+                Bounds::Rect(r) => Some(r),
+            };
+            let cover = match &call.op {
+                Op::Fill(_) => {
+                    exact.fill(true);
+                    continue;
+                }
+                Op::FillMask { .. } => continue,
+                Op::FillRect {
+                    rect,
+                    paint,
+                    transform,
+                } => solid_cover(*rect, paint, *transform),
+                _ => None,
+            };
+            // What the call reaches: inexact, but where it covers.
+            let (reached_cols, reached_rows) = match touched {
+                Some(r) => span(r, reach),
+                None => (0..cols, 0..rows),
+            };
+            for row in reached_rows {
+                for col in reached_cols.clone() {
+                    let k = (row * cols + col) as usize;
+                    let covered = cover.is_some_and(|(r, _)| {
+                        // The tile grown by a phase pixel's footprint lies within the
+                        // rectangle; an edge at or past the display's border counts as
+                        // reaching beyond it, as the canvas draws it.
+                        let (x0, y0) = ((col * side) as f32, (row * side) as f32);
+                        let (x1, y1) = (((col + 1) * side) as f32, ((row + 1) * side) as f32);
+                        let g = n as f32;
+                        (r.left() <= x0 - g || r.left() <= 0.0)
+                            && (r.top() <= y0 - g || r.top() <= 0.0)
+                            && (r.right() >= x1 + g || r.right() >= w)
+                            && (r.bottom() >= y1 + g || r.bottom() >= h)
+                    });
+                    match (covered, cover) {
+                        (true, Some((_, true))) => exact[k] = true,
+                        (true, _) => {}
+                        (false, _) => exact[k] = false,
+                    }
+                }
+            }
+        }
+    }
+
     /// The signatures, in order, for [`diff`].
     pub(crate) fn signatures(&self) -> impl Iterator<Item = Signature> + '_ {
         self.calls.iter().map(|c| c.signature)
     }
+}
+
+/// The device rectangle that a `fill_rect` of `rect` with `paint` through `transform` fills
+/// with one colour at full coverage, and whether that colour is opaque: a solid colour drawn
+/// source over, through a transform without skew; `None` for any other fill.
+fn solid_cover(rect: Rect, paint: &Paint, transform: Transform) -> Option<(Rect, bool)> {
+    let tiny_skia::Shader::SolidColor(color) = paint.shader else {
+        return None;
+    };
+    if paint.blend_mode != tiny_skia::BlendMode::SourceOver
+        || transform.has_skew()
+        || !transform.is_finite()
+    {
+        return None;
+    }
+    Some((rect.transform(transform)?, color.is_opaque()))
 }
 
 /// `v` rounded down to an `f32`.

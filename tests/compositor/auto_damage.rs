@@ -397,3 +397,69 @@ fn the_damage_reaches_as_far_as_a_phase_pixel_sees() {
         assert!(auto.display() == plain.display(), "tick {tick}");
     }
 }
+
+/// Tiles that only masks and solid fills covering them reach are painted exactly at every
+/// phase: they settle to full redraw with no refinement. A translucent cover keeps what lies
+/// below it, so anti-aliased edges under one are still refined; an opaque cover hides them.
+#[test]
+fn masks_and_covering_fills_settle_without_refinement_and_what_they_do_not_hide_is_refined() {
+    let size = Size::new(300, 200).unwrap();
+    let whole = Rect::from_xywh(0.0, 0.0, 300.0, 200.0).unwrap();
+    let solid = |rgba: [u8; 4]| {
+        let mut paint = Paint::default();
+        paint.set_color_rgba8(rgba[0], rgba[1], rgba[2], rgba[3]);
+        paint
+    };
+    let mut glyphs = Mask::new(40, 14).unwrap();
+    let lines = PathBuilder::from_rect(Rect::from_xywh(1.5, 2.25, 36.0, 9.5).unwrap());
+    glyphs.fill_path(&lines, FillRule::Winding, true, Transform::identity());
+    let glyphs = SharedMask::new(glyphs);
+    let id = Transform::identity();
+    // Scene 0: a background and text; 1: circles under a translucent cover, and text; 2: the
+    // circles under an opaque cover, and text; 3: under an opaque cover that ends 0.6 pixels
+    // past a tile's edge, within a phase pixel's footprint of it.
+    for scene in 0..4 {
+        let record = |x: i32| {
+            let mut rec = Recording::new();
+            rec.fill_rect(whole, &solid([236, 240, 244, 255]), id);
+            if scene > 0 {
+                for k in 0..12 {
+                    let (cx, cy) = (20.0 + 23.3 * k as f32, 40.0 + 9.7 * k as f32);
+                    let circle = PathBuilder::from_circle(cx, cy, 8.5).unwrap();
+                    rec.fill_path(&circle, &solid([200, 40, 90, 255]), FillRule::Winding, id);
+                }
+                let cover = if scene == 1 { 120 } else { 255 };
+                let over = match scene {
+                    3 => Rect::from_xywh(0.0, 0.0, 120.6, 200.0).unwrap(),
+                    _ => whole,
+                };
+                rec.fill_rect(over, &solid([30, 60, 200, cover]), id);
+            }
+            for line in 0..6 {
+                let ink = Color::from_rgba8(20, 20, 30, 255);
+                rec.fill_mask(&glyphs, x + 7 * line, 20 + 27 * line, ink);
+            }
+            rec
+        };
+        for n in 2..=4 {
+            let settings = Settings::new(Grid::new(n).unwrap()).with_damage_tracking(true);
+            let mut c = Compositor::new(size, settings);
+            let mut refined = false;
+            for x in [10, 13, 16, 19, 22] {
+                refined |= c.tick_recording(&record(x)).refined;
+            }
+            let still = record(22);
+            let mut guard = 0;
+            while !c.is_settled() {
+                refined |= c.tick_recording(&still).refined;
+                guard += 1;
+                assert!(guard < 300, "scene {scene}, n = {n}: never settled");
+            }
+            assert!(
+                c.display() == &full_redraw(&still, size),
+                "scene {scene}, n = {n}: not full redraw"
+            );
+            assert_eq!(refined, scene % 2 == 1, "scene {scene}, n = {n}: refined");
+        }
+    }
+}
