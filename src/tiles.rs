@@ -93,7 +93,8 @@ pub(crate) struct Tiles {
     /// took anything (crisp tiles, refinement).
     planned_full: PixelRect,
     /// Per tile, whether this tick's content paints it exactly at every phase (a recording
-    /// of masks and covering solid fills: [`Tiles::exact_content`]); empty when unknown.
+    /// of masks and covering solid fills: [`Tiles::begin_exact_content`]); empty when
+    /// unknown.
     exact_content: Vec<bool>,
 }
 
@@ -138,12 +139,43 @@ impl Tiles {
         self.budget_took_at = None;
     }
 
-    /// For the next plan: which tiles the tick's content paints exactly at every phase, in
-    /// a vector of a flag per tile (row by row) to fill, with the tiles' side, columns and
-    /// rows; left empty, none is. A tile that has had all its phases of such content needs
-    /// no refinement, as an exact painter's does not.
-    pub(crate) fn exact_content(&mut self) -> (&mut Vec<bool>, u32, u32, u32) {
-        (&mut self.exact_content, self.side, self.cols, self.rows)
+    /// Starts working out, for the next plan, which tiles the tick's content paints exactly
+    /// at every phase: all of them, until [`reach_exactly`](Tiles::reach_exactly) says
+    /// otherwise. A tile that has had all its phases of such content needs no refinement, as
+    /// an exact painter's does not.
+    pub(crate) fn begin_exact_content(&mut self) {
+        self.exact_content.clear();
+        self.exact_content.resize(self.tiles.len(), true);
+    }
+
+    /// A call of the content reaches the tiles that `reached` touches: they are inexact from
+    /// here on, except those inside `covered`, where it paints one colour at full coverage at
+    /// every phase (`opaque`: exact whatever lay below; else as they were).
+    pub(crate) fn reach_exactly(
+        &mut self,
+        reached: &PixelRect,
+        covered: Option<(PixelRect, bool)>,
+    ) {
+        let (cols, rows) = self.span(reached);
+        for row in rows {
+            for col in cols.clone() {
+                let inside = covered.filter(|(c, _)| {
+                    let tile = self.rect_of(col, row);
+                    c.intersect(&tile) == tile
+                });
+                let k = (row * self.cols + col) as usize;
+                match inside {
+                    Some((_, true)) => self.exact_content[k] = true,
+                    Some((_, false)) => {}
+                    None => self.exact_content[k] = false,
+                }
+            }
+        }
+    }
+
+    /// Forgets which tiles the content paints exactly (for a tick of other content).
+    pub(crate) fn end_exact_content(&mut self) {
+        self.exact_content.clear();
     }
 
     /// The side of a tile in display pixels: a whole number of blocks.
@@ -357,7 +389,6 @@ impl Tiles {
             }
         }
         self.exact_content = exact_content;
-        self.exact_content.clear();
         // Refinement cut short goes on next tick; done, it waits for patience again.
         if let Some((true, cut)) = refining {
             self.refine_continues = cut;

@@ -3,8 +3,10 @@
 
 use super::Compositor;
 use crate::geometry::PixelRect;
-use crate::paint::recording::{Bounds, DiffScratch, Recording, Signature, diff};
+use crate::geometry::Size;
+use crate::paint::recording::{Bounds, DiffScratch, Exactness, Recording, Signature, diff};
 use crate::report::TickReport;
+use crate::variant::Variant;
 
 /// What the last recording given to [`Compositor::damage_recording`] drew, for the next to
 /// be compared with, and the vectors a comparison works in (kept, so that a warm tick
@@ -34,8 +36,7 @@ impl Compositor {
             return;
         };
         let current = recorded.last.as_deref().expect("just stored");
-        // A phase pixel's footprint reaches `n` display pixels, anti-aliasing one more.
-        let margin = self.settings.grid.n() as f32 + 2.0;
+        let n = self.settings.grid.n();
         let size = self.display.size();
         let refine = self.settings.refinement;
         let mut all = false;
@@ -46,16 +47,7 @@ impl Compositor {
             |bounds| match bounds {
                 Bounds::Nothing => {}
                 Bounds::Everywhere => all = true,
-                Bounds::Rect(r) if !all => {
-                    let rect = PixelRect::covering(
-                        r.left() - margin,
-                        r.top() - margin,
-                        r.right() + margin,
-                        r.bottom() + margin,
-                        size,
-                    );
-                    self.tiles.damage(&rect, refine);
-                }
+                Bounds::Rect(r) if !all => self.tiles.damage(&reach(r, n, size), refine),
                 Bounds::Rect(_) => {}
             },
         );
@@ -73,17 +65,66 @@ impl Compositor {
     /// refined, costs the comparison alone.
     pub fn tick_recording(&mut self, recording: &Recording) -> TickReport {
         self.damage_recording(recording);
-        // On the regular grid a phase pixel samples its own display pixel: where the
-        // recording draws a tile exactly at every phase, its phases need no refinement.
+        // On the regular grid a phase pixel samples its own display pixel: tiles that the
+        // recording paints exactly at every phase need no refinement. Worked out only while
+        // a tile owes something.
         let n = self.settings.grid.n();
-        if n > 1 && self.settings.variant == crate::variant::Variant::Regular {
-            let size = self.display.size();
-            let (exact, side, cols, rows) = self.tiles.exact_content();
-            recording.exact_tiles(n, size, (side, cols, rows), exact);
+        let exactness = n > 1 && self.settings.variant == Variant::Regular;
+        if exactness && !self.tiles.is_settled() {
+            self.find_exact_tiles(recording);
         }
         let report = self.tick_shared(|target| recording.play(&mut target.canvas()));
-        // It holds for this recording only (a tick that planned nothing left it).
-        self.tiles.exact_content().0.clear();
+        self.tiles.end_exact_content();
         report
     }
+
+    /// Tells the tiles which of them `recording` paints exactly at every phase of the
+    /// regular grid (see [`Exactness`]).
+    fn find_exact_tiles(&mut self, recording: &Recording) {
+        let (n, size) = (self.settings.grid.n(), self.display.size());
+        self.tiles.begin_exact_content();
+        for (bounds, how) in recording.exactness() {
+            let reached = match bounds {
+                Bounds::Nothing => continue,
+                Bounds::Everywhere => PixelRect::of_size(size),
+                Bounds::Rect(r) => reach(r, n, size),
+            };
+            let covered = match how {
+                Exactness::Keeps => continue,
+                Exactness::Resets => {
+                    self.tiles.begin_exact_content();
+                    continue;
+                }
+                Exactness::Covers { rect, opaque } => Some((inside(rect, n, size), opaque)),
+                Exactness::Breaks => None,
+            };
+            self.tiles.reach_exactly(&reached, covered);
+        }
+    }
+}
+
+/// The display pixels a call drawing within `r` can change: `r` grown by how far a phase
+/// pixel's footprint reaches (`n` display pixels) and anti-aliasing one pixel more.
+fn reach(r: tiny_skia::Rect, n: u32, size: Size) -> PixelRect {
+    let margin = n as f32 + 2.0;
+    PixelRect::covering(
+        r.left() - margin,
+        r.top() - margin,
+        r.right() + margin,
+        r.bottom() + margin,
+        size,
+    )
+}
+
+/// The display pixels that every phase pixel sampling them sees wholly inside `r`: `r`
+/// shrunk by a phase pixel's footprint (`n`), where an edge at or past the display's border
+/// reaches beyond it, as the canvas draws it.
+fn inside(r: tiny_skia::Rect, n: u32, size: Size) -> PixelRect {
+    let (w, h) = (size.width() as f32, size.height() as f32);
+    let g = n as f32;
+    let lo = |v: f32| if v <= 0.0 { 0.0 } else { (v + g).ceil() };
+    let hi = |v: f32, max: f32| if v >= max { max } else { (v - g).floor() };
+    let (x0, y0) = (lo(r.left()), lo(r.top()));
+    let (x1, y1) = (hi(r.right(), w).max(x0), hi(r.bottom(), h).max(y0));
+    PixelRect::covering(x0, y0, x1, y1, size)
 }

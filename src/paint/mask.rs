@@ -83,7 +83,7 @@ fn div255(v: u16) -> u16 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::grid::{Grid, Phase};
+    use crate::grid::Grid;
     use tiny_skia::{Paint, Pixmap, Rect, Transform};
 
     /// A mask of `w x h` with pseudo-random coverage, zero and full included.
@@ -199,32 +199,25 @@ mod tests {
             let grid = Grid::new(n).unwrap();
             let mut scattered = background(w, h);
             for phase in grid.phases() {
-                let phase: Phase = phase;
                 let lattice = Lattice::new(grid, phase);
                 let (pw, ph) = (w.div_ceil(n), h.div_ceil(n));
-                // The phase image holds the background at its samples.
-                let mut image = vec![0u8; (pw * ph * 4) as usize];
-                for py in 0..ph {
-                    for px in 0..pw {
+                // Byte offsets of each sample in the phase image and in the display.
+                let samples: Vec<(usize, usize)> = (0..ph)
+                    .flat_map(|py| (0..pw).map(move |px| (px, py)))
+                    .filter_map(|(px, py)| {
                         let (dx, dy) = lattice.display_of(px, py);
-                        if dx < w && dy < h {
-                            let from = ((dy * w + dx) * 4) as usize;
-                            let to = ((py * pw + px) * 4) as usize;
-                            image[to..to + 4].copy_from_slice(&scattered.data()[from..from + 4]);
-                        }
-                    }
+                        (dx < w && dy < h)
+                            .then(|| (((py * pw + px) * 4) as usize, ((dy * w + dx) * 4) as usize))
+                    })
+                    .collect();
+                // The phase image holds the background at its samples; drawn, it goes back.
+                let mut image = vec![0u8; (pw * ph * 4) as usize];
+                for &(at, on) in &samples {
+                    image[at..at + 4].copy_from_slice(&scattered.data()[on..on + 4]);
                 }
                 fill_mask(&mut image, pw, lattice, clip, &m, 3, -2, color);
-                for py in 0..ph {
-                    for px in 0..pw {
-                        let (dx, dy) = lattice.display_of(px, py);
-                        if dx < w && dy < h {
-                            let to = ((dy * w + dx) * 4) as usize;
-                            let from = ((py * pw + px) * 4) as usize;
-                            scattered.data_mut()[to..to + 4]
-                                .copy_from_slice(&image[from..from + 4]);
-                        }
-                    }
+                for &(at, on) in &samples {
+                    scattered.data_mut()[on..on + 4].copy_from_slice(&image[at..at + 4]);
                 }
             }
             assert!(scattered == full, "n = {n}");

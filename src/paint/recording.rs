@@ -234,6 +234,23 @@ impl Signature {
     }
 }
 
+/// What a call does to whether the pixels it reaches are painted exactly at every phase of
+/// the regular grid (the phase pixel of each takes the value full resolution gives it).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) enum Exactness {
+    /// Exact wherever it draws, leaving exact what was: a mask (each phase pixel takes its
+    /// display pixel's coverage).
+    Keeps,
+    /// Every pixel becomes exact: a `fill`.
+    Resets,
+    /// One colour at full coverage inside `rect` (device space), where an opaque one makes
+    /// pixels exact and a translucent one leaves them as they were; inexact at its edges.
+    Covers { rect: Rect, opaque: bool },
+    /// Inexact wherever it reaches: a path's edge, a gradient (a phase evaluates its shader
+    /// through a differently rounded transform), a pixmap, a closure.
+    Breaks,
+}
+
 /// Where a call draws, in display coordinates.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) enum Bounds {
@@ -627,86 +644,25 @@ impl<'p> Recording<'p> {
         }
     }
 
-    /// Leaves in `exact` (a flag per tile of `side` pixels, `cols` by `rows`, row by row)
-    /// whether playing the recording at every phase of an `n x n` regular grid paints the
-    /// tile exactly as at full resolution, so that its phases need no refinement: every call
-    /// that reaches it, phase footprints and anti-aliasing included, is a mask (each phase
-    /// pixel takes its display pixel's coverage), or a solid fill that covers the tile with
-    /// the same colour at every pixel (an opaque one makes the tile exact whatever lay below),
-    /// or a `fill`. Anything else that reaches it (a path's edge, a gradient, whose shader a
-    /// phase evaluates through a differently rounded transform, a pixmap, a closure) leaves
-    /// it inexact until an opaque cover.
-    pub(crate) fn exact_tiles(
-        &self,
-        n: u32,
-        display: crate::geometry::Size,
-        (side, cols, rows): (u32, u32, u32),
-        exact: &mut Vec<bool>,
-    ) {
-        exact.clear();
-        exact.resize((cols * rows) as usize, true);
-        let (w, h) = (display.width() as f32, display.height() as f32);
-        // How far a phase pixel's footprint and anti-aliasing reach, as for damage.
-        let reach = n as f32 + 2.0;
-        // The tiles whose pixels, grown by `grow`, meet `r`.
-        let span = |r: Rect, grow: f32| {
-            let tiles = |lo: f32, hi: f32, count: u32| {
-                let first = ((lo - grow) / side as f32).floor().max(0.0);
-                let last = ((hi + grow) / side as f32).ceil().min(count as f32);
-                first as u32..(last as u32).max(first as u32)
-            };
-            (
-                tiles(r.left(), r.right(), cols),
-                tiles(r.top(), r.bottom(), rows),
-            )
-        };
-        for call in &self.calls {
-            let touched = match call.signature.bounds {
-                Bounds::Nothing => continue,
-                Bounds::Everywhere => None,
-                Bounds::Rect(r) => Some(r),
-            };
-            let cover = match &call.op {
-                Op::Fill(_) => {
-                    exact.fill(true);
-                    continue;
-                }
-                Op::FillMask { .. } => continue,
+    /// What each call, in order, does to whether a pixel is painted exactly at every phase
+    /// of the regular grid (see [`Exactness`]), with where it draws.
+    pub(crate) fn exactness(&self) -> impl Iterator<Item = (Bounds, Exactness)> + '_ {
+        self.calls.iter().map(|call| {
+            let how = match &call.op {
+                Op::Fill(_) => Exactness::Resets,
+                Op::FillMask { .. } => Exactness::Keeps,
                 Op::FillRect {
                     rect,
                     paint,
                     transform,
-                } => solid_cover(*rect, paint, *transform),
-                _ => None,
+                } => solid_cover(*rect, paint, *transform).map_or(
+                    Exactness::Breaks,
+                    |(rect, opaque)| Exactness::Covers { rect, opaque },
+                ),
+                _ => Exactness::Breaks,
             };
-            // What the call reaches: inexact, but where it covers.
-            let (reached_cols, reached_rows) = match touched {
-                Some(r) => span(r, reach),
-                None => (0..cols, 0..rows),
-            };
-            for row in reached_rows {
-                for col in reached_cols.clone() {
-                    let k = (row * cols + col) as usize;
-                    let covered = cover.is_some_and(|(r, _)| {
-                        // The tile grown by a phase pixel's footprint lies within the
-                        // rectangle; an edge at or past the display's border counts as
-                        // reaching beyond it, as the canvas draws it.
-                        let (x0, y0) = ((col * side) as f32, (row * side) as f32);
-                        let (x1, y1) = (((col + 1) * side) as f32, ((row + 1) * side) as f32);
-                        let g = n as f32;
-                        (r.left() <= x0 - g || r.left() <= 0.0)
-                            && (r.top() <= y0 - g || r.top() <= 0.0)
-                            && (r.right() >= x1 + g || r.right() >= w)
-                            && (r.bottom() >= y1 + g || r.bottom() >= h)
-                    });
-                    match (covered, cover) {
-                        (true, Some((_, true))) => exact[k] = true,
-                        (true, _) => {}
-                        (false, _) => exact[k] = false,
-                    }
-                }
-            }
-        }
+            (call.signature.bounds, how)
+        })
     }
 
     /// The signatures, in order, for [`diff`].
