@@ -435,7 +435,8 @@ impl Tiles {
         // A refining tick renders the tiles waiting for their refinement at full resolution,
         // whole tile rows of them from the top, as long as their bounding box stays within
         // REFINE_SHARE of the display; the rows after it wait for the next tick. Tiles still
-        // moving inside that box are rendered with them: shown sharp at this tick's time.
+        // moving inside that box keep to their phases: rendered sharp with them, they would
+        // be undone at the next tick (and a moving thing flashed sharp once in 32 ticks).
         let refine_all = waiting && (!moving || patience_over || self.refine_continues);
         let waits = |t: &Tile| t.owed == 0 && t.refine;
         let most = self.size.area() as u64 * REFINE_SHARE.0 / REFINE_SHARE.1;
@@ -462,8 +463,7 @@ impl Tiles {
         for (i, t) in self.tiles.iter().enumerate() {
             let (col, row) = (i as u32 % self.cols, i as u32 / self.cols);
             let inside = !bounds.is_empty() && bounds.contains(&self.rect_of(col, row));
-            self.full
-                .push(t.full_now || (inside && (t.refine || t.owed != 0)));
+            self.full.push(t.full_now || (inside && waits(t)));
         }
         (refine_all, cut)
     }
@@ -584,6 +584,50 @@ mod tests {
         assert!(tiles.is_settled());
         for tick in 10..100 {
             assert!(plan(&mut tiles, tick, false).is_empty());
+        }
+    }
+
+    #[test]
+    fn a_refining_tick_renders_the_waiting_tiles_and_leaves_what_still_moves_to_its_phases() {
+        // Two tiles damaged once, on either side of a spinner's tile damaged every tick:
+        // their bounding box holds the spinner, which must not be rendered at full
+        // resolution with them (it changes again at the next tick).
+        let size = Size::new(180, 60).unwrap();
+        let grid = Grid::new(2).unwrap();
+        let mut tiles = Tiles::new(size, grid);
+        let spinner = PixelRect::from_xywh(60, 0, 60, 60);
+        let waiting = [
+            PixelRect::from_xywh(0, 0, 60, 60),
+            PixelRect::from_xywh(120, 0, 60, 60),
+        ];
+        tiles.damage_all(true);
+        let mut refined = None;
+        for tick in 0..200u64 {
+            tiles.damage(&PixelRect::from_xywh(70, 10, 10, 10), true);
+            let regions = plan(&mut tiles, tick, tick == 0);
+            let full: Vec<PixelRect> = (regions.iter())
+                .filter(|r| r.treatment == Treatment::Full)
+                .map(|r| r.rect)
+                .collect();
+            if full.is_empty() {
+                continue;
+            }
+            assert_eq!(full, waiting, "tick {tick}: {regions:?}");
+            let phase = |r: &Region| r.treatment == Treatment::Phase && r.rect == spinner;
+            assert!(regions.iter().any(phase), "tick {tick}: {regions:?}");
+            refined = Some(tick);
+            break;
+        }
+        let tick = refined.expect("the waiting tiles were never refined");
+        assert!(tick >= REFINE_PATIENCE, "refined at tick {tick}");
+        // Refined once: the two tiles owe nothing more while the spinner goes on.
+        for tick in tick + 1..tick + 100 {
+            tiles.damage(&PixelRect::from_xywh(70, 10, 10, 10), true);
+            let regions = plan(&mut tiles, tick, false);
+            assert_eq!(
+                (regions.iter().map(|r| r.rect).collect::<Vec<_>>(), tick),
+                (vec![spinner], tick)
+            );
         }
     }
 
