@@ -176,6 +176,13 @@ pub struct RunReport {
     /// Pixels copied into window buffers, over all presents: with softbuffer's buffer age
     /// this is about `1/n^2` of the window per tick.
     pub pixels_presented: u64,
+    /// Pixels painted, over all ticks ([`TickReport::painted_pixels`] summed: phase pixels
+    /// for phase regions, display pixels for full-resolution ones): the work the grid
+    /// divides. A grid's share of full redraw's is what its painting can save at most, with
+    /// every pixel costing what it does at full resolution.
+    ///
+    /// [`TickReport::painted_pixels`]: crate::TickReport::painted_pixels
+    pub pixels_painted: u64,
     /// The display as last presented, if anything was.
     pub display: Option<DisplayImage>,
     /// How long the run lasted: from the window's opening to its closing ([`run_offscreen`]:
@@ -237,6 +244,7 @@ impl RunReport {
             ticks: 0,
             egui_frames: 0,
             pixels_presented: 0,
+            pixels_painted: 0,
             display: None,
             elapsed: Duration::ZERO,
             tick_interval: None,

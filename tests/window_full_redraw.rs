@@ -14,4 +14,6 @@ fn full_redraw_runs_in_a_real_window() {
     // Every tick redraws everything, so every present copies the whole window.
     let area = display.size().area() as u64;
     assert_eq!(report.pixels_presented, report.ticks * area);
+    // And every tick paints the whole display at full resolution.
+    assert_eq!(report.pixels_painted, report.ticks * area);
 }

@@ -95,6 +95,11 @@ pub fn finish(
             );
             println!("{}", rates(&report));
             println!("{}", spent(&report));
+            println!(
+                "painted per tick: {:.0} pixels (phase pixels in phases, display pixels at full \
+                 resolution)",
+                report.pixels_painted as f64 / report.ticks.max(1) as f64
+            );
             if let (Some(path), Some(display)) = (screenshot, &report.display)
                 && let Err(e) = frameless::testing::RgbaImage::from_display(display).save_png(path)
             {

@@ -8,7 +8,9 @@
 //! ticks after which the window showed exactly what full redraw shows. A second table gives
 //! each frameless row's time per tick by stage, as the app's `RunReport::spent` counts it,
 //! and from it the ceiling of what n = 2 can save against n = 1: its ratio if its paint,
-//! resolve and present were exactly a quarter of n = 1's, with the rest as measured.
+//! resolve and present were exactly a quarter of n = 1's, with the rest as measured; and
+//! each row's pixels painted a tick (`RunReport::pixels_painted`), with the ceiling they set:
+//! n = 2's ratio if each of its pixels cost what one of n = 1's does.
 //!
 //! cargo build --release --all-features --examples
 //! env -u WAYLAND_DISPLAY xvfb-run -a -s "-screen 0 1280x1024x24" cargo run --release --all-features --example window_cost
@@ -89,6 +91,9 @@ struct Row {
     /// The app's own account of a tick's wall time by stage, ms: egui, prepare, record,
     /// paint, resolve, present (frameless apps only; over the whole run, start-up included).
     spent: Option<[f64; 6]>,
+    /// Pixels the app painted a tick (phase pixels in phases, display pixels at full
+    /// resolution; frameless apps only, over the whole run).
+    pixels: Option<f64>,
 }
 
 fn main() -> ExitCode {
@@ -311,6 +316,7 @@ fn drag(
         latency: latency(&out),
         outside: Some(outside_latency(x11, name, args)),
         spent: spent(&out),
+        pixels: pixels(&out),
     })
 }
 
@@ -381,6 +387,7 @@ fn animate(
         latency: None,
         outside: None,
         spent: spent(&out),
+        pixels: pixels(&out),
     })
 }
 
@@ -399,16 +406,33 @@ fn latency(out: &str) -> Option<String> {
     ))
 }
 
-/// What `coarse`'s app CPU over `full`'s would be if `coarse` (a run at grid `n`) spent
-/// exactly `1 / n^2` of `full`'s paint, resolve and present per tick, with the rest of its
-/// CPU per tick and its ticks a second as measured: the most the grid's sampling could save
-/// with everything else as it is.
-fn ideal_ratio(coarse: &Row, full: &Row, n: u32) -> Option<f64> {
+/// What `coarse`'s app CPU over `full`'s would be if `coarse` spent exactly `share` of
+/// `full`'s paint, resolve and present per tick, with the rest of its CPU per tick and its
+/// ticks a second as measured. With `1 / n^2` for a run at grid `n`: the most the grid's
+/// sampling could save with everything else as it is; with its share of `full`'s pixels
+/// painted: what it would cost if each of its pixels cost what one of `full`'s does.
+fn ideal_ratio(coarse: &Row, full: &Row, share: f64) -> Option<f64> {
     let divided = |r: &Row| r.spent.map(|s| s[3] + s[4] + s[5]);
     let ticks = coarse.ticks.filter(|&t| t > 0.0)?;
     let per_tick = coarse.app_cpu * 1e3 / ticks;
-    let ideal = per_tick - divided(coarse)? + divided(full)? / f64::from(n * n);
+    let ideal = per_tick - divided(coarse)? + divided(full)? * share;
     (full.app_cpu > 0.0).then(|| ideal * ticks / 1e3 / full.app_cpu)
+}
+
+/// `coarse`'s pixels painted a tick over `full`'s.
+fn pixel_share(coarse: &Row, full: &Row) -> Option<f64> {
+    let (c, f) = (coarse.pixels?, full.pixels?);
+    (f > 0.0).then(|| c / f)
+}
+
+/// The pixels a tick from a frameless app's "painted per tick" line.
+fn pixels(out: &str) -> Option<f64> {
+    out.lines()
+        .find_map(|l| l.strip_prefix("painted per tick: "))?
+        .split_whitespace()
+        .next()?
+        .parse()
+        .ok()
 }
 
 /// The stage times from a frameless app's "spent per tick" line.
@@ -461,14 +485,14 @@ fn print_table(rows: &[Row]) {
     );
     println!();
     println!(
-        "| run | egui frame | preparing it | recording | paint | resolve | present | together | app CPU per tick |"
+        "| run | egui frame | preparing it | recording | paint | resolve | present | together | app CPU per tick | pixels painted a tick |"
     );
-    println!("|---|---|---|---|---|---|---|---|---|");
+    println!("|---|---|---|---|---|---|---|---|---|---|");
     for r in rows {
         if let Some(spent) = r.spent {
             let cpu = r.ticks.filter(|&t| t > 0.0).map(|t| r.app_cpu * 1e3 / t);
             println!(
-                "| {} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} | {} |",
+                "| {} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} | {} | {} |",
                 r.run,
                 spent[0],
                 spent[1],
@@ -478,6 +502,7 @@ fn print_table(rows: &[Row]) {
                 spent[5],
                 spent.iter().sum::<f64>(),
                 opt(cpu, &|v| format!("{v:.2}")),
+                opt(r.pixels, &|v| format!("{v:.0}")),
             );
         }
     }
@@ -530,15 +555,25 @@ fn print_table(rows: &[Row]) {
         (drag("2"), drag("1"), "drag"),
         (shell("2"), shell("1"), "shell"),
     ] {
-        if let Some(bound) = find(&coarse)
-            .zip(find(&full))
-            .and_then(|(c, f)| ideal_ratio(c, f, 2))
-        {
+        let Some((c, f)) = find(&coarse).zip(find(&full)) else {
+            continue;
+        };
+        if let Some(bound) = ideal_ratio(c, f, 0.25) {
             println!(
                 "- {what}, n = 2 / n = 1 if n = 2's paint, resolve and present per tick were \
                  exactly a quarter of n = 1's (the rest of its CPU per tick and its ticks a \
                  second as measured): {bound:.2}"
             );
+        }
+        if let Some(share) = pixel_share(c, f) {
+            println!("- {what}, pixels painted a tick, n = 2 / n = 1: {share:.2}");
+            if let Some(bound) = ideal_ratio(c, f, share) {
+                println!(
+                    "- {what}, n = 2 / n = 1 if each pixel n = 2 paints cost what one of \
+                     n = 1's does (its paint, resolve and present n = 1's times that share, \
+                     the rest as measured): {bound:.2}"
+                );
+            }
         }
     }
     ratio(&shell("auto"), &shell("1"), "shell, auto / n = 1", false);

@@ -128,6 +128,7 @@ impl Offscreen {
                     app.ticked(&tick, &times);
                     app.planned(stage.compositor.last_plan());
                     report.spent.add_tick(&times);
+                    report.pixels_painted += tick.painted_pixels;
                     report.ticks += 1;
                     report.last_tick = Some(Duration::from_secs_f64(clock as f64 / 60.0));
                 } else if frame_due.is_none() && !app.animating() {
@@ -163,6 +164,25 @@ mod tests {
             let _ = ui.button("A button");
             let mut v = 0.4f32;
             ui.add(egui::Slider::new(&mut v, 0.0..=1.0));
+        }
+    }
+
+    #[test]
+    fn the_pixels_painted_are_a_phase_of_the_display_a_tick_when_every_tick_paints_everything() {
+        // `exit_after_ticks` paints everything every tick: n = 1 paints the display each
+        // tick, n = 2 and 4 a phase of it (a quarter, a sixteenth of its pixels).
+        for n in [1u32, 2, 4] {
+            let options = WindowOptions {
+                size: (320.0, 240.0),
+                pixels_per_point: Some(1.0),
+                grid: Grid::new(n).unwrap(),
+                exit_after_ticks: Some(12),
+                ..WindowOptions::default()
+            };
+            let report = run_offscreen(&options, Panel, 600).unwrap();
+            assert_eq!(report.ticks, 12, "n = {n}");
+            let phase = 320 * 240 / u64::from(n * n);
+            assert_eq!(report.pixels_painted, 12 * phase, "n = {n}");
         }
     }
 
