@@ -211,6 +211,12 @@ impl ConvexPolygon {
         self.hidden.clear();
     }
 
+    /// The rectangles marked hidden.
+    #[cfg(test)]
+    pub(crate) fn hidden(&self) -> &[PixelBox] {
+        &self.hidden
+    }
+
     /// Fills the polygon at the randomized grid's sample positions: each block's pixel for
     /// this phase, covered exactly as at full resolution (hidden rectangles are drawn: an
     /// opaque fill overwrites them later anyway).

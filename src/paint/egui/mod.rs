@@ -304,9 +304,8 @@ impl EguiRasterizer {
                         scratch,
                     );
                 });
-                // The rows of its items (a reused batch keeps its own: they depend on the
-                // items alone, not on the clip or on what occlusion hides).
-                batch.find_rows();
+                // What is known of its items (a reused batch keeps its own).
+                batch.index_items();
             },
         );
         for job in jobs.drain(..) {
@@ -508,6 +507,57 @@ mod tests {
         mesh
     }
 
+    /// Each polygon's hidden rectangles, in drawing order.
+    fn hidden(batches: &[Batch]) -> Vec<Vec<PixelBox>> {
+        (batches.iter().flat_map(|b| &b.items))
+            .filter_map(|item| match item {
+                Item::Polygon(p, _) => Some(p.hidden().to_vec()),
+                _ => None,
+            })
+            .collect()
+    }
+
+    /// Occlusion as it was worked out before each batch kept an index of its opaque items
+    /// and polygons: every item of every batch scanned, in drawing order (what an item
+    /// covers is `Item::opaque_cover` in both). Returns the occluders' rectangles.
+    fn hide_by_scan(batches: &mut [Batch]) -> Vec<PixelBox> {
+        const MIN_AREA: i64 = 1024;
+        let mut occluders = Vec::new();
+        let items = batches.iter_mut().flat_map(|b| {
+            let clip = b.clip;
+            b.items.iter_mut().map(move |item| (clip, item))
+        });
+        for (i, (clip, item)) in items.enumerate() {
+            if let Item::Polygon(p, _) = item {
+                p.unhide();
+            }
+            if let Some(r) = item.opaque_cover()
+                && r.intersect(clip).area() >= MIN_AREA
+            {
+                occluders.push((i, r.intersect(clip)));
+            }
+        }
+        let items = batches.iter_mut().flat_map(|b| &mut b.items);
+        for (i, item) in items.enumerate() {
+            let Item::Polygon(p, _) = item else {
+                continue;
+            };
+            let bounds = p.bounds();
+            let mut overlaps: Vec<(i64, PixelBox)> = (occluders.iter())
+                .filter(|(j, _)| *j > i)
+                .map(|&(_, r)| (r.intersect(bounds).area(), r))
+                .filter(|&(a, _)| a >= MIN_AREA)
+                .collect();
+            overlaps.sort_by_key(|&(a, _)| std::cmp::Reverse(a));
+            for &(_, r) in &overlaps {
+                if !p.hide(r) {
+                    break;
+                }
+            }
+        }
+        occluders.into_iter().map(|(_, r)| r).collect()
+    }
+
     /// Every phase of `n` painted into one display-sized RGBA image.
     fn render(r: &EguiRasterizer, size: Size, n: u32) -> Vec<u8> {
         let grid = Grid::new(n).unwrap();
@@ -598,6 +648,38 @@ mod tests {
                 .filter(|(a, b)| a != b)
                 .count();
             prop_assert_eq!(differing, 0, "{} polygons, n = {}", hid, n);
+        }
+
+        /// Occlusion read from each batch's index of opaque items and polygons hides what a
+        /// scan of every item of every batch hides (the way it was worked out before the
+        /// index): random fills, then the same frame again (its batches kept), then with
+        /// some fills moved by whole pixels (moved batches) and the rest kept or new.
+        #[test]
+        fn occlusion_from_the_batches_index_hides_what_a_scan_of_every_item_hides(
+            shapes in prop::collection::vec(
+                (0.0f32..96.0, 0.0f32..64.0, 4.0f32..60.0, 4.0f32..40.0, 5usize..24,
+                 any::<[u8; 3]>(), prop::sample::select(vec![255u8, 255, 255, 200, 96, 1]),
+                 prop::option::of((0.0f32..96.0, 0.0f32..64.0, 10.0f32..96.0, 10.0f32..64.0))),
+                1..10,
+            ),
+            moves in prop::collection::vec((0usize..3, -8i32..8, -8i32..8), 10),
+        ) {
+            let mut r = with_white_texture();
+            let mut moved = shapes.clone();
+            for (shape, &(how, dx, dy)) in moved.iter_mut().zip(&moves) {
+                match how {
+                    0 => {}
+                    1 => (shape.0, shape.1) = (shape.0 + dx as f32, shape.1 + dy as f32),
+                    _ => shape.2 += 1.0,
+                }
+            }
+            for frame in [&shapes, &shapes, &moved] {
+                r.set_frame(&fills(frame), 1.0);
+                let found = (r.opaque.clone(), hidden(&r.batches));
+                let mut batches = r.batches.clone();
+                let scanned = hide_by_scan(&mut batches);
+                prop_assert_eq!(found, (scanned, hidden(&batches)));
+            }
         }
 
         /// Content painted only where the frame's opaque fills leave it showing gives the

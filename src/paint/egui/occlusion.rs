@@ -10,36 +10,26 @@ impl EguiRasterizer {
     pub(super) fn hide_occluded(&mut self) {
         /// Occluders smaller than this (in display pixels) save less than they cost a row.
         const MIN_AREA: i64 = 1024;
-        // Items in drawing order, each with its batch's clip. (A batch reused from the last
-        // frame comes with last frame's hidden parts: they are worked out again.)
+        // Each batch knows its opaque items and its polygons (`Batch::index_items`), so a
+        // kept batch's other items are not read. Places count items in drawing order over
+        // all batches. (A batch reused from the last frame comes with last frame's hidden
+        // parts: they are worked out again, and its clip may be new.)
         let mut occluders = std::mem::take(&mut self.scratch.occluders);
         occluders.clear();
-        let items = self.batches.iter_mut().flat_map(|b| {
-            let clip = b.clip;
-            b.items.iter_mut().map(move |item| (clip, item))
-        });
-        for (i, (clip, item)) in items.enumerate() {
-            // What the item surely covers with an opaque colour: a fan's inscribed pixels,
-            // and every pixel of a flat quad (quads are not anti-aliased), such as a panel
-            // without rounded corners.
-            let covered = match item {
-                Item::Polygon(p, colour) => {
+        let mut first = 0;
+        for b in &mut self.batches {
+            for &k in &b.polygons {
+                if let Item::Polygon(p, _) = &mut b.items[k as usize] {
                     p.unhide();
-                    (colour[3] == 255).then(|| p.inscribed()).flatten()
                 }
-                Item::Quad(lo, hi, shading) => match shading.flat {
-                    Some(colour) if colour[3] == 255 && !shading.additive => {
-                        Some(crate::raster::quad_bounds(*lo, *hi))
-                    }
-                    _ => None,
-                },
-                Item::Triangle(..) => None,
-            };
-            if let Some(r) = covered
-                && r.intersect(clip).area() >= MIN_AREA
-            {
-                occluders.push((i, r.intersect(clip)));
             }
+            for &(k, covered) in &b.opaque {
+                let r = covered.intersect(b.clip);
+                if r.area() >= MIN_AREA {
+                    occluders.push((first + k as usize, r));
+                }
+            }
+            first += b.items.len();
         }
         self.opaque.clear();
         self.opaque.extend(occluders.iter().map(|&(_, r)| r));
@@ -48,27 +38,32 @@ impl EguiRasterizer {
             return;
         }
         let mut overlaps = std::mem::take(&mut self.scratch.overlaps);
-        let items = self.batches.iter_mut().flat_map(|b| &mut b.items);
-        for (i, item) in items.enumerate() {
-            let Item::Polygon(p, _) = item else {
-                continue;
-            };
-            let bounds = p.bounds();
-            overlaps.clear();
-            overlaps.extend(
-                occluders
-                    .iter()
-                    .filter(|(j, _)| *j > i)
-                    .map(|&(_, r)| (r.intersect(bounds).area(), r))
-                    .filter(|&(a, _)| a >= MIN_AREA),
-            );
-            // The largest overlaps first. (A stable sort of a few elements sorts on the stack.)
-            overlaps.sort_by_key(|&(a, _)| std::cmp::Reverse(a));
-            for &(_, r) in overlaps.iter() {
-                if !p.hide(r) {
-                    break;
+        let mut first = 0;
+        for b in &mut self.batches {
+            for &k in &b.polygons {
+                let i = first + k as usize;
+                let Item::Polygon(p, _) = &mut b.items[k as usize] else {
+                    continue;
+                };
+                let bounds = p.bounds();
+                overlaps.clear();
+                overlaps.extend(
+                    occluders
+                        .iter()
+                        .filter(|(j, _)| *j > i)
+                        .map(|&(_, r)| (r.intersect(bounds).area(), r))
+                        .filter(|&(a, _)| a >= MIN_AREA),
+                );
+                // The largest overlaps first. (A stable sort of a few elements sorts on the
+                // stack.)
+                overlaps.sort_by_key(|&(a, _)| std::cmp::Reverse(a));
+                for &(_, r) in overlaps.iter() {
+                    if !p.hide(r) {
+                        break;
+                    }
                 }
             }
+            first += b.items.len();
         }
         self.scratch.occluders = occluders;
         self.scratch.overlaps = overlaps;

@@ -106,6 +106,22 @@ impl Item {
         }
     }
 
+    /// The pixels the item surely covers with an opaque colour, if any: an opaque fan's
+    /// inscribed rectangle, every pixel of a flat opaque quad (quads are not anti-aliased),
+    /// such as a panel without rounded corners.
+    pub(super) fn opaque_cover(&self) -> Option<PixelBox> {
+        match self {
+            Item::Polygon(p, colour) => (colour[3] == 255).then(|| p.inscribed()).flatten(),
+            Item::Quad(lo, hi, shading) => match shading.flat {
+                Some(colour) if colour[3] == 255 && !shading.additive => {
+                    Some(crate::raster::quad_bounds(*lo, *hi))
+                }
+                _ => None,
+            },
+            Item::Triangle(..) => None,
+        }
+    }
+
     /// Moves the item by whole display pixels `(dx, dy)`. Everything that depends on
     /// where it is moves with it (its corners, edges and bounds, a colour plane's origin,
     /// which texel a display pixel reads); shading that depends on its shape alone stays.
@@ -143,6 +159,13 @@ pub(super) struct Batch {
     /// rows: an item that misses a band is skipped at the cost of one comparison.
     pub(super) rows: Vec<[i32; 2]>,
     pub(super) all_rows: [i32; 2],
+    /// The items that surely cover pixels with an opaque colour, each with those pixels
+    /// (not yet clipped): an opaque fan's inscribed rectangle, every pixel of a flat opaque
+    /// quad. With [`polygons`](Batch::polygons), what occlusion reads, so that it does not
+    /// scan a kept batch's items every frame.
+    pub(super) opaque: Vec<(u32, PixelBox)>,
+    /// The places of the items that are polygons.
+    pub(super) polygons: Vec<u32>,
     /// The mesh's first vertex, snapped: what its triangles' damage keys are relative to.
     pub(super) anchor: Fixed,
     /// Each drawable triangle's damage key (see [`damage`](super::damage)).
@@ -163,6 +186,8 @@ impl Batch {
             items: Vec::new(),
             rows: Vec::new(),
             all_rows: [0, 0],
+            opaque: Vec::new(),
+            polygons: Vec::new(),
             anchor: Fixed { x: 0, y: 0 },
             damage_keys: Vec::new(),
             cells: super::damage::BatchCells::default(),
@@ -170,8 +195,10 @@ impl Batch {
         }
     }
 
-    /// Works out [`rows`](Batch::rows) for the items as they are now.
-    pub(super) fn find_rows(&mut self) {
+    /// Works out what is known of the items as they are now, which depends on them alone
+    /// (not on the clip or on what occlusion hides), so a kept batch keeps it:
+    /// [`rows`](Batch::rows), [`opaque`](Batch::opaque) and [`polygons`](Batch::polygons).
+    pub(super) fn index_items(&mut self) {
         let clamp = |v: i64| v.clamp(i64::from(i32::MIN), i64::from(i32::MAX)) as i32;
         self.rows.clear();
         self.rows.extend(self.items.iter().map(|item| {
@@ -181,6 +208,17 @@ impl Batch {
         self.all_rows = self.rows.iter().fold([i32::MAX, i32::MIN], |[lo, hi], r| {
             [lo.min(r[0]), hi.max(r[1])]
         });
+        self.opaque.clear();
+        self.polygons.clear();
+        for (k, item) in self.items.iter().enumerate() {
+            let k = u32::try_from(k).expect("a mesh's items fit u32: its indices do");
+            if let Item::Polygon(..) = item {
+                self.polygons.push(k);
+            }
+            if let Some(r) = item.opaque_cover() {
+                self.opaque.push((k, r));
+            }
+        }
     }
 
     /// Moves the prepared items by whole display pixels `(dx, dy)`: exactly what preparing
@@ -197,8 +235,9 @@ impl Batch {
             let [x0, y0, x1, y1] = key.bounds;
             key.bounds = [x0 + fx, y0 + fy, x1 + fx, y1 + fy];
         }
-        // The rows are worked out again: they are clamped to `i32`, which a move can change.
-        self.find_rows();
+        // What is known of the items is worked out again: the rows are clamped to `i32`,
+        // which a move can change.
+        self.index_items();
     }
 
     /// Prepares `mesh`, drawn with `texture`, into this batch's items (in place of what it
