@@ -558,6 +558,33 @@ mod tests {
         occluders.into_iter().map(|(_, r)| r).collect()
     }
 
+    #[test]
+    fn a_moved_fan_under_a_kept_panel_hides_what_a_scan_hides() {
+        // An opaque fan (hidden in part by the panel over it) moved by whole pixels while
+        // the panel stays: the fan's batch comes moved, the panel's kept, and the index
+        // of each gives what scanning every item gives.
+        let fan = |cx: f32| (cx, 30.0, 30.0, 25.0, 16, [200, 40, 40], 255, None);
+        let panel = (60.0, 32.0, 30.0, 30.0, 3, [20, 20, 90], 255, None);
+        let mut r = with_white_texture();
+        for (frame, cx) in [30.0, 30.0, 33.0, 36.0].into_iter().enumerate() {
+            r.set_frame(&fills(&[fan(cx), panel]), 1.0);
+            let stats = r.frame_stats();
+            let moved = usize::from(frame >= 2);
+            assert_eq!(
+                (stats.meshes_reused, stats.meshes_moved),
+                (2 * usize::from(frame > 0), moved)
+            );
+            let found = (r.opaque.clone(), hidden(&r.batches));
+            let mut batches = r.batches.clone();
+            let scanned = hide_by_scan(&mut batches);
+            assert_eq!(found, (scanned, hidden(&batches)), "frame {frame}");
+            assert!(
+                !found.1[0].is_empty(),
+                "frame {frame}: the panel hides nothing of the fan"
+            );
+        }
+    }
+
     /// Every phase of `n` painted into one display-sized RGBA image.
     fn render(r: &EguiRasterizer, size: Size, n: u32) -> Vec<u8> {
         let grid = Grid::new(n).unwrap();
