@@ -366,7 +366,7 @@ impl Tiles {
                 treatment: Treatment::Full,
             });
         }
-        let exact_content = std::mem::take(&mut self.exact_content);
+        let exact_content = &self.exact_content;
         for (k, (t, &full)) in self.tiles.iter_mut().zip(&self.full).enumerate() {
             if full {
                 *t = Tile {
@@ -388,7 +388,6 @@ impl Tiles {
                 t.refine = false;
             }
         }
-        self.exact_content = exact_content;
         // Refinement cut short goes on next tick; done, it waits for patience again.
         if let Some((true, cut)) = refining {
             self.refine_continues = cut;

@@ -333,12 +333,10 @@ fn outside_latency(x11: &X11, name: &str, args: &[String]) -> String {
         close(x11, child, window, name)?;
         samples
     };
-    match measure() {
-        Ok(mut samples) => {
-            samples.sort_unstable();
-            let at = |q: f64| samples[((q * samples.len() as f64).ceil() as usize).max(1) - 1];
-            let ms = |d: Duration| d.as_secs_f64() * 1e3;
-            format!("{:.1} / {:.1}", ms(at(0.5)), ms(at(0.99)))
+    match measure().map(frameless::window::Latency::from_samples) {
+        Ok(latency) => {
+            let ms = |d: Option<Duration>| d.map_or(f64::NAN, |d| d.as_secs_f64() * 1e3);
+            format!("{:.1} / {:.1}", ms(latency.p50()), ms(latency.p99()))
         }
         Err(why) => {
             eprintln!("note: {name}: no latency from outside: {why}");
