@@ -103,38 +103,114 @@ impl<'a> Canvas<'a> {
             .fill_path(&device, &paint, fill_rule, self.phase_ts, None);
     }
 
-    /// Fills a rectangle, like `PixmapMut::fill_rect`. Always drawn as a path, so that full
-    /// redraw (`n = 1`) and phases rasterize rectangles the same way.
+    /// Fills a rectangle, like `PixmapMut::fill_rect`. Always drawn as tiny-skia fills it as
+    /// a path, so that full redraw (`n = 1`) and phases rasterize rectangles the same way; one
+    /// whose edges fall on the phase image's pixel edges is blitted as the block of pixels
+    /// that path covers, the same bytes for less work.
     ///
     /// An axis-aligned rectangle that reaches the display border is treated as continuing
     /// beyond it: a phase pixel near the border covers display area outside the display, and
     /// without this a full-window background would converge to a dark frame at `n > 1`.
     pub fn fill_rect(&mut self, rect: Rect, paint: &Paint, transform: Transform) {
         let rect = self.extend_past_border(rect, transform).unwrap_or(rect);
-        if let Some(clipped) = self.clip_rect(rect, transform) {
+        if let Some((clipped, cut)) = self.clip_rect(rect, transform) {
             // Only the clip's pixels are used: an axis-aligned rectangle cut down to them
             // (with a margin wider than any pixel's footprint) keeps every edge that reaches
             // them, so they come out the same, and much less is drawn.
             let paint = shader_in_device_space(paint, transform);
-            self.fill_path(
-                &PathBuilder::from_rect(clipped),
-                &paint,
-                FillRule::Winding,
-                Transform::identity(),
-            );
+            self.fill_rect_path(clipped, &paint, Transform::identity(), cut);
             return;
         }
-        self.fill_path(
-            &PathBuilder::from_rect(rect),
-            paint,
-            FillRule::Winding,
-            transform,
+        self.fill_rect_path(rect, paint, transform, Cut::NONE);
+    }
+
+    /// Fills `rect` as [`Canvas::fill_path`] fills it as a path, byte for byte: as one block
+    /// of whole pixels when its edges fall on the phase image's pixel edges, the path
+    /// otherwise. The sides in `cut` lie beyond what the clip's samples read (see
+    /// [`Canvas::clip_rect`]) and move out to the next pixel edge first, so a rectangle cut on
+    /// every side (a background under a damaged region) is a block at every phase.
+    fn fill_rect_path(&mut self, rect: Rect, paint: &Paint, transform: Transform, cut: Cut) {
+        if !self.fill_rect_as_block(rect, paint, transform, cut) {
+            let path = PathBuilder::from_rect(rect);
+            self.fill_path(&path, paint, FillRule::Winding, transform);
+        }
+    }
+
+    /// Fills `rect` as one block of whole phase pixels if its edges (its cut sides moved out
+    /// to the next pixel edge) lie on pixel edges; false, with nothing drawn, if not.
+    ///
+    /// A path's pixel is covered by the edges that cross it, and none crosses a whole pixel of
+    /// such a rectangle: tiny-skia's anti-aliased fill gives each of them full coverage and
+    /// the pixels outside none, the bytes of a blit with no anti-aliasing (tested against the
+    /// path as oracle). The blit skips the supersampling, four sub-rows of run bookkeeping a
+    /// row and a blit a row; the rectangles of a frame around partly covered pixels cost more
+    /// than they save, so there are none.
+    fn fill_rect_as_block(
+        &mut self,
+        rect: Rect,
+        paint: &Paint,
+        transform: Transform,
+        cut: Cut,
+    ) -> bool {
+        /// tiny-skia draws images wider or taller than this in tiles.
+        const UNTILED: u32 = 8191;
+        if !paint.anti_alias
+            || transform.has_skew()
+            || !transform.is_finite()
+            || self.pixmap.width() > UNTILED
+            || self.pixmap.height() > UNTILED
+        {
+            return false;
+        }
+        // The path that `fill_path` hands tiny-skia, mapped as tiny-skia maps it.
+        let Some(device) = PathBuilder::from_rect(rect).transform(transform) else {
+            return false;
+        };
+        if self.misses_clip(device.bounds()) {
+            return true;
+        }
+        if needs_guard(device.bounds(), self.display_width, self.display_height) {
+            return false;
+        }
+        let Some(phase) = device.transform(self.phase_ts) else {
+            return false;
+        };
+        let b = phase.bounds();
+        let side = |v: f32, cut: bool, out: fn(f32) -> f32| if cut { out(v) } else { v };
+        let (l, t) = (
+            side(b.left(), cut.left, f32::floor),
+            side(b.top(), cut.top, f32::floor),
         );
+        let (r, bottom) = (
+            side(b.right(), cut.right, f32::ceil),
+            side(b.bottom(), cut.bottom, f32::ceil),
+        );
+        // tiny-skia clips a path's edges to the image, so only the sides within it count.
+        let (w, h) = (self.pixmap.width() as f32, self.pixmap.height() as f32);
+        let (l, t, r, bottom) = (l.max(0.0), t.max(0.0), r.min(w), bottom.min(h));
+        let whole = |v: f32| v.fract() == 0.0;
+        if !(whole(l) && whole(t) && whole(r) && whole(bottom)) || r <= l || bottom <= t {
+            return false;
+        }
+        let Some(block) = Rect::from_ltrb(l, t, r, bottom) else {
+            return false;
+        };
+        let mut paint = shader_in_device_space(paint, transform);
+        if !self.phase_ts.is_identity() {
+            paint.shader.transform(self.phase_ts);
+        }
+        // Without anti-aliasing tiny-skia differs only in drawing Clear as a transparent
+        // fill, which gives the same pixels.
+        paint.anti_alias = false;
+        self.pixmap
+            .fill_rect(block, &paint, Transform::identity(), None);
+        true
     }
 
     /// The device-space part of an axis-aligned `rect` that the clip needs, when that is
     /// much less than the whole (a window's background under a small damaged region).
-    fn clip_rect(&self, rect: Rect, transform: Transform) -> Option<Rect> {
+    /// Which of its sides were cut comes with it.
+    fn clip_rect(&self, rect: Rect, transform: Transform) -> Option<(Rect, Cut)> {
         if transform.has_skew() || !transform.is_finite() {
             return None;
         }
@@ -158,7 +234,13 @@ impl<'a> Canvas<'a> {
             device.bottom().min(keep.bottom()),
         )?;
         let saved = device.width() * device.height() - cut.width() * cut.height();
-        (saved > 4096.0).then_some(cut)
+        let sides = Cut {
+            left: device.left() < keep.left(),
+            top: device.top() < keep.top(),
+            right: device.right() > keep.right(),
+            bottom: device.bottom() > keep.bottom(),
+        };
+        (saved > 4096.0).then_some((cut, sides))
     }
 
     /// True when device-space `bounds` cannot reach the clip's pixels: the shape is skipped.
@@ -412,6 +494,24 @@ impl<'a> Canvas<'a> {
     }
 }
 
+/// The sides of a rectangle that [`Canvas::clip_rect`] cut, which may move further out.
+#[derive(Clone, Copy, Debug)]
+struct Cut {
+    left: bool,
+    top: bool,
+    right: bool,
+    bottom: bool,
+}
+
+impl Cut {
+    const NONE: Cut = Cut {
+        left: false,
+        top: false,
+        right: false,
+        bottom: false,
+    };
+}
+
 /// The paint with its shader mapped by `transform`, as tiny-skia does before drawing a path
 /// that it has mapped to device space.
 fn shader_in_device_space<'p>(paint: &Paint<'p>, transform: Transform) -> Paint<'p> {
@@ -450,16 +550,33 @@ fn hairline_coverage(paint: &Paint, stroke: &Stroke, mut ts: Transform) -> Optio
 mod tests {
     use proptest::prelude::*;
     use tiny_skia::{
-        Color, GradientStop, LinearGradient, Paint, Point, Rect, SpreadMode, Transform,
+        BlendMode, Color, FillRule, GradientStop, LinearGradient, Paint, PathBuilder, Point, Rect,
+        Shader, SpreadMode, Transform,
     };
 
     use crate::{Grid, PhaseTarget, PixelRect, Size};
 
+    /// A two-stop gradient from transparent-ish blue (`alpha`) to red, across `extent`.
+    fn a_gradient(alpha: u8, extent: u32, spread: SpreadMode) -> Shader<'static> {
+        LinearGradient::new(
+            Point::from_xy(0.0, 0.0),
+            Point::from_xy(37.0, extent as f32),
+            vec![
+                GradientStop::new(0.0, Color::from_rgba8(40, 72, 118, alpha)),
+                GradientStop::new(1.0, Color::from_rgba8(250, 28, 48, 255)),
+            ],
+            spread,
+            Transform::identity(),
+        )
+        .unwrap()
+    }
+
     proptest! {
         #![proptest_config(ProptestConfig::with_cases(256))]
 
-        /// A rectangle cut down to a clip (with its margin) gives every pixel the clip's
-        /// samples read the bytes of drawing it whole: fractional, huge and off-display
+        /// A rectangle cut down to a clip (with its margin, its cut sides moved out to phase
+        /// pixel edges) gives every pixel the clip's samples read the bytes of filling it
+        /// whole as a path: fractional, huge and off-display
         /// rectangles, solid and gradient paints, with and without anti-aliasing, scaled and
         /// translated, at every grid and phase.
         #[test]
@@ -486,26 +603,25 @@ mod tests {
             paint.set_color_rgba8(200, 120, 40, alpha);
             paint.anti_alias = anti_alias;
             if gradient {
-                paint.shader = LinearGradient::new(
-                    Point::from_xy(0.0, 0.0),
-                    Point::from_xy(37.0, f32::from(h as u16)),
-                    vec![
-                        GradientStop::new(0.0, Color::from_rgba8(40, 72, 118, alpha)),
-                        GradientStop::new(1.0, Color::from_rgba8(250, 28, 48, 255)),
-                    ],
-                    SpreadMode::Pad,
-                    Transform::identity(),
-                )
-                .unwrap();
+                paint.shader = a_gradient(alpha, h, SpreadMode::Pad);
             }
-            let draw = |clip: PixelRect| {
+            let draw = |cut: bool| {
                 let mut t = PhaseTarget::new(size, grid);
                 t.begin(0, phase, [9, 9, 9, 255]);
                 t.set_clip(clip);
-                t.canvas().fill_rect(rect, &paint, transform);
+                let mut canvas = t.canvas();
+                if cut {
+                    canvas.fill_rect(rect, &paint, transform);
+                } else {
+                    // The oracle: the rectangle (continued past the display's border, as
+                    // `fill_rect` continues it) filled whole, as a path.
+                    let whole = canvas.extend_past_border(rect, transform).unwrap_or(rect);
+                    let path = PathBuilder::from_rect(whole);
+                    canvas.fill_path(&path, &paint, FillRule::Winding, transform);
+                }
                 t
             };
-            let (cut, whole) = (draw(clip), draw(PixelRect::of_size(size)));
+            let (cut, whole) = (draw(true), draw(false));
             let pw = cut.size().width();
             for py in 0..cut.size().height() {
                 for px in 0..pw {
@@ -519,6 +635,71 @@ mod tests {
                         );
                     }
                 }
+            }
+        }
+
+        /// A rectangle filled as a block of whole pixels has the bytes of the same rectangle
+        /// filled as a path: edges on, near and off the pixel grid, rectangles reaching off
+        /// the image, flipped and scaled transforms, solid and gradient paints in several
+        /// blend modes over a gradient, at every grid and phase.
+        #[test]
+        fn a_rectangle_filled_as_a_block_has_the_bytes_of_its_path(
+            (w, h) in (1u32..=96, 1u32..=80),
+            n in 1u32..=4,
+            k in 0u32..16,
+            corners in prop::collection::vec((-40i32..140, prop::sample::select(vec![
+                0.0f32, 0.0, 0.0, 0.5, 0.25, 0.001, 0.999, 0.3,
+            ])), 4),
+            scale in prop::sample::select(vec![1.0f32, -1.0, 0.5, 0.75, 1.5, 2.0, 3.0]),
+            offset in prop::sample::select(vec![0.0f32, 1.0, -2.0, 0.5, 7.25, -11.535]),
+            gradient in any::<bool>(),
+            alpha in prop::sample::select(vec![255u8, 180, 3]),
+            blend in prop::sample::select(vec![
+                BlendMode::SourceOver, BlendMode::Source, BlendMode::Clear,
+                BlendMode::Multiply, BlendMode::DestinationOut, BlendMode::Xor,
+            ]),
+        ) {
+            let size = Size::new(w, h).unwrap();
+            let grid = Grid::new(n).unwrap();
+            let phase = grid.phase(k % grid.phase_count());
+            let c: Vec<f32> = corners.iter().map(|&(i, f)| i as f32 + f).collect();
+            let Some(rect) = Rect::from_ltrb(
+                c[0].min(c[1]),
+                c[2].min(c[3]),
+                c[0].max(c[1]),
+                c[2].max(c[3]),
+            ) else {
+                return Ok(());
+            };
+            let transform = Transform::from_row(scale, 0.0, 0.0, scale.abs(), offset, -offset);
+            let mut paint = Paint::default();
+            paint.set_color_rgba8(200, 120, 40, alpha);
+            if gradient {
+                paint.shader = a_gradient(alpha, h, SpreadMode::Reflect);
+            }
+            paint.blend_mode = blend;
+            let below = Paint {
+                shader: a_gradient(200, w, SpreadMode::Repeat),
+                ..Paint::default()
+            };
+            let draw = |block: bool| {
+                let mut t = PhaseTarget::new(size, grid);
+                t.begin(0, phase, [9, 9, 9, 255]);
+                let mut canvas = t.canvas();
+                let all = PathBuilder::from_rect(Rect::from_xywh(0.0, 0.0, w as f32, h as f32).unwrap());
+                canvas.fill_path(&all, &below, FillRule::Winding, Transform::identity());
+                let path = PathBuilder::from_rect(rect);
+                if block {
+                    canvas.fill_rect_path(rect, &paint, transform, super::Cut::NONE);
+                } else {
+                    canvas.fill_path(&path, &paint, FillRule::Winding, transform);
+                }
+                t
+            };
+            let (block, path) = (draw(true), draw(false));
+            let pw = block.size().width() as usize;
+            for (i, (a, b)) in block.data().chunks(4).zip(path.data().chunks(4)).enumerate() {
+                prop_assert_eq!(a, b, "phase pixel ({}, {}) of {:?}", i % pw, i / pw, rect);
             }
         }
     }
