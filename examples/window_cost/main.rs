@@ -4,7 +4,8 @@
 //! egui_software_backend's own runner and eframe with glow on Mesa's llvmpipe) and for the
 //! shell's animations (n = 1, 2, 4, auto); and n = 1 and 2 with every redraw on rayon's pool
 //! (`--parallel=always`) against the default that keeps short redraws on the window's
-//! thread. One run per row, all in one sitting. "ticks settled" is the share of the drag's
+//! thread. One run per row, all in one sitting; `--rounds N` runs every row N times, a round
+//! of all rows after another, and gives each ratio round by round with its median. "ticks settled" is the share of the drag's
 //! ticks after which the window showed exactly what full redraw shows. A second table gives
 //! each frameless row's time per tick by stage, as the app's `RunReport::spent` counts it,
 //! and from it the ceiling of what n = 2 can save against n = 1: its ratio if its paint,
@@ -44,14 +45,19 @@ use x11_drive::X11;
 #[command(long_about = None)]
 struct Cli {
     /// How long each drag and each animation is measured, in seconds.
-    #[arg(long, default_value_t = 8.0)]
+    #[arg(long, default_value_t = 8.0, value_parser = seconds)]
     seconds: f64,
     /// Pointer events a second during the drag.
-    #[arg(long, default_value_t = 60.0)]
+    #[arg(long, default_value_t = 60.0, value_parser = rate)]
     rate: f64,
     /// Which runs: `all`, `drag` (egui's demo and the peer) or `shell`.
     #[arg(long, default_value = "all", value_parser = ["all", "drag", "shell"])]
     only: String,
+    /// How many times to run every row, one round of all rows after the other (so the
+    /// methods alternate); with more than one, each ratio is printed for every round with
+    /// its median.
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=20))]
+    rounds: u32,
     /// Arguments passed on to every frameless app (for example `--tick-rate=unlimited`).
     #[arg(long, allow_hyphen_values = true)]
     app_args: Vec<String>,
@@ -102,95 +108,117 @@ fn main() -> ExitCode {
             // The peer's row: this program, started by itself, runs the peer's window.
             return software_backend::run(egui034::vec2(1280.0, 800.0));
         }
-        if !(cli.seconds.is_finite() && cli.seconds > 0.0 && cli.seconds <= 600.0) {
-            return Err(format!("--seconds {} must be from 0 to 600", cli.seconds));
-        }
-        if !(cli.rate.is_finite() && cli.rate >= 1.0 && cli.rate <= 1000.0) {
-            return Err(format!(
-                "--rate {} must be from 1 to 1000 events a second",
-                cli.rate
-            ));
-        }
         let x11 = X11::connect()?;
         let x_pid = x11_drive::x_server_pid();
         if x_pid.is_none() {
             eprintln!("note: the X server's process was not found; its CPU is not measured");
         }
         let length = Duration::from_secs_f64(cli.seconds);
-        let mut rows = Vec::new();
-        if cli.only != "shell" {
-            // The fixed grids, then the automatic grid with half the tick interval, then
-            // with a budget below what full redraw takes here; then n = 1 and 2 with every
-            // redraw on rayon's pool, against the default that keeps short ones on the
-            // window's thread.
-            for grid in [
-                "1",
-                "2",
-                "4",
-                "auto",
-                "auto --budget-ms=1",
-                "1 --parallel=always",
-                "2 --parallel=always",
-            ] {
-                let args = app_args(grid, &cli.app_args);
-                let run = format!("egui demo, drag, frameless --grid {grid}");
-                rows.push(drag(
-                    &x11,
-                    x_pid,
-                    &run,
-                    "egui_demo",
-                    &args,
-                    length,
-                    cli.rate,
-                )?);
+        let mut rounds = Vec::new();
+        for round in 1..=cli.rounds {
+            if cli.rounds > 1 {
+                eprintln!("round {round} of {}", cli.rounds);
             }
-            let run = "egui 0.34 demo, drag, egui_software_backend's runner".to_string();
+            rounds.push(one_round(cli, &x11, x_pid, length)?);
+        }
+        print_tables(&rounds);
+        Ok(())
+    })
+}
+
+/// `--seconds`: more than 0, at most 600.
+fn seconds(s: &str) -> Result<f64, String> {
+    let v = number(s)?;
+    (v > 0.0 && v <= 600.0)
+        .then_some(v)
+        .ok_or_else(|| format!("{s} is not more than 0 and at most 600"))
+}
+
+/// `--rate`: from 1 to 1000 events a second.
+fn rate(s: &str) -> Result<f64, String> {
+    let v = number(s)?;
+    (1.0..=1000.0)
+        .contains(&v)
+        .then_some(v)
+        .ok_or_else(|| format!("{s} is not from 1 to 1000"))
+}
+
+/// A flag's value as a number.
+fn number(s: &str) -> Result<f64, String> {
+    s.parse().map_err(|_| format!("'{s}' is not a number"))
+}
+
+/// Every row once, in order.
+fn one_round(
+    cli: &Cli,
+    x11: &X11,
+    x_pid: Option<u32>,
+    length: Duration,
+) -> Result<Vec<Row>, String> {
+    let mut rows = Vec::new();
+    if cli.only != "shell" {
+        // The fixed grids, then the automatic grid with half the tick interval, then
+        // with a budget below what full redraw takes here; then n = 1 and 2 with every
+        // redraw on rayon's pool, against the default that keeps short ones on the
+        // window's thread.
+        for grid in [
+            "1",
+            "2",
+            "4",
+            "auto",
+            "auto --budget-ms=1",
+            "1 --parallel=always",
+            "2 --parallel=always",
+        ] {
+            let args = app_args(grid, &cli.app_args);
+            let run = format!("egui demo, drag, frameless --grid {grid}");
             rows.push(drag(
-                &x11,
+                x11,
                 x_pid,
                 &run,
-                "window_cost",
-                &[SUBJECT.to_string()],
+                "egui_demo",
+                &args,
                 length,
                 cli.rate,
             )?);
-            // What an egui user without a GPU runs: eframe with glow on Mesa's llvmpipe, a
-            // crate of its own (peers/eframe_glow), built beside the examples' directory.
-            if program(EFRAME).is_ok() {
-                rows.push(drag(
-                    &x11,
-                    x_pid,
-                    EFRAME_RUN,
-                    EFRAME,
-                    &[],
-                    length,
-                    cli.rate,
-                )?);
-            } else {
-                eprintln!(
-                    "note: {EFRAME} is not built, so eframe's row is left out; build it with \
+        }
+        let run = "egui 0.34 demo, drag, egui_software_backend's runner".to_string();
+        rows.push(drag(
+            x11,
+            x_pid,
+            &run,
+            "window_cost",
+            &[SUBJECT.to_string()],
+            length,
+            cli.rate,
+        )?);
+        // What an egui user without a GPU runs: eframe with glow on Mesa's llvmpipe, a
+        // crate of its own (peers/eframe_glow), built beside the examples' directory.
+        if program(EFRAME).is_ok() {
+            rows.push(drag(x11, x_pid, EFRAME_RUN, EFRAME, &[], length, cli.rate)?);
+        } else {
+            eprintln!(
+                "note: {EFRAME} is not built, so eframe's row is left out; build it with \
                      `cargo build --release --manifest-path peers/eframe_glow/Cargo.toml \
                      --target-dir target`"
-                );
-            }
+            );
         }
-        if cli.only != "drag" {
-            for grid in [
-                "1",
-                "2",
-                "4",
-                "auto",
-                "1 --parallel=always",
-                "2 --parallel=always",
-            ] {
-                let args = app_args(grid, &cli.app_args);
-                let run = format!("shell, animating, frameless --grid {grid}");
-                rows.push(animate(&x11, x_pid, &run, &args, length)?);
-            }
+    }
+    if cli.only != "drag" {
+        for grid in [
+            "1",
+            "2",
+            "4",
+            "auto",
+            "1 --parallel=always",
+            "2 --parallel=always",
+        ] {
+            let args = app_args(grid, &cli.app_args);
+            let run = format!("shell, animating, frameless --grid {grid}");
+            rows.push(animate(x11, x_pid, &run, &args, length)?);
         }
-        print_table(&rows);
-        Ok(())
-    })
+    }
+    Ok(rows)
 }
 
 /// A frameless app's arguments for a row: `--grid=` and the rest of `row` ("2
@@ -447,35 +475,35 @@ fn spent(out: &str) -> Option<[f64; 6]> {
     Some([next()?, next()?, next()?, next()?, next()?, next()?])
 }
 
-fn print_table(rows: &[Row]) {
+/// Prints the rows of every round (each row's round after its name when there are several),
+/// then the ratios: each one round by round, with the median of the rounds.
+fn print_tables(rounds: &[Vec<Row>]) {
+    let several = rounds.len() > 1;
+    let label = |r: &Row, k: usize| match several {
+        true => format!("{} (round {})", r.run, k + 1),
+        false => r.run.clone(),
+    };
     let pct = |v: f64| format!("{:.0}%", v * 100.0);
     let opt = |v: Option<f64>, f: &dyn Fn(f64) -> String| v.map_or("-".to_string(), f);
     println!(
         "| run | app CPU (of one core) | X server CPU | ticks/s | ticks settled | egui frames/s | input latency p50 / p99 / max, ms | latency from outside p50 / p99, ms |"
     );
     println!("|---|---|---|---|---|---|---|---|");
-    for r in rows {
-        println!(
-            "| {} | {} | {} | {} | {} | {} | {} | {} |",
-            r.run,
-            pct(r.app_cpu),
-            opt(r.x_cpu, &pct),
-            opt(r.ticks, &|v| format!("{v:.0}")),
-            opt(r.settled, &pct),
-            opt(r.frames, &|v| format!("{v:.0}")),
-            r.latency.as_deref().unwrap_or("-"),
-            r.outside.as_deref().unwrap_or("-"),
-        );
-    }
-    let find = |run: &str| rows.iter().find(|r| r.run == run);
-    let ratio = |a: &str, b: &str, label: &str, with_x: bool| {
-        let cpu = |r: &Row| r.app_cpu + if with_x { r.x_cpu.unwrap_or(0.0) } else { 0.0 };
-        if let (Some(a), Some(b)) = (find(a), find(b))
-            && cpu(b) > 0.0
-        {
-            println!("- {label}: {:.2}", cpu(a) / cpu(b));
+    for (k, rows) in rounds.iter().enumerate() {
+        for r in rows {
+            println!(
+                "| {} | {} | {} | {} | {} | {} | {} | {} |",
+                label(r, k),
+                pct(r.app_cpu),
+                opt(r.x_cpu, &pct),
+                opt(r.ticks, &|v| format!("{v:.0}")),
+                opt(r.settled, &pct),
+                opt(r.frames, &|v| format!("{v:.0}")),
+                r.latency.as_deref().unwrap_or("-"),
+                r.outside.as_deref().unwrap_or("-"),
+            );
         }
-    };
+    }
     println!();
     println!(
         "Where a frameless tick's time went (ms per tick, wall time on the runner's thread, \
@@ -486,99 +514,148 @@ fn print_table(rows: &[Row]) {
         "| run | egui frame | preparing it | recording | paint | resolve | present | together | app CPU per tick | pixels painted a tick |"
     );
     println!("|---|---|---|---|---|---|---|---|---|---|");
-    for r in rows {
-        if let Some(spent) = r.spent {
-            let cpu = r.ticks.filter(|&t| t > 0.0).map(|t| r.app_cpu * 1e3 / t);
-            println!(
-                "| {} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} | {} | {} |",
-                r.run,
-                spent[0],
-                spent[1],
-                spent[2],
-                spent[3],
-                spent[4],
-                spent[5],
-                spent.iter().sum::<f64>(),
-                opt(cpu, &|v| format!("{v:.2}")),
-                opt(r.pixels, &|v| format!("{v:.0}")),
-            );
-        }
-    }
-    println!();
-    println!("CPU ratios (the app's; against the peers, the app's and the X server's):");
-    let drag = |grid: &str| format!("egui demo, drag, frameless --grid {grid}");
-    let shell = |grid: &str| format!("shell, animating, frameless --grid {grid}");
-    let peer = "egui 0.34 demo, drag, egui_software_backend's runner";
-    ratio(&drag("2"), &drag("1"), "drag, n = 2 / n = 1", false);
-    ratio(
-        &drag("1"),
-        &drag("1 --parallel=always"),
-        "drag, n = 1, short redraws on the window's thread / all on the pool",
-        false,
-    );
-    ratio(
-        &drag("2"),
-        &drag("2 --parallel=always"),
-        "drag, n = 2, short redraws on the window's thread / all on the pool",
-        false,
-    );
-    ratio(&drag("4"), &drag("2"), "drag, n = 4 / n = 2", false);
-    ratio(
-        &drag("2"),
-        peer,
-        "drag, n = 2 / egui_software_backend (app + X)",
-        true,
-    );
-    ratio(
-        &drag("2"),
-        EFRAME_RUN,
-        "drag, n = 2 / eframe on llvmpipe (app + X)",
-        true,
-    );
-    ratio(
-        &drag("1"),
-        EFRAME_RUN,
-        "drag, n = 1 / eframe on llvmpipe (app + X)",
-        true,
-    );
-    ratio(&drag("auto"), &drag("1"), "drag, auto / n = 1", false);
-    ratio(
-        &drag("auto --budget-ms=1"),
-        &drag("2"),
-        "drag, auto with 1 ms / n = 2",
-        false,
-    );
-    ratio(&shell("2"), &shell("1"), "shell, n = 2 / n = 1", false);
-    for (coarse, full, what) in [
-        (drag("2"), drag("1"), "drag"),
-        (shell("2"), shell("1"), "shell"),
-    ] {
-        let Some((c, f)) = find(&coarse).zip(find(&full)) else {
-            continue;
-        };
-        if let Some(bound) = ideal_ratio(c, f, 0.25) {
-            println!(
-                "- {what}, n = 2 / n = 1 if n = 2's paint, resolve and present per tick were \
-                 exactly a quarter of n = 1's (the rest of its CPU per tick and its ticks a \
-                 second as measured): {bound:.2}"
-            );
-        }
-        if let Some(share) = pixel_share(c, f) {
-            println!("- {what}, pixels painted a tick, n = 2 / n = 1: {share:.2}");
-            if let Some(bound) = ideal_ratio(c, f, share) {
+    for (k, rows) in rounds.iter().enumerate() {
+        for r in rows {
+            if let Some(spent) = r.spent {
+                let cpu = r.ticks.filter(|&t| t > 0.0).map(|t| r.app_cpu * 1e3 / t);
                 println!(
-                    "- {what}, n = 2 / n = 1 if each pixel n = 2 paints cost what one of \
-                     n = 1's does (its paint, resolve and present n = 1's times that share, \
-                     the rest as measured): {bound:.2}"
+                    "| {} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} | {} | {} |",
+                    label(r, k),
+                    spent[0],
+                    spent[1],
+                    spent[2],
+                    spent[3],
+                    spent[4],
+                    spent[5],
+                    spent.iter().sum::<f64>(),
+                    opt(cpu, &|v| format!("{v:.2}")),
+                    opt(r.pixels, &|v| format!("{v:.0}")),
                 );
             }
         }
     }
-    ratio(&shell("auto"), &shell("1"), "shell, auto / n = 1", false);
+    println!();
+    println!("CPU ratios (the app's; against the peers, the app's and the X server's):");
+    // One line: the value in each round that has it, and their median when there are several.
+    let line = |label: &str, value: &dyn Fn(&[Row]) -> Option<f64>| {
+        let values: Vec<f64> = rounds.iter().filter_map(|rows| value(rows)).collect();
+        if values.is_empty() {
+            return;
+        }
+        let each: Vec<String> = values.iter().map(|v| format!("{v:.2}")).collect();
+        if values.len() == 1 {
+            println!("- {label}: {}", each[0]);
+        } else {
+            println!(
+                "- {label}: {} (median {:.2})",
+                each.join(", "),
+                median(values)
+            );
+        }
+    };
+    let find = |rows: &[Row], run: &str| rows.iter().position(|r| r.run == run);
+    let ratio = |a: String, b: String, label: &str, with_x: bool| {
+        let cpu = |r: &Row| r.app_cpu + if with_x { r.x_cpu.unwrap_or(0.0) } else { 0.0 };
+        line(label, &|rows: &[Row]| {
+            let (a, b) = (&rows[find(rows, &a)?], &rows[find(rows, &b)?]);
+            (cpu(b) > 0.0).then(|| cpu(a) / cpu(b))
+        });
+    };
+    let drag = |grid: &str| format!("egui demo, drag, frameless --grid {grid}");
+    let shell = |grid: &str| format!("shell, animating, frameless --grid {grid}");
+    let peer = || "egui 0.34 demo, drag, egui_software_backend's runner".to_string();
+    let eframe = || EFRAME_RUN.to_string();
+    ratio(drag("2"), drag("1"), "drag, n = 2 / n = 1", false);
     ratio(
-        &shell("2"),
-        &shell("2 --parallel=always"),
+        drag("1"),
+        drag("1 --parallel=always"),
+        "drag, n = 1, short redraws on the window's thread / all on the pool",
+        false,
+    );
+    ratio(
+        drag("2"),
+        drag("2 --parallel=always"),
+        "drag, n = 2, short redraws on the window's thread / all on the pool",
+        false,
+    );
+    ratio(drag("4"), drag("2"), "drag, n = 4 / n = 2", false);
+    ratio(
+        drag("2"),
+        peer(),
+        "drag, n = 2 / egui_software_backend (app + X)",
+        true,
+    );
+    ratio(
+        drag("2"),
+        eframe(),
+        "drag, n = 2 / eframe on llvmpipe (app + X)",
+        true,
+    );
+    ratio(
+        drag("1"),
+        eframe(),
+        "drag, n = 1 / eframe on llvmpipe (app + X)",
+        true,
+    );
+    ratio(drag("auto"), drag("1"), "drag, auto / n = 1", false);
+    ratio(
+        drag("auto --budget-ms=1"),
+        drag("2"),
+        "drag, auto with 1 ms / n = 2",
+        false,
+    );
+    ratio(shell("2"), shell("1"), "shell, n = 2 / n = 1", false);
+    for (coarse, full, what) in [
+        (drag("2"), drag("1"), "drag"),
+        (shell("2"), shell("1"), "shell"),
+    ] {
+        let pair = |rows: &[Row]| Some((find(rows, &coarse)?, find(rows, &full)?));
+        line(
+            &format!(
+                "{what}, n = 2 / n = 1 if n = 2's paint, resolve and present per tick were \
+                 exactly a quarter of n = 1's (the rest of its CPU per tick and its ticks a \
+                 second as measured)"
+            ),
+            &|rows: &[Row]| {
+                let (c, f) = pair(rows)?;
+                ideal_ratio(&rows[c], &rows[f], 0.25)
+            },
+        );
+        line(
+            &format!("{what}, pixels painted a tick, n = 2 / n = 1"),
+            &|rows: &[Row]| {
+                let (c, f) = pair(rows)?;
+                pixel_share(&rows[c], &rows[f])
+            },
+        );
+        line(
+            &format!(
+                "{what}, n = 2 / n = 1 if each pixel n = 2 paints cost what one of n = 1's \
+                 does (its paint, resolve and present n = 1's times that share, the rest as \
+                 measured)"
+            ),
+            &|rows: &[Row]| {
+                let (c, f) = pair(rows)?;
+                let share = pixel_share(&rows[c], &rows[f])?;
+                ideal_ratio(&rows[c], &rows[f], share)
+            },
+        );
+    }
+    ratio(shell("auto"), shell("1"), "shell, auto / n = 1", false);
+    ratio(
+        shell("2"),
+        shell("2 --parallel=always"),
         "shell, n = 2, short redraws on the window's thread / all on the pool",
         false,
     );
+}
+
+/// The middle value (the mean of the two middle ones for an even count).
+fn median(mut values: Vec<f64>) -> f64 {
+    values.sort_by(f64::total_cmp);
+    let mid = values.len() / 2;
+    match values.len() % 2 {
+        1 => values[mid],
+        _ => (values[mid - 1] + values[mid]) / 2.0,
+    }
 }

@@ -695,3 +695,28 @@ fn the_window_examples_refuse_a_parallel_choice_they_do_not_know_before_opening_
         );
     }
 }
+
+#[cfg(feature = "window")]
+#[test]
+fn window_cost_refuses_bad_rounds_seconds_and_rates_before_opening_a_window() {
+    // Usage errors, checked before the X server is asked for.
+    for (args, message) in [
+        (vec!["--rounds", "0"], "0 is not in 1..=20"),
+        (vec!["--rounds", "21"], "21 is not in 1..=20"),
+        (
+            vec!["--seconds", "0"],
+            "0 is not more than 0 and at most 600",
+        ),
+        (
+            vec!["--seconds", "inf"],
+            "inf is not more than 0 and at most 600",
+        ),
+        (vec!["--rate", "NaN"], "NaN is not from 1 to 1000"),
+        (vec!["--rate", "fast"], "'fast' is not a number"),
+    ] {
+        let (code, _, stderr) = run_example("window_cost", &args);
+        assert_eq!(code, Some(2), "{args:?}: {stderr}");
+        assert!(stderr.contains(message), "{args:?}: {stderr}");
+        assert_eq!(stderr.trim_end().lines().count(), 1, "{args:?}: {stderr:?}");
+    }
+}
