@@ -113,6 +113,13 @@ fn main() -> ExitCode {
         if x_pid.is_none() {
             eprintln!("note: the X server's process was not found; its CPU is not measured");
         }
+        if cli.only != "shell" && program(EFRAME).is_err() {
+            eprintln!(
+                "note: {EFRAME} is not built, so eframe's row is left out; build it with \
+                 `cargo build --release --manifest-path peers/eframe_glow/Cargo.toml \
+                 --target-dir target`"
+            );
+        }
         let length = Duration::from_secs_f64(cli.seconds);
         let mut rounds = Vec::new();
         for round in 1..=cli.rounds {
@@ -196,12 +203,6 @@ fn one_round(
         // crate of its own (peers/eframe_glow), built beside the examples' directory.
         if program(EFRAME).is_ok() {
             rows.push(drag(x11, x_pid, EFRAME_RUN, EFRAME, &[], length, cli.rate)?);
-        } else {
-            eprintln!(
-                "note: {EFRAME} is not built, so eframe's row is left out; build it with \
-                     `cargo build --release --manifest-path peers/eframe_glow/Cargo.toml \
-                     --target-dir target`"
-            );
         }
     }
     if cli.only != "drag" {
@@ -437,12 +438,14 @@ fn latency(out: &str) -> Option<String> {
 /// ticks a second as measured. With `1 / n^2` for a run at grid `n`: the most the grid's
 /// sampling could save with everything else as it is; with its share of `full`'s pixels
 /// painted: what it would cost if each of its pixels cost what one of `full`'s does.
+/// None where that comes out below zero: the stage times are over the whole run, start-up
+/// included, and in a short run start-up can outweigh the CPU measured.
 fn ideal_ratio(coarse: &Row, full: &Row, share: f64) -> Option<f64> {
     let divided = |r: &Row| r.spent.map(|s| s[3] + s[4] + s[5]);
     let ticks = coarse.ticks.filter(|&t| t > 0.0)?;
     let per_tick = coarse.app_cpu * 1e3 / ticks;
     let ideal = per_tick - divided(coarse)? + divided(full)? * share;
-    (full.app_cpu > 0.0).then(|| ideal * ticks / 1e3 / full.app_cpu)
+    (full.app_cpu > 0.0 && ideal >= 0.0).then(|| ideal * ticks / 1e3 / full.app_cpu)
 }
 
 /// `coarse`'s pixels painted a tick over `full`'s.
@@ -537,18 +540,22 @@ fn print_tables(rounds: &[Vec<Row>]) {
     println!();
     println!("CPU ratios (the app's; against the peers, the app's and the X server's):");
     // One line: the value in each round that has it, and their median when there are several.
+    // A round without it shows "-".
     let line = |label: &str, value: &dyn Fn(&[Row]) -> Option<f64>| {
-        let values: Vec<f64> = rounds.iter().filter_map(|rows| value(rows)).collect();
+        let each: Vec<Option<f64>> = rounds.iter().map(|rows| value(rows)).collect();
+        let values: Vec<f64> = each.iter().flatten().copied().collect();
         if values.is_empty() {
             return;
         }
-        let each: Vec<String> = values.iter().map(|v| format!("{v:.2}")).collect();
-        if values.len() == 1 {
-            println!("- {label}: {}", each[0]);
+        let shown: Vec<String> = (each.iter())
+            .map(|v| v.map_or("-".to_string(), |v| format!("{v:.2}")))
+            .collect();
+        if each.len() == 1 {
+            println!("- {label}: {}", shown[0]);
         } else {
             println!(
                 "- {label}: {} (median {:.2})",
-                each.join(", "),
+                shown.join(", "),
                 median(values)
             );
         }
