@@ -5,8 +5,10 @@
 //! shell's animations (n = 1, 2, 4, auto); and n = 1 and 2 with every redraw on rayon's pool
 //! (`--parallel=always`) against the default that keeps short redraws on the window's
 //! thread. One run per row, all in one sitting; `--rounds N` runs every row N times, a round
-//! of all rows after another, and gives each ratio round by round with its median. "ticks settled" is the share of the drag's
-//! ticks after which the window showed exactly what full redraw shows. A second table gives
+//! of all rows after another, and gives each ratio round by round with its median (the
+//! upper one of an even count, as the benchmarks take it). "ticks settled" is the share of
+//! the drag's ticks after which the window showed exactly what full redraw shows. A second
+//! table gives
 //! each frameless row's time per tick by stage, as the app's `RunReport::spent` counts it,
 //! and from it the ceiling of what n = 2 can save against n = 1: its ratio if its paint,
 //! resolve and present were exactly a quarter of n = 1's, with the rest as measured; and
@@ -55,7 +57,7 @@ struct Cli {
     only: String,
     /// How many times to run every row, one round of all rows after the other (so the
     /// methods alternate); with more than one, each ratio is printed for every round with
-    /// its median.
+    /// its median (the upper one of an even count).
     #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=20))]
     rounds: u32,
     /// Arguments passed on to every frameless app (for example `--tick-rate=unlimited`).
@@ -556,7 +558,7 @@ fn print_tables(rounds: &[Vec<Row>]) {
             println!(
                 "- {label}: {} (median {:.2})",
                 shown.join(", "),
-                median(values)
+                cli::median(&values)
             );
         }
     };
@@ -655,14 +657,4 @@ fn print_tables(rounds: &[Vec<Row>]) {
         "shell, n = 2, short redraws on the window's thread / all on the pool",
         false,
     );
-}
-
-/// The middle value (the mean of the two middle ones for an even count).
-fn median(mut values: Vec<f64>) -> f64 {
-    values.sort_by(f64::total_cmp);
-    let mid = values.len() / 2;
-    match values.len() % 2 {
-        1 => values[mid],
-        _ => (values[mid - 1] + values[mid]) / 2.0,
-    }
 }

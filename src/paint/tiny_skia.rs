@@ -162,20 +162,20 @@ impl<'a> Canvas<'a> {
         {
             return false;
         }
-        // The path that `fill_path` hands tiny-skia, mapped as tiny-skia maps it.
-        let Some(device) = PathBuilder::from_rect(rect).transform(transform) else {
+        // The bounds of the path that `fill_path` hands tiny-skia, mapped as tiny-skia maps
+        // it (the same corners through the same arithmetic), without making the path.
+        let Some(device) = rect.transform(transform) else {
             return false;
         };
-        if self.misses_clip(device.bounds()) {
+        if self.misses_clip(device) {
             return true;
         }
-        if needs_guard(device.bounds(), self.display_width, self.display_height) {
+        if needs_guard(device, self.display_width, self.display_height) {
             return false;
         }
-        let Some(phase) = device.transform(self.phase_ts) else {
+        let Some(b) = device.transform(self.phase_ts) else {
             return false;
         };
-        let b = phase.bounds();
         let side = |v: f32, cut: bool, out: fn(f32) -> f32| if cut { out(v) } else { v };
         let (l, t) = (
             side(b.left(), cut.left, f32::floor),
