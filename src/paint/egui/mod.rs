@@ -585,6 +585,43 @@ mod tests {
         }
     }
 
+    #[test]
+    fn a_moved_batch_knows_of_its_items_what_working_it_out_again_gives() {
+        // Opaque and translucent fans and rectangles moved every way, off the display too:
+        // what a moved batch moved of its index (rows, opaque covers, polygons) is what
+        // `index_items` works out from its moved items.
+        let shapes = |x: f32, y: f32| {
+            [
+                (x + 30.0, y + 30.0, 30.0, 25.0, 16, [200, 40, 40], 255, None),
+                (x + 60.0, y + 32.0, 30.0, 30.0, 3, [20, 20, 90], 255, None),
+                (x + 50.0, y + 20.0, 12.0, 9.0, 6, [90, 20, 20], 120, None),
+            ]
+        };
+        let mut r = with_white_texture();
+        let offsets = [
+            (0.0, 0.0),
+            (3.0, -2.0),
+            (-70.0, 41.0),
+            (5000.0, -9000.0),
+            (1.0, 1.0),
+        ];
+        let mut moved = 0;
+        for (x, y) in offsets {
+            r.set_frame(&fills(&shapes(x, y)), 1.0);
+            moved += r.frame_stats().meshes_moved;
+            for batch in &r.batches {
+                let mut again = batch.clone();
+                again.index_items();
+                assert_eq!(
+                    (&batch.rows, batch.all_rows, &batch.opaque, &batch.polygons),
+                    (&again.rows, again.all_rows, &again.opaque, &again.polygons),
+                    "moved to ({x}, {y})"
+                );
+            }
+        }
+        assert!(moved >= 8, "only {moved} batches came moved");
+    }
+
     /// Every phase of `n` painted into one display-sized RGBA image.
     fn render(r: &EguiRasterizer, size: Size, n: u32) -> Vec<u8> {
         let grid = Grid::new(n).unwrap();

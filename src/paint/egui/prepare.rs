@@ -235,9 +235,29 @@ impl Batch {
             let [x0, y0, x1, y1] = key.bounds;
             key.bounds = [x0 + fx, y0 + fy, x1 + fx, y1 + fy];
         }
-        // What is known of the items is worked out again: the rows are clamped to `i32`,
-        // which a move can change.
-        self.index_items();
+        // What is known of the items moves with them: each item's bounds and opaque cover
+        // are its edges', which moved by exactly the offset, and which items are polygons
+        // stays. Only rows clamped to `i32`, before or after the move, are worked out again.
+        let [lo, hi] = self.all_rows;
+        let moved = |v: i32| i32::try_from(i64::from(v) + dy).ok();
+        let unclamped = |v: Option<i32>| v.is_some_and(|v| v > i32::MIN && v < i32::MAX);
+        let items = !self.items.is_empty();
+        if items
+            && [lo, hi]
+                .iter()
+                .all(|&v| unclamped(Some(v)) && unclamped(moved(v)))
+        {
+            let dy = dy as i32;
+            for r in &mut self.rows {
+                *r = [r[0] + dy, r[1] + dy];
+            }
+            self.all_rows = [lo + dy, hi + dy];
+            for (_, r) in &mut self.opaque {
+                *r = r.translated(dx, dy.into());
+            }
+        } else {
+            self.index_items();
+        }
     }
 
     /// Prepares `mesh`, drawn with `texture`, into this batch's items (in place of what it
