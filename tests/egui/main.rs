@@ -14,6 +14,7 @@ mod support;
 )]
 mod egui_scene;
 
+mod changed;
 mod golden;
 mod index_order;
 mod kittest;

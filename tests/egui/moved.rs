@@ -28,7 +28,11 @@ fn moved(primitives: &[ClippedPrimitive], d: egui::Vec2) -> Vec<ClippedPrimitive
 }
 
 /// Each triangle's indices rotated `turns` times, and flipped if `flip`.
-fn reordered(primitives: &[ClippedPrimitive], turns: usize, flip: bool) -> Vec<ClippedPrimitive> {
+pub(crate) fn reordered(
+    primitives: &[ClippedPrimitive],
+    turns: usize,
+    flip: bool,
+) -> Vec<ClippedPrimitive> {
     let mut out = primitives.to_vec();
     for p in &mut out {
         if let Primitive::Mesh(m) = &mut p.primitive {
@@ -74,7 +78,7 @@ fn demo_frame(
 }
 
 /// Every tick's display over one cycle of grid `n`, for the frame set last.
-fn displays(r: &mut EguiRasterizer, size: Size, n: u32) -> Vec<frameless::DisplayImage> {
+pub(crate) fn displays(r: &mut EguiRasterizer, size: Size, n: u32) -> Vec<frameless::DisplayImage> {
     let mut c = Compositor::new(
         size,
         Settings::new(Grid::new(n).unwrap()).with_background([27, 27, 27, 255]),

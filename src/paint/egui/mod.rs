@@ -82,10 +82,11 @@ pub struct EguiRasterizer {
     /// Every mesh is prepared anew, and no copy of the last frame's meshes is kept (see
     /// `reuse`).
     always_prepare: bool,
-    /// How many batches of the prepared frame came from the frame before, and how many of
-    /// those came moved.
+    /// How many batches of the prepared frame came from the frame before, how many of
+    /// those came moved, and how many meshes were prepared anew in part.
     reused: usize,
     moved: usize,
+    in_part: usize,
     /// Under the randomized grid, the regular phase is sampled and scattered (see
     /// `set_exact_random_grid`).
     scattered_random_grid: bool,
@@ -117,6 +118,8 @@ struct Job {
     clip: PixelBox,
     version: u64,
     fresh: bool,
+    /// Prepared keeping the items of its unchanged part (see `Batch::prepare`).
+    in_part: bool,
     batch: Option<Batch>,
 }
 
@@ -216,7 +219,7 @@ impl EguiRasterizer {
         // kept from frame to frame, so a warm frame allocates nothing).
         let previous = &mut self.scratch.previous;
         previous.refill(&mut self.batches);
-        (self.reused, self.moved) = (0, 0);
+        (self.reused, self.moved, self.in_part) = (0, 0, 0);
         if !(pixels_per_point.is_finite() && pixels_per_point > 0.0) {
             self.warn(&format!(
                 "pixels_per_point {pixels_per_point} is not a positive number; nothing painted"
@@ -261,6 +264,7 @@ impl EguiRasterizer {
                         clip,
                         version,
                         fresh: taken.is_none(),
+                        in_part: false,
                         batch: taken.map(|t| t.batch),
                     });
                 }
@@ -296,13 +300,13 @@ impl EguiRasterizer {
                 }
                 let m = mesh_of(&primitives[job.primitive]);
                 let batch = job.batch.as_mut().expect("every job has a batch");
-                SCRATCH.with_borrow_mut(|scratch| {
+                job.in_part = SCRATCH.with_borrow_mut(|scratch| {
                     batch.prepare(
                         &textures[&m.texture_id],
                         m,
                         (job.version, pixels_per_point, keep),
                         scratch,
-                    );
+                    )
                 });
                 // What is known of its items (a reused batch keeps its own).
                 batch.index_items();
@@ -310,6 +314,7 @@ impl EguiRasterizer {
         );
         for job in jobs.drain(..) {
             self.reused += usize::from(!job.fresh);
+            self.in_part += usize::from(job.in_part);
             let mut batch = job.batch.expect("every job has a batch");
             if let Some(problem) = batch.source.problem.take() {
                 self.warn(&problem);
@@ -358,6 +363,7 @@ impl EguiRasterizer {
             meshes: self.batches.len(),
             meshes_reused: self.reused,
             meshes_moved: self.moved,
+            meshes_in_part: self.in_part,
             ..FrameStats::default()
         };
         for item in self.batches.iter().flat_map(|b| &b.items) {
@@ -409,6 +415,10 @@ pub struct FrameStats {
     pub meshes_reused: usize,
     /// Of those, the meshes that came moved (their preparation moved with them).
     pub meshes_moved: usize,
+    /// The meshes prepared anew in part: the mesh the same place held in the frame before
+    /// with a part changed (a label's text in a window), whose unchanged triangles kept what
+    /// was made of them.
+    pub meshes_in_part: usize,
 }
 
 /// The rasterizer paints the frame given to [`set_frame`](EguiRasterizer::set_frame), and
@@ -620,6 +630,161 @@ mod tests {
             }
         }
         assert!(moved >= 8, "only {moved} batches came moved");
+    }
+
+    /// A random piece of a mesh: a fan (an ellipse), a rectangle, a triangle with a colour
+    /// at each corner, a degenerate triangle, or a stray triangle of the pieces before it;
+    /// its triangles' indices rotated or flipped.
+    fn random_piece(next: &mut impl FnMut() -> f32, before: usize) -> Mesh {
+        let colour = |next: &mut dyn FnMut() -> f32| {
+            let a = if next() < 0.5 {
+                255
+            } else {
+                (next() * 255.0) as u8
+            };
+            let c = |v: f32| ((v * 255.0) as u8).min(a);
+            Color32::from_rgba_premultiplied(c(next()), c(next()), c(next()), a)
+        };
+        let (cx, cy) = (next() * 96.0, next() * 64.0);
+        let (rx, ry) = (1.0 + next() * 20.0, 1.0 + next() * 20.0);
+        let mut mesh = match (next() * 5.0) as u32 {
+            0 => ellipse(cx, cy, rx, ry, 3 + (next() * 14.0) as usize, colour(next)),
+            1 => {
+                let mut m = Mesh::default();
+                let r = Rect::from_center_size(
+                    pos2(cx.round(), cy.round()),
+                    epaint::vec2(rx.round(), ry.round()),
+                );
+                m.add_colored_rect(r, colour(next));
+                m
+            }
+            2 => {
+                let mut m = Mesh::default();
+                for (x, y) in [(cx, cy), (cx + rx, cy + ry * 0.3), (cx - rx * 0.4, cy + ry)] {
+                    m.colored_vertex(pos2(x, y), colour(next));
+                }
+                m.add_triangle(0, 1, 2);
+                m
+            }
+            3 => {
+                let mut m = Mesh::default();
+                for _ in 0..3 {
+                    m.colored_vertex(pos2(cx, cy), colour(next));
+                }
+                m.add_triangle(0, 1, 2);
+                m
+            }
+            _ => {
+                // A triangle of vertices that came before it (meshes need not keep to
+                // their own pieces), or a fan when there are none.
+                if before < 3 {
+                    return ellipse(cx, cy, rx, ry, 5, colour(next));
+                }
+                let mut m = Mesh::default();
+                let pick = |next: &mut dyn FnMut() -> f32| (next() * before as f32) as u32;
+                let t = [pick(next), pick(next), pick(next)];
+                m.indices.extend(t.map(|i| i.wrapping_sub(before as u32)));
+                return m;
+            }
+        };
+        let (turns, flip) = ((next() * 3.0) as usize, next() < 0.5);
+        for t in mesh.indices.chunks_exact_mut(3) {
+            t.rotate_left(turns);
+            if flip {
+                t.swap(1, 2);
+            }
+        }
+        mesh
+    }
+
+    /// The pieces as one mesh, in order.
+    fn mesh_of_pieces(pieces: &[Mesh]) -> Mesh {
+        let mut mesh = Mesh::default();
+        for p in pieces {
+            let base = mesh.vertices.len() as u32;
+            mesh.vertices.extend_from_slice(&p.vertices);
+            // (A stray triangle's indices are relative to where it goes.)
+            mesh.indices
+                .extend(p.indices.iter().map(|&i| i.wrapping_add(base)));
+        }
+        mesh
+    }
+
+    #[test]
+    fn a_mesh_changed_in_part_keeps_the_rest_and_makes_what_preparing_anew_makes() {
+        // Meshes of random pieces, then the same with pieces replaced, inserted, removed or
+        // recoloured: preparing the changed mesh in the batch of the first makes the same
+        // items, spans, damage keys and index as preparing it in a fresh rasterizer.
+        let mut seed = 0x2545_f491_4f6c_dd1du64;
+        let mut next = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 40) as f32 / (1u64 << 24) as f32
+        };
+        let mut in_part = 0;
+        let cases = 400;
+        for case in 0..cases {
+            let count = 1 + (next() * 12.0) as usize;
+            let mut pieces: Vec<Mesh> = Vec::new();
+            for _ in 0..count {
+                let before = pieces.iter().map(|p| p.vertices.len()).sum();
+                pieces.push(random_piece(&mut next, before));
+            }
+            // A mesh that ends with a piece cut short, then comes whole: its last item looked
+            // past the last triangle, and is made again.
+            let cut = next() < 0.25;
+            let mut first_pieces = pieces.clone();
+            if cut && let Some(last) = first_pieces.last_mut() {
+                let keep = last.indices.len().saturating_sub(3);
+                last.indices.truncate(keep);
+            }
+            let first = mesh_of_pieces(&first_pieces);
+            for _ in 0..usize::from(!cut) + (next() * 3.0) as usize {
+                let at = (next() * pieces.len() as f32) as usize;
+                let before = pieces[..at].iter().map(|p| p.vertices.len()).sum();
+                match (next() * 4.0) as u32 {
+                    0 => pieces[at] = random_piece(&mut next, before),
+                    1 => pieces.insert(at, random_piece(&mut next, before)),
+                    2 if pieces.len() > 1 => drop(pieces.remove(at)),
+                    _ => {
+                        for v in &mut pieces[at].vertices {
+                            v.color = Color32::from_rgba_premultiplied(9, 8, 7, 200);
+                        }
+                    }
+                }
+            }
+            let changed = mesh_of_pieces(&pieces);
+            let primitive = |mesh: Mesh| ClippedPrimitive {
+                clip_rect: Rect::from_min_max(Pos2::ZERO, pos2(96.0, 64.0)),
+                primitive: Primitive::Mesh(mesh),
+            };
+            let mut r = with_white_texture();
+            r.set_frame(&[primitive(first)], 1.0);
+            r.set_frame(&[primitive(changed.clone())], 1.0);
+            in_part += r.frame_stats().meshes_in_part;
+            let mut fresh = with_white_texture();
+            fresh.set_frame(&[primitive(changed)], 1.0);
+            let (got, want) = (&r.batches[..], &fresh.batches[..]);
+            assert_eq!(got.len(), want.len(), "case {case}");
+            for (g, w) in got.iter().zip(want) {
+                assert_eq!(
+                    format!("{:?}", g.items),
+                    format!("{:?}", w.items),
+                    "case {case}"
+                );
+                assert_eq!(g.spans, w.spans, "case {case}");
+                let keys = |b: &Batch| format!("{:?}", (&b.damage_keys, b.anchor));
+                assert_eq!(keys(g), keys(w), "case {case}");
+                let index =
+                    |b: &Batch| format!("{:?}", (&b.rows, b.all_rows, &b.opaque, &b.polygons));
+                assert_eq!(index(g), index(w), "case {case}");
+            }
+        }
+        assert!(
+            in_part > cases / 2,
+            "only {in_part} of {cases} meshes were prepared in part"
+        );
     }
 
     /// Every phase of `n` painted into one display-sized RGBA image.

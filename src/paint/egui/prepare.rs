@@ -155,6 +155,9 @@ pub(super) struct Batch {
     /// Display pixels, not yet clamped to the display.
     pub(super) clip: PixelBox,
     pub(super) items: Vec<Item>,
+    /// The triangles each item was made from, for keeping it when its mesh comes again
+    /// with another part changed.
+    pub(super) spans: Vec<Span>,
     /// Each item's display rows `[y0, y1)`, and all of them together, for painting bands of
     /// rows: an item that misses a band is skipped at the cost of one comparison.
     pub(super) rows: Vec<[i32; 2]>,
@@ -184,6 +187,7 @@ impl Batch {
             texture,
             clip: PixelBox::default(),
             items: Vec::new(),
+            spans: Vec::new(),
             rows: Vec::new(),
             all_rows: [0, 0],
             opaque: Vec::new(),
@@ -262,36 +266,198 @@ impl Batch {
 
     /// Prepares `mesh`, drawn with `texture`, into this batch's items (in place of what it
     /// held, in its allocation), with what it is prepared from: its texture's version, the
-    /// scale, and whether to keep a copy of the mesh for reuse.
+    /// scale, and whether to keep a copy of the mesh for reuse. Where the mesh is the one this
+    /// batch was prepared from with a part changed (a label's text in a window's mesh), the
+    /// items of the triangles before and after that part are kept (see
+    /// [`prepare_in_part`](Batch::prepare_in_part)); returns whether they were. The caller
+    /// then works out what is known of the items ([`index_items`](Batch::index_items)).
     pub(super) fn prepare(
         &mut self,
         texture: &Texture,
         mesh: &Mesh,
         (version, ppp, keep): (u64, f32, bool),
         scratch: &mut MeshScratch,
-    ) {
+    ) -> bool {
         scratch.corners.clear();
         scratch
             .corners
             .extend(mesh.vertices.iter().map(|v| corner(v, ppp)));
+        if keep && self.prepare_in_part(texture, mesh, (version, ppp), scratch) {
+            return true;
+        }
         // The polygons the items held are kept for the new ones.
-        scratch
-            .polygons
-            .extend(self.items.drain(..).filter_map(|item| match item {
-                Item::Polygon(p, _) => Some(p),
-                _ => None,
-            }));
+        scratch.walk.recycle(self.items.drain(..));
+        self.spans.clear();
         self.find_damage_keys(mesh, scratch);
-        let result = prepare_mesh(
+        let parsed = prepare_mesh(
             texture,
-            &mesh.vertices,
-            &mesh.indices,
-            &mut self.items,
-            scratch,
+            (&mesh.vertices, &mesh.indices),
+            (0, &mut |_| false),
+            (&mut self.items, &mut self.spans),
+            &scratch.corners,
+            &mut scratch.walk,
         );
         self.source.set_to(mesh, version, ppp, keep);
-        self.source.problem = result.err();
+        self.source.problem = parsed.problem;
         self.texture = mesh.texture_id;
+        false
+    }
+
+    /// Prepares `mesh` keeping what this batch made of the mesh it was prepared from where
+    /// the two are the same, if they are alike enough; returns whether it did (if not, the
+    /// batch is as it was). The corners of `mesh` are in `scratch`.
+    ///
+    /// The mesh's first triangles may be the old one's (the same indices, of vertices the
+    /// same byte for byte), and its last ones too (the old last ones' indices plus how many
+    /// more vertices there are now, of vertices the same counted from the end). Preparing is
+    /// a walk from the first triangle that makes each item from the triangles from where it
+    /// starts (looking ahead no further than its span's `read`), so
+    /// - every item whose triangles, up to `read`, are among the first ones the same is what
+    ///   preparing anew makes, and the walk goes on from where the last of them ends;
+    /// - once the walk is at the first triangle of an item of the old mesh among its last
+    ///   ones the same (counted from the end), everything after is made as it was then, and
+    ///   the old items from there on are kept.
+    ///
+    /// A damage key depends on a triangle's vertices and the first vertex alone, so the keys
+    /// of the triangles kept are kept too. An old mesh with a problem, or whose first vertex
+    /// changed, is prepared anew.
+    fn prepare_in_part(
+        &mut self,
+        texture: &Texture,
+        mesh: &Mesh,
+        (version, ppp): (u64, f32),
+        scratch: &mut MeshScratch,
+    ) -> bool {
+        let old = &self.source;
+        let (vs, is) = (&mesh.vertices[..], &mesh.indices[..]);
+        let (count, old_count) = (is.len() / 3, old.indices.len() / 3);
+        if self.texture != mesh.texture_id
+            || old.version != version
+            || old.pixels_per_point.to_bits() != ppp.to_bits()
+            || old.problem.is_some()
+            || old.vertices.is_empty()
+            || !is.len().is_multiple_of(3)
+            || !old.indices.len().is_multiple_of(3)
+            || self.spans.len() != self.items.len()
+            || self.damage_keys.len() != old_count
+        {
+            return false;
+        }
+        let bytes = bytemuck::bytes_of::<Vertex>;
+        let same = |(a, b): (&Vertex, &Vertex)| bytes(a) == bytes(b);
+        let vertices_before = vs
+            .iter()
+            .zip(&old.vertices)
+            .take_while(|&p| same(p))
+            .count();
+        if vertices_before == 0 {
+            return false;
+        }
+        let vertices_after = (vs.iter().rev().zip(old.vertices.iter().rev()))
+            .take_while(|&p| same(p))
+            .count();
+        let (after_new, after_old) = (
+            vs.len() - vertices_after,
+            old.vertices.len() - vertices_after,
+        );
+        let more_vertices = vs.len() as i64 - old.vertices.len() as i64;
+        let before = (is.chunks_exact(3).zip(old.indices.chunks_exact(3)))
+            .take_while(|(a, b)| a == b && a.iter().all(|&i| (i as usize) < vertices_before))
+            .count();
+        let after = (is
+            .chunks_exact(3)
+            .rev()
+            .zip(old.indices.chunks_exact(3).rev()))
+        .take_while(|(a, b)| {
+            a.iter().zip(*b).all(|(&a, &b)| {
+                a as usize >= after_new
+                    && b as usize >= after_old
+                    && i64::from(a) - i64::from(b) == more_vertices
+            })
+        })
+        .count()
+        .min(count - before)
+        .min(old_count - before);
+        let kept_before = self
+            .spans
+            .iter()
+            .take_while(|s| s.read as usize <= before)
+            .count();
+        let from = kept_before
+            .checked_sub(1)
+            .map_or(0, |i| self.spans[i].next as usize);
+        // The walk stops at the first triangle of an old item among the last ones the same.
+        let more = count as i64 - old_count as i64;
+        let first_after = old_count - after;
+        let spans = &self.spans;
+        let mut next_old = kept_before;
+        let mut stop = |k: usize| {
+            let Some(old_k) = usize::try_from(k as i64 - more).ok() else {
+                return false;
+            };
+            if old_k < first_after {
+                return false;
+            }
+            while next_old < spans.len() && (spans[next_old].start as usize) < old_k {
+                next_old += 1;
+            }
+            next_old < spans.len() && spans[next_old].start as usize == old_k
+        };
+        let MeshScratch {
+            corners,
+            walk,
+            items: middle,
+            spans: middle_spans,
+            keys,
+            ..
+        } = scratch;
+        middle.clear();
+        middle_spans.clear();
+        let parsed = prepare_mesh(
+            texture,
+            (vs, is),
+            (from, &mut stop),
+            (middle, middle_spans),
+            corners,
+            walk,
+        );
+        // The old items from `resumed` on are kept, those before it from `kept_before` not.
+        let (to, resumed) = match parsed.stopped {
+            Some(k) => (k, next_old),
+            None => (count, spans.len()),
+        };
+        // The keys of the triangles walked anew, all of whose corners must snap (as the old
+        // ones' did) for the keys to stay one a triangle.
+        let anchor = self.anchor;
+        keys.clear();
+        let snapped = |i: u32| corners.get(i as usize).copied().flatten();
+        for t in is[3 * from..3 * to].chunks_exact(3) {
+            let (Some(a), Some(b), Some(c)) = (snapped(t[0]), snapped(t[1]), snapped(t[2])) else {
+                break;
+            };
+            let key = |c: Corner, i: u32| {
+                super::damage::vertex_key(c.at, anchor, c.uv, vs[i as usize].color.to_array())
+            };
+            let k = [key(a, t[0]), key(b, t[1]), key(c, t[2])];
+            keys.push(super::damage::triangle_key(k, [a.at, b.at, c.at]));
+        }
+        if parsed.problem.is_some() || keys.len() != to - from {
+            walk.recycle(middle.drain(..));
+            return false;
+        }
+        let old_to = (to as i64 - more) as usize;
+        self.damage_keys.splice(from..old_to, keys.drain(..));
+        walk.recycle(self.items.drain(kept_before..resumed));
+        self.items
+            .splice(kept_before..kept_before, middle.drain(..));
+        for span in &mut self.spans[resumed..] {
+            *span = span.shifted(more);
+        }
+        self.spans
+            .splice(kept_before..resumed, middle_spans.drain(..));
+        self.cells.forget();
+        self.source.set_to(mesh, version, ppp, true);
+        true
     }
 }
 
@@ -332,12 +498,33 @@ pub(super) struct MeshScratch {
     /// The mesh's vertices snapped, and their damage keys.
     corners: Vec<Option<Corner>>,
     vertex_keys: Vec<u64>,
+    walk: Walk,
+    /// The items, their spans and the damage keys of the part of a mesh prepared anew when
+    /// the rest is kept.
+    items: Vec<Item>,
+    spans: Vec<Span>,
+    keys: Vec<super::damage::TriangleKey>,
+}
+
+/// What [`prepare_mesh`]'s walk works with.
+#[derive(Debug, Default)]
+pub(super) struct Walk {
     /// A fan's rim, and its corners.
     rim: Vec<usize>,
     points: Vec<Fixed>,
     /// Polygons of items prepared before, to be made into new ones in their allocations.
     #[allow(clippy::vec_box, reason = "the boxes go back into items as they are")]
     polygons: Vec<Box<mesh::ConvexPolygon>>,
+}
+
+impl Walk {
+    /// Keeps the polygons of `items`, dropped, for the items made next.
+    fn recycle(&mut self, items: impl Iterator<Item = Item>) {
+        self.polygons.extend(items.filter_map(|item| match item {
+            Item::Polygon(p, _) => Some(p),
+            _ => None,
+        }));
+    }
 }
 
 pub(super) fn corner(v: &Vertex, ppp: f32) -> Option<Corner> {
@@ -391,17 +578,13 @@ pub(super) fn filter_for(texture: &Texture, c: &[Corner; 3]) -> TextureFilter {
 /// order of indices inside each triangle and whichever winding (so that the same fills in
 /// epaint 0.34's order `(rim_i, apex, rim_i+1)`, 0.37's `(apex, rim_i, rim_i+1)` or any
 /// other take this path). Leaves the polygon's vertices in `rim`, apex first, and returns
-/// the triangle after the fan.
+/// the triangle after the fan. `tri_at` answers `None` past the last triangle.
 pub(super) fn fan_at(
     tri_at: &impl Fn(usize) -> Option<[usize; 3]>,
     k: usize,
-    count: usize,
     flat_vertex: &impl Fn(usize) -> bool,
     rim: &mut Vec<usize>,
 ) -> Option<usize> {
-    if k + 2 >= count {
-        return None;
-    }
     let (t0, t1, t2) = (tri_at(k)?, tri_at(k + 1)?, tri_at(k + 2)?);
     let distinct = |t: [usize; 3]| t[0] != t[1] && t[1] != t[2] && t[0] != t[2];
     if !distinct(t0) || !distinct(t1) {
@@ -420,8 +603,7 @@ pub(super) fn fan_at(
     rim.clear();
     rim.extend([apex, first, second]);
     let mut end = k + 1;
-    while end < count {
-        let Some(next) = tri_at(end) else { break };
+    while let Some(next) = tri_at(end) {
         let last = rim[rim.len() - 1];
         if !distinct(next) || !next.contains(&apex) || !next.contains(&last) {
             break;
@@ -582,27 +764,37 @@ pub(super) fn aligned_texels(texture: &Texture, lo: &Corner, hi: &Corner) -> Opt
 /// triangles otherwise, with everything that does not depend on the phase worked out once.
 pub(super) fn prepare_mesh(
     texture: &Texture,
-    vs: &[Vertex],
-    indices: &[u32],
-    out: &mut Vec<Item>,
-    scratch: &mut MeshScratch,
-) -> Result<(), String> {
-    let MeshScratch {
-        corners,
+    (vs, indices): (&[Vertex], &[u32]),
+    (from, stop): (usize, &mut dyn FnMut(usize) -> bool),
+    (out, spans): (&mut Vec<Item>, &mut Vec<Span>),
+    corners: &[Option<Corner>],
+    walk: &mut Walk,
+) -> Parsed {
+    let Walk {
         rim,
         points,
         polygons,
-        ..
-    } = scratch;
-    let corners = &corners[..];
+    } = walk;
     if !indices.len().is_multiple_of(3) {
-        return Err(format!(
-            "mesh has {} indices, not a multiple of 3; the rest skipped",
-            indices.len()
-        ));
+        return Parsed {
+            stopped: None,
+            problem: Some(format!(
+                "mesh has {} indices, not a multiple of 3; the rest skipped",
+                indices.len()
+            )),
+        };
     }
     let mut problem = None;
+    let count = indices.len() / 3;
+    // How far the item being made has looked: one past the last triangle it read, or
+    // `u32::MAX` once it looked past the last one (then it depends on the count too).
+    let reach = std::cell::Cell::new(0u32);
     let tri_at = |k: usize| -> Option<[usize; 3]> {
+        if k >= count {
+            reach.set(u32::MAX);
+            return None;
+        }
+        reach.set(reach.get().max(k as u32 + 1));
         let t = [indices[3 * k], indices[3 * k + 1], indices[3 * k + 2]].map(|i| i as usize);
         t.iter().all(|&i| i < vs.len()).then_some(t)
     };
@@ -616,9 +808,17 @@ pub(super) fn prepare_mesh(
             t
         }
     };
-    let count = indices.len() / 3;
-    let mut k = 0;
+    let mut k = from;
     while k < count {
+        if stop(k) {
+            return Parsed {
+                stopped: Some(k),
+                problem,
+            };
+        }
+        reach.set(0);
+        let before = out.len();
+        let start = k;
         let Some(t) = tri_at(k) else {
             problem = Some(format!(
                 "mesh index out of range (of {} vertices); triangle skipped",
@@ -628,8 +828,7 @@ pub(super) fn prepare_mesh(
             continue;
         };
         // Fast path: two triangles that make an axis-aligned rectangle.
-        if k + 1 < count
-            && let Some(u) = tri_at(k + 1)
+        if let Some(u) = tri_at(k + 1)
             && let Some((lo, hi, colour)) = as_quad(vs, corners, t, u)
         {
             let filter = filter_for(
@@ -672,6 +871,7 @@ pub(super) fn prepare_mesh(
             };
             out.push(Item::Quad(lo.at, hi.at, shading));
             k += 2;
+            spans.push(Span::new(start, k, reach.get()));
             continue;
         }
         // Fast path: a flat fan [apex, r_i, r_i+1], [apex, r_i+1, r_i+2], ... (egui's convex
@@ -681,7 +881,7 @@ pub(super) fn prepare_mesh(
         let uv = |i: usize| [vs[i].uv.x, vs[i].uv.y];
         let flat_vertex = |i: usize| vs[i].color == vs[t[0]].color && uv(i) == uv(t[0]);
         if t.iter().all(|&i| flat_vertex(i))
-            && let Some(end) = fan_at(&tri_at, k, count, &flat_vertex, rim)
+            && let Some(end) = fan_at(&tri_at, k, &flat_vertex, rim)
             && {
                 points.clear();
                 points.extend(rim.iter().map_while(|&i| corners[i].map(|c| c.at)));
@@ -693,6 +893,7 @@ pub(super) fn prepare_mesh(
             let colour = modulate(vs[rim[0]].color, sample(uv, texture.options.magnification));
             out.push(Item::Polygon(polygon, colour));
             k = end;
+            spans.push(Span::new(start, k, reach.get()));
             continue;
         }
         let (Some(c0), Some(c1), Some(c2)) = (corners[t[0]], corners[t[1]], corners[t[2]]) else {
@@ -741,6 +942,55 @@ pub(super) fn prepare_mesh(
             out.push(Item::Triangle(triangle, shading));
         }
         k += 1;
+        if out.len() > before {
+            spans.push(Span::new(start, k, reach.get()));
+        }
     }
-    problem.map_or(Ok(()), Err)
+    Parsed {
+        stopped: None,
+        problem,
+    }
+}
+
+/// Where [`prepare_mesh`] stopped: at the triangle `stop` chose, or at the end (`None`), and
+/// the last problem it met (the triangles it skipped).
+pub(super) struct Parsed {
+    pub(super) stopped: Option<usize>,
+    pub(super) problem: Option<String>,
+}
+
+/// The triangles one item was made from: its first, the one after it (where the next item
+/// starts, or a triangle that made none), and one past the last one its making looked at,
+/// `u32::MAX` if it looked past the mesh's last triangle (its making then depended on how
+/// many there are). An item is made the same from the same triangles from `start` to `read`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(super) struct Span {
+    pub(super) start: u32,
+    pub(super) next: u32,
+    pub(super) read: u32,
+}
+
+impl Span {
+    fn new(start: usize, next: usize, read: u32) -> Span {
+        let at = |k: usize| u32::try_from(k).expect("a mesh's triangles fit u32: its indices do");
+        Span {
+            start: at(start),
+            next: at(next),
+            read,
+        }
+    }
+
+    /// The same span in a mesh with `by` more triangles before it.
+    fn shifted(self, by: i64) -> Span {
+        let at = |k: u32| (i64::from(k) + by) as u32;
+        Span {
+            start: at(self.start),
+            next: at(self.next),
+            read: if self.read == u32::MAX {
+                u32::MAX
+            } else {
+                at(self.read)
+            },
+        }
+    }
 }
