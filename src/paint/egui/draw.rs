@@ -18,10 +18,12 @@ impl EguiRasterizer {
     /// Paints content of one's own with `below` (a tiny-skia `Recording` played, say),
     /// then the frame over it, into the target's phase: the same bytes as calling `below`
     /// and then [`paint_frame`](EguiRasterizer::paint_frame), with less work under an opaque
-    /// panel or window. `below` is called with the target's clip narrowed to the part that
-    /// the frame's opaque fills (a panel's or a window's background) leave showing (the clip
-    /// is restored after), and not at all when they cover the whole clip: nothing painted
-    /// under such a fill is ever shown. Under the randomized grid `below` always gets the
+    /// panel or window. `below` is called once for each part of the target's clip that the
+    /// frame's opaque fills (a panel's or a window's background) leave showing, with the
+    /// clip narrowed to it (a panel along the right edge whose outermost column is blended
+    /// leaves two parts, one on either side; at most four; the clip is restored after), and
+    /// not at all when they cover the whole clip: nothing painted under such a fill is ever
+    /// shown. Under the randomized grid `below` always gets the
     /// whole clip (the frame and the content may sample different pixels of a block).
     ///
     /// `below` must keep to the target's clip, as the tiny-skia `Canvas` does; one that
@@ -76,14 +78,16 @@ impl EguiRasterizer {
     pub fn paint_frame_above(
         &self,
         target: &mut PhaseTarget,
-        below: impl FnOnce(&mut PhaseTarget),
+        mut below: impl FnMut(&mut PhaseTarget),
     ) {
         let clip = target.clip();
         if target.permutations().is_some() {
             below(target);
-        } else if let Some(showing) = self.showing_through(clip) {
-            target.set_clip(showing);
-            below(target);
+        } else {
+            for part in self.showing_through(clip).parts() {
+                target.set_clip(part);
+                below(target);
+            }
             target.set_clip(clip);
         }
         self.paint_frame(target);

@@ -787,6 +787,48 @@ mod tests {
         );
     }
 
+    /// An opaque rectangle `[x0, y0, x1, y1]` (a quad) on the 96 x 64 display.
+    fn opaque_rect([x0, y0, x1, y1]: [f32; 4], [red, g, b]: [u8; 3]) -> ClippedPrimitive {
+        let mut mesh = Mesh::default();
+        mesh.add_colored_rect(
+            Rect::from_min_max(pos2(x0, y0), pos2(x1, y1)),
+            Color32::from_rgb(red, g, b),
+        );
+        ClippedPrimitive {
+            clip_rect: Rect::from_min_max(Pos2::ZERO, pos2(96.0, 64.0)),
+            primitive: Primitive::Mesh(mesh),
+        }
+    }
+
+    #[test]
+    fn a_panel_through_the_middle_of_a_clip_leaves_the_sides_to_be_painted_below() {
+        // An opaque panel from x 10 to 94 over the whole height of a 96 x 64 display: what
+        // shows through is the columns on either side, painted below one at a time; a clip
+        // under the panel alone is not painted below at all.
+        let mut r = with_white_texture();
+        r.set_frame(&[opaque_rect([10.0, 0.0, 94.0, 64.0], [27, 27, 27])], 1.0);
+        let size = Size::new(96, 64).unwrap();
+        for (clip, want) in [
+            (
+                crate::PixelRect::from_xywh(0, 20, 96, 30),
+                vec![
+                    crate::PixelRect::from_xywh(0, 20, 10, 30),
+                    crate::PixelRect::from_xywh(94, 20, 2, 30),
+                ],
+            ),
+            (crate::PixelRect::from_xywh(12, 0, 60, 64), vec![]),
+        ] {
+            let mut t = PhaseTarget::new(size, Grid::new(2).unwrap());
+            t.begin(0, Grid::new(2).unwrap().phase(1), [9, 9, 9, 255]);
+            t.set_clip(clip);
+            let mut clips = Vec::new();
+            r.paint_frame_above(&mut t, |t| clips.push(t.clip()));
+            clips.sort_by_key(|c| (c.x0, c.y0));
+            assert_eq!(clips, want, "clip {clip:?}");
+            assert_eq!(t.clip(), clip);
+        }
+    }
+
     /// Every phase of `n` painted into one display-sized RGBA image.
     fn render(r: &EguiRasterizer, size: Size, n: u32) -> Vec<u8> {
         let grid = Grid::new(n).unwrap();
@@ -926,6 +968,7 @@ mod tests {
             n in 1u32..=4,
             k in 0u32..16,
             clip in (0u32..96, 0u32..64, 1u32..96, 1u32..64),
+            band in any::<bool>(),
         ) {
             let size = Size::new(96, 64).unwrap();
             let grid = Grid::new(n).unwrap();
@@ -933,15 +976,11 @@ mod tests {
             let mut r = with_white_texture();
             let mut primitives = fills(&shapes);
             // An opaque window's background over a corner, as a quad.
-            let mut window = Mesh::default();
-            window.add_colored_rect(
-                Rect::from_min_max(pos2(40.0, 20.0), pos2(96.0, 64.0)),
-                Color32::from_rgb(30, 40, 50),
-            );
-            primitives.push(ClippedPrimitive {
-                clip_rect: Rect::from_min_max(Pos2::ZERO, pos2(96.0, 64.0)),
-                primitive: Primitive::Mesh(window),
-            });
+            primitives.push(opaque_rect([40.0, 20.0, 96.0, 64.0], [30, 40, 50]));
+            // And an opaque band from top to bottom, which splits the clips it crosses.
+            if band {
+                primitives.push(opaque_rect([20.0, 0.0, 40.0, 64.0], [60, 10, 10]));
+            }
             r.set_frame(&primitives, 1.0);
             let (x0, y0) = (clip.0 % 96, clip.1 % 64);
             let clip = crate::PixelRect::from_xywh(x0, y0, 1 + clip.2 % (96 - x0), 1 + clip.3 % (64 - y0));
