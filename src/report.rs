@@ -19,6 +19,10 @@ pub struct TickReport {
     /// Pixels of the images painted into that the regions cover: phase pixels for phase
     /// regions, display pixels for full-resolution ones.
     pub painted_pixels: u64,
+    /// Of [`painted_pixels`](TickReport::painted_pixels), those painted at full resolution:
+    /// refinement, crisp regions, what a budget takes, a cached region's render. They cost
+    /// what full redraw pays for them at every grid.
+    pub full_resolution_pixels: u64,
     /// Display pixels written by the resolve step.
     pub resolved_pixels: u64,
     /// True when some region was rendered at full resolution (refinement or a crisp region).

@@ -183,6 +183,11 @@ pub struct RunReport {
     ///
     /// [`TickReport::painted_pixels`]: crate::TickReport::painted_pixels
     pub pixels_painted: u64,
+    /// Of those, the pixels painted at full resolution
+    /// ([`TickReport::full_resolution_pixels`]): what costs the same at every grid.
+    ///
+    /// [`TickReport::full_resolution_pixels`]: crate::TickReport::full_resolution_pixels
+    pub pixels_painted_full: u64,
     /// The display as last presented, if anything was.
     pub display: Option<DisplayImage>,
     /// How long the run lasted: from the window's opening to its closing ([`run_offscreen`]:
@@ -245,6 +250,7 @@ impl RunReport {
             egui_frames: 0,
             pixels_presented: 0,
             pixels_painted: 0,
+            pixels_painted_full: 0,
             display: None,
             elapsed: Duration::ZERO,
             tick_interval: None,

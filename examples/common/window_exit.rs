@@ -95,10 +95,12 @@ pub fn finish(
             );
             println!("{}", rates(&report));
             println!("{}", spent(&report));
+            let per_tick = |pixels: u64| pixels as f64 / report.ticks.max(1) as f64;
             println!(
                 "painted per tick: {:.0} pixels (phase pixels in phases, display pixels at full \
-                 resolution)",
-                report.pixels_painted as f64 / report.ticks.max(1) as f64
+                 resolution), {:.0} of them at full resolution",
+                per_tick(report.pixels_painted),
+                per_tick(report.pixels_painted_full)
             );
             if let (Some(path), Some(display)) = (screenshot, &report.display)
                 && let Err(e) = frameless::testing::RgbaImage::from_display(display).save_png(path)

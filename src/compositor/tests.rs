@@ -173,6 +173,14 @@ fn on_the_regular_grid_phases_and_crisp_tiles_are_painted_straight_into_the_disp
                 direct.display(),
                 "n = {n}, tick {tick}"
             );
+            // The crisp tiles a damage reaches are painted at full resolution, and counted so.
+            assert!(report.full_resolution_pixels <= report.painted_pixels);
+            if tick % 9 == 3 {
+                assert!(
+                    report.full_resolution_pixels >= 30 * 30,
+                    "n = {n}, tick {tick}"
+                );
+            }
             // Only the first tick fills whole blocks, through a phase image.
             let filled = usize::from(tick == 0);
             assert_eq!(words.phase_images as usize, filled, "n = {n}, tick {tick}");

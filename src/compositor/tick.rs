@@ -177,6 +177,7 @@ impl Compositor {
             mode,
             paint_calls: 0,
             painted_pixels: 0,
+            full_resolution_pixels: 0,
             resolved_pixels: 0,
             refined: false,
             settled: false,
@@ -224,6 +225,7 @@ impl Compositor {
                     painter.paint_xrgb(cache, size, Grid::FULL, whole, rect, background);
                     report.paint_calls += 1;
                     report.painted_pixels += rect.area();
+                    report.full_resolution_pixels += rect.area();
                 }
                 let pixels = self.display.pixels_mut();
                 report.resolved_pixels += copy_samples(cache, pixels, size, lattice, rect);
@@ -242,6 +244,7 @@ impl Compositor {
             report.paint_calls += 1;
             if region.treatment == Treatment::Full {
                 report.painted_pixels += rect.area();
+                report.full_resolution_pixels += rect.area();
                 report.refined = true;
                 full.pixels += rect.area();
                 full.boxes += 1;
@@ -291,6 +294,7 @@ impl Compositor {
             }
             report.paint_calls += 1;
             report.painted_pixels += bounds.area();
+            report.full_resolution_pixels += bounds.area();
             // Copied before the next cluster is painted: a painter draws what reaches its
             // clip whole, so the next paint may draw over this cluster's pixels again.
             let inside = |r: &&Region| r.treatment == Treatment::Full && bounds.contains(&r.rect);

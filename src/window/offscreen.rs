@@ -129,6 +129,7 @@ impl Offscreen {
                     app.planned(stage.compositor.last_plan());
                     report.spent.add_tick(&times);
                     report.pixels_painted += tick.painted_pixels;
+                    report.pixels_painted_full += tick.full_resolution_pixels;
                     report.ticks += 1;
                     report.last_tick = Some(Duration::from_secs_f64(clock as f64 / 60.0));
                 } else if frame_due.is_none() && !app.animating() {
@@ -183,6 +184,7 @@ mod tests {
             assert_eq!(report.ticks, 12, "n = {n}");
             let phase = 320 * 240 / u64::from(n * n);
             assert_eq!(report.pixels_painted, 12 * phase, "n = {n}");
+            assert_eq!(report.pixels_painted_full, 0, "n = {n}: nothing is crisp");
         }
     }
 

@@ -354,6 +354,7 @@ impl<A: WindowApp> Runner<A> {
         times.latency = self.inputs.shown(Instant::now());
         self.report.spent.add_tick(&times);
         self.report.pixels_painted += report.painted_pixels;
+        self.report.pixels_painted_full += report.full_resolution_pixels;
         self.app.ticked(&report, &times);
         self.app.planned(r.stage.compositor.last_plan());
         Ok(())
