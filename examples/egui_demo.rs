@@ -2,14 +2,14 @@
 //!
 //! cargo run --release --all-features --example egui_demo -- --grid 2
 //! (without a display: xvfb-run -a cargo run --release --all-features --example egui_demo -- --exit-after-ticks 120,
-//! or headless: cargo run --release --all-features --example render -- --scene egui-demo)
+//! or headless, its Widget Gallery dragged: cargo run --release --all-features --example egui_demo -- --headless --drag --seconds 8)
 
 use std::process::ExitCode;
 
 use clap::Parser;
 use std::time::Instant;
 
-use frameless::window::{TickTimes, WindowApp, WindowOptions, run};
+use frameless::window::{TickTimes, WindowApp, WindowOptions, run, run_offscreen};
 
 #[path = "common/window_exit.rs"]
 mod window_exit;
@@ -55,6 +55,16 @@ struct Cli {
     /// Save the last displayed frame as PNG when the window closes.
     #[arg(long)]
     screenshot: Option<std::path::PathBuf>,
+    /// Run without a window (`window::run_offscreen`): the same egui frames and ticks on a
+    /// 60 Hz clock of its own, until idle, or for --seconds of that clock.
+    #[arg(long, conflicts_with_all = ["tick_rate", "no_decorations"])]
+    headless: bool,
+    /// With --headless: drag the Widget Gallery by its title bar round an ellipse, one
+    /// pointer event a tick (as `window_cost` drags it in a window at 60 events a second),
+    /// from the clock's first second on. Its cost a tick is steady enough to count in
+    /// instructions (valgrind), where a window's CPU moves with the machine.
+    #[arg(long, requires = "headless")]
+    drag: bool,
 }
 
 fn main() -> ExitCode {
@@ -86,8 +96,21 @@ fn main() -> ExitCode {
         ticks: 0,
         settled: 0,
         frames: 0,
+        drag: cli.drag.then_some(0),
     };
-    let result = run(options, &mut demo);
+    let result = if cli.headless {
+        // An hour of the 60 Hz clock at most, or --seconds of it.
+        let ticks = cli
+            .seconds
+            .map_or(216_000, |s| (s.as_secs_f64() * 60.0).ceil() as u64);
+        let options = WindowOptions {
+            exit_after: None,
+            ..options
+        };
+        run_offscreen(&options, &mut demo, ticks)
+    } else {
+        run(options, &mut demo)
+    };
     if let Some(at) = demo.first_press {
         println!(
             "since the first press: {} ticks, {} settled, {} egui frames in {:.3} s",
@@ -111,9 +134,39 @@ struct Demo {
     /// shows (nothing owed: [`TickReport::settled`](frameless::TickReport::settled)).
     settled: u64,
     frames: u64,
+    /// The scripted drag's egui frames so far, if there is one (`--drag`).
+    drag: Option<u32>,
 }
 
 impl WindowApp for Demo {
+    fn raw_input(&mut self, input: &mut egui::RawInput) {
+        let Some(frame) = self.drag.as_mut() else {
+            return;
+        };
+        *frame += 1;
+        // A second to settle, then the pointer presses on the Widget Gallery's title bar
+        // (where egui's demo places it in a 1280x800 window) and drags it round an ellipse
+        // 130 points wide, a turn every two seconds, in whole points as a pointer moves.
+        let Some(k) = frame.checked_sub(60) else {
+            return;
+        };
+        let (x, y) = (880.0, 57.0);
+        let a = k as f32 / 120.0 * std::f32::consts::TAU;
+        let at = egui::pos2(
+            (x + 130.0 * a.sin()).floor(),
+            (y + 130.0 * (1.0 - a.cos()) * 0.6).floor(),
+        );
+        input.events.push(egui::Event::PointerMoved(at));
+        if k == 0 {
+            input.events.push(egui::Event::PointerButton {
+                pos: at,
+                button: egui::PointerButton::Primary,
+                pressed: true,
+                modifiers: egui::Modifiers::NONE,
+            });
+        }
+    }
+
     fn ui(&mut self, ui: &mut egui::Ui) {
         let pressed = ui.input(|i| {
             i.events
@@ -124,6 +177,10 @@ impl WindowApp for Demo {
             self.first_press = Some(Instant::now());
         }
         self.frames += u64::from(self.first_press.is_some());
+        if self.drag.is_some() {
+            // A frame every tick: the scripted pointer moves every tick.
+            ui.ctx().request_repaint();
+        }
         match &mut self.demo {
             Some(demo) => demo.ui(ui),
             None => {

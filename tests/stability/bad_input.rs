@@ -696,6 +696,50 @@ fn the_window_examples_refuse_a_parallel_choice_they_do_not_know_before_opening_
     }
 }
 
+#[test]
+fn egui_demo_drags_headless_and_refuses_what_a_headless_run_cannot_take() {
+    // The scripted drag needs the offscreen clock; a window's pacing and decorations do not
+    // apply to it. Usage errors, one line, before any window is asked for.
+    for (args, message) in [
+        (vec!["--drag"], "--headless"),
+        (
+            vec!["--headless", "--tick-rate", "30"],
+            "cannot be used with",
+        ),
+        (
+            vec!["--headless", "--no-decorations"],
+            "cannot be used with",
+        ),
+    ] {
+        let (code, _, stderr) = run_example("egui_demo", &args);
+        assert_eq!(code, Some(2), "{args:?}: {stderr}");
+        assert!(stderr.contains(message), "{args:?}: {stderr}");
+        assert_eq!(stderr.trim_end().lines().count(), 1, "{args:?}: {stderr:?}");
+    }
+    // Two seconds of the clock: a second still, then the drag, an egui frame and a tick of
+    // the dragged window's region every tick of the second.
+    let (code, stdout, stderr) = run_example(
+        "egui_demo",
+        &["--headless", "--drag", "--seconds", "2", "--grid", "2"],
+    );
+    assert_eq!(code, Some(0), "{stderr}");
+    assert!(stdout.contains("120 egui frames"), "{stdout}");
+    // From the press on, a tick for each pointer event but the last.
+    let ticks: u64 = stdout
+        .lines()
+        .find_map(|l| l.strip_prefix("since the first press: "))
+        .and_then(|l| l.split(" ticks").next()?.parse().ok())
+        .unwrap_or_else(|| panic!("no drag in {stdout}"));
+    assert!((55..=60).contains(&ticks), "{stdout}");
+    let painted = stdout
+        .lines()
+        .find_map(|l| l.strip_prefix("painted per tick: "))
+        .and_then(|l| l.split_whitespace().next()?.parse::<f64>().ok())
+        .unwrap_or_else(|| panic!("no pixels painted in {stdout}"));
+    // The dragged window's region at n = 2, not the display's quarter (256,000).
+    assert!(painted > 20_000.0 && painted < 200_000.0, "{stdout}");
+}
+
 #[cfg(feature = "window")]
 #[test]
 fn window_cost_refuses_bad_rounds_seconds_and_rates_before_opening_a_window() {
