@@ -97,6 +97,7 @@ fn main() -> ExitCode {
         settled: 0,
         frames: 0,
         drag: cli.drag.then_some(0),
+        grab: None,
     };
     let result = if cli.headless {
         // An hour of the 60 Hz clock at most, or --seconds of it.
@@ -136,6 +137,9 @@ struct Demo {
     frames: u64,
     /// The scripted drag's egui frames so far, if there is one (`--drag`).
     drag: Option<u32>,
+    /// Where the drag grabs: the middle of the dragged window's title bar, found where egui
+    /// placed the window once it has settled.
+    grab: Option<egui::Pos2>,
 }
 
 impl WindowApp for Demo {
@@ -144,13 +148,13 @@ impl WindowApp for Demo {
             return;
         };
         *frame += 1;
-        // A second to settle, then the pointer presses on the Widget Gallery's title bar
-        // (where egui's demo places it in a 1280x800 window) and drags it round an ellipse
-        // 130 points wide, a turn every two seconds, in whole points as a pointer moves.
-        let Some(k) = frame.checked_sub(60) else {
+        // A second to settle, then the pointer presses on the dragged window's title bar
+        // and drags it round an ellipse 130 points wide, a turn every two seconds, in whole
+        // points as a pointer moves (as `window_cost` drags it).
+        let (Some(k), Some(grab)) = (frame.checked_sub(60), self.grab) else {
             return;
         };
-        let (x, y) = (880.0, 57.0);
+        let (x, y) = (grab.x, grab.y);
         let a = k as f32 / 120.0 * std::f32::consts::TAU;
         let at = egui::pos2(
             (x + 130.0 * a.sin()).floor(),
@@ -177,9 +181,20 @@ impl WindowApp for Demo {
             self.first_press = Some(Instant::now());
         }
         self.frames += u64::from(self.first_press.is_some());
-        if self.drag.is_some() {
+        if let Some(frame) = self.drag {
             // A frame every tick: the scripted pointer moves every tick.
             ui.ctx().request_repaint();
+            if frame == 59 {
+                // The Widget Gallery's (or the lone window's) title bar, as egui keys a
+                // window's area: by its title as an `Option`.
+                let title = match self.demo {
+                    Some(_) => egui_demo_lib::Demo::name(&egui_demo_lib::WidgetGallery::default()),
+                    None => "Lone",
+                };
+                let id = egui::Id::unique(Some(title));
+                let rect = ui.ctx().memory(|m| m.area_rect(id));
+                self.grab = rect.map(|r| egui::pos2(r.center().x, r.min.y + 12.0));
+            }
         }
         match &mut self.demo {
             Some(demo) => demo.ui(ui),

@@ -56,6 +56,7 @@ impl Compositor {
             let phases = self.paint_and_resolve(painter, shared, &regions, &mut report);
             (full, phases)
         };
+        report.full_resolution_pixels += full.pixels;
         // Only a time budget predicts from costs. A fill follows a reset: its first touches
         // of fresh memory are not the painter's.
         let timed = matches!(self.settings.budget, Some(Budget::Time(_)));
@@ -244,7 +245,6 @@ impl Compositor {
             report.paint_calls += 1;
             if region.treatment == Treatment::Full {
                 report.painted_pixels += rect.area();
-                report.full_resolution_pixels += rect.area();
                 report.refined = true;
                 full.pixels += rect.area();
                 full.boxes += 1;
@@ -294,7 +294,6 @@ impl Compositor {
             }
             report.paint_calls += 1;
             report.painted_pixels += bounds.area();
-            report.full_resolution_pixels += bounds.area();
             // Copied before the next cluster is painted: a painter draws what reaches its
             // clip whole, so the next paint may draw over this cluster's pixels again.
             let inside = |r: &&Region| r.treatment == Treatment::Full && bounds.contains(&r.rect);

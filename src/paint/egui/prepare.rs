@@ -243,14 +243,12 @@ impl Batch {
         // are its edges', which moved by exactly the offset, and which items are polygons
         // stays. Only rows clamped to `i32`, before or after the move, are worked out again.
         let [lo, hi] = self.all_rows;
-        let moved = |v: i32| i32::try_from(i64::from(v) + dy).ok();
-        let unclamped = |v: Option<i32>| v.is_some_and(|v| v > i32::MIN && v < i32::MAX);
-        let items = !self.items.is_empty();
-        if items
-            && [lo, hi]
-                .iter()
-                .all(|&v| unclamped(Some(v)) && unclamped(moved(v)))
-        {
+        let unclamped = |v: i64| v > i64::from(i32::MIN) && v < i64::from(i32::MAX);
+        let rows_move = [lo, hi]
+            .map(i64::from)
+            .iter()
+            .all(|&v| unclamped(v) && unclamped(v + dy));
+        if !self.items.is_empty() && rows_move {
             let dy = dy as i32;
             for r in &mut self.rows {
                 *r = [r[0] + dy, r[1] + dy];
@@ -429,18 +427,14 @@ impl Batch {
         // The keys of the triangles walked anew, all of whose corners must snap (as the old
         // ones' did) for the keys to stay one a triangle.
         let anchor = self.anchor;
+        let vertex_key = |i: u32, c: &Corner| {
+            super::damage::vertex_key(c.at, anchor, c.uv, vs[i as usize].color.to_array())
+        };
         keys.clear();
-        let snapped = |i: u32| corners.get(i as usize).copied().flatten();
-        for t in is[3 * from..3 * to].chunks_exact(3) {
-            let (Some(a), Some(b), Some(c)) = (snapped(t[0]), snapped(t[1]), snapped(t[2])) else {
-                break;
-            };
-            let key = |c: Corner, i: u32| {
-                super::damage::vertex_key(c.at, anchor, c.uv, vs[i as usize].color.to_array())
-            };
-            let k = [key(a, t[0]), key(b, t[1]), key(c, t[2])];
-            keys.push(super::damage::triangle_key(k, [a.at, b.at, c.at]));
-        }
+        keys.extend(
+            (is[3 * from..3 * to].chunks_exact(3))
+                .map_while(|t| triangle_key_of(t, corners, vertex_key)),
+        );
         if parsed.problem.is_some() || keys.len() != to - from {
             walk.recycle(middle.drain(..));
             return false;
@@ -465,7 +459,7 @@ impl Batch {
     /// Works out the damage keys of `mesh`'s triangles whose corners all snap (the others are
     /// not drawn), from the corners in `scratch`.
     fn find_damage_keys(&mut self, mesh: &Mesh, scratch: &mut MeshScratch) {
-        use super::damage::{triangle_key, vertex_key};
+        use super::damage::vertex_key;
         let corners = &scratch.corners;
         let first = corners.first().copied().flatten();
         self.anchor = first.map_or(Fixed { x: 0, y: 0 }, |c| c.at);
@@ -479,17 +473,30 @@ impl Batch {
         );
         self.damage_keys.clear();
         self.cells.forget();
-        for t in mesh.indices.chunks_exact(3) {
-            let corner = |i: u32| corners.get(i as usize).copied().flatten();
-            let (Some(a), Some(b), Some(c)) = (corner(t[0]), corner(t[1]), corner(t[2])) else {
-                continue;
-            };
-            let key = |i: u32| scratch.vertex_keys[i as usize];
-            let keys = [key(t[0]), key(t[1]), key(t[2])];
-            self.damage_keys
-                .push(triangle_key(keys, [a.at, b.at, c.at]));
-        }
+        let vertex_keys = &scratch.vertex_keys;
+        self.damage_keys.extend(
+            (mesh.indices.chunks_exact(3))
+                .filter_map(|t| triangle_key_of(t, corners, |i, _| vertex_keys[i as usize])),
+        );
     }
+}
+
+/// The damage key of triangle `t` (its three indices), from its corners' snapped positions
+/// and `vertex_key` of each corner, or `None` if a corner does not snap (the triangle is not
+/// drawn).
+fn triangle_key_of(
+    t: &[u32],
+    corners: &[Option<Corner>],
+    vertex_key: impl Fn(u32, &Corner) -> u64,
+) -> Option<super::damage::TriangleKey> {
+    let corner = |i: u32| corners.get(i as usize).copied().flatten();
+    let (a, b, c) = (corner(t[0])?, corner(t[1])?, corner(t[2])?);
+    let keys = [
+        vertex_key(t[0], &a),
+        vertex_key(t[1], &b),
+        vertex_key(t[2], &c),
+    ];
+    Some(super::damage::triangle_key(keys, [a.at, b.at, c.at]))
 }
 
 /// What preparing a mesh works with, a thread's own, kept from mesh to mesh.
