@@ -604,6 +604,63 @@ fn frame_damage_is_the_cells_that_changed_once_asked_for() {
 }
 
 #[test]
+fn a_moved_mesh_damages_its_old_and_new_bounds_and_nothing_while_it_stays() {
+    // One mesh of two squares at opposite corners of a box of 3 x 3 cells (60 px): moved by
+    // whole pixels, its damage is every cell of the box where it was and where it is, the
+    // middle cell that neither square touches included, without its keys being looked at;
+    // kept where it is, nothing; changed, at least the cells it changed.
+    let size = Size::new(256, 192).unwrap();
+    let clip = egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(256.0, 192.0));
+    let frame = |dx: f32, colour: Color32| {
+        let mut mesh = quad_mesh(10.0 + dx, 10.0, 30.0 + dx, 30.0, Color32::RED);
+        mesh.append(quad_mesh(140.0 + dx, 130.0, 160.0 + dx, 150.0, colour));
+        vec![primitive(mesh, clip)]
+    };
+    let side = frameless::TILE_SIDE;
+    let cell = |c: u32, row: u32| frameless::PixelRect::from_xywh(c * side, row * side, side, side);
+    let rows = |r: std::ops::Range<u32>, c: std::ops::Range<u32>| -> Vec<frameless::PixelRect> {
+        r.flat_map(|row| c.clone().map(move |col| cell(col, row)))
+            .map(|rect| rect.intersect(&frameless::PixelRect::of_size(size)))
+            .collect()
+    };
+    let mut r = EguiRasterizer::new();
+    r.update_textures(white_texture());
+    let _ = r.frame_damage(size);
+    for _ in 0..3 {
+        r.set_frame(&frame(0.0, Color32::BLUE), 1.0);
+        let _ = r.frame_damage(size);
+    }
+    r.set_frame(&frame(0.0, Color32::BLUE), 1.0);
+    assert_eq!(r.frame_damage(size).to_vec(), vec![]);
+    for dx in [1.0, 2.0, 40.0] {
+        r.set_frame(&frame(dx, Color32::BLUE), 1.0);
+        assert_eq!(r.frame_stats().meshes_moved, 1, "moved by {dx}");
+        let expected = match dx {
+            // From x 9..161 to 10..162 (with a pixel of slack), then 11..163: columns 0 to 2.
+            1.0 | 2.0 => rows(0..3, 0..3),
+            // From 11..163 to 49..201: columns 0 to 3.
+            _ => rows(0..3, 0..4),
+        };
+        assert_eq!(r.frame_damage(size).to_vec(), expected, "moved by {dx}");
+    }
+    r.set_frame(&frame(40.0, Color32::BLUE), 1.0);
+    assert_eq!(r.frame_damage(size).to_vec(), vec![], "kept where it was");
+    r.set_frame(&frame(40.0, Color32::BLUE), 1.0);
+    assert_eq!(r.frame_damage(size).to_vec(), vec![], "kept again");
+    // A square recoloured: its cell changes, and the cells of the box are worked out from the
+    // keys again (a superset of what changed, as damage may be).
+    r.set_frame(&frame(40.0, Color32::GREEN), 1.0);
+    let damage = r.frame_damage(size).to_vec();
+    assert!(damage.contains(&cell(3, 2)), "{damage:?}");
+    r.set_frame(&frame(40.0, Color32::GREEN), 1.0);
+    assert_eq!(
+        r.frame_damage(size).to_vec(),
+        vec![],
+        "kept after the change"
+    );
+}
+
+#[test]
 fn egui_damage_cells_are_the_compositors_tiles_at_every_grid() {
     // A changed cell damages exactly its own tile: the tick paints the cells the square left
     // and entered, and not a pixel more (with 64 px cells and 66 px tiles at n = 3, each

@@ -298,8 +298,8 @@ fn egui_s_dragged_window_comes_moved_and_shows_what_preparing_it_anew_shows() {
         frameless::testing::scenes::tick(&mut a, &mut reusing);
         frameless::testing::scenes::tick(&mut b, &mut fresh);
         assert!(a.display() == b.display(), "tick {tick}");
-        // The moved meshes' damage, from their kept keys moved, is what hashing the moved
-        // meshes anew finds.
+        // The moved meshes' damage, their old and new bounds, is what hashing the moved
+        // meshes anew finds: the gallery's triangles touch every cell of its bounds.
         if tick > 0 {
             use frameless::testing::scenes::Scene as _;
             let step = (f64::from(tick - 1), f64::from(tick));

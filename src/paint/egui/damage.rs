@@ -7,8 +7,8 @@
 //! pixels, whatever changed elsewhere. A triangle is hashed as preparing sees it (snapped
 //! positions, texture coordinates, colours), once, when its mesh is prepared: a mesh kept from
 //! the last frame adds what its keys gave each cell last frame (a step a cell, not a step a
-//! triangle), and a moved one's damage comes from its move (its old and new bounds), its keys
-//! moved with it and their cells worked out again, without its vertices being hashed again.
+//! triangle), and a moved one's damage comes from its move: every cell of its old bounds and
+//! of its new ones changes, without its vertices or its keys being looked at again.
 
 use epaint::TextureId;
 
@@ -40,16 +40,58 @@ pub(crate) struct CellHashes {
 /// a cell's hash folding the keys that touch it in drawing order. Worked out for one `base`
 /// (the batch's texture and version, clip and anchor) and kept while it stays and the keys
 /// do, so that a frame costs a kept mesh a step a cell, not a step a triangle and cell.
-#[derive(Clone, Debug, Default)]
+///
+/// A batch that came moved adds instead to every cell its keys' bounds reach a hash that is
+/// new in every frame: each of those cells changes, and each cell its bounds reached in the
+/// last frame changes too (what the batch added there is gone), so the damage is the old
+/// bounds and the new ones, a step a cell. (Working the cells out from the moved keys would
+/// change the same cells but those of the bounds that no key touches: a key's hash is
+/// relative to the batch's anchor, which moved.) Those cells are kept, as worked-out ones
+/// are, while the batch stays where it is; when its keys, texture or clip change, its
+/// cells are worked out from its keys, and its bounds change once more.
+#[derive(Clone, Debug)]
 pub(super) struct BatchCells {
     base: Option<u64>,
     cells: Vec<(u32, u32, u64)>,
+    /// The batch moved since its cells were worked out: this frame's damage is its bounds.
+    moved: bool,
+    /// The union of the keys' bounds, as [`TriangleKey::bounds`] (empty when min > max).
+    bounds: [f32; 4],
 }
+
+impl Default for BatchCells {
+    fn default() -> BatchCells {
+        BatchCells {
+            base: None,
+            cells: Vec::new(),
+            moved: false,
+            bounds: NO_BOUNDS,
+        }
+    }
+}
+
+/// The union of no keys' bounds.
+const NO_BOUNDS: [f32; 4] = [
+    f32::INFINITY,
+    f32::INFINITY,
+    f32::NEG_INFINITY,
+    f32::NEG_INFINITY,
+];
 
 impl BatchCells {
     /// The keys changed: the cells are worked out again.
     pub(super) fn forget(&mut self) {
         self.base = None;
+        self.moved = false;
+    }
+
+    /// The batch moved by whole pixels `(dx, dy)`, its keys with it: this frame's damage is
+    /// its bounds, where it was and where it is.
+    pub(super) fn moved(&mut self, dx: f32, dy: f32) {
+        self.base = None;
+        self.moved = true;
+        let [x0, y0, x1, y1] = self.bounds;
+        self.bounds = [x0 + dx, y0 + dy, x1 + dx, y1 + dy];
     }
 }
 
@@ -117,9 +159,31 @@ fn cell_of(v: f32) -> u32 {
     ((v.max(0.0) / CELL as f32) as u32).min(MAX_CELLS - 1)
 }
 
-/// Works out what `batch`'s keys add to the cells they touch (for `base`), in `scratch`.
+/// The cells that bounds `[x0, y0, x1, y1]` (as [`TriangleKey::bounds`]) touch within
+/// `clip` (as [`clamp`] makes it), as inclusive ranges of columns and rows; `None` for none.
+fn cells_touched(
+    [x0, y0, x1, y1]: [f32; 4],
+    clip: [f32; 4],
+) -> Option<(std::ops::RangeInclusive<u32>, std::ops::RangeInclusive<u32>)> {
+    // One pixel of slack: a pixel counts as touched when its centre may be covered.
+    let (x0, y0) = (x0.max(clip[0]) - 1.0, y0.max(clip[1]) - 1.0);
+    let (x1, y1) = (x1.min(clip[2]) + 1.0, y1.min(clip[3]) + 1.0);
+    // (Not `!(x0 < x1)`: NaN cannot come from keys, whose bounds are snapped positions.)
+    if x0 >= x1 || y0 >= y1 || x1 < 0.0 || y1 < 0.0 {
+        return None;
+    }
+    Some((cell_of(x0)..=cell_of(x1), cell_of(y0)..=cell_of(y1)))
+}
+
+/// The batch's clip as cell arithmetic takes it.
+fn clip_of(batch: &super::prepare::Batch) -> [f32; 4] {
+    [batch.clip.x0, batch.clip.y0, batch.clip.x1, batch.clip.y1].map(clamp)
+}
+
+/// Works out what `batch`'s keys add to the cells they touch (for `base`), in `scratch`,
+/// and the union of their bounds.
 fn batch_cells(batch: &mut super::prepare::Batch, base: u64, scratch: &mut Vec<(u64, bool)>) {
-    let clip = [batch.clip.x0, batch.clip.y0, batch.clip.x1, batch.clip.y1].map(clamp);
+    let clip = clip_of(batch);
     // Every key's bounds are clipped: the clip bounds the cells (one pixel of slack).
     let (c0, r0) = (cell_of(clip[0] - 1.0), cell_of(clip[1] - 1.0));
     let (c1, r1) = (cell_of(clip[2] + 1.0) + 1, cell_of(clip[3] + 1.0) + 1);
@@ -127,18 +191,22 @@ fn batch_cells(batch: &mut super::prepare::Batch, base: u64, scratch: &mut Vec<(
     let width = c1.saturating_sub(c0) as usize;
     scratch.clear();
     scratch.resize(width * r1.saturating_sub(r0) as usize, (0, false));
+    let mut all = NO_BOUNDS;
     for key in &batch.damage_keys {
+        let b = key.bounds;
+        all = [
+            all[0].min(b[0]),
+            all[1].min(b[1]),
+            all[2].max(b[2]),
+            all[3].max(b[3]),
+        ];
         let h = mix(base, key.hash);
-        let [x0, y0, x1, y1] = key.bounds;
-        // One pixel of slack: a pixel counts as touched when its centre may be covered.
-        let (x0, y0) = (x0.max(clip[0]) - 1.0, y0.max(clip[1]) - 1.0);
-        let (x1, y1) = (x1.min(clip[2]) + 1.0, y1.min(clip[3]) + 1.0);
-        if x0 >= x1 || y0 >= y1 || x1 < 0.0 || y1 < 0.0 || width == 0 {
+        let Some((columns, rows)) = cells_touched(b, clip).filter(|_| width > 0) else {
             continue;
-        }
-        for row in cell_of(y0)..=cell_of(y1) {
+        };
+        for row in rows {
             let at = (row - r0) as usize * width;
-            for column in cell_of(x0)..=cell_of(x1) {
+            for column in columns.clone() {
                 let (e, touched) = &mut scratch[at + (column - c0) as usize];
                 *e = mix(*e, h);
                 *touched = true;
@@ -154,6 +222,24 @@ fn batch_cells(batch: &mut super::prepare::Batch, base: u64, scratch: &mut Vec<(
         }
     }
     batch.cells.base = Some(base);
+    batch.cells.bounds = all;
+}
+
+/// A moved batch's cells: every cell its keys' bounds touch gets a hash of `base` and
+/// `frame`, new in this frame. They are kept while the batch is kept where it is with the
+/// same `base`, as worked-out cells are: its pixels stay, and so do the cells' hashes.
+fn moved_cells(batch: &mut super::prepare::Batch, base: u64, frame: u64) {
+    let h = mix(base, frame);
+    let touched = cells_touched(batch.cells.bounds, clip_of(batch));
+    let cells = &mut batch.cells.cells;
+    cells.clear();
+    if let Some((columns, rows)) = touched {
+        for row in rows {
+            cells.extend(columns.clone().map(|column| (column, row, h)));
+        }
+    }
+    batch.cells.moved = false;
+    batch.cells.base = Some(base);
 }
 
 impl CellHashes {
@@ -161,11 +247,14 @@ impl CellHashes {
     /// of each texture's contents, in the allocation of the hashes they were. A batch's
     /// triangles come from its keys (see [`TriangleKey`]), with its texture, clip and anchor;
     /// each cell folds, batch by batch in drawing order, what the batch's keys add to it
-    /// ([`BatchCells`], kept with a batch whose keys, texture, clip and anchor stay).
+    /// ([`BatchCells`], kept with a batch whose keys, texture, clip and anchor stay; a batch
+    /// that came moved adds `frame`, which must differ from the last frame's, to every cell
+    /// of its bounds).
     pub(super) fn hash_batches(
         &mut self,
         batches: &mut [super::prepare::Batch],
         version: impl Fn(TextureId) -> u64,
+        frame: u64,
     ) {
         let (mut columns, mut rows) = (0, 0);
         for b in batches.iter() {
@@ -181,7 +270,9 @@ impl CellHashes {
                 base = mix(base, v as u64);
             }
             base = mix(mix(base, batch.anchor.x as u64), batch.anchor.y as u64);
-            if batch.cells.base != Some(base) {
+            if batch.cells.moved {
+                moved_cells(batch, base, frame);
+            } else if batch.cells.base != Some(base) {
                 batch_cells(batch, base, &mut self.scratch);
             }
             for &(column, row, h) in &batch.cells.cells {

@@ -95,6 +95,9 @@ pub struct EguiRasterizer {
     /// The damage cells of the frame given to `set_frame`, and of the one before.
     cells: Option<CellHashes>,
     previous_cells: Option<CellHashes>,
+    /// Frames whose cells were worked out: what a moved batch adds to its cells, new in
+    /// every frame.
+    frames_hashed: u64,
     /// `frame_damage` has been called: `set_frame` works out the cells.
     damage_wanted: bool,
     /// What a frame works with, kept from frame to frame so that a warm frame allocates
@@ -336,11 +339,14 @@ impl EguiRasterizer {
         if self.damage_wanted {
             std::mem::swap(&mut self.cells, &mut self.previous_cells);
             let versions = &self.versions;
+            self.frames_hashed += 1;
             self.cells
                 .get_or_insert_with(CellHashes::default)
-                .hash_batches(&mut self.batches, |id| {
-                    versions.get(&id).copied().unwrap_or(0)
-                });
+                .hash_batches(
+                    &mut self.batches,
+                    |id| versions.get(&id).copied().unwrap_or(0),
+                    self.frames_hashed,
+                );
         } else {
             self.previous_cells = self.cells.take();
         }

@@ -233,8 +233,8 @@ impl Batch {
             item.translate(dx, dy);
         }
         self.anchor = self.anchor.translated(dx, dy);
-        self.cells.forget();
         let (fx, fy) = (dx as f32, dy as f32);
+        self.cells.moved(fx, fy);
         for key in &mut self.damage_keys {
             let [x0, y0, x1, y1] = key.bounds;
             key.bounds = [x0 + fx, y0 + fy, x1 + fx, y1 + fy];
