@@ -3,6 +3,10 @@
 //! cargo run --release --all-features --example egui_demo -- --grid 2
 //! (without a display: xvfb-run -a cargo run --release --all-features --example egui_demo -- --exit-after-ticks 120,
 //! or headless, its Widget Gallery dragged: cargo run --release --all-features --example egui_demo -- --headless --drag --seconds 8)
+//!
+//! `--alternate-with 2` (with `--grid 1`) switches between the two grids every second from
+//! the first press on and prints each grid's CPU over the same drag: what `window_cost`
+//! compares where separate runs move with the machine by more than the difference.
 
 use std::process::ExitCode;
 
@@ -65,6 +69,14 @@ struct Cli {
     /// instructions (valgrind), where a window's CPU moves with the machine.
     #[arg(long, requires = "headless")]
     drag: bool,
+    /// From the first pointer press on, switch between --grid and this grid every second,
+    /// and print each grid's CPU (the process's, as a share of one core) over the seconds
+    /// it ran, without the first 0.4 s after each switch (the new grid's first pass over
+    /// the display), until the pointer is released: two grids measured over the same drag,
+    /// each second beside the other. Fixed grids only.
+    /// (In a window only: offscreen, time is the 60 Hz clock's, not the CPU's.)
+    #[arg(long, value_parser = cli::parse_grid_arg, conflicts_with = "headless")]
+    alternate_with: Option<cli::GridArg>,
 }
 
 fn main() -> ExitCode {
@@ -74,6 +86,19 @@ fn main() -> ExitCode {
     };
     let grid = cli.grid.grid();
     let auto_grid = cli.grid == cli::GridArg::Auto;
+    let alternation = match cli.alternate_with {
+        None => None,
+        Some(cli::GridArg::Fixed(other)) if !auto_grid && other != grid => {
+            Some(Alternation::new([grid, other]))
+        }
+        Some(_) => {
+            eprintln!(
+                "egui_demo: --alternate-with needs a fixed --grid and another fixed grid to \
+                 switch to (see --help)"
+            );
+            return ExitCode::from(2);
+        }
+    };
     let options = WindowOptions {
         title: match auto_grid {
             true => "frameless: egui demo, automatic grid".to_string(),
@@ -98,6 +123,7 @@ fn main() -> ExitCode {
         frames: 0,
         drag: cli.drag.then_some(0),
         grab: None,
+        alternation,
     };
     let result = if cli.headless {
         // An hour of the 60 Hz clock at most, or --seconds of it.
@@ -112,6 +138,9 @@ fn main() -> ExitCode {
     } else {
         run(options, &mut demo)
     };
+    if let Some(alternation) = &demo.alternation {
+        println!("{}", alternation.summary());
+    }
     if let Some(at) = demo.first_press {
         println!(
             "since the first press: {} ticks, {} settled, {} egui frames in {:.3} s",
@@ -140,6 +169,115 @@ struct Demo {
     /// Where the drag grabs: the middle of the dragged window's title bar, found where egui
     /// placed the window once it has settled.
     grab: Option<egui::Pos2>,
+    /// Two grids taking turns from the first press on (`--alternate-with`).
+    alternation: Option<Alternation>,
+}
+
+/// Two grids taking turns a second at a time from the first press, each second's CPU
+/// counted for its grid once the new grid has had [`Alternation::SETTLE`] to pass over the
+/// display: the two are measured over the same drag, a second apart, so that what the
+/// machine does over a minute weighs on both alike.
+struct Alternation {
+    grids: [frameless::Grid; 2],
+    /// The second since the first press that the last tick fell in.
+    second: Option<u64>,
+    /// Since when the current second is measured: the process's CPU and the wall clock.
+    measuring: Option<(cpu_time::ProcessTime, Instant)>,
+    /// Each measured second: which grid, CPU, wall time.
+    seconds: Vec<(usize, std::time::Duration, std::time::Duration)>,
+    /// The pointer was released: nothing more is measured.
+    released: bool,
+}
+
+impl Alternation {
+    /// How long a grid runs before the other takes over.
+    const TURN: std::time::Duration = std::time::Duration::from_secs(1);
+    /// How long after a switch the CPU is not counted: the new grid fills every block
+    /// (n = 4 converges after 16 ticks, 0.27 s at 60 Hz).
+    const SETTLE: std::time::Duration = std::time::Duration::from_millis(400);
+
+    fn new(grids: [frameless::Grid; 2]) -> Alternation {
+        Alternation {
+            grids,
+            second: None,
+            measuring: None,
+            seconds: Vec::new(),
+            released: false,
+        }
+    }
+
+    /// The grid for a tick at `since` the first press, counting the second that ended.
+    fn grid_at(&mut self, since: std::time::Duration) -> frameless::Grid {
+        let second = since.as_nanos() / Self::TURN.as_nanos();
+        let second = u64::try_from(second).unwrap_or(u64::MAX);
+        if self.second != Some(second) {
+            // A new turn: the one before it, measured from its settling on, is counted.
+            if let (Some(before), Some((cpu, wall))) = (self.second, self.measuring.take()) {
+                self.seconds
+                    .push(((before % 2) as usize, cpu.elapsed(), wall.elapsed()));
+            }
+            self.second = Some(second);
+        }
+        let into = since.as_nanos() % Self::TURN.as_nanos();
+        if into >= Self::SETTLE.as_nanos() && self.measuring.is_none() && !self.released {
+            self.measuring = cpu_time::ProcessTime::try_now()
+                .ok()
+                .map(|cpu| (cpu, Instant::now()));
+        }
+        self.grids[(second % 2) as usize]
+    }
+
+    /// The pointer was released: the turn under way is not counted.
+    fn release(&mut self) {
+        self.released = true;
+        self.measuring = None;
+    }
+
+    /// "alternating every second: n = A CPU a% over s s in k turns, n = B ...; n = B / n = A
+    /// r, by pairs of turns r1 r2 ... (median m)".
+    fn summary(&self) -> String {
+        let share = |grid: usize| {
+            let (cpu, wall, turns) = self
+                .seconds
+                .iter()
+                .filter(|t| t.0 == grid)
+                .fold((0.0, 0.0, 0), |(c, w, k), t| {
+                    (c + t.1.as_secs_f64(), w + t.2.as_secs_f64(), k + 1)
+                });
+            (cpu / wall.max(1e-9), wall, turns)
+        };
+        let [(a, wall_a, turns_a), (b, wall_b, turns_b)] = [share(0), share(1)];
+        if turns_a == 0 || turns_b == 0 {
+            return "alternating every second: no turn of each grid was measured (the drag \
+                    was shorter than two seconds)"
+                .to_string();
+        }
+        // Each turn of the second grid against the turn of the first just before it.
+        let pairs: Vec<f64> = (self.seconds.windows(2))
+            .filter(|w| w[0].0 == 0 && w[1].0 == 1)
+            .map(|w| {
+                let rate = |t: &(usize, std::time::Duration, std::time::Duration)| {
+                    t.1.as_secs_f64() / t.2.as_secs_f64().max(1e-9)
+                };
+                rate(&w[1]) / rate(&w[0]).max(1e-9)
+            })
+            .collect();
+        let shown: Vec<String> = pairs.iter().map(|r| format!("{r:.3}")).collect();
+        let median = match pairs.is_empty() {
+            true => "-".to_string(),
+            false => format!("{:.3}", cli::median(&pairs)),
+        };
+        let [na, nb] = self.grids.map(|g| g.n());
+        format!(
+            "alternating every second: n = {na} CPU {:.1}% over {wall_a:.2} s in {turns_a} \
+             turns, n = {nb} CPU {:.1}% over {wall_b:.2} s in {turns_b} turns; \
+             n = {nb} / n = {na} {:.3}, by pairs of turns {} (median {median})",
+            a * 100.0,
+            b * 100.0,
+            b / a.max(1e-9),
+            shown.join(" ")
+        )
+    }
 }
 
 impl WindowApp for Demo {
@@ -180,6 +318,17 @@ impl WindowApp for Demo {
         if pressed && self.first_press.is_none() {
             self.first_press = Some(Instant::now());
         }
+        let released = ui.input(|i| {
+            i.events
+                .iter()
+                .any(|e| matches!(e, egui::Event::PointerButton { pressed: false, .. }))
+        });
+        if let (true, Some(alternation)) = (
+            released && self.first_press.is_some(),
+            &mut self.alternation,
+        ) {
+            alternation.release();
+        }
         self.frames += u64::from(self.first_press.is_some());
         if let Some(frame) = self.drag {
             // A frame every tick: the scripted pointer moves every tick.
@@ -206,6 +355,13 @@ impl WindowApp for Demo {
                         let _ = ui.button("Press");
                     });
             }
+        }
+    }
+
+    fn settings(&mut self, current: frameless::Settings) -> frameless::Settings {
+        match (&mut self.alternation, self.first_press) {
+            (Some(alternation), Some(at)) => current.with_grid(alternation.grid_at(at.elapsed())),
+            _ => current,
         }
     }
 

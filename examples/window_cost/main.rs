@@ -6,7 +6,11 @@
 //! (`--parallel=always`) against the default that keeps short redraws on the window's
 //! thread. One run per row, all in one sitting; `--rounds N` runs every row N times, a round
 //! of all rows after another, and gives each ratio round by round with its median (the
-//! upper one of an even count, as the benchmarks take it). "ticks settled" is the share of
+//! upper one of an even count, as the benchmarks take it). Two rows run n = 1 and 2, then 2
+//! and 4, in one window taking turns a second at a time over a drag twice as long
+//! (`egui_demo --alternate-with`): each second of one grid is measured beside a second of
+//! the other, so the ratio does not move with what the machine does over a minute; it is
+//! given over all turns and as the median of pairs of turns. "ticks settled" is the share of
 //! the drag's ticks after which the window showed exactly what full redraw shows. A second
 //! table gives
 //! each frameless row's time per tick by stage, as the app's `RunReport::spent` counts it,
@@ -102,6 +106,9 @@ struct Row {
     /// Pixels the app painted a tick (phase pixels in phases, display pixels at full
     /// resolution; frameless apps only, over the whole run).
     pixels: Option<f64>,
+    /// Two grids in turns (`--alternate-with`): the second's CPU over the first's, over all
+    /// their turns, and the median over pairs of turns a second apart.
+    turns: Option<(f64, f64)>,
 }
 
 fn main() -> ExitCode {
@@ -169,8 +176,9 @@ fn one_round(
         // The fixed grids, then the automatic grid with half the tick interval, then
         // with a budget below what full redraw takes here; then n = 1 and 2 with every
         // redraw on rayon's pool, against the default that keeps short ones on the
-        // window's thread.
-        for grid in [
+        // window's thread; then two grids in one window, taking turns a second at a time
+        // over a drag twice as long: each second of one beside a second of the other.
+        let single = [
             "1",
             "2",
             "4",
@@ -178,9 +186,18 @@ fn one_round(
             "auto --budget-ms=1",
             "1 --parallel=always",
             "2 --parallel=always",
-        ] {
-            let args = app_args(grid, &cli.app_args);
-            let run = format!("egui demo, drag, frameless --grid {grid}");
+        ]
+        .map(|grid| (grid.to_string(), format!("--grid {grid}"), length));
+        let turns = [("1", "2"), ("2", "4")].map(|(grid, other)| {
+            (
+                format!("{grid} --alternate-with={other}"),
+                format!("--grid {grid} and {other} in turns"),
+                length * 2,
+            )
+        });
+        for (grid, name, length) in single.into_iter().chain(turns) {
+            let args = app_args(&grid, &cli.app_args);
+            let run = format!("egui demo, drag, frameless {name}");
             rows.push(drag(
                 x11,
                 x_pid,
@@ -345,10 +362,31 @@ fn drag(
             .map(|(t, e)| e / t.max(1.0)),
         frames: number("egui").map(|f| f / seconds),
         latency: latency(&out),
-        outside: Some(outside_latency(x11, name, args)),
+        // (Not for grids in turns: which grid a move meets depends on the second it falls in.)
+        outside: (!args.iter().any(|a| a.starts_with("--alternate-with")))
+            .then(|| outside_latency(x11, name, args)),
         spent: spent(&out),
         pixels: pixels(&out),
+        turns: turns(&out),
     })
+}
+
+/// From an app that ran two grids in turns, "... n = B / n = A r, by pairs of turns ...
+/// (median m)": `(r, m)`.
+fn turns(out: &str) -> Option<(f64, f64)> {
+    let line = out
+        .lines()
+        .find_map(|l| l.strip_prefix("alternating every second: "))?;
+    let (_, ratio) = line.split_once("; ")?;
+    let overall = ratio
+        .split_once(", by pairs")?
+        .0
+        .rsplit(' ')
+        .next()?
+        .parse()
+        .ok()?;
+    let median = line.rsplit_once("(median ")?.1.trim_end_matches(')');
+    Some((overall, median.parse().ok()?))
 }
 
 /// Input latency seen from outside ([`X11::move_latency`]), in a start of the app of its own
@@ -417,6 +455,7 @@ fn animate(
         outside: None,
         spent: spent(&out),
         pixels: pixels(&out),
+        turns: None,
     })
 }
 
@@ -588,6 +627,21 @@ fn print_tables(rounds: &[Vec<Row>]) {
         false,
     );
     ratio(drag("4"), drag("2"), "drag, n = 4 / n = 2", false);
+    for (grid, other) in [("1", "2"), ("2", "4")] {
+        let run = format!("egui demo, drag, frameless --grid {grid} and {other} in turns");
+        let turns = |rows: &[Row]| rows[find(rows, &run)?].turns;
+        line(
+            &format!("drag, n = {other} / n = {grid}, in turns in one window, over all turns"),
+            &|rows: &[Row]| turns(rows).map(|t| t.0),
+        );
+        line(
+            &format!(
+                "drag, n = {other} / n = {grid}, in turns in one window, median of pairs of \
+                 turns a second apart"
+            ),
+            &|rows: &[Row]| turns(rows).map(|t| t.1),
+        );
+    }
     ratio(
         drag("2"),
         peer(),
