@@ -1,5 +1,6 @@
 //! Paced ticks in a real window (under Xvfb in CI): the runner ticks at most once per tick
-//! interval while there is work, not at all while idle, and shows input within two intervals.
+//! interval while there is work, not at all while idle, and shows input within two intervals;
+//! two grids in turns count each one's seconds of a drag.
 //! Counted, not timed: each check has an upper or lower bound with room for a loaded machine.
 #![cfg(all(feature = "window", feature = "tiny-skia"))]
 
@@ -141,4 +142,62 @@ fn a_drag_is_shown_within_two_tick_intervals() {
         p99 < 2.0 * interval,
         "latency p99 {p99} ms is not below two tick intervals ({interval} ms): {stdout}"
     );
+}
+
+#[test]
+fn two_grids_in_turns_each_count_the_seconds_they_ran_of_a_drag() {
+    if !support::has_display() {
+        return;
+    }
+    let _one = ONE_WINDOW.lock().unwrap_or_else(|e| e.into_inner());
+    let x11 = x11_drive::X11::connect().unwrap();
+    let (app, window) = x11
+        .start(
+            &support::example("egui_demo"),
+            &[
+                "--app",
+                "lone",
+                "--grid",
+                "1",
+                "--alternate-with",
+                "2",
+                "--seconds",
+                "7",
+            ],
+            &[],
+        )
+        .unwrap();
+    std::thread::sleep(Duration::from_millis(1000));
+    let (ox, oy) = x11.origin(window).unwrap();
+    // 4.6 s of drag: turns of n = 1, 2, 1, 2 end before the release, the fifth does not.
+    x11.drag_circle((ox + 150, oy + 57), 60.0, Duration::from_millis(4600), 60.0)
+        .unwrap();
+    let out = app.wait_with_output().unwrap();
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let line = stdout
+        .lines()
+        .find_map(|l| l.strip_prefix("alternating every second: "))
+        .unwrap_or_else(|| panic!("no turns in {stdout}"));
+    println!("{line}");
+    let (first, second) = line.split_once(", n = 2 ").unwrap();
+    for part in [first, second] {
+        // Two turns each, measured from 0.4 s into the turn to its end: 0.6 s a turn (a
+        // tick's lateness either side).
+        assert!(part.contains("in 2 turns"), "{line}");
+        let wall = number_before(part, "s");
+        assert!((1.0..=1.4).contains(&wall), "{wall} s measured: {line}");
+        let cpu: f64 = part
+            .split("CPU ")
+            .nth(1)
+            .and_then(|r| r.split('%').next()?.parse().ok())
+            .unwrap_or_else(|| panic!("no CPU in {line}"));
+        assert!(cpu > 0.0 && cpu < 200.0, "{line}");
+    }
+    let pairs = line.split("by pairs of turns ").nth(1).unwrap();
+    assert_eq!(pairs.split_whitespace().count(), 4, "two pairs: {line}");
 }

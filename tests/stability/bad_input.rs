@@ -710,6 +710,21 @@ fn egui_demo_drags_headless_and_refuses_what_a_headless_run_cannot_take() {
             vec!["--headless", "--no-decorations"],
             "cannot be used with",
         ),
+        // Grids in turns: timed by the wall clock, between two fixed grids.
+        (
+            vec!["--headless", "--alternate-with", "2"],
+            "cannot be used with",
+        ),
+        (
+            vec!["--grid", "auto", "--alternate-with", "2"],
+            "needs a fixed --grid",
+        ),
+        (
+            vec!["--grid", "2", "--alternate-with", "2"],
+            "another fixed grid",
+        ),
+        (vec!["--alternate-with", "auto"], "needs a fixed --grid"),
+        (vec!["--alternate-with", "9"], "9"),
     ] {
         let (code, _, stderr) = run_example("egui_demo", &args);
         assert_eq!(code, Some(2), "{args:?}: {stderr}");
