@@ -72,8 +72,8 @@ struct Cli {
     /// From the first pointer press on, switch between --grid and this grid every second,
     /// and print each grid's CPU (the process's, as a share of one core) over the seconds
     /// it ran, without the first 0.4 s after each switch (the new grid's first pass over
-    /// the display), until the pointer is released: two grids measured over the same drag,
-    /// each second beside the other. Fixed grids only.
+    /// the display) and without the drag's first second, until the pointer is released: two
+    /// grids measured over the same drag, each second beside the other. Fixed grids only.
     /// (In a window only: offscreen, time is the 60 Hz clock's, not the CPU's.)
     #[arg(long, value_parser = cli::parse_grid_arg, conflicts_with = "headless")]
     alternate_with: Option<cli::GridArg>,
@@ -212,7 +212,9 @@ impl Alternation {
         let second = u64::try_from(second).unwrap_or(u64::MAX);
         if self.second != Some(second) {
             // A new turn: the one before it, measured from its settling on, is counted.
-            if let (Some(before), Some((cpu, wall))) = (self.second, self.measuring.take()) {
+            // (Not the drag's first second: how a drag starts is not how it goes on.)
+            let measured = self.measuring.take();
+            if let (Some(before @ 1..), Some((cpu, wall))) = (self.second, measured) {
                 self.seconds
                     .push(((before % 2) as usize, cpu.elapsed(), wall.elapsed()));
             }
@@ -234,7 +236,7 @@ impl Alternation {
     }
 
     /// "alternating every second: n = A CPU a% over s s in k turns, n = B ...; n = B / n = A
-    /// r, by pairs of turns r1 r2 ... (median m)".
+    /// r, by turns r1 r2 ... (median m)": each `ri` a turn of B against A's turns beside it.
     fn summary(&self) -> String {
         let share = |grid: usize| {
             let (cpu, wall, turns) = self
@@ -252,14 +254,23 @@ impl Alternation {
                     was shorter than two seconds)"
                 .to_string();
         }
-        // Each turn of the second grid against the turn of the first just before it.
-        let pairs: Vec<f64> = (self.seconds.windows(2))
-            .filter(|w| w[0].0 == 0 && w[1].0 == 1)
-            .map(|w| {
-                let rate = |t: &(usize, std::time::Duration, std::time::Duration)| {
-                    t.1.as_secs_f64() / t.2.as_secs_f64().max(1e-9)
-                };
-                rate(&w[1]) / rate(&w[0]).max(1e-9)
+        // Each turn of the second grid against the mean of the first grid's turns either
+        // side of it (the one there is at an end): a machine that speeds up or slows down
+        // steadily weighs on both alike.
+        let rate = |t: &(usize, std::time::Duration, std::time::Duration)| {
+            t.1.as_secs_f64() / t.2.as_secs_f64().max(1e-9)
+        };
+        let turns = &self.seconds;
+        let pairs: Vec<f64> = (0..turns.len())
+            .filter(|&k| turns[k].0 == 1)
+            .filter_map(|k| {
+                let beside: Vec<f64> = [k.checked_sub(1), Some(k + 1)]
+                    .into_iter()
+                    .flatten()
+                    .filter_map(|j| turns.get(j).filter(|t| t.0 == 0).map(rate))
+                    .collect();
+                let mean = beside.iter().sum::<f64>() / beside.len() as f64;
+                (!beside.is_empty()).then(|| rate(&turns[k]) / mean.max(1e-9))
             })
             .collect();
         let shown: Vec<String> = pairs.iter().map(|r| format!("{r:.3}")).collect();
@@ -271,7 +282,7 @@ impl Alternation {
         format!(
             "alternating every second: n = {na} CPU {:.1}% over {wall_a:.2} s in {turns_a} \
              turns, n = {nb} CPU {:.1}% over {wall_b:.2} s in {turns_b} turns; \
-             n = {nb} / n = {na} {:.3}, by pairs of turns {} (median {median})",
+             n = {nb} / n = {na} {:.3}, by turns {} (median {median})",
             a * 100.0,
             b * 100.0,
             b / a.max(1e-9),

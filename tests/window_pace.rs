@@ -162,15 +162,16 @@ fn two_grids_in_turns_each_count_the_seconds_they_ran_of_a_drag() {
                 "--alternate-with",
                 "2",
                 "--seconds",
-                "7",
+                "8",
             ],
             &[],
         )
         .unwrap();
     std::thread::sleep(Duration::from_millis(1000));
     let (ox, oy) = x11.origin(window).unwrap();
-    // 4.6 s of drag: turns of n = 1, 2, 1, 2 end before the release, the fifth does not.
-    x11.drag_circle((ox + 150, oy + 57), 60.0, Duration::from_millis(4600), 60.0)
+    // 5.6 s of drag: the first second is not counted, then turns of n = 2, 1, 2, 1 end
+    // before the release, and the sixth does not.
+    x11.drag_circle((ox + 150, oy + 57), 60.0, Duration::from_millis(5600), 60.0)
         .unwrap();
     let out = app.wait_with_output().unwrap();
     let stdout = String::from_utf8_lossy(&out.stdout);
@@ -198,6 +199,7 @@ fn two_grids_in_turns_each_count_the_seconds_they_ran_of_a_drag() {
             .unwrap_or_else(|| panic!("no CPU in {line}"));
         assert!(cpu > 0.0 && cpu < 200.0, "{line}");
     }
-    let pairs = line.split("by pairs of turns ").nth(1).unwrap();
-    assert_eq!(pairs.split_whitespace().count(), 4, "two pairs: {line}");
+    // Each turn of n = 2 against the turns of n = 1 either side: two values and the median.
+    let turns = line.split("by turns ").nth(1).unwrap();
+    assert_eq!(turns.split_whitespace().count(), 4, "two turns: {line}");
 }

@@ -10,7 +10,8 @@
 //! and 4, in one window taking turns a second at a time over a drag twice as long
 //! (`egui_demo --alternate-with`): each second of one grid is measured beside a second of
 //! the other, so the ratio does not move with what the machine does over a minute; it is
-//! given over all turns and as the median of pairs of turns. "ticks settled" is the share of
+//! given over all turns and as the median over the second grid's turns, each against the
+//! first grid's turns either side of it. "ticks settled" is the share of
 //! the drag's ticks after which the window showed exactly what full redraw shows. A second
 //! table gives
 //! each frameless row's time per tick by stage, as the app's `RunReport::spent` counts it,
@@ -107,7 +108,8 @@ struct Row {
     /// resolution; frameless apps only, over the whole run).
     pixels: Option<f64>,
     /// Two grids in turns (`--alternate-with`): the second's CPU over the first's, over all
-    /// their turns, and the median over pairs of turns a second apart.
+    /// their turns, and the median over the second's turns, each against the first's turns
+    /// either side of it.
     turns: Option<(f64, f64)>,
 }
 
@@ -371,15 +373,15 @@ fn drag(
     })
 }
 
-/// From an app that ran two grids in turns, "... n = B / n = A r, by pairs of turns ...
-/// (median m)": `(r, m)`.
+/// From an app that ran two grids in turns, "... n = B / n = A r, by turns ... (median m)":
+/// `(r, m)`.
 fn turns(out: &str) -> Option<(f64, f64)> {
     let line = out
         .lines()
         .find_map(|l| l.strip_prefix("alternating every second: "))?;
     let (_, ratio) = line.split_once("; ")?;
     let overall = ratio
-        .split_once(", by pairs")?
+        .split_once(", by turns")?
         .0
         .rsplit(' ')
         .next()?
@@ -636,8 +638,8 @@ fn print_tables(rounds: &[Vec<Row>]) {
         );
         line(
             &format!(
-                "drag, n = {other} / n = {grid}, in turns in one window, median of pairs of \
-                 turns a second apart"
+                "drag, n = {other} / n = {grid}, in turns in one window, median over turns \
+                 (each against the turns either side)"
             ),
             &|rows: &[Row]| turns(rows).map(|t| t.1),
         );

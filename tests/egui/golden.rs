@@ -658,6 +658,23 @@ fn a_moved_mesh_damages_its_old_and_new_bounds_and_nothing_while_it_stays() {
         vec![],
         "kept after the change"
     );
+    // A mesh prepared before damage was first asked for, then moving: its bounds were never
+    // worked out, so its cells are worked out from its keys, and from then on its bounds
+    // damage (a regression: such a mesh once added no cells while it moved).
+    let mut r = EguiRasterizer::new();
+    r.update_textures(white_texture());
+    r.set_frame(&frame(0.0, Color32::BLUE), 1.0);
+    let _ = r.frame_damage(size);
+    r.set_frame(&frame(1.0, Color32::BLUE), 1.0);
+    let _ = r.frame_damage(size);
+    for dx in [2.0, 3.0] {
+        r.set_frame(&frame(dx, Color32::BLUE), 1.0);
+        assert_eq!(
+            r.frame_damage(size).to_vec(),
+            rows(0..3, 0..3),
+            "moved to {dx}"
+        );
+    }
 }
 
 #[test]

@@ -49,25 +49,17 @@ pub(crate) struct CellHashes {
 /// relative to the batch's anchor, which moved.) Those cells are kept, as worked-out ones
 /// are, while the batch stays where it is; when its keys, texture or clip change, its
 /// cells are worked out from its keys, and its bounds change once more.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, Default)]
 pub(super) struct BatchCells {
     base: Option<u64>,
     cells: Vec<(u32, u32, u64)>,
     /// The batch moved since its cells were worked out: this frame's damage is its bounds.
     moved: bool,
-    /// The union of the keys' bounds, as [`TriangleKey::bounds`] (empty when min > max).
-    bounds: [f32; 4],
-}
-
-impl Default for BatchCells {
-    fn default() -> BatchCells {
-        BatchCells {
-            base: None,
-            cells: Vec::new(),
-            moved: false,
-            bounds: NO_BOUNDS,
-        }
-    }
+    /// The union of the keys' bounds, as [`TriangleKey::bounds`] (empty when min > max),
+    /// once worked out from these keys: a batch prepared before damage was asked for, or
+    /// whose keys changed, has none yet, and its cells are worked out from its keys even
+    /// when it moved.
+    bounds: Option<[f32; 4]>,
 }
 
 /// The union of no keys' bounds.
@@ -83,6 +75,7 @@ impl BatchCells {
     pub(super) fn forget(&mut self) {
         self.base = None;
         self.moved = false;
+        self.bounds = None;
     }
 
     /// The batch moved by whole pixels `(dx, dy)`, its keys with it: this frame's damage is
@@ -90,8 +83,9 @@ impl BatchCells {
     pub(super) fn moved(&mut self, dx: f32, dy: f32) {
         self.base = None;
         self.moved = true;
-        let [x0, y0, x1, y1] = self.bounds;
-        self.bounds = [x0 + dx, y0 + dy, x1 + dx, y1 + dy];
+        if let Some([x0, y0, x1, y1]) = self.bounds {
+            self.bounds = Some([x0 + dx, y0 + dy, x1 + dx, y1 + dy]);
+        }
     }
 }
 
@@ -222,15 +216,16 @@ fn batch_cells(batch: &mut super::prepare::Batch, base: u64, scratch: &mut Vec<(
         }
     }
     batch.cells.base = Some(base);
-    batch.cells.bounds = all;
+    batch.cells.bounds = Some(all);
+    batch.cells.moved = false;
 }
 
 /// A moved batch's cells: every cell its keys' bounds touch gets a hash of `base` and
 /// `frame`, new in this frame. They are kept while the batch is kept where it is with the
 /// same `base`, as worked-out cells are: its pixels stay, and so do the cells' hashes.
-fn moved_cells(batch: &mut super::prepare::Batch, base: u64, frame: u64) {
+fn moved_cells(batch: &mut super::prepare::Batch, bounds: [f32; 4], base: u64, frame: u64) {
     let h = mix(base, frame);
-    let touched = cells_touched(batch.cells.bounds, clip_of(batch));
+    let touched = cells_touched(bounds, clip_of(batch));
     let cells = &mut batch.cells.cells;
     cells.clear();
     if let Some((columns, rows)) = touched {
@@ -270,8 +265,8 @@ impl CellHashes {
                 base = mix(base, v as u64);
             }
             base = mix(mix(base, batch.anchor.x as u64), batch.anchor.y as u64);
-            if batch.cells.moved {
-                moved_cells(batch, base, frame);
+            if let (true, Some(bounds)) = (batch.cells.moved, batch.cells.bounds) {
+                moved_cells(batch, bounds, base, frame);
             } else if batch.cells.base != Some(base) {
                 batch_cells(batch, base, &mut self.scratch);
             }
