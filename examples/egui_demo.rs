@@ -22,6 +22,10 @@ mod window_exit;
 #[allow(dead_code, reason = "shared by the examples, each uses a part")]
 mod cli;
 
+#[path = "common/turns.rs"]
+mod turns;
+use turns::Turns;
+
 /// Run egui's demo app through practically frameless rendering.
 #[derive(Parser, Debug)]
 #[command(long_about = None)]
@@ -69,11 +73,12 @@ struct Cli {
     /// instructions (valgrind), where a window's CPU moves with the machine.
     #[arg(long, requires = "headless")]
     drag: bool,
-    /// From the first pointer press on, switch between --grid and this grid every second,
-    /// and print each grid's CPU (the process's, as a share of one core) over the seconds
-    /// it ran, without the first 0.4 s after each switch (the new grid's first pass over
-    /// the display) and without the drag's first second, until the pointer is released: two
-    /// grids measured over the same drag, each second beside the other. Fixed grids only.
+    /// From the first pointer press on, switch between --grid and this grid every second
+    /// (in pairs of turns, one of each, in an order a fixed sequence picks), and print each
+    /// grid's CPU (the process's, as a share of one core) over the turns it ran, each from
+    /// 0.4 s after its switch (the new grid's first pass over the display), without the
+    /// first two seconds, until the pointer is released: two grids measured over the same
+    /// drag, each turn beside the other's. Fixed grids only.
     /// (In a window only: offscreen, time is the 60 Hz clock's, not the CPU's.)
     #[arg(long, value_parser = cli::parse_grid_arg, conflicts_with = "headless")]
     alternate_with: Option<cli::GridArg>,
@@ -88,9 +93,12 @@ fn main() -> ExitCode {
     let auto_grid = cli.grid == cli::GridArg::Auto;
     let alternation = match cli.alternate_with {
         None => None,
-        Some(cli::GridArg::Fixed(other)) if !auto_grid && other != grid => {
-            Some(Alternation::new([grid, other]))
-        }
+        Some(cli::GridArg::Fixed(other)) if !auto_grid && other != grid => Some(Turns::new(
+            [grid, other],
+            std::time::Duration::from_secs(1),
+            std::time::Duration::from_millis(400),
+            1,
+        )),
         Some(_) => {
             eprintln!(
                 "egui_demo: --alternate-with needs a fixed --grid and another fixed grid to \
@@ -170,125 +178,7 @@ struct Demo {
     /// placed the window once it has settled.
     grab: Option<egui::Pos2>,
     /// Two grids taking turns from the first press on (`--alternate-with`).
-    alternation: Option<Alternation>,
-}
-
-/// Two grids taking turns a second at a time from the first press, each second's CPU
-/// counted for its grid once the new grid has had [`Alternation::SETTLE`] to pass over the
-/// display: the two are measured over the same drag, a second apart, so that what the
-/// machine does over a minute weighs on both alike.
-struct Alternation {
-    grids: [frameless::Grid; 2],
-    /// The second since the first press that the last tick fell in.
-    second: Option<u64>,
-    /// Since when the current second is measured: the process's CPU and the wall clock.
-    measuring: Option<(cpu_time::ProcessTime, Instant)>,
-    /// Each measured second: which grid, CPU, wall time.
-    seconds: Vec<(usize, std::time::Duration, std::time::Duration)>,
-    /// The pointer was released: nothing more is measured.
-    released: bool,
-}
-
-impl Alternation {
-    /// How long a grid runs before the other takes over.
-    const TURN: std::time::Duration = std::time::Duration::from_secs(1);
-    /// How long after a switch the CPU is not counted: the new grid fills every block
-    /// (n = 4 converges after 16 ticks, 0.27 s at 60 Hz).
-    const SETTLE: std::time::Duration = std::time::Duration::from_millis(400);
-
-    fn new(grids: [frameless::Grid; 2]) -> Alternation {
-        Alternation {
-            grids,
-            second: None,
-            measuring: None,
-            seconds: Vec::new(),
-            released: false,
-        }
-    }
-
-    /// The grid for a tick at `since` the first press, counting the second that ended.
-    fn grid_at(&mut self, since: std::time::Duration) -> frameless::Grid {
-        let second = since.as_nanos() / Self::TURN.as_nanos();
-        let second = u64::try_from(second).unwrap_or(u64::MAX);
-        if self.second != Some(second) {
-            // A new turn: the one before it, measured from its settling on, is counted.
-            // (Not the drag's first second: how a drag starts is not how it goes on.)
-            let measured = self.measuring.take();
-            if let (Some(before @ 1..), Some((cpu, wall))) = (self.second, measured) {
-                self.seconds
-                    .push(((before % 2) as usize, cpu.elapsed(), wall.elapsed()));
-            }
-            self.second = Some(second);
-        }
-        let into = since.as_nanos() % Self::TURN.as_nanos();
-        if into >= Self::SETTLE.as_nanos() && self.measuring.is_none() && !self.released {
-            self.measuring = cpu_time::ProcessTime::try_now()
-                .ok()
-                .map(|cpu| (cpu, Instant::now()));
-        }
-        self.grids[(second % 2) as usize]
-    }
-
-    /// The pointer was released: the turn under way is not counted.
-    fn release(&mut self) {
-        self.released = true;
-        self.measuring = None;
-    }
-
-    /// "alternating every second: n = A CPU a% over s s in k turns, n = B ...; n = B / n = A
-    /// r, by turns r1 r2 ... (median m)": each `ri` a turn of B against A's turns beside it.
-    fn summary(&self) -> String {
-        let share = |grid: usize| {
-            let (cpu, wall, turns) = self
-                .seconds
-                .iter()
-                .filter(|t| t.0 == grid)
-                .fold((0.0, 0.0, 0), |(c, w, k), t| {
-                    (c + t.1.as_secs_f64(), w + t.2.as_secs_f64(), k + 1)
-                });
-            (cpu / wall.max(1e-9), wall, turns)
-        };
-        let [(a, wall_a, turns_a), (b, wall_b, turns_b)] = [share(0), share(1)];
-        if turns_a == 0 || turns_b == 0 {
-            return "alternating every second: no turn of each grid was measured (the drag \
-                    was shorter than two seconds)"
-                .to_string();
-        }
-        // Each turn of the second grid against the mean of the first grid's turns either
-        // side of it (the one there is at an end): a machine that speeds up or slows down
-        // steadily weighs on both alike.
-        let rate = |t: &(usize, std::time::Duration, std::time::Duration)| {
-            t.1.as_secs_f64() / t.2.as_secs_f64().max(1e-9)
-        };
-        let turns = &self.seconds;
-        let pairs: Vec<f64> = (0..turns.len())
-            .filter(|&k| turns[k].0 == 1)
-            .filter_map(|k| {
-                let beside: Vec<f64> = [k.checked_sub(1), Some(k + 1)]
-                    .into_iter()
-                    .flatten()
-                    .filter_map(|j| turns.get(j).filter(|t| t.0 == 0).map(rate))
-                    .collect();
-                let mean = beside.iter().sum::<f64>() / beside.len() as f64;
-                (!beside.is_empty()).then(|| rate(&turns[k]) / mean.max(1e-9))
-            })
-            .collect();
-        let shown: Vec<String> = pairs.iter().map(|r| format!("{r:.3}")).collect();
-        let median = match pairs.is_empty() {
-            true => "-".to_string(),
-            false => format!("{:.3}", cli::median(&pairs)),
-        };
-        let [na, nb] = self.grids.map(|g| g.n());
-        format!(
-            "alternating every second: n = {na} CPU {:.1}% over {wall_a:.2} s in {turns_a} \
-             turns, n = {nb} CPU {:.1}% over {wall_b:.2} s in {turns_b} turns; \
-             n = {nb} / n = {na} {:.3}, by turns {} (median {median})",
-            a * 100.0,
-            b * 100.0,
-            b / a.max(1e-9),
-            shown.join(" ")
-        )
-    }
+    alternation: Option<Turns>,
 }
 
 impl WindowApp for Demo {
@@ -338,7 +228,7 @@ impl WindowApp for Demo {
             released && self.first_press.is_some(),
             &mut self.alternation,
         ) {
-            alternation.release();
+            alternation.stop();
         }
         self.frames += u64::from(self.first_press.is_some());
         if let Some(frame) = self.drag {

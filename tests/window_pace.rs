@@ -1,6 +1,6 @@
 //! Paced ticks in a real window (under Xvfb in CI): the runner ticks at most once per tick
 //! interval while there is work, not at all while idle, and shows input within two intervals;
-//! two grids in turns count each one's seconds of a drag.
+//! two grids in turns count each one's seconds of a drag, and of the shell animating.
 //! Counted, not timed: each check has an upper or lower bound with room for a loaded machine.
 #![cfg(all(feature = "window", feature = "tiny-skia"))]
 
@@ -162,16 +162,16 @@ fn two_grids_in_turns_each_count_the_seconds_they_ran_of_a_drag() {
                 "--alternate-with",
                 "2",
                 "--seconds",
-                "8",
+                "10",
             ],
             &[],
         )
         .unwrap();
     std::thread::sleep(Duration::from_millis(1000));
     let (ox, oy) = x11.origin(window).unwrap();
-    // 5.6 s of drag: the first second is not counted, then turns of n = 2, 1, 2, 1 end
-    // before the release, and the sixth does not.
-    x11.drag_circle((ox + 150, oy + 57), 60.0, Duration::from_millis(5600), 60.0)
+    // 6.6 s of drag: the first pair of turns is not counted, then two pairs (one turn of
+    // each grid) end before the release, and the seventh turn does not.
+    x11.drag_circle((ox + 150, oy + 57), 60.0, Duration::from_millis(6600), 60.0)
         .unwrap();
     let out = app.wait_with_output().unwrap();
     let stdout = String::from_utf8_lossy(&out.stdout);
@@ -182,7 +182,7 @@ fn two_grids_in_turns_each_count_the_seconds_they_ran_of_a_drag() {
     );
     let line = stdout
         .lines()
-        .find_map(|l| l.strip_prefix("alternating every second: "))
+        .find_map(|l| l.strip_prefix("grids in turns of 1 s: "))
         .unwrap_or_else(|| panic!("no turns in {stdout}"));
     println!("{line}");
     let (first, second) = line.split_once(", n = 2 ").unwrap();
@@ -202,4 +202,30 @@ fn two_grids_in_turns_each_count_the_seconds_they_ran_of_a_drag() {
     // Each turn of n = 2 against the turns of n = 1 either side: two values and the median.
     let turns = line.split("by turns ").nth(1).unwrap();
     assert_eq!(turns.split_whitespace().count(), 4, "two turns: {line}");
+}
+
+#[test]
+fn the_shell_in_turns_counts_the_seconds_each_grid_animated() {
+    if !support::has_display() {
+        return;
+    }
+    let _one = ONE_WINDOW.lock().unwrap_or_else(|e| e.into_inner());
+    // 12.5 s: the first pair of 2 s turns is not counted, then two pairs (one turn of each
+    // grid) end before the window closes, and the seventh turn does not.
+    let out = run(
+        "shell",
+        &["--grid", "1", "--alternate-with", "2", "--seconds", "12.5"],
+    );
+    let line = out
+        .lines()
+        .find_map(|l| l.strip_prefix("grids in turns of 2 s: "))
+        .unwrap_or_else(|| panic!("no turns in {out}"));
+    println!("{line}");
+    let (first, second) = line.split_once(", n = 2 ").unwrap();
+    for part in [first, second] {
+        // Two turns each, measured from 1.4 s into the turn to its end: 0.6 s a turn.
+        assert!(part.contains("in 2 turns"), "{line}");
+        let wall = number_before(part, "s");
+        assert!((1.0..=1.4).contains(&wall), "{wall} s measured: {line}");
+    }
 }

@@ -29,6 +29,13 @@ use script::{Action, parse_script};
 #[path = "../common/window_exit.rs"]
 mod window_exit;
 
+#[path = "../common/turns.rs"]
+#[allow(
+    dead_code,
+    reason = "the shell runs until closed: it never stops the turns early"
+)]
+mod turns;
+
 #[path = "../common/cli.rs"]
 #[allow(dead_code, reason = "shared by the examples, each uses a part")]
 mod cli;
@@ -80,6 +87,15 @@ struct Cli {
     /// idle (or --ticks), with no input but the script's; save them with --screenshot.
     #[arg(long)]
     headless: bool,
+    /// Switch between --grid and this grid every two seconds from the window's start on (in
+    /// pairs of turns, one of each, in an order a fixed sequence picks), and print each
+    /// grid's CPU (the process's, as a share of one core) over the turns it ran, each from
+    /// 1.4 s after its switch (the new grid paints the desktop in phases and refines it),
+    /// without the first four seconds: two grids measured over the same animations, each
+    /// turn beside the other's. Fixed grids only; in a window only (offscreen, time is the
+    /// 60 Hz clock's).
+    #[arg(long, value_parser = cli::parse_grid_arg, conflicts_with = "headless")]
+    alternate_with: Option<cli::GridArg>,
 }
 
 /// Everything the control panel switches.
@@ -197,6 +213,8 @@ struct Shell {
     volume: f32,
     wifi: bool,
     text: String,
+    /// Two grids in turns (`--alternate-with`).
+    turns: Option<turns::Turns>,
 }
 
 impl Shell {
@@ -228,6 +246,7 @@ impl Shell {
             volume: 0.6,
             wifi: true,
             text: "drawn by frameless".into(),
+            turns: None,
         }
     }
 }
@@ -362,6 +381,10 @@ impl WindowApp for Shell {
     }
 
     fn settings(&mut self, current: Settings) -> Settings {
+        if let Some(turns) = &mut self.turns {
+            // The panel shows the grid of the turn.
+            self.controls.grid = turns.grid_at(self.started.elapsed()).n();
+        }
         let c = &self.controls;
         let settings = current
             .with_grid(Grid::new(c.grid).expect("1..=4"))
@@ -441,6 +464,27 @@ fn main() -> ExitCode {
         split: false,
     };
     let mut shell = Shell::new(controls, cli.ticks.is_some() || cli.headless);
+    match cli.alternate_with {
+        None => {}
+        Some(cli::GridArg::Fixed(other)) if !auto_grid && other != cli.grid.grid() => {
+            // Two seconds a turn, 1.4 s of it to settle: after a switch the shell's desktop is
+            // painted in phases and then refined, which 0.4 s does not cover (1 s turns
+            // gave n = 2 / n = 1 0.76 and 0.79 where 2 s turns gave 0.61 and 0.63).
+            shell.turns = Some(turns::Turns::new(
+                [cli.grid.grid(), other],
+                Duration::from_secs(2),
+                Duration::from_millis(1400),
+                1,
+            ));
+        }
+        Some(_) => {
+            eprintln!(
+                "shell: --alternate-with needs a fixed --grid and another fixed grid to switch \
+                 to (see --help)"
+            );
+            return ExitCode::from(2);
+        }
+    }
     shell.meter.parallel = cli.parallel;
     if let Some(path) = &cli.script {
         let script = std::fs::read_to_string(path)
@@ -483,5 +527,8 @@ fn main() -> ExitCode {
     } else {
         run(options, &mut shell)
     };
+    if let Some(turns) = &shell.turns {
+        println!("{}", turns.summary());
+    }
     window_exit::finish(result, cli.screenshot.as_deref())
 }

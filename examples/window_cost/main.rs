@@ -8,10 +8,11 @@
 //! of all rows after another, and gives each ratio round by round with its median (the
 //! upper one of an even count, as the benchmarks take it). Two rows run n = 1 and 2, then 2
 //! and 4, in one window taking turns a second at a time over a drag twice as long
-//! (`egui_demo --alternate-with`): each second of one grid is measured beside a second of
-//! the other, so the ratio does not move with what the machine does over a minute; it is
-//! given over all turns and as the median over the second grid's turns, each against the
-//! first grid's turns either side of it. "ticks settled" is the share of
+//! (`egui_demo --alternate-with`), and one the shell's n = 1 and 2 in turns of two seconds
+//! for four times as long (`shell --alternate-with`): each turn of one grid is measured
+//! beside the other's, so the ratio does not move with what the machine does over a
+//! minute; it is given over all turns and as the median over the second grid's turns, each
+//! against the first grid's nearest turns before and after it. "ticks settled" is the share of
 //! the drag's ticks after which the window showed exactly what full redraw shows. A second
 //! table gives
 //! each frameless row's time per tick by stage, as the app's `RunReport::spent` counts it,
@@ -108,8 +109,8 @@ struct Row {
     /// resolution; frameless apps only, over the whole run).
     pixels: Option<f64>,
     /// Two grids in turns (`--alternate-with`): the second's CPU over the first's, over all
-    /// their turns, and the median over the second's turns, each against the first's turns
-    /// either side of it.
+    /// their turns, and the median over the second's turns, each against the first's nearest
+    /// turns before and after it.
     turns: Option<(f64, f64)>,
 }
 
@@ -227,16 +228,24 @@ fn one_round(
         }
     }
     if cli.only != "drag" {
-        for grid in [
+        let single = [
             "1",
             "2",
             "4",
             "auto",
             "1 --parallel=always",
             "2 --parallel=always",
-        ] {
-            let args = app_args(grid, &cli.app_args);
-            let run = format!("shell, animating, frameless --grid {grid}");
+        ]
+        .map(|grid| (grid.to_string(), format!("--grid {grid}"), length));
+        // n = 1 and 2 in turns of 2 s in one window, for four times as long.
+        let turns = (
+            "1 --alternate-with=2".to_string(),
+            "--grid 1 and 2 in turns".to_string(),
+            length * 4,
+        );
+        for (grid, name, length) in single.into_iter().chain([turns]) {
+            let args = app_args(&grid, &cli.app_args);
+            let run = format!("shell, animating, frameless {name}");
             rows.push(animate(x11, x_pid, &run, &args, length)?);
         }
     }
@@ -378,7 +387,8 @@ fn drag(
 fn turns(out: &str) -> Option<(f64, f64)> {
     let line = out
         .lines()
-        .find_map(|l| l.strip_prefix("alternating every second: "))?;
+        .find_map(|l| l.strip_prefix("grids in turns of ")?.split_once(": "))?
+        .1;
     let (_, ratio) = line.split_once("; ")?;
     let overall = ratio
         .split_once(", by turns")?
@@ -457,7 +467,7 @@ fn animate(
         outside: None,
         spent: spent(&out),
         pixels: pixels(&out),
-        turns: None,
+        turns: turns(&out),
     })
 }
 
@@ -629,19 +639,25 @@ fn print_tables(rounds: &[Vec<Row>]) {
         false,
     );
     ratio(drag("4"), drag("2"), "drag, n = 4 / n = 2", false);
-    for (grid, other) in [("1", "2"), ("2", "4")] {
-        let run = format!("egui demo, drag, frameless --grid {grid} and {other} in turns");
+    // A row of two grids in turns: the ratio over all turns and the median over turns.
+    let in_turns = |run: String, what: &str| {
         let turns = |rows: &[Row]| rows[find(rows, &run)?].turns;
         line(
-            &format!("drag, n = {other} / n = {grid}, in turns in one window, over all turns"),
+            &format!("{what}, in turns in one window, over all turns"),
             &|rows: &[Row]| turns(rows).map(|t| t.0),
         );
         line(
             &format!(
-                "drag, n = {other} / n = {grid}, in turns in one window, median over turns \
-                 (each against the turns either side)"
+                "{what}, in turns in one window, median over turns (each against the turns \
+                 either side)"
             ),
             &|rows: &[Row]| turns(rows).map(|t| t.1),
+        );
+    };
+    for (grid, other) in [("1", "2"), ("2", "4")] {
+        in_turns(
+            drag(&format!("{grid} and {other} in turns")),
+            &format!("drag, n = {other} / n = {grid}"),
         );
     }
     ratio(
@@ -670,6 +686,7 @@ fn print_tables(rounds: &[Vec<Row>]) {
         false,
     );
     ratio(shell("2"), shell("1"), "shell, n = 2 / n = 1", false);
+    in_turns(shell("1 and 2 in turns"), "shell, n = 2 / n = 1");
     for (coarse, full, what) in [
         (drag("2"), drag("1"), "drag"),
         (shell("2"), shell("1"), "shell"),

@@ -697,6 +697,39 @@ fn the_window_examples_refuse_a_parallel_choice_they_do_not_know_before_opening_
 }
 
 #[test]
+fn the_window_examples_refuse_grids_in_turns_that_cannot_apply_before_opening_a_window() {
+    // Grids in turns are timed by the wall clock (not offscreen's 60 Hz clock), between two
+    // fixed grids.
+    for name in ["egui_demo", "shell"] {
+        for (args, message) in [
+            (
+                vec!["--headless", "--alternate-with", "2"],
+                "cannot be used with",
+            ),
+            (
+                vec!["--grid", "auto", "--alternate-with", "2"],
+                "needs a fixed --grid",
+            ),
+            (
+                vec!["--grid", "2", "--alternate-with", "2"],
+                "another fixed grid",
+            ),
+            (vec!["--alternate-with", "auto"], "needs a fixed --grid"),
+            (vec!["--alternate-with", "9"], "9"),
+        ] {
+            let (code, _, stderr) = run_example(name, &args);
+            assert_eq!(code, Some(2), "{name} {args:?}: {stderr}");
+            assert!(stderr.contains(message), "{name} {args:?}: {stderr}");
+            assert_eq!(
+                stderr.trim_end().lines().count(),
+                1,
+                "{name} {args:?}: {stderr:?}"
+            );
+        }
+    }
+}
+
+#[test]
 fn egui_demo_drags_headless_and_refuses_what_a_headless_run_cannot_take() {
     // The scripted drag needs the offscreen clock; a window's pacing and decorations do not
     // apply to it. Usage errors, one line, before any window is asked for.
@@ -710,21 +743,6 @@ fn egui_demo_drags_headless_and_refuses_what_a_headless_run_cannot_take() {
             vec!["--headless", "--no-decorations"],
             "cannot be used with",
         ),
-        // Grids in turns: timed by the wall clock, between two fixed grids.
-        (
-            vec!["--headless", "--alternate-with", "2"],
-            "cannot be used with",
-        ),
-        (
-            vec!["--grid", "auto", "--alternate-with", "2"],
-            "needs a fixed --grid",
-        ),
-        (
-            vec!["--grid", "2", "--alternate-with", "2"],
-            "another fixed grid",
-        ),
-        (vec!["--alternate-with", "auto"], "needs a fixed --grid"),
-        (vec!["--alternate-with", "9"], "9"),
     ] {
         let (code, _, stderr) = run_example("egui_demo", &args);
         assert_eq!(code, Some(2), "{args:?}: {stderr}");
