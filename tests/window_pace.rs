@@ -180,15 +180,20 @@ fn two_grids_in_turns_each_count_the_seconds_they_ran_of_a_drag() {
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );
-    let line = stdout
+    assert_two_turns_of_each_grid(&stdout, 1);
+}
+
+/// An app that ran grids 1 and 2 in turns of `turn` seconds printed two turns of each, 0.6 s
+/// measured of each (a tick's lateness either side), with their CPU, and a ratio for each
+/// turn of n = 2 with the median.
+fn assert_two_turns_of_each_grid(out: &str, turn: u32) {
+    let line = out
         .lines()
-        .find_map(|l| l.strip_prefix("grids in turns of 1 s: "))
-        .unwrap_or_else(|| panic!("no turns in {stdout}"));
+        .find_map(|l| l.strip_prefix(&format!("grids in turns of {turn} s: ")))
+        .unwrap_or_else(|| panic!("no turns in {out}"));
     println!("{line}");
     let (first, second) = line.split_once(", n = 2 ").unwrap();
     for part in [first, second] {
-        // Two turns each, measured from 0.4 s into the turn to its end: 0.6 s a turn (a
-        // tick's lateness either side).
         assert!(part.contains("in 2 turns"), "{line}");
         let wall = number_before(part, "s");
         assert!((1.0..=1.4).contains(&wall), "{wall} s measured: {line}");
@@ -199,7 +204,6 @@ fn two_grids_in_turns_each_count_the_seconds_they_ran_of_a_drag() {
             .unwrap_or_else(|| panic!("no CPU in {line}"));
         assert!(cpu > 0.0 && cpu < 200.0, "{line}");
     }
-    // Each turn of n = 2 against the turns of n = 1 either side: two values and the median.
     let turns = line.split("by turns ").nth(1).unwrap();
     assert_eq!(turns.split_whitespace().count(), 4, "two turns: {line}");
 }
@@ -216,16 +220,5 @@ fn the_shell_in_turns_counts_the_seconds_each_grid_animated() {
         "shell",
         &["--grid", "1", "--alternate-with", "2", "--seconds", "12.5"],
     );
-    let line = out
-        .lines()
-        .find_map(|l| l.strip_prefix("grids in turns of 2 s: "))
-        .unwrap_or_else(|| panic!("no turns in {out}"));
-    println!("{line}");
-    let (first, second) = line.split_once(", n = 2 ").unwrap();
-    for part in [first, second] {
-        // Two turns each, measured from 1.4 s into the turn to its end: 0.6 s a turn.
-        assert!(part.contains("in 2 turns"), "{line}");
-        let wall = number_before(part, "s");
-        assert!((1.0..=1.4).contains(&wall), "{wall} s measured: {line}");
-    }
+    assert_two_turns_of_each_grid(&out, 2);
 }
