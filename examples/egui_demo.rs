@@ -211,23 +211,21 @@ impl WindowApp for Demo {
     }
 
     fn ui(&mut self, ui: &mut egui::Ui) {
-        let pressed = ui.input(|i| {
-            i.events
-                .iter()
-                .any(|e| matches!(e, egui::Event::PointerButton { pressed: true, .. }))
-        });
-        if pressed && self.first_press.is_none() {
+        // Whether this frame's input has a pointer button going down (or up).
+        let button = |down: bool| {
+            ui.input(|i| {
+                (i.events.iter()).any(
+                    |e| matches!(e, egui::Event::PointerButton { pressed, .. } if *pressed == down),
+                )
+            })
+        };
+        if self.first_press.is_none() && button(true) {
             self.first_press = Some(Instant::now());
         }
-        let released = ui.input(|i| {
-            i.events
-                .iter()
-                .any(|e| matches!(e, egui::Event::PointerButton { pressed: false, .. }))
-        });
-        if let (true, Some(alternation)) = (
-            released && self.first_press.is_some(),
-            &mut self.alternation,
-        ) {
+        // Grids in turns stop counting at the release.
+        if let (Some(_), Some(alternation)) = (self.first_press, &mut self.alternation)
+            && button(false)
+        {
             alternation.stop();
         }
         self.frames += u64::from(self.first_press.is_some());
