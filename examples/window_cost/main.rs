@@ -17,7 +17,8 @@
 //! table gives
 //! each frameless row's time per tick by stage, as the app's `RunReport::spent` counts it,
 //! and from it the ceiling of what n = 2 can save against n = 1: its ratio if its paint,
-//! resolve and present were exactly a quarter of n = 1's, with the rest as measured; and
+//! resolve and present were exactly a quarter of n = 1's, with the rest as measured, and
+//! the floor below which no painter can take it: its ratio if they took no time at all; and
 //! each row's pixels painted a tick (`RunReport::pixels_painted`), with the ceiling they set:
 //! n = 2's ratio if each of its pixels cost what one of n = 1's does.
 //!
@@ -701,6 +702,17 @@ fn print_tables(rounds: &[Vec<Row>]) {
             &|rows: &[Row]| {
                 let (c, f) = pair(rows)?;
                 ideal_ratio(&rows[c], &rows[f], 0.25)
+            },
+        );
+        line(
+            &format!(
+                "{what}, n = 2 / n = 1 if n = 2's paint, resolve and present took no time at \
+                 all (the floor no faster painter goes below: the rest of its CPU per tick and \
+                 its ticks a second as measured)"
+            ),
+            &|rows: &[Row]| {
+                let (c, f) = pair(rows)?;
+                ideal_ratio(&rows[c], &rows[f], 0.0)
             },
         );
         line(
