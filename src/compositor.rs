@@ -375,9 +375,8 @@ impl Compositor {
         self.presents.record_reset();
     }
 
-    /// Copies the display into a window buffer of the same size, writing only the rows of
-    /// pixels the buffer lacks (a phase's rows within a changed rectangle, each copied whole:
-    /// a vector copy over the cache lines the phase's pixels alone would dirty). `age` is the buffer's age as softbuffer reports it: 0 for unknown contents
+    /// Copies the display into a window buffer of the same size, writing only what the buffer
+    /// lacks. `age` is the buffer's age as softbuffer reports it: 0 for unknown contents
     /// (everything is copied), `k` when it holds the frame presented `k` presents ago.
     ///
     /// Each word is the display's `0x00RRGGBB` with its top byte set to `0xFF` (opaque): some

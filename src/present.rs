@@ -1,4 +1,4 @@
-//! Present: copies the display into a window buffer, only the rows of pixels the buffer lacks.
+//! Present: copies the display into a window buffer, only the pixels the buffer lacks.
 
 use crate::bands::{self, Cut};
 use crate::display::DisplayImage;
@@ -142,12 +142,6 @@ fn copy_rect(display: &DisplayImage, rect: PixelRect, buffer: &mut [u32]) -> usi
     }) as usize
 }
 
-/// Copies the display rows of `rect` that hold the lattice's phase, each whole (all of
-/// `rect`'s columns, not every n-th): the other pixels of those rows are copied from the
-/// display too, which leaves them as they were or brings them up to date, and a row copied
-/// whole is one vector loop where every n-th pixel is a scalar one that touches the same
-/// cache lines (a line holds 16 pixels, n is at most 4). Measured: 2 to 3 times faster for
-/// n = 2 to 4, though it copies n times the pixels. Returns the pixels written.
 fn copy_phase(
     display: &DisplayImage,
     lattice: Lattice,
@@ -156,18 +150,19 @@ fn copy_phase(
 ) -> usize {
     let width = display.size().width() as usize;
     let rect = rect.intersect(&PixelRect::of_size(display.size()));
-    let (x0, x1) = (rect.x0 as usize, rect.x1 as usize);
+    let n = lattice.n() as usize;
     let cut = Cut::for_copy(rect.y0 as usize..rect.y1 as usize, width);
     bands::run(buffer, width, &cut, bands::alike, |rows, band| {
         let mut written = 0;
-        for (row, _) in lattice.sample_rows(&rect, rows.start as u32, rows.end as u32) {
-            let row = row as usize;
+        for (row, columns) in lattice.sample_rows(&rect, rows.start as u32, rows.end as u32) {
+            let (row, x0, x1) = (row as usize, columns.start as usize, columns.end as usize);
             let src = &display.pixels()[row * width + x0..row * width + x1];
             let at = (row - rows.start) * width;
-            for (d, s) in band[at + x0..at + x1].iter_mut().zip(src) {
+            let dst = &mut band[at + x0..at + x1];
+            for (d, s) in dst.iter_mut().step_by(n).zip(src.iter().step_by(n)) {
                 *d = *s | OPAQUE;
+                written += 1;
             }
-            written += (x1 - x0) as u64;
         }
         written
     }) as usize

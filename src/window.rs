@@ -287,7 +287,7 @@ fn per_second(count: u64, over: Duration) -> f64 {
 /// nothing is drawn at all. Ticks are paced by [`WindowOptions::tick_rate`] (by default once
 /// per refresh of the monitor): input that arrives between two ticks is batched into the
 /// next tick's egui frame, so there is at most one egui frame per tick. Presentation uses
-/// softbuffer's buffer age, so only the rows of the phases a buffer lacks are copied. The app's viewport
+/// softbuffer's buffer age, so only the phases a buffer lacks are copied. The app's viewport
 /// commands (`ctx.send_viewport_cmd`: close, inner size, title, ...) are carried out as
 /// eframe carries them out, except screenshot, cut, copy and paste requests.
 ///

@@ -11,15 +11,14 @@ fn the_egui_demo_runs_in_a_real_window() {
     else {
         return;
     };
-    // With buffer age, a tick presents the rows of its phase (each whole: at n = 2 half the
-    // window's rows), not all of the window.
+    // With buffer age, a tick presents about 1/n^2 of the window, not all of it.
     let area = display.size().area() as u64;
     println!(
         "presented {} pixels over {} ticks of {area}",
         report.pixels_presented, report.ticks
     );
     assert!(
-        report.pixels_presented < report.ticks * area * 3 / 5,
+        report.pixels_presented < report.ticks * area / 2,
         "every present copied the whole window"
     );
 }
