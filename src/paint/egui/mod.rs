@@ -749,10 +749,18 @@ mod tests {
             for _ in 0..usize::from(!cut) + (next() * 3.0) as usize {
                 let at = (next() * pieces.len() as f32) as usize;
                 let before = pieces[..at].iter().map(|p| p.vertices.len()).sum();
-                match (next() * 4.0) as u32 {
+                match (next() * 5.0) as u32 {
                     0 => pieces[at] = random_piece(&mut next, before),
                     1 => pieces.insert(at, random_piece(&mut next, before)),
                     2 if pieces.len() > 1 => drop(pieces.remove(at)),
+                    // The pieces from `at` on moved by whole pixels (a window dragged over a
+                    // still part of its layer).
+                    3 => {
+                        let (dx, dy) = ((next() * 7.0).floor() - 3.0, (next() * 7.0).floor() - 3.0);
+                        for v in pieces[at..].iter_mut().flat_map(|p| &mut p.vertices) {
+                            v.pos += epaint::vec2(dx, dy);
+                        }
+                    }
                     _ => {
                         for v in &mut pieces[at].vertices {
                             v.color = Color32::from_rgba_premultiplied(9, 8, 7, 200);
@@ -791,6 +799,56 @@ mod tests {
             in_part > cases / 2,
             "only {in_part} of {cases} meshes were prepared in part"
         );
+    }
+
+    #[test]
+    fn a_mesh_whose_last_part_moved_by_whole_pixels_is_found_so() {
+        // A still rectangle, then an ellipse that moves: the ellipse's vertices are the last
+        // ones moved, at every scale where the move is whole display pixels.
+        for ppp in [1.0f32, 1.25, 1.5, 2.0] {
+            let mut still = Mesh::default();
+            still.add_colored_rect(
+                Rect::from_min_max(pos2(4.0, 4.0), pos2(20.0, 12.0)),
+                Color32::from_rgb(9, 90, 40),
+            );
+            let shape = |dx: f32, dy: f32| {
+                ellipse(
+                    40.0 + dx,
+                    30.0 + dy,
+                    9.0,
+                    6.0,
+                    12,
+                    Color32::from_rgb(200, 40, 9),
+                )
+            };
+            let old = mesh_of_pieces(&[still.clone(), shape(0.0, 0.0)]);
+            let corners_of = |m: &Mesh| -> Vec<_> {
+                m.vertices.iter().map(|v| prepare::corner(v, ppp)).collect()
+            };
+            let moved_by = |dx: f32, dy: f32| {
+                let new = mesh_of_pieces(&[still.clone(), shape(dx, dy)]);
+                reuse::moved_suffix(&old.vertices, &new.vertices, &corners_of(&new), ppp)
+            };
+            let ellipse_vertices = shape(0.0, 0.0).vertices.len();
+            // 4 points are whole display pixels at every scale here (5, 6 and 8 of them).
+            let (px, py) = ((4.0 * ppp) as i64, (-8.0 * ppp) as i64);
+            assert_eq!(
+                moved_by(4.0, -8.0),
+                Some(((px, py), ellipse_vertices)),
+                "ppp {ppp}"
+            );
+            // A move by a fraction of a pixel is not a move.
+            assert_eq!(moved_by(0.3 / ppp, 0.0), None, "ppp {ppp}");
+            // Nor is a moved part recoloured.
+            let mut recoloured = mesh_of_pieces(&[still.clone(), shape(4.0, -8.0)]);
+            recoloured.vertices.last_mut().unwrap().color = Color32::BLUE;
+            let corners = corners_of(&recoloured);
+            assert_eq!(
+                reuse::moved_suffix(&old.vertices, &recoloured.vertices, &corners, ppp),
+                None,
+                "ppp {ppp}"
+            );
+        }
     }
 
     /// An opaque rectangle `[x0, y0, x1, y1]` (a quad) on the 96 x 64 display.

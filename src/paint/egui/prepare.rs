@@ -316,6 +316,12 @@ impl Batch {
     ///   ones the same (counted from the end), everything after is made as it was then, and
     ///   the old items from there on are kept.
     ///
+    /// The last vertices may instead be the old last ones moved by whole display pixels
+    /// ([`moved_suffix`](super::reuse::moved_suffix)): the items kept from there on are then
+    /// moved, exactly what preparing the moved triangles makes (see [`reuse`](super::reuse)),
+    /// and their damage keys worked out anew (a key is relative to the first vertex, which
+    /// stayed).
+    ///
     /// A damage key depends on a triangle's vertices and the first vertex alone, so the keys
     /// of the triangles kept are kept too. An old mesh with a problem, or whose first vertex
     /// changed, is prepared anew.
@@ -351,9 +357,18 @@ impl Batch {
         if vertices_before == 0 {
             return false;
         }
-        let vertices_after = (vs.iter().rev().zip(old.vertices.iter().rev()))
+        // The last vertices the same, or else moved by whole display pixels (a window
+        // dragged over a still part of its layer and clip): then the items made of them are
+        // moved rather than made again, and their damage keys (relative to the first vertex,
+        // which stayed) are worked out anew.
+        let (vertices_after, moved) = match (vs.iter().rev().zip(old.vertices.iter().rev()))
             .take_while(|&p| same(p))
-            .count();
+            .count()
+        {
+            0 => super::reuse::moved_suffix(&old.vertices, vs, &scratch.corners, ppp)
+                .map_or((0, None), |(offset, count)| (count, Some(offset))),
+            count => (count, None),
+        };
         let (after_new, after_old) = (
             vs.len() - vertices_after,
             old.vertices.len() - vertices_after,
@@ -430,17 +445,24 @@ impl Batch {
         let vertex_key = |i: u32, c: &Corner| {
             super::damage::vertex_key(c.at, anchor, c.uv, vs[i as usize].color.to_array())
         };
+        // (With the last part moved, its keys too.)
+        let keys_to = if moved.is_some() { count } else { to };
         keys.clear();
         keys.extend(
-            (is[3 * from..3 * to].chunks_exact(3))
+            (is[3 * from..3 * keys_to].chunks_exact(3))
                 .map_while(|t| triangle_key_of(t, corners, vertex_key)),
         );
-        if parsed.problem.is_some() || keys.len() != to - from {
+        if parsed.problem.is_some() || keys.len() != keys_to - from {
             walk.recycle(middle.drain(..));
             return false;
         }
-        let old_to = (to as i64 - more) as usize;
-        self.damage_keys.splice(from..old_to, keys.drain(..));
+        let old_keys_to = (keys_to as i64 - more) as usize;
+        self.damage_keys.splice(from..old_keys_to, keys.drain(..));
+        if let Some((dx, dy)) = moved {
+            for item in &mut self.items[resumed..] {
+                item.translate(dx, dy);
+            }
+        }
         walk.recycle(self.items.drain(kept_before..resumed));
         self.items
             .splice(kept_before..kept_before, middle.drain(..));

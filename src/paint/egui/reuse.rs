@@ -23,6 +23,11 @@
 //!
 //! A mesh moved by a fraction of a display pixel (a scale at which the offset in points is
 //! not whole pixels) is prepared anew.
+//!
+//! The same rules let a mesh changed in part keep its last part moved ([`moved_suffix`]): its
+//! first vertices the same, its last ones the old last ones moved by one whole number of
+//! display pixels (a window dragged over a still part of its layer and clip), whose items
+//! are then moved, as a whole moved mesh's are.
 
 use super::*;
 
@@ -82,8 +87,6 @@ impl Source {
         pixels_per_point: f32,
         snapped: &mut Vec<Fixed>,
     ) -> Option<(i64, i64)> {
-        /// Fixed-point positions at most this far out convert to `f32` exactly.
-        const FAR: i64 = (1 << 15) * 256;
         if self.version != version
             || self.pixels_per_point.to_bits() != pixels_per_point.to_bits()
             || self.vertices.len() != mesh.vertices.len()
@@ -91,10 +94,7 @@ impl Source {
         {
             return None;
         }
-        let snap = |v: &Vertex| {
-            let at = corner(v, pixels_per_point)?.at;
-            (at.x.abs() <= FAR && at.y.abs() <= FAR).then_some(at)
-        };
+        let snap = |v: &Vertex| near(corner(v, pixels_per_point)?.at);
         // The old positions as snapped when the batch came moved last, or snapped now.
         let known = self.snapped.len() == self.vertices.len();
         let old_at = |i: usize| match known {
@@ -126,6 +126,52 @@ impl Source {
             });
         moves.then_some((dx, dy))
     }
+}
+
+/// Fixed-point positions at most this far out convert to `f32` exactly.
+const FAR: i64 = (1 << 15) * 256;
+
+/// A snapped position that a move by whole display pixels translates exactly (within
+/// [`FAR`]), or `None`.
+fn near(at: Fixed) -> Option<Fixed> {
+    (at.x.abs() <= FAR && at.y.abs() <= FAR).then_some(at)
+}
+
+/// The last vertices of a mesh that came with its first part the same and the rest moved (a
+/// window dragged over a still part of its layer and clip): how many of `new`'s last
+/// vertices are `old`'s last ones moved by one whole number of display pixels `(dx, dy)`,
+/// by the rules of the [module](self), and that number; `None` if not even the last one is.
+/// `corners` are `new`'s vertices snapped at `pixels_per_point`.
+pub(super) fn moved_suffix(
+    old: &[Vertex],
+    new: &[Vertex],
+    corners: &[Option<prepare::Corner>],
+    pixels_per_point: f32,
+) -> Option<((i64, i64), usize)> {
+    let old_at = |i: usize| near(corner(&old[i], pixels_per_point)?.at);
+    let new_at = |i: usize| near(corners.get(i).copied().flatten()?.at);
+    let (a, b) = (
+        old_at(old.len().checked_sub(1)?)?,
+        new_at(new.len().checked_sub(1)?)?,
+    );
+    let one = 256;
+    let (dx, dy) = (b.x - a.x, b.y - a.y);
+    if dx % one != 0 || dy % one != 0 {
+        return None;
+    }
+    let (dx, dy) = (dx / one, dy / one);
+    let count = (1..=old.len().min(new.len()))
+        .take_while(|&k| {
+            let (o, n) = (&old[old.len() - k], &new[new.len() - k]);
+            o.color == n.color
+                && o.uv.x.to_bits() == n.uv.x.to_bits()
+                && o.uv.y.to_bits() == n.uv.y.to_bits()
+                && old_at(old.len() - k)
+                    .zip(new_at(new.len() - k))
+                    .is_some_and(|(o, n)| o.translated(dx, dy) == n)
+        })
+        .count();
+    (count > 0).then_some(((dx, dy), count))
 }
 
 /// A batch of the last frame's taken by a mesh of the new one.
