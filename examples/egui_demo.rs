@@ -91,19 +91,16 @@ fn main() -> ExitCode {
     };
     let grid = cli.grid.grid();
     let auto_grid = cli.grid == cli::GridArg::Auto;
-    let alternation = match cli.alternate_with {
-        None => None,
-        Some(cli::GridArg::Fixed(other)) if !auto_grid && other != grid => Some(Turns::new(
-            [grid, other],
-            std::time::Duration::from_secs(1),
-            std::time::Duration::from_millis(400),
-            1,
-        )),
-        Some(_) => {
-            eprintln!(
-                "egui_demo: --alternate-with needs a fixed --grid and another fixed grid to \
-                 switch to (see --help)"
-            );
+    let alternation = match Turns::for_flag(
+        (!auto_grid).then_some(grid),
+        cli.alternate_with
+            .map(|g| (g != cli::GridArg::Auto).then(|| g.grid())),
+        std::time::Duration::from_secs(1),
+        std::time::Duration::from_millis(400),
+    ) {
+        Ok(turns) => turns,
+        Err(e) => {
+            eprintln!("egui_demo: {e}");
             return ExitCode::from(2);
         }
     };

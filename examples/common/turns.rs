@@ -48,6 +48,28 @@ impl Turns {
         }
     }
 
+    /// The turns `--alternate-with` asks for: `grid` (`None` for `--grid auto`) and `other`
+    /// (`None` for `auto`) in turns of `turn`, each counted from `settle` into it, the first
+    /// pair not counted; `Ok(None)` without the flag. Refused, with what `--alternate-with`
+    /// needs, unless both grids are fixed and not the same.
+    pub fn for_flag(
+        grid: Option<frameless::Grid>,
+        other: Option<Option<frameless::Grid>>,
+        turn: Duration,
+        settle: Duration,
+    ) -> Result<Option<Turns>, &'static str> {
+        match (grid, other) {
+            (_, None) => Ok(None),
+            (Some(grid), Some(Some(other))) if other != grid => {
+                Ok(Some(Turns::new([grid, other], turn, settle, 1)))
+            }
+            _ => Err(
+                "--alternate-with needs a fixed --grid and another fixed grid to switch to \
+                      (see --help)",
+            ),
+        }
+    }
+
     /// Which of the two grids turn `k` runs: pair `k / 2` in the order that bit `k / 2` of a
     /// fixed sequence (splitmix64's) picks.
     fn grid_of(k: u64) -> usize {

@@ -464,24 +464,19 @@ fn main() -> ExitCode {
         split: false,
     };
     let mut shell = Shell::new(controls, cli.ticks.is_some() || cli.headless);
-    match cli.alternate_with {
-        None => {}
-        Some(cli::GridArg::Fixed(other)) if !auto_grid && other != cli.grid.grid() => {
-            // Two seconds a turn, 1.4 s of it to settle: after a switch the shell's desktop is
-            // painted in phases and then refined, which 0.4 s does not cover (1 s turns
-            // gave n = 2 / n = 1 0.76 and 0.79 where 2 s turns gave 0.61 and 0.63).
-            shell.turns = Some(turns::Turns::new(
-                [cli.grid.grid(), other],
-                Duration::from_secs(2),
-                Duration::from_millis(1400),
-                1,
-            ));
-        }
-        Some(_) => {
-            eprintln!(
-                "shell: --alternate-with needs a fixed --grid and another fixed grid to switch \
-                 to (see --help)"
-            );
+    // Two seconds a turn, 1.4 s of it to settle: after a switch the shell's desktop is
+    // painted in phases and then refined, which 0.4 s does not cover (1 s turns gave
+    // n = 2 / n = 1 0.76 and 0.79 where 2 s turns gave 0.61 and 0.63).
+    match turns::Turns::for_flag(
+        (!auto_grid).then(|| cli.grid.grid()),
+        cli.alternate_with
+            .map(|g| (g != cli::GridArg::Auto).then(|| g.grid())),
+        Duration::from_secs(2),
+        Duration::from_millis(1400),
+    ) {
+        Ok(turns) => shell.turns = turns,
+        Err(e) => {
+            eprintln!("shell: {e}");
             return ExitCode::from(2);
         }
     }

@@ -101,13 +101,7 @@ impl Source {
             true => Some(self.snapped[i]),
             false => snap(&self.vertices[i]),
         };
-        let (a, b) = (old_at(0)?, snap(mesh.vertices.first()?)?);
-        let one = 256;
-        let (dx, dy) = (b.x - a.x, b.y - a.y);
-        if dx % one != 0 || dy % one != 0 {
-            return None;
-        }
-        let (dx, dy) = (dx / one, dy / one);
+        let (dx, dy) = whole_pixels_from(old_at(0)?, snap(mesh.vertices.first()?)?)?;
         snapped.clear();
         let moves = self
             .vertices
@@ -115,10 +109,7 @@ impl Source {
             .zip(&mesh.vertices)
             .enumerate()
             .all(|(i, (old, new))| {
-                let same = old.color == new.color
-                    && old.uv.x.to_bits() == new.uv.x.to_bits()
-                    && old.uv.y.to_bits() == new.uv.y.to_bits();
-                let Some(n) = snap(new).filter(|_| same) else {
+                let Some(n) = snap(new).filter(|_| same_but_position(old, new)) else {
                     return false;
                 };
                 snapped.push(n);
@@ -137,6 +128,21 @@ fn near(at: Fixed) -> Option<Fixed> {
     (at.x.abs() <= FAR && at.y.abs() <= FAR).then_some(at)
 }
 
+/// The whole display pixels `(dx, dy)` that take snapped position `from` to `to`, if whole.
+fn whole_pixels_from(from: Fixed, to: Fixed) -> Option<(i64, i64)> {
+    let one = 256;
+    let (dx, dy) = (to.x - from.x, to.y - from.y);
+    (dx % one == 0 && dy % one == 0).then_some((dx / one, dy / one))
+}
+
+/// The vertices are the same but for their positions: colour and texture coordinates (bit
+/// for bit), what a move leaves as it was.
+fn same_but_position(a: &Vertex, b: &Vertex) -> bool {
+    a.color == b.color
+        && a.uv.x.to_bits() == b.uv.x.to_bits()
+        && a.uv.y.to_bits() == b.uv.y.to_bits()
+}
+
 /// The last vertices of a mesh that came with its first part the same and the rest moved (a
 /// window dragged over a still part of its layer and clip): how many of `new`'s last
 /// vertices are `old`'s last ones moved by one whole number of display pixels `(dx, dy)`,
@@ -150,22 +156,13 @@ pub(super) fn moved_suffix(
 ) -> Option<((i64, i64), usize)> {
     let old_at = |i: usize| near(corner(&old[i], pixels_per_point)?.at);
     let new_at = |i: usize| near(corners.get(i).copied().flatten()?.at);
-    let (a, b) = (
+    let (dx, dy) = whole_pixels_from(
         old_at(old.len().checked_sub(1)?)?,
         new_at(new.len().checked_sub(1)?)?,
-    );
-    let one = 256;
-    let (dx, dy) = (b.x - a.x, b.y - a.y);
-    if dx % one != 0 || dy % one != 0 {
-        return None;
-    }
-    let (dx, dy) = (dx / one, dy / one);
+    )?;
     let count = (1..=old.len().min(new.len()))
         .take_while(|&k| {
-            let (o, n) = (&old[old.len() - k], &new[new.len() - k]);
-            o.color == n.color
-                && o.uv.x.to_bits() == n.uv.x.to_bits()
-                && o.uv.y.to_bits() == n.uv.y.to_bits()
+            same_but_position(&old[old.len() - k], &new[new.len() - k])
                 && old_at(old.len() - k)
                     .zip(new_at(new.len() - k))
                     .is_some_and(|(o, n)| o.translated(dx, dy) == n)
