@@ -79,6 +79,9 @@ impl std::fmt::Debug for Recording<'_> {
 struct Call<'p> {
     op: Op<'p>,
     signature: Signature,
+    /// Where it paints one opaque colour at full coverage, hiding every call before it
+    /// (see [`Recording::play`]).
+    hides: Bounds,
 }
 
 enum Op<'p> {
@@ -548,9 +551,23 @@ impl<'p> Recording<'p> {
     }
 
     fn push(&mut self, op: Op<'p>, key: u64, seen: bool, bounds: Bounds) {
+        let hides = match &op {
+            // A fill sets every pixel, whatever its colour's alpha.
+            Op::Fill(_) => Bounds::Everywhere,
+            Op::FillRect {
+                rect,
+                paint,
+                transform,
+            } => match solid_cover(*rect, paint, *transform) {
+                Some((rect, true)) => Bounds::Rect(rect),
+                _ => Bounds::Nothing,
+            },
+            _ => Bounds::Nothing,
+        };
         self.calls.push(Call {
             op,
             signature: Signature { key, seen, bounds },
+            hides,
         });
     }
 
@@ -605,8 +622,26 @@ impl<'p> Recording<'p> {
     /// canvas's clip is skipped before its path is mapped: the canvas would skip it all the
     /// same, by the same rule, after mapping it (the recorded bounds hold the mapped ones).
     /// A region or band of a tick pays for the calls that reach it, not for every call.
+    ///
+    /// Nor does it pay for what is hidden: play starts at the last call that paints every
+    /// pixel the clip reads one opaque colour at full coverage (a `fill`, or a `fill_rect` of
+    /// an opaque solid colour drawn source over, without skew, that holds the clip with a
+    /// margin wider than a pixel's footprint and its anti-aliasing): a window's background
+    /// under a damaged region of the window hides the wallpaper and the shadows beneath. The
+    /// clip's pixels come out the same bytes, since each of them is that colour whatever was
+    /// drawn before (tested against playing every call).
     pub fn play(&self, canvas: &mut Canvas<'_>) {
-        for call in &self.calls {
+        let shown = self.calls.iter().rposition(|call| match call.hides {
+            Bounds::Everywhere => true,
+            Bounds::Rect(rect) => canvas.hides_clip(rect),
+            Bounds::Nothing => false,
+        });
+        self.play_from(canvas, shown.unwrap_or(0));
+    }
+
+    /// Draws the calls from `first` on into `canvas`, skipping those that miss its clip.
+    fn play_from(&self, canvas: &mut Canvas<'_>, first: usize) {
+        for call in &self.calls[first..] {
             if let Bounds::Rect(bounds) = call.signature.bounds
                 && canvas.misses_clip(bounds)
             {
@@ -882,6 +917,146 @@ mod cull_tests {
             rec.fill_rect(r, &paint, Transform::identity());
         }
         rec
+    }
+
+    /// One call of a random recording: `kind` picks what, the rest say where and how.
+    fn random_call(rec: &mut Recording<'static>, kind: u8, r: (f32, f32, f32, f32), alpha: u8) {
+        let mut paint = Paint {
+            anti_alias: kind.is_multiple_of(2),
+            ..Paint::default()
+        };
+        paint.set_color_rgba8(30 + kind * 25, 160 - kind * 9, 90, alpha);
+        let Some(rect) = Rect::from_xywh(r.0, r.1, r.2, r.3) else {
+            return;
+        };
+        match kind {
+            // Rectangles, opaque or not, and through a scale.
+            0..=2 => rec.fill_rect(rect, &paint, Transform::identity()),
+            3 => rec.fill_rect(
+                rect,
+                &paint,
+                Transform::from_row(1.5, 0.0, 0.0, 0.75, 3.3, -2.1),
+            ),
+            4 => {
+                paint.shader = tiny_skia::LinearGradient::new(
+                    tiny_skia::Point::from_xy(0.0, r.1),
+                    tiny_skia::Point::from_xy(0.0, r.1 + r.3),
+                    vec![
+                        tiny_skia::GradientStop::new(0.0, Color::from_rgba8(40, 72, 118, 255)),
+                        tiny_skia::GradientStop::new(1.0, Color::from_rgba8(16, 28, 48, 255)),
+                    ],
+                    tiny_skia::SpreadMode::Pad,
+                    Transform::identity(),
+                )
+                .unwrap_or(paint.shader);
+                rec.fill_rect(rect, &paint, Transform::identity());
+            }
+            5 => {
+                if let Some(circle) = PathBuilder::from_circle(r.0, r.1, r.2.min(r.3)) {
+                    rec.fill_path(&circle, &paint, FillRule::Winding, Transform::identity());
+                    let stroke = Stroke {
+                        width: r.3 % 4.0,
+                        ..Stroke::default()
+                    };
+                    rec.stroke_path(&circle, &paint, &stroke, Transform::identity());
+                }
+            }
+            6 => rec.fill(Color::from_rgba8(200, 20, 120, alpha)),
+            _ => {
+                let mut mask = Mask::new(7, 5).unwrap();
+                for (k, v) in mask.data_mut().iter_mut().enumerate() {
+                    *v = (k * 37 % 256) as u8;
+                }
+                let color = Color::from_rgba8(250, 240, 10, alpha);
+                rec.fill_mask(&SharedMask::new(mask), r.0 as i32, r.1 as i32, color);
+            }
+        }
+    }
+
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig::with_cases(384))]
+
+        /// Playing from the last call that hides the clip gives the clip's samples the bytes
+        /// of playing every call: random recordings of opaque and translucent rectangles
+        /// (fractional, scaled, reaching off the display), gradients, paths, fills and
+        /// masks, random clips, at every grid and phase.
+        #[test]
+        fn a_played_recording_skips_only_calls_the_clip_cannot_show(
+            (w, h) in (1u32..=120, 1u32..=100),
+            n in 1u32..=4,
+            k in 0u32..16,
+            calls in proptest::collection::vec(
+                (0u8..8, (-40.0f32..120.0, -40.0f32..100.0, 0.5f32..200.0, 0.5f32..160.0),
+                 proptest::sample::select(vec![255u8, 255, 200, 0])),
+                1..10,
+            ),
+            clip in (0u32..120, 0u32..100, 1u32..120, 1u32..100),
+        ) {
+            let size = Size::new(w, h).unwrap();
+            let grid = Grid::new(n).unwrap();
+            let phase = grid.phase(k % grid.phase_count());
+            let (x0, y0) = (clip.0 % w, clip.1 % h);
+            let clip = PixelRect::from_xywh(x0, y0, 1 + clip.2 % (w - x0), 1 + clip.3 % (h - y0));
+            let mut rec = Recording::new();
+            for &(kind, r, alpha) in &calls {
+                random_call(&mut rec, kind, r, alpha);
+            }
+            let play = |all: bool| {
+                let mut t = PhaseTarget::new(size, grid);
+                t.begin(0, phase, [9, 9, 9, 255]);
+                t.set_clip(clip);
+                if all {
+                    rec.play_from(&mut t.canvas(), 0);
+                } else {
+                    rec.play(&mut t.canvas());
+                }
+                t.region_bytes(clip)
+            };
+            proptest::prop_assert!(play(false) == play(true));
+        }
+    }
+
+    #[test]
+    fn a_call_hidden_under_an_opaque_rectangle_is_not_played() {
+        let size = Size::new(200, 160).unwrap();
+        let played = std::sync::atomic::AtomicBool::new(false);
+        let mut rec = Recording::new();
+        rec.draw_with(None, None, |_| {
+            played.store(true, std::sync::atomic::Ordering::Relaxed);
+        });
+        let mut paint = Paint::default();
+        paint.set_color_rgba8(28, 30, 36, 255);
+        let body = Rect::from_xywh(20.5, 20.5, 150.0, 120.0).unwrap();
+        rec.fill_rect(body, &paint, Transform::identity());
+        for n in 1..=4 {
+            let grid = Grid::new(n).unwrap();
+            let margin = 2 * n + 2;
+            // A clip inside the body by the margin hides the call below; one pixel further
+            // out it does not.
+            for (inset, hidden) in [(margin + 1, true), (margin, false)] {
+                let d = 20 + inset;
+                let clip = PixelRect::from_xywh(d, d, 171 - 2 * d, 141 - 2 * d);
+                played.store(false, std::sync::atomic::Ordering::Relaxed);
+                let mut t = PhaseTarget::new(size, grid);
+                t.set_phase(0, grid.phase(0));
+                t.set_clip(clip);
+                rec.play(&mut t.canvas());
+                let was_played = played.load(std::sync::atomic::Ordering::Relaxed);
+                assert_eq!(was_played, !hidden, "n = {n}, clip {clip:?}");
+            }
+        }
+        // A translucent body hides nothing.
+        paint.set_color_rgba8(28, 30, 36, 254);
+        let mut rec = Recording::new();
+        rec.draw_with(None, None, |_| {
+            played.store(true, std::sync::atomic::Ordering::Relaxed);
+        });
+        rec.fill_rect(body, &paint, Transform::identity());
+        played.store(false, std::sync::atomic::Ordering::Relaxed);
+        let mut t = PhaseTarget::new(size, Grid::new(2).unwrap());
+        t.set_clip(PixelRect::from_xywh(60, 60, 20, 20));
+        rec.play(&mut t.canvas());
+        assert!(played.load(std::sync::atomic::Ordering::Relaxed));
     }
 
     #[test]

@@ -214,11 +214,7 @@ impl<'a> Canvas<'a> {
         if transform.has_skew() || !transform.is_finite() {
             return None;
         }
-        // A phase pixel's footprint reaches n / 2 display pixels past its sample, and
-        // anti-aliasing one phase pixel (n display pixels) more: a cut twice n and two beyond
-        // the clip is drawn in no pixel that the clip's samples read (the test below finds a
-        // cut n / 4 beyond wrong and n / 2 beyond right).
-        let margin = 2.0 * self.phase.scale().recip() as f32 + 2.0;
+        let margin = self.read_margin();
         let device = rect.transform(transform)?;
         let c = self.clip;
         let keep = Rect::from_ltrb(
@@ -255,6 +251,27 @@ impl<'a> Canvas<'a> {
             || b < c.y0 as f32 - margin
             || l > c.x1 as f32 + margin
             || t > c.y1 as f32 + margin
+    }
+
+    /// How far past the clip, in display pixels, an edge can still change a pixel that the
+    /// clip's samples read. A phase pixel's footprint reaches n / 2 display pixels past its
+    /// sample, and anti-aliasing one phase pixel (n display pixels) more: an edge twice n and
+    /// two beyond the clip changes none of them (the test of `clip_rect` below finds a cut
+    /// n / 4 beyond wrong and n / 2 beyond right).
+    fn read_margin(&self) -> f32 {
+        2.0 * self.phase.scale().recip() as f32 + 2.0
+    }
+
+    /// True when device-space `rect` holds the clip with the [read
+    /// margin](Canvas::read_margin) on every side: no edge of `rect` is drawn in a pixel
+    /// that the clip's samples read, so a fill of it covers each of them fully.
+    pub(crate) fn hides_clip(&self, rect: Rect) -> bool {
+        let margin = self.read_margin();
+        let c = self.clip;
+        rect.left() <= c.x0 as f32 - margin
+            && rect.top() <= c.y0 as f32 - margin
+            && rect.right() >= c.x1 as f32 + margin
+            && rect.bottom() >= c.y1 as f32 + margin
     }
 
     /// `rect` grown (in its own space) past the display border, for scale-and-translate
