@@ -55,21 +55,34 @@ pub(crate) fn fill_mask(
         for pixel in pixels[start..end].chunks_exact_mut(4) {
             let c = u16::from(coverage[at]);
             at += n;
-            if c == 0 {
-                continue;
+            if c != 0 {
+                blend(pixel, source, c, false);
             }
-            let s = source.map(|v| div255(v * c));
-            let inv = 255 - s[3];
-            for (d, s) in pixel.iter_mut().zip(s) {
-                *d = (s + div255(u16::from(*d) * inv)) as u8;
-            }
+        }
+    }
+}
+
+/// Blends premultiplied `source` into `pixel` at coverage `c` (1 to 255) as tiny-skia's 16-bit
+/// pipeline does: `lerp`, as it draws an opaque colour without a mask (source, lerped by the
+/// coverage); otherwise scaled by the coverage and drawn source over.
+#[inline(always)]
+pub(super) fn blend(pixel: &mut [u8], source: [u16; 4], c: u16, lerp: bool) {
+    if lerp {
+        for (d, s) in pixel.iter_mut().zip(source) {
+            *d = div255(u16::from(*d) * (255 - c) + s * c) as u8;
+        }
+    } else {
+        let s = source.map(|v| div255(v * c));
+        let inv = 255 - s[3];
+        for (d, s) in pixel.iter_mut().zip(s) {
+            *d = (s + div255(u16::from(*d) * inv)) as u8;
         }
     }
 }
 
 /// `color` premultiplied in 8 bits a channel, rounded as tiny-skia's pipeline rounds a
 /// uniform colour.
-fn premultiplied_u16(color: Color) -> [u16; 4] {
+pub(super) fn premultiplied_u16(color: Color) -> [u16; 4] {
     let c = color.premultiply();
     [c.red(), c.green(), c.blue(), c.alpha()].map(|v| (v * 255.0 + 0.5) as u16)
 }

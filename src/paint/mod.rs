@@ -113,6 +113,8 @@ pub(crate) mod guard;
 pub(crate) mod mask;
 #[cfg(feature = "tiny-skia")]
 pub(crate) mod recording;
+#[cfg(feature = "tiny-skia")]
+pub(crate) mod rect;
 pub(crate) mod regions;
 #[cfg(feature = "tiny-skia")]
 pub(crate) mod tiny_skia;

@@ -51,6 +51,9 @@ fn compose(phase: PhaseTransform, scene: Transform) -> Transform {
     Transform::from_row(sx, ky, kx, sy, tx, ty)
 }
 
+/// tiny-skia draws images wider or taller than this in tiles.
+const UNTILED: u32 = 8191;
+
 /// tiny-skia's drawing calls, in display coordinates, drawn into one phase.
 ///
 /// Each call takes the same arguments as the `PixmapMut` method of the same name (without the
@@ -103,15 +106,27 @@ impl<'a> Canvas<'a> {
             .fill_path(&device, &paint, fill_rule, self.phase_ts, None);
     }
 
-    /// Fills a rectangle, like `PixmapMut::fill_rect`. Always drawn as tiny-skia fills it as
-    /// a path, so that full redraw (`n = 1`) and phases rasterize rectangles the same way; one
-    /// whose edges fall on the phase image's pixel edges is blitted as the block of pixels
-    /// that path covers, the same bytes for less work.
+    /// Fills a rectangle, like `PixmapMut::fill_rect`.
     ///
-    /// An axis-aligned rectangle that reaches the display border is treated as continuing
-    /// beyond it: a phase pixel near the border covers display area outside the display, and
-    /// without this a full-window background would converge to a dark frame at `n > 1`.
+    /// At `n > 1` an anti-aliased rectangle of one solid colour, drawn source over through a
+    /// transform without skew (a panel, a button, a window's background), is sampled: each
+    /// phase pixel takes the pixel that full redraw gives the display pixel it samples, so
+    /// its phases converge to full redraw exactly, with no refinement owed for its edges, and
+    /// while it moves it combs as egui's content and masks do instead of blurring over each
+    /// phase pixel's footprint.
+    ///
+    /// Any other rectangle (a gradient or pattern, another blend mode, a skew, no
+    /// anti-aliasing) is drawn as tiny-skia fills it as a path, so that full redraw
+    /// (`n = 1`) and phases rasterize it the same way; one whose edges fall on the phase
+    /// image's pixel edges is blitted as the block of pixels that path covers, the same bytes
+    /// for less work. Such a rectangle that reaches the display border is treated as
+    /// continuing beyond it: a phase pixel near the border covers display area outside the
+    /// display, and without this a full-window background would converge to a dark frame at
+    /// `n > 1`.
     pub fn fill_rect(&mut self, rect: Rect, paint: &Paint, transform: Transform) {
+        if self.fill_rect_sampled(rect, paint, transform) {
+            return;
+        }
         let rect = self.extend_past_border(rect, transform).unwrap_or(rect);
         if let Some((clipped, cut)) = self.clip_rect(rect, transform) {
             // Only the clip's pixels are used: an axis-aligned rectangle cut down to them
@@ -122,6 +137,67 @@ impl<'a> Canvas<'a> {
             return;
         }
         self.fill_rect_path(rect, paint, transform, Cut::NONE);
+    }
+
+    /// Fills an anti-aliased rectangle of one solid colour, drawn source over through a
+    /// transform without skew, by sampling (at `n > 1`; false, with nothing drawn, for any
+    /// other fill or at `n = 1`, where the path is drawn): each phase pixel takes the coverage
+    /// that tiny-skia's path fill gives, at full resolution, the display pixel it samples
+    /// ([`RectCoverage`](super::rect::RectCoverage)), blended as tiny-skia blends it. So a
+    /// still rectangle's phases are full redraw's pixels, its edges as sharp on the way, and a
+    /// phase costs its samples: the pixels it covers fully are one block, the edges a pixel
+    /// each. (Drawn as a path at phase resolution, an edge on whole display pixels would halve
+    /// every phase pixel along it at even `n`.)
+    fn fill_rect_sampled(&mut self, rect: Rect, paint: &Paint, transform: Transform) -> bool {
+        let Shader::SolidColor(color) = paint.shader else {
+            return false;
+        };
+        if self.lattice.n() == 1
+            || !paint.anti_alias
+            || paint.blend_mode != tiny_skia::BlendMode::SourceOver
+            || transform.has_skew()
+            || !transform.is_finite()
+            || self.display_width > UNTILED
+            || self.display_height > UNTILED
+        {
+            return false;
+        }
+        let Some(device) = rect.transform(transform) else {
+            return false;
+        };
+        if needs_guard(device, self.display_width, self.display_height) {
+            return false;
+        }
+        let Some(coverage) =
+            super::rect::RectCoverage::new(device, self.display_width, self.display_height)
+        else {
+            return true;
+        };
+        let phase_size = (self.pixmap.width(), self.pixmap.height());
+        let block = super::rect::whole_block(self.lattice, self.clip, &coverage, phase_size);
+        let whole = Rect::from_ltrb(
+            block.x0 as f32,
+            block.y0 as f32,
+            block.x1 as f32,
+            block.y1 as f32,
+        );
+        if let Some(whole) = whole.filter(|_| !block.is_empty()) {
+            let mut paint = paint.clone();
+            paint.anti_alias = false;
+            self.pixmap
+                .fill_rect(whole, &paint, Transform::identity(), None);
+        }
+        let width = self.pixmap.width();
+        super::rect::fill_rect(
+            self.pixmap.data_mut(),
+            width,
+            self.lattice,
+            self.clip,
+            &coverage,
+            block,
+            color,
+        );
+        true
     }
 
     /// Fills `rect` as [`Canvas::fill_path`] fills it as a path, byte for byte: as one block
@@ -152,8 +228,6 @@ impl<'a> Canvas<'a> {
         transform: Transform,
         cut: Cut,
     ) -> bool {
-        /// tiny-skia draws images wider or taller than this in tiles.
-        const UNTILED: u32 = 8191;
         if !paint.anti_alias
             || transform.has_skew()
             || !transform.is_finite()
@@ -573,6 +647,18 @@ mod tests {
 
     use crate::{Grid, PhaseTarget, PixelRect, Size};
 
+    /// The rectangle between two of the x coordinates and two of the y coordinates in
+    /// `corners` (each a whole part and a fraction), in either order.
+    fn rect_of_corners(corners: &[(i32, f32)]) -> Option<Rect> {
+        let c: Vec<f32> = corners.iter().map(|&(i, f)| i as f32 + f).collect();
+        Rect::from_ltrb(
+            c[0].min(c[1]),
+            c[2].min(c[3]),
+            c[0].max(c[1]),
+            c[2].max(c[3]),
+        )
+    }
+
     /// A two-stop gradient from transparent-ish blue (`alpha`) to red, across `extent`.
     fn a_gradient(alpha: u8, extent: u32, spread: SpreadMode) -> Shader<'static> {
         LinearGradient::new(
@@ -679,13 +765,7 @@ mod tests {
             let size = Size::new(w, h).unwrap();
             let grid = Grid::new(n).unwrap();
             let phase = grid.phase(k % grid.phase_count());
-            let c: Vec<f32> = corners.iter().map(|&(i, f)| i as f32 + f).collect();
-            let Some(rect) = Rect::from_ltrb(
-                c[0].min(c[1]),
-                c[2].min(c[3]),
-                c[0].max(c[1]),
-                c[2].max(c[3]),
-            ) else {
+            let Some(rect) = rect_of_corners(&corners) else {
                 return Ok(());
             };
             let transform = Transform::from_row(scale, 0.0, 0.0, scale.abs(), offset, -offset);
@@ -717,6 +797,74 @@ mod tests {
             let pw = block.size().width() as usize;
             for (i, (a, b)) in block.data().chunks(4).zip(path.data().chunks(4)).enumerate() {
                 prop_assert_eq!(a, b, "phase pixel ({}, {}) of {:?}", i % pw, i / pw, rect);
+            }
+        }
+
+        /// A solid anti-aliased rectangle drawn into a phase gives each phase pixel the bytes
+        /// that tiny-skia's own path fill gives, at full resolution, the display pixel it
+        /// samples, over a translucent background of noise: edges on, near and off the pixel
+        /// grid (quarters, 1/256ths and what falls between), rectangles reaching off the display
+        /// or within one pixel, flipped and scaled transforms, opaque and translucent colours,
+        /// clips of any shape, at every grid and phase.
+        #[test]
+        fn a_solid_rectangle_is_sampled_with_the_bytes_of_full_redraw(
+            (w, h) in (1u32..=96, 1u32..=80),
+            n in 2u32..=4,
+            k in 0u32..16,
+            corners in prop::collection::vec((-40i32..140, prop::sample::select(vec![
+                0.0f32, 0.0, 0.5, 0.25, 0.75, 0.125, 0.001, 0.999, 0.3, 0.00390625, 0.12890625,
+            ])), 4),
+            scale in prop::sample::select(vec![1.0f32, -1.0, 0.5, 0.75, 1.5, 2.0, 3.0]),
+            offset in prop::sample::select(vec![0.0f32, 1.0, -2.0, 0.5, 7.25, -11.535]),
+            alpha in prop::sample::select(vec![255u8, 255, 180, 3]),
+            clip in (0u32..96, 0u32..80, 1u32..96, 1u32..80),
+        ) {
+            let size = Size::new(w, h).unwrap();
+            let grid = Grid::new(n).unwrap();
+            let phase = grid.phase(k % grid.phase_count());
+            let Some(rect) = rect_of_corners(&corners) else {
+                return Ok(());
+            };
+            let (x0, y0) = (clip.0 % w, clip.1 % h);
+            let clip = PixelRect::from_xywh(x0, y0, 1 + clip.2 % (w - x0), 1 + clip.3 % (h - y0));
+            let transform = Transform::from_row(scale, 0.0, 0.0, scale.abs(), offset, -offset);
+            let mut paint = Paint::default();
+            paint.set_color_rgba8(200, 120, 40, alpha);
+            // Translucent noise, premultiplied, at display pixel (x, y).
+            let noise = |x: u32, y: u32| {
+                let k = (x * 7919 + y * 104_729) as usize;
+                let a = (k * 37 % 256) as u8;
+                let c = |m: usize| ((k * m % 256) as u16 * u16::from(a) / 255) as u8;
+                [c(11), c(23), c(5), a]
+            };
+            let mut full = tiny_skia::Pixmap::new(w, h).unwrap();
+            for (i, px) in full.data_mut().chunks_exact_mut(4).enumerate() {
+                px.copy_from_slice(&noise(i as u32 % w, i as u32 / w));
+            }
+            let path = PathBuilder::from_rect(rect);
+            full.fill_path(&path, &paint, FillRule::Winding, transform, None);
+            let mut t = PhaseTarget::new(size, grid);
+            t.begin(0, phase, [9, 9, 9, 255]);
+            t.set_clip(clip);
+            let pw = t.size().width();
+            let samples: Vec<(u32, u32)> = (0..t.size().height())
+                .flat_map(|py| (0..pw).map(move |px| (px, py)))
+                .collect();
+            let positions: Vec<(u32, u32)> =
+                samples.iter().map(|&(px, py)| t.sample_position(px, py)).collect();
+            for (px, &(x, y)) in t.pixmap().data_mut().chunks_exact_mut(4).zip(&positions) {
+                px.copy_from_slice(&noise(x, y));
+            }
+            t.canvas().fill_rect(rect, &paint, transform);
+            for (i, &(x, y)) in positions.iter().enumerate() {
+                if clip.contains(&PixelRect::from_xywh(x, y, 1, 1)) {
+                    let j = 4 * (y * w + x) as usize;
+                    prop_assert_eq!(
+                        &t.data()[4 * i..4 * i + 4],
+                        &full.data()[j..j + 4],
+                        "phase pixel {:?}, display ({}, {}), {:?}", samples[i], x, y, rect
+                    );
+                }
             }
         }
     }
