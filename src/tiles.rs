@@ -93,7 +93,7 @@ pub(crate) struct Tiles {
     /// took anything (crisp tiles, refinement).
     planned_full: PixelRect,
     /// Per tile, whether this tick's content paints it exactly at every phase (a recording
-    /// of masks and covering solid fills: [`Tiles::begin_exact_content`]); empty when
+    /// of masks, sampled rectangles and covering solid fills: [`Tiles::begin_exact_content`]); empty when
     /// unknown.
     exact_content: Vec<bool>,
 }
@@ -168,6 +168,20 @@ impl Tiles {
                     Some((_, true)) => self.exact_content[k] = true,
                     Some((_, false)) => {}
                     None => self.exact_content[k] = false,
+                }
+            }
+        }
+    }
+
+    /// A call of the content paints every pixel of `rect` exactly whatever lay below: the
+    /// tiles wholly inside it are exact from here on, the others as they were.
+    pub(crate) fn hide_exactly(&mut self, rect: &PixelRect) {
+        let (cols, rows) = self.span(rect);
+        for row in rows {
+            for col in cols.clone() {
+                let tile = self.rect_of(col, row);
+                if rect.intersect(&tile) == tile {
+                    self.exact_content[(row * self.cols + col) as usize] = true;
                 }
             }
         }

@@ -83,14 +83,19 @@ impl Compositor {
     fn find_exact_tiles(&mut self, recording: &Recording) {
         let (n, size) = (self.settings.grid.n(), self.display.size());
         self.tiles.begin_exact_content();
-        for (bounds, how) in recording.exactness() {
+        for (bounds, how) in recording.exactness(size) {
             let reached = match bounds {
                 Bounds::Nothing => continue,
                 Bounds::Everywhere => PixelRect::of_size(size),
                 Bounds::Rect(r) => reach(r, n, size),
             };
             let covered = match how {
-                Exactness::Keeps => continue,
+                Exactness::Keeps { hides } => {
+                    if let Some(hidden) = hides {
+                        self.tiles.hide_exactly(&hidden);
+                    }
+                    continue;
+                }
                 Exactness::Resets => {
                     self.tiles.begin_exact_content();
                     continue;

@@ -241,9 +241,13 @@ impl Signature {
 /// the regular grid (the phase pixel of each takes the value full resolution gives it).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) enum Exactness {
-    /// Exact wherever it draws, leaving exact what was: a mask (each phase pixel takes its
-    /// display pixel's coverage).
-    Keeps,
+    /// Exact wherever it draws, leaving exact what was (each phase pixel takes its display
+    /// pixel's value at full resolution: a mask, a sampled solid rectangle), and inside
+    /// `hides` (display pixels: an opaque sampled rectangle's fully covered ones) exact
+    /// whatever was.
+    Keeps {
+        hides: Option<crate::geometry::PixelRect>,
+    },
     /// Every pixel becomes exact: a `fill`.
     Resets,
     /// One colour at full coverage inside `rect` (device space), where an opaque one makes
@@ -680,20 +684,30 @@ impl<'p> Recording<'p> {
     }
 
     /// What each call, in order, does to whether a pixel is painted exactly at every phase
-    /// of the regular grid (see [`Exactness`]), with where it draws.
-    pub(crate) fn exactness(&self) -> impl Iterator<Item = (Bounds, Exactness)> + '_ {
-        self.calls.iter().map(|call| {
+    /// of the regular grid (see [`Exactness`]) of a display of `size` (`n > 1`), with where
+    /// it draws.
+    pub(crate) fn exactness(
+        &self,
+        size: crate::geometry::Size,
+    ) -> impl Iterator<Item = (Bounds, Exactness)> + '_ {
+        let (w, h) = (size.width(), size.height());
+        self.calls.iter().map(move |call| {
             let how = match &call.op {
                 Op::Fill(_) => Exactness::Resets,
-                Op::FillMask { .. } => Exactness::Keeps,
+                Op::FillMask { .. } => Exactness::Keeps { hides: None },
                 Op::FillRect {
                     rect,
                     paint,
                     transform,
-                } => solid_cover(*rect, paint, *transform).map_or(
-                    Exactness::Breaks,
-                    |(rect, opaque)| Exactness::Covers { rect, opaque },
-                ),
+                } => match super::rect::sampled(*rect, paint, *transform, w, h) {
+                    Some((coverage, color)) => Exactness::Keeps {
+                        hides: coverage.filter(|_| color.is_opaque()).map(|c| c.whole()),
+                    },
+                    None => solid_cover(*rect, paint, *transform).map_or(
+                        Exactness::Breaks,
+                        |(rect, opaque)| Exactness::Covers { rect, opaque },
+                    ),
+                },
                 _ => Exactness::Breaks,
             };
             (call.signature.bounds, how)

@@ -2,11 +2,45 @@
 //! the coverage that tiny-skia's path fill gives, at full resolution, the display pixel it
 //! samples, so a still rectangle's phases are its full-resolution pixels.
 
-use tiny_skia::{Color, Rect};
+use tiny_skia::{BlendMode, Color, Paint, Rect, Shader, Transform};
 
+use super::guard::needs_guard;
 use super::mask::{blend, premultiplied_u16};
 use crate::geometry::PixelRect;
 use crate::grid::Lattice;
+
+/// tiny-skia draws images wider or taller than this in tiles.
+pub(super) const UNTILED: u32 = 8191;
+
+/// Whether the canvas samples `fill_rect(rect, paint, transform)` on a display of
+/// `width x height` at `n > 1`: an anti-aliased rectangle of one solid colour, drawn source
+/// over through a finite transform without skew, within tiny-skia's untiled size and its
+/// guard band. If so, its coverage (`None` where tiny-skia draws nothing) and colour.
+pub(crate) fn sampled(
+    rect: Rect,
+    paint: &Paint,
+    transform: Transform,
+    width: u32,
+    height: u32,
+) -> Option<(Option<RectCoverage>, Color)> {
+    let Shader::SolidColor(color) = paint.shader else {
+        return None;
+    };
+    if !paint.anti_alias
+        || paint.blend_mode != BlendMode::SourceOver
+        || transform.has_skew()
+        || !transform.is_finite()
+        || width > UNTILED
+        || height > UNTILED
+    {
+        return None;
+    }
+    let device = rect.transform(transform)?;
+    if needs_guard(device, width, height) {
+        return None;
+    }
+    Some((RectCoverage::new(device, width, height), color))
+}
 
 /// The coverage tiny-skia's anti-aliased path fill gives each display pixel of an
 /// axis-aligned rectangle on a display of `width x height`, worked out as its scan converter
@@ -101,7 +135,7 @@ impl RectCoverage {
 
     /// The display pixels it covers fully, as columns `x0..x1` and rows `y0..y1` (perhaps
     /// empty).
-    fn whole(&self) -> PixelRect {
+    pub(crate) fn whole(&self) -> PixelRect {
         let x0 = self.x0.div_ceil(4);
         let y0 = self.y0.div_ceil(4);
         PixelRect {

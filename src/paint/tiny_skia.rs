@@ -7,6 +7,7 @@ use tiny_skia::{
 };
 
 use super::guard::{guard_path, needs_guard};
+use super::rect::UNTILED;
 use crate::geometry::PixelRect;
 use crate::grid::Lattice;
 use crate::target::{PhaseTarget, PhaseTransform};
@@ -50,9 +51,6 @@ fn compose(phase: PhaseTransform, scene: Transform) -> Transform {
     let [sx, ky, kx, sy, tx, ty] = phase.after(s).map(|v| v as f32);
     Transform::from_row(sx, ky, kx, sy, tx, ty)
 }
-
-/// tiny-skia draws images wider or taller than this in tiles.
-const UNTILED: u32 = 8191;
 
 /// tiny-skia's drawing calls, in display coordinates, drawn into one phase.
 ///
@@ -149,28 +147,14 @@ impl<'a> Canvas<'a> {
     /// each. (Drawn as a path at phase resolution, an edge on whole display pixels would halve
     /// every phase pixel along it at even `n`.)
     fn fill_rect_sampled(&mut self, rect: Rect, paint: &Paint, transform: Transform) -> bool {
-        let Shader::SolidColor(color) = paint.shader else {
-            return false;
-        };
-        if self.lattice.n() == 1
-            || !paint.anti_alias
-            || paint.blend_mode != tiny_skia::BlendMode::SourceOver
-            || transform.has_skew()
-            || !transform.is_finite()
-            || self.display_width > UNTILED
-            || self.display_height > UNTILED
-        {
+        let (w, h) = (self.display_width, self.display_height);
+        if self.lattice.n() == 1 {
             return false;
         }
-        let Some(device) = rect.transform(transform) else {
+        let Some((coverage, color)) = super::rect::sampled(rect, paint, transform, w, h) else {
             return false;
         };
-        if needs_guard(device, self.display_width, self.display_height) {
-            return false;
-        }
-        let Some(coverage) =
-            super::rect::RectCoverage::new(device, self.display_width, self.display_height)
-        else {
+        let Some(coverage) = coverage else {
             return true;
         };
         let phase_size = (self.pixmap.width(), self.pixmap.height());

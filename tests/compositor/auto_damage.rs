@@ -398,9 +398,10 @@ fn the_damage_reaches_as_far_as_a_phase_pixel_sees() {
     }
 }
 
-/// Tiles that only masks and solid fills covering them reach are painted exactly at every
-/// phase: they settle to full redraw with no refinement. A translucent cover keeps what lies
-/// below it, so anti-aliased edges under one are still refined; an opaque cover hides them.
+/// Tiles that only masks, solid fills covering them and solid anti-aliased rectangles (which
+/// the canvas samples) reach are painted exactly at every phase: they settle to full redraw
+/// with no refinement. A translucent cover keeps what lies below it, so anti-aliased edges
+/// under one are still refined; an opaque cover hides them.
 #[test]
 fn masks_and_covering_fills_settle_without_refinement_and_what_they_do_not_hide_is_refined() {
     let size = Size::new(300, 200).unwrap();
@@ -417,12 +418,21 @@ fn masks_and_covering_fills_settle_without_refinement_and_what_they_do_not_hide_
     let id = Transform::identity();
     // Scene 0: a background and text; 1: circles under a translucent cover, and text; 2: the
     // circles under an opaque cover, and text; 3: under an opaque cover that ends 0.6 pixels
-    // past a tile's edge, within a phase pixel's footprint of it.
-    for scene in 0..4 {
+    // past a tile's edge, within a phase pixel's footprint of it; 4: rectangles on fractional
+    // pixels, opaque and translucent, moving with the text.
+    for scene in 0..5 {
         let record = |x: i32| {
             let mut rec = Recording::new();
             rec.fill_rect(whole, &solid([236, 240, 244, 255]), id);
-            if scene > 0 {
+            if scene == 4 {
+                for k in 0..9 {
+                    let (rx, ry) = (x as f32 * 1.37 + 31.3 * k as f32, 11.6 + 19.1 * k as f32);
+                    let r = Rect::from_xywh(rx, ry, 40.7 - 3.1 * k as f32, 23.45).unwrap();
+                    let alpha = [255, 140][k % 2];
+                    rec.fill_rect(r, &solid([40 + 20 * k as u8, 120, 200, alpha]), id);
+                }
+            }
+            if (1..4).contains(&scene) {
                 for k in 0..12 {
                     let (cx, cy) = (20.0 + 23.3 * k as f32, 40.0 + 9.7 * k as f32);
                     let circle = PathBuilder::from_circle(cx, cy, 8.5).unwrap();
