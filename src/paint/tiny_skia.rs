@@ -659,13 +659,18 @@ mod tests {
     }
 
     proptest! {
-        #![proptest_config(ProptestConfig::with_cases(256))]
+        #![proptest_config(ProptestConfig {
+            // The cut test leaves out the rectangles the canvas samples, about 3 in 16.
+            max_global_rejects: 1 << 20,
+            ..ProptestConfig::with_cases(256)
+        })]
 
         /// A rectangle cut down to a clip (with its margin, its cut sides moved out to phase
         /// pixel edges) gives every pixel the clip's samples read the bytes of filling it
         /// whole as a path: fractional, huge and off-display
         /// rectangles, solid and gradient paints, with and without anti-aliasing, scaled and
-        /// translated, at every grid and phase.
+        /// translated, at every grid and phase. (A solid anti-aliased one at n > 1 is sampled,
+        /// not cut: the test below compares those with tiny-skia at full resolution.)
         #[test]
         fn a_rectangle_cut_to_the_clip_draws_the_clip_as_the_whole_does(
             (w, h) in (1u32..=160, 1u32..=120),
@@ -679,6 +684,7 @@ mod tests {
             anti_alias in any::<bool>(),
             alpha in prop::sample::select(vec![255u8, 180, 3]),
         ) {
+            prop_assume!(n == 1 || gradient || !anti_alias);
             let size = Size::new(w, h).unwrap();
             let grid = Grid::new(n).unwrap();
             let phase = grid.phase(k % grid.phase_count());
