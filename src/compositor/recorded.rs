@@ -65,15 +65,25 @@ impl Compositor {
     /// refined, costs the comparison alone.
     pub fn tick_recording(&mut self, recording: &Recording) -> TickReport {
         self.damage_recording(recording);
-        // On the regular grid a phase pixel samples its own display pixel: tiles that the
-        // recording paints exactly at every phase need no refinement. Worked out only while
-        // a tile owes something.
+        self.tick_recorded(recording, |target| recording.play(&mut target.canvas()))
+    }
+
+    /// [`tick_shared`](Compositor::tick_shared) with `paint`, which plays `recording` (its
+    /// damage already found) and perhaps paints exactly over it (egui's UI above it, in a
+    /// window): tiles that the recording paints exactly at every phase need no refinement.
+    /// On the regular grid a phase pixel samples its own display pixel; worked out only
+    /// while a tile owes something.
+    pub(crate) fn tick_recorded(
+        &mut self,
+        recording: &Recording,
+        paint: impl Fn(&mut crate::PhaseTarget) + Sync,
+    ) -> TickReport {
         let n = self.settings.grid.n();
         let exactness = n > 1 && self.settings.variant == Variant::Regular;
         if exactness && !self.tiles.is_settled() {
             self.find_exact_tiles(recording);
         }
-        let report = self.tick_shared(|target| recording.play(&mut target.canvas()));
+        let report = self.tick_shared(paint);
         self.tiles.end_exact_content();
         report
     }

@@ -562,8 +562,8 @@ impl<'p> Recording<'p> {
                 rect,
                 paint,
                 transform,
-            } => match solid_cover(*rect, paint, *transform) {
-                Some((rect, true)) => Bounds::Rect(rect),
+            } => match super::rect::solid_fill(*rect, paint, *transform) {
+                Some((rect, color)) if color.is_opaque() => Bounds::Rect(rect),
                 _ => Bounds::Nothing,
             },
             _ => Bounds::Nothing,
@@ -703,9 +703,12 @@ impl<'p> Recording<'p> {
                     Some((coverage, color)) => Exactness::Keeps {
                         hides: coverage.filter(|_| color.is_opaque()).map(|c| c.whole()),
                     },
-                    None => solid_cover(*rect, paint, *transform).map_or(
+                    None => super::rect::solid_fill(*rect, paint, *transform).map_or(
                         Exactness::Breaks,
-                        |(rect, opaque)| Exactness::Covers { rect, opaque },
+                        |(rect, color)| Exactness::Covers {
+                            rect,
+                            opaque: color.is_opaque(),
+                        },
                     ),
                 },
                 _ => Exactness::Breaks,
@@ -718,22 +721,6 @@ impl<'p> Recording<'p> {
     pub(crate) fn signatures(&self) -> impl Iterator<Item = Signature> + '_ {
         self.calls.iter().map(|c| c.signature)
     }
-}
-
-/// The device rectangle that a `fill_rect` of `rect` with `paint` through `transform` fills
-/// with one colour at full coverage, and whether that colour is opaque: a solid colour drawn
-/// source over, through a transform without skew; `None` for any other fill.
-fn solid_cover(rect: Rect, paint: &Paint, transform: Transform) -> Option<(Rect, bool)> {
-    let tiny_skia::Shader::SolidColor(color) = paint.shader else {
-        return None;
-    };
-    if paint.blend_mode != tiny_skia::BlendMode::SourceOver
-        || transform.has_skew()
-        || !transform.is_finite()
-    {
-        return None;
-    }
-    Some((rect.transform(transform)?, color.is_opaque()))
 }
 
 /// `v` rounded down to an `f32`.

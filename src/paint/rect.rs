@@ -12,10 +12,23 @@ use crate::grid::Lattice;
 /// tiny-skia draws images wider or taller than this in tiles.
 pub(super) const UNTILED: u32 = 8191;
 
+/// The device rectangle of a `fill_rect(rect, paint, transform)` of one solid colour, drawn
+/// source over through a finite transform without skew, with the colour: inside it, the
+/// colour at full coverage. `None` for any other fill.
+pub(crate) fn solid_fill(rect: Rect, paint: &Paint, transform: Transform) -> Option<(Rect, Color)> {
+    let Shader::SolidColor(color) = paint.shader else {
+        return None;
+    };
+    if paint.blend_mode != BlendMode::SourceOver || transform.has_skew() || !transform.is_finite() {
+        return None;
+    }
+    Some((rect.transform(transform)?, color))
+}
+
 /// Whether the canvas samples `fill_rect(rect, paint, transform)` on a display of
-/// `width x height` at `n > 1`: an anti-aliased rectangle of one solid colour, drawn source
-/// over through a finite transform without skew, within tiny-skia's untiled size and its
-/// guard band. If so, its coverage (`None` where tiny-skia draws nothing) and colour.
+/// `width x height` at `n > 1`: an anti-aliased [solid fill](solid_fill) within tiny-skia's
+/// untiled size and its guard band. If so, its coverage (`None` where tiny-skia draws
+/// nothing) and colour.
 pub(crate) fn sampled(
     rect: Rect,
     paint: &Paint,
@@ -23,19 +36,10 @@ pub(crate) fn sampled(
     width: u32,
     height: u32,
 ) -> Option<(Option<RectCoverage>, Color)> {
-    let Shader::SolidColor(color) = paint.shader else {
-        return None;
-    };
-    if !paint.anti_alias
-        || paint.blend_mode != BlendMode::SourceOver
-        || transform.has_skew()
-        || !transform.is_finite()
-        || width > UNTILED
-        || height > UNTILED
-    {
+    if !paint.anti_alias || width > UNTILED || height > UNTILED {
         return None;
     }
-    let device = rect.transform(transform)?;
+    let (device, color) = solid_fill(rect, paint, transform)?;
     if needs_guard(device, width, height) {
         return None;
     }

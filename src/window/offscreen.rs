@@ -188,6 +188,95 @@ mod tests {
         }
     }
 
+    /// A desktop recorded below the UI: a solid background, solid rectangles on fractional
+    /// pixels and a line of text as a mask; with `circle`, a path too.
+    #[cfg(feature = "tiny-skia")]
+    struct Desktop {
+        circle: bool,
+        text: crate::SharedMask,
+    }
+
+    #[cfg(feature = "tiny-skia")]
+    impl WindowApp for Desktop {
+        fn ui(&mut self, ui: &mut egui::Ui) {
+            ui.label("Over the recording");
+        }
+        fn paints_below(&self) -> bool {
+            true
+        }
+        fn record_below(&mut self, size: Size) -> Option<crate::Recording<'_>> {
+            use tiny_skia::{Color, FillRule, Paint, PathBuilder, Rect, Transform};
+            let id = Transform::identity();
+            let solid = |rgba: [u8; 4]| {
+                let mut paint = Paint::default();
+                paint.set_color_rgba8(rgba[0], rgba[1], rgba[2], rgba[3]);
+                paint
+            };
+            let mut rec = crate::Recording::new();
+            let (w, h) = (size.width() as f32, size.height() as f32);
+            rec.fill_rect(
+                Rect::from_xywh(0.0, 0.0, w, h)?,
+                &solid([30, 40, 60, 255]),
+                id,
+            );
+            rec.fill_rect(
+                Rect::from_xywh(40.3, 50.7, 180.45, 120.2)?,
+                &solid([240; 4]),
+                id,
+            );
+            let shadow = solid([0, 0, 0, 90]);
+            rec.fill_rect(Rect::from_xywh(200.6, 30.25, 90.0, 61.5)?, &shadow, id);
+            rec.fill_mask(&self.text, 60, 80, Color::from_rgba8(20, 20, 30, 255));
+            if self.circle {
+                let circle = PathBuilder::from_circle(250.0, 170.0, 21.5)?;
+                rec.fill_path(&circle, &solid([200, 40, 90, 255]), FillRule::Winding, id);
+            }
+            Some(rec)
+        }
+    }
+
+    #[cfg(feature = "tiny-skia")]
+    #[test]
+    fn a_window_over_exact_content_settles_without_refinement_and_over_a_path_with_it() {
+        // Through the window's stage, as a window runs it: tiles that the recording below the
+        // UI paints exactly (solid rectangles, masks) owe no refinement; a path's do.
+        let mut mask = tiny_skia::Mask::new(90, 14).unwrap();
+        let glyphs = tiny_skia::PathBuilder::from_rect(
+            tiny_skia::Rect::from_xywh(1.5, 2.25, 86.0, 9.5).unwrap(),
+        );
+        let (rule, id) = (
+            tiny_skia::FillRule::Winding,
+            tiny_skia::Transform::identity(),
+        );
+        mask.fill_path(&glyphs, rule, true, id);
+        let text = crate::SharedMask::new(mask);
+        for circle in [false, true] {
+            let run = |n: u32| {
+                let options = WindowOptions {
+                    size: (320.0, 240.0),
+                    pixels_per_point: Some(1.0),
+                    grid: Grid::new(n).unwrap(),
+                    ..WindowOptions::default()
+                };
+                let app = Desktop {
+                    circle,
+                    text: text.clone(),
+                };
+                run_offscreen(&options, app, 600).unwrap()
+            };
+            let full = run(1).display.unwrap();
+            for n in [2, 3, 4] {
+                let report = run(n);
+                assert!(
+                    report.display.as_ref() == Some(&full),
+                    "circle {circle}, n = {n}: not full redraw once idle"
+                );
+                let refined = report.pixels_painted_full > 0;
+                assert_eq!(refined, circle, "circle {circle}, n = {n}: refined");
+            }
+        }
+    }
+
     #[test]
     fn a_scale_change_while_running_settles_to_what_starting_at_that_scale_shows() {
         // What the runner does when the window moves to a monitor of another scale: winit

@@ -164,7 +164,9 @@ impl Stage {
             // time is the wall time of the tick's painter calls, which may overlap.
             let nanos = std::sync::atomic::AtomicU64::new(0);
             let rasterizer = &*rasterizer;
-            let report = c.tick_shared(|target: &mut crate::PhaseTarget| {
+            // The UI is painted exactly over the recording: where the recording is exact,
+            // so are both.
+            let report = c.tick_recorded(&recording, |target: &mut crate::PhaseTarget| {
                 let start = Instant::now();
                 rasterizer.paint_frame_above(target, |target| recording.play(&mut target.canvas()));
                 let spent = start.elapsed().as_nanos() as u64;
